@@ -2,11 +2,12 @@
 
 import numpy as np
 
-from itl.agents.reference import ReferenceAgent, ref_symbols
+from itl.interaction.agent import Agent
+from itl.interaction.scoring import content_symbols
+from itl.interaction.world import World
 from itl.language.messages import Correct, HereItIs
 from itl.language.parser import parse_refexpr
 from itl.logic.model import Model
-from itl.world import World
 
 
 def _world():
@@ -20,9 +21,9 @@ def test_sem_stores_consequences_base_does_not():
     ref = parse_refexpr("the one red cube")
     labels = {}
     for name in ("sem", "base"):
-        agent = ReferenceAgent.make(name)
+        agent = Agent.make(name)
         agent.start_scene(_world())
-        agent.observe(ref, (), HereItIs(pointing=("o2",)))
+        agent.observe_reference(ref, (), HereItIs(pointing=("o2",)))
         labels[name] = agent.belief.labels()
         assert abs(labels[name]["red(o2)"] - 1) < 1e-12 and abs(labels[name]["cube(o2)"] - 1) < 1e-12
     # ξ_sem: ¬(red ∧ cube) for o1, o3 ⇒ P(red | ·) = (1/4)/(3/4) = 1/3 under base weights 0.5
@@ -33,12 +34,12 @@ def test_sem_stores_consequences_base_does_not():
 
 def test_correct_keeps_own_pointing_and_priors_apply():
     ref = parse_refexpr("a red object")
-    agent = ReferenceAgent.make("base", priors={"red": 0.7})
+    agent = Agent.make("base", priors={"red": 0.7})
     agent.start_scene(_world())
-    assert ref_symbols(ref) == ["red"]
+    assert content_symbols(ref) == ["red"]
     pointed = agent.predict(ref)
     assert len(pointed) == 1 and agent.belief.base_weights["red(o1)"] == 0.7
-    agent.observe(ref, tuple(pointed), Correct())
+    agent.observe_reference(ref, tuple(pointed), Correct())
     (o,) = pointed
     assert abs(agent.belief.labels()[f"red({o})"] - 1.0) < 1e-12
     assert agent.updates == 1

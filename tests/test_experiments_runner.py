@@ -5,7 +5,7 @@ import json
 import pandas as pd
 import pytest
 
-import itl.experiments.runner as runner
+import itl.experiments.resolution as resolution
 from itl.cli import main
 from itl.errors import ItlError
 from itl.experiments.resolution import ResolutionConfig
@@ -43,7 +43,7 @@ def test_other_seed_other_csv(tmp_path):
 def test_resume_after_interruption_gives_same_csv(tmp_path, monkeypatch):
     run_experiment(CFG, tmp_path / "full", progress=False)
     calls = []
-    real = runner.run_once
+    real = resolution.run_once
 
     def crashing(config, run, **kw):
         calls.append(run)
@@ -51,13 +51,13 @@ def test_resume_after_interruption_gives_same_csv(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real(config, run, **kw)
 
-    monkeypatch.setattr(runner, "run_once", crashing)
+    monkeypatch.setattr(resolution, "run_once", crashing)
     with pytest.raises(KeyboardInterrupt):
         run_experiment(CFG, tmp_path / "resumed", progress=False)
     assert not (tmp_path / "resumed" / "results.csv").exists()
     assert sorted(p.name for p in (tmp_path / "resumed" / "runs").glob("*.csv")) == ["run_000.csv", "run_001.csv"]
     calls.clear()
-    monkeypatch.setattr(runner, "run_once", lambda config, run, **kw: (calls.append(run), real(config, run, **kw))[1])
+    monkeypatch.setattr(resolution, "run_once", lambda config, run, **kw: (calls.append(run), real(config, run, **kw))[1])
     run_experiment(CFG, tmp_path / "resumed", progress=False)
     assert calls == [2]  # finished runs are not redone
     assert (tmp_path / "resumed" / "results.csv").read_bytes() == (tmp_path / "full" / "results.csv").read_bytes()

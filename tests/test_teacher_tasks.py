@@ -7,11 +7,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from itl.experiments.resolution import ResolutionConfig, make_stream
-from itl.experiments.scenes import COLOURS, SHAPES, synthetic_world
+from itl.interaction.scenes import synthetic_world
+from itl.interaction.tasks import sample_task
+from itl.interaction.teacher import Oracle
 from itl.language.messages import Correct, HereItIs
 from itl.language.parser import parse_refexpr
-from itl.tasks.reference import sample_task
-from itl.teacher import Teacher
+from sims.concepts import COLOURS, SHAPES
 
 LABELS = ["red", "blue", "cube", "dotted"]
 
@@ -46,7 +47,7 @@ def test_teacher_agrees_with_set_theoretic_referents(case):
     ref = parse_refexpr(f"{det} {words.strip()}{'s' if plural else ''}")
     sat = frozenset(o for o in objects if all(o in unary[s] for s in symbols))
     pointed = frozenset(objects[i] for i in pointed_idx)
-    teacher = Teacher(model)
+    teacher = Oracle(model)
     assert teacher.is_correct(ref, pointed) == _truth(kind, count, pointed, sat)
     if not teacher.referent(ref):  # referential failure: nothing to point at
         assert not _truth(kind, count, pointed, sat)
@@ -67,7 +68,7 @@ def test_sampled_tasks_refer_and_follow_quantifier_probability():
     for i in range(300):
         world = synthetic_world(i, i, 7)
         task = sample_task(world, i, rng, 0.7)
-        teacher = Teacher(world.model)
+        teacher = Oracle(world.model)
         assert teacher.referent(task.ref), task.text
         assert task.satisfiers == teacher.satisfiers(task.ref)
         assert parse_refexpr(task.text.removeprefix("Show me ").rstrip(".")) == task.ref

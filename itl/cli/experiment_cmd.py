@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 
 
@@ -31,9 +32,19 @@ def _agents(text: str) -> tuple[str, ...]:
     return tuple(a.strip() for a in text.split(",") if a.strip())
 
 
+def _pairs(text: str) -> list[tuple[str, str]]:
+    out = []
+    for item in (t.strip() for t in text.split(",") if t.strip()):
+        a, sep, b = item.partition("-")
+        if not sep or not a or not b:
+            raise argparse.ArgumentTypeError(f"expected agent pairs like sem-base,sem-mix1, got {item!r}")
+        out.append((a, b))
+    return out
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("experiment", help="run an experiment protocol and write CSV, plots and traces")
-    p.add_argument("protocol", choices=["resolution"], help="which experiment")
+    p.add_argument("protocol", choices=["resolution"], help="which experiment (the registered protocols)")
     p.add_argument("--runs", type=int, default=5)
     p.add_argument("--tasks", type=int, default=60)
     p.add_argument("--tasks-per-scene", type=int, default=2)
@@ -45,13 +56,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
     p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim",
                    help="MuJoCo scenes (default) or the synthetic stand-in used by fast tests")
-    p.add_argument("--tau", type=float, default=0.65, help="entropy threshold of the support sets (nats)")
+    p.add_argument("--tau", type=float, default=DEFAULT_TAU, help="entropy threshold of the support sets (nats)")
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
-    p.add_argument("--sweep", choices=["tasks-per-scene", "objects", "quantifier-prob"],
-                   help="sensitivity analysis over one parameter")
+    p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
+                   help="sensitivity analysis over one setting: tasks-per-scene, objects, quantifier-prob, "
+                        "or any config field with its values, e.g. tau=0.5,0.65,0.8")
+    p.add_argument("--compare", type=_pairs, metavar="A-B,...",
+                   help="agent pairs to test (default: every pair of --agents), e.g. sem-base,sem-mix1")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder (a rerun with the same folder resumes)")
     p.set_defaults(func=run)
@@ -59,7 +73,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from itl.experiments.resolution import ResolutionConfig
-    from itl.experiments.runner import run_experiment, run_sweep
+    from itl.experiments.runner import run_experiment
+    from itl.experiments.sweeps import run_sweep
 
     if args.workers < 1:
         raise ItlError(f"--workers must be at least 1, got {args.workers}")
@@ -68,13 +83,13 @@ def run(args: argparse.Namespace) -> int:
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
                               scenes=args.scenes, tau=args.tau, seed=args.seed, priors=dict(args.prior))
     if args.sweep:
-        if not {"sem", "base"} <= set(config.agents):
-            raise ItlError("a sweep compares π_sem with π_base: --agents must include sem and base")
-        table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress)
+        table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
+                          pairs=args.compare)
         print(table.to_string(index=False))
         print(f"wrote {args.out}/sweep.csv and {args.out}/differences.png")
         return 0
-    results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress)
+    results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
+                             pairs=args.compare)
     last = results[results["task"] == results["task"].max()]
     summary = last.groupby("agent")[["cum_reward", "mean_f1"]].agg(["mean", "std"])
     print(summary.to_string())

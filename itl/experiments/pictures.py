@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from itl.world import World  # noqa: E402
+from itl.interaction.world import World  # noqa: E402
 
 
 def mark_referents(world: World, panels: Mapping[str, tuple[set[str], set[str]]], path: str | Path,

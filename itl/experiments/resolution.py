@@ -1,7 +1,8 @@
-"""The reference-resolution experiment (thesis §4.4): one run = one task stream seen by every agent.
+"""The reference-resolution protocol (thesis §4.4): one run = one task stream seen by every agent.
 
 A run samples its scenes and tasks from ``seed`` and the run index alone, so every agent faces the
 identical stream and the same seed reproduces the same CSV.  Rows are tidy: one per run × agent × task.
+Each agent plays the stream through one :class:`~itl.interaction.env.ConversationEnv`.
 """
 
 from __future__ import annotations
@@ -13,14 +14,18 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 import pandas as pd
 
-from itl.agents.reference import AGENT_KINDS, ReferenceAgent
+from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
-from itl.experiments.metrics import cumulative_reward, running_mean, set_f1
-from itl.experiments.scenes import COLOURS, SHAPES, TEXTURES, WorldFactory, world_factory
-from itl.language.messages import Correct, render
-from itl.tasks.reference import ReferenceTask, sample_task
-from itl.teacher import Teacher
-from itl.world import World
+from itl.experiments.protocols import Protocol, register
+from itl.interaction.agent import PRESETS, Agent
+from itl.interaction.env import ConversationEnv
+from itl.interaction.scenes import WorldFactory, world_factory
+from itl.interaction.scoring import cumulative_reward, running_mean
+from itl.interaction.tasks import ReferenceTask, Stream, sample_task
+from itl.interaction.teacher import SimulatedTeacher, Teacher
+from itl.interaction.world import World
+from itl.language.messages import render
+from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", "predicted", "truth", "correct",
                   "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
@@ -39,7 +44,7 @@ class ResolutionConfig:
     featurizer: str = "default"
     featurizer_dir: str | None = None
     scenes: str = "sim"
-    tau: float = 0.65
+    tau: float = DEFAULT_TAU
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
 
@@ -52,9 +57,9 @@ class ResolutionConfig:
             problems.append(f"objects range {lo}-{hi} is empty or not positive")
         if not 0.0 <= self.quantifier_prob <= 1.0:
             problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
-        unknown = [a for a in self.agents if a not in AGENT_KINDS]
+        unknown = [a for a in self.agents if a not in PRESETS]
         if unknown or not self.agents:
-            problems.append(f"unknown agents {unknown}; expected some of {', '.join(AGENT_KINDS)}")
+            problems.append(f"unknown agents {unknown}; expected some of {', '.join(PRESETS)}")
         if problems:
             raise ItlError("; ".join(problems))
 
@@ -70,14 +75,6 @@ class ResolutionConfig:
         d["objects"] = tuple(d["objects"])
         d["agents"] = tuple(d["agents"])
         return cls(**d)
-
-
-@dataclass(frozen=True)
-class Stream:
-    """The scenes and tasks of one run, shared by all agents."""
-
-    worlds: dict[int, World]
-    tasks: list[ReferenceTask]
 
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None) -> Stream:
@@ -109,34 +106,31 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
 
 
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
-              on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[str]]:
+              on_task: Callable[[], None] | None = None, teacher: Teacher | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
-    agent = ReferenceAgent.make(agent_name, tau=config.tau, priors=config.priors)
+    agent = Agent.make(agent_name, tau=config.tau, priors=config.priors)
+    env = ConversationEnv(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name}"]
-    scene = None
-    for task in stream.tasks:
-        world = stream.worlds[task.scene_id]
-        if task.scene_id != scene:
-            scene = task.scene_id
-            agent.start_scene(world)
-            trace.append(f"--- scene {scene}: " + "; ".join(
+    for _ in stream.tasks:
+        instruction, info = env.reset()
+        task, world = info["task"], stream.worlds[info["task"].scene_id]
+        if info["new_scene"]:
+            trace.append(f"--- scene {task.scene_id}: " + "; ".join(
                 f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
-        teacher = Teacher(world.model)
-        answer = agent.answer(task.ref)
-        pointed = frozenset(answer.pointing)
-        feedback = teacher.feedback(task.ref, pointed)
-        correct = isinstance(feedback, Correct)
-        trace += [f"Teacher: {task.text}", f"Learner: {render(answer)}", f"Teacher: {render(feedback)}"]
-        agent.observe(task.ref, answer.pointing, feedback, source=task.text)
-        if task.ref.quantifier.kind == "a":
-            f1 = 1.0 if len(pointed) == 1 and pointed <= task.satisfiers else 0.0
-        else:
-            f1 = set_f1(pointed, task.satisfiers)
+        agent.begin(instruction, info)
+        trace.append(f"Teacher: {render(instruction)}")
+        terminated = truncated = False
+        while not (terminated or truncated):
+            said = agent.act()
+            reply, reward, terminated, truncated, step = env.step(said)
+            trace += [f"Learner: {render(said)}", f"Teacher: {render(reply)}"]
+            agent.observe(said, reply, step, source=task.text)
+        pointed = frozenset(said.pointing)
         rows.append({"run": run, "agent": agent_name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
-                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, task.satisfiers),
-                     "correct": int(correct), "reward": 1 if correct else -1, "f1": f1,
+                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, step["truth"]),
+                     "correct": int(step["correct"]), "reward": int(reward), "f1": step["f1"],
                      "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
         if on_task:
             on_task()
@@ -158,3 +152,22 @@ def run_once(config: ResolutionConfig, run: int, factory: WorldFactory | None = 
         rows += r
         trace += t + [""]
     return pd.DataFrame(rows, columns=RESULT_COLUMNS), "\n".join(trace)
+
+
+def _run(config: ResolutionConfig, run: int, trained: object, on_task: Callable[[], None] | None) -> tuple[pd.DataFrame, str]:
+    return run_once(config, run, on_task=on_task)
+
+
+def _preflight(config: ResolutionConfig) -> None:
+    world_factory(config.scenes, config.featurizer, config.featurizer_dir)  # bad featurizer: fail before writing
+
+
+PROTOCOL = register(Protocol(
+    name="resolution",
+    config=ResolutionConfig,
+    columns=tuple(RESULT_COLUMNS),
+    run=_run,
+    units=lambda c: c.tasks * len(c.agents),
+    preflight=_preflight,
+    title=lambda c: f"reference resolution: {c.runs} runs × {c.tasks} tasks",
+))

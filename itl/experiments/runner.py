@@ -1,49 +1,43 @@
-"""Running an experiment to disk: parallel runs, incremental results, resume, summary files.
+"""Running an experiment to disk: any registered protocol, parallel runs, incremental results, resume.
 
 Layout of ``out``: ``config.json``; ``runs/run_NNN.csv`` and ``runs/run_NNN.txt`` (written atomically
-when a run finishes, so an interrupted experiment resumes from its finished runs); then the merged
-``results.csv``, ``stats.csv`` (paired t-tests), ``curves.png`` and ``traces.txt``; ``timing.json`` holds the
-wall time of the last invocation (kept out of the CSV, which depends on the seed alone).
+by the driver when a run finishes, so an interrupted experiment resumes from its finished runs); then
+the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents), ``curves.png`` and
+``traces.txt``; ``timing.json`` holds the wall time of the last invocation (kept out of the CSV, which
+depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.executors` executor.
 """
 
 from __future__ import annotations
 
 import json
-import multiprocessing
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import replace
+from collections.abc import Sequence
 from itertools import combinations
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 from tqdm.auto import tqdm
 
 from itl.errors import ItlError
+from itl.experiments.executors import Executor, Job, RunOutput, make_executor
 from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
-from itl.experiments.plots import difference_curves, learning_curves
-from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig, run_once
-from itl.experiments.scenes import world_factory
-from itl.experiments.statistics import comparison_table, final_paired_test, paired_test
-
-SWEEPS: dict[str, tuple[str, list]] = {
-    "tasks-per-scene": ("tasks_per_scene", [1, 2, 3]),
-    "objects": ("objects", [(4, 6), (6, 8), (8, 10)]),
-    "quantifier-prob": ("quantifier_prob", [0.5, 0.7, 0.9]),
-}
+from itl.experiments.plots import learning_curves
+from itl.experiments.protocols import Protocol, protocol_of
+from itl.experiments.statistics import comparison_table
 
 
 def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
     return out / "runs" / f"run_{run:03d}.csv", out / "runs" / f"run_{run:03d}.txt"
 
 
-def _check_config(out: Path, config: ResolutionConfig) -> None:
-    """Resuming is only safe into a folder made by the same protocol."""
+def _check_config(out: Path, proto: Protocol, config: Any) -> None:
+    """Resuming is only safe into a folder made by the same protocol with the same settings."""
     path = out / "config.json"
     if path.exists():
         try:  # through the dataclass, so that settings added since keep their defaults
-            old = ResolutionConfig.from_dict(json.loads(path.read_text())).to_dict()
-        except (OSError, ValueError, TypeError, KeyError) as exc:
+            old = proto.make_config(json.loads(path.read_text())).to_dict()
+        except (OSError, ValueError, TypeError, KeyError, ItlError) as exc:
             raise ItlError(f"{path}: unreadable experiment config ({exc}); use a new --out") from exc
         if old != config.to_dict():
             changed = sorted(k for k in set(old) | set(config.to_dict()) if old.get(k) != config.to_dict().get(k))
@@ -53,102 +47,72 @@ def _check_config(out: Path, config: ResolutionConfig) -> None:
         atomic_write_json(path, config.to_dict())
 
 
-def _one(config: ResolutionConfig, run: int, out: Path) -> int:
-    frame, trace = run_once(config, run)
+def write_run(out: Path, run: int, output: RunOutput) -> None:
+    """The run's trace, then its CSV (last: its presence marks the run as finished)."""
     csv, txt = _run_paths(out, run)
-    atomic_write_text(txt, trace + "\n")
-    atomic_write_csv(csv, frame)  # last: its presence marks the run as finished
-    return run
+    atomic_write_text(txt, output.trace + "\n")
+    atomic_write_csv(csv, output.frame)
 
 
-def run_experiment(config: ResolutionConfig, out: str | Path, workers: int = 1, progress: bool = True) -> pd.DataFrame:
-    """Run (or resume) every run of ``config`` into ``out``; returns the merged results."""
+def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: bool = True,
+                   executor: Executor | None = None, pairs: Sequence[tuple[str, str]] | None = None) -> pd.DataFrame:
+    """Run (or resume) every run of ``config`` (any registered protocol's config) into ``out``; returns
+    the merged results.  ``executor`` defaults to serial for one worker, local processes otherwise;
+    ``pairs`` are the agent comparisons of stats.csv (default: every pair)."""
+    proto = protocol_of(config)
+    agent_pairs(config, pairs)  # bad comparison: fail before running
     out = Path(out)
-    world_factory(config.scenes, config.featurizer, config.featurizer_dir)  # bad featurizer: fail before writing
+    if proto.preflight is not None:
+        proto.preflight(config)
     out.mkdir(parents=True, exist_ok=True)
-    _check_config(out, config)
+    _check_config(out, proto, config)
     todo = [r for r in range(config.runs) if not _run_paths(out, r)[0].exists()]
+    executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
-    per_run = config.tasks * len(config.agents)
+    per_run = proto.units(config)
     bar = tqdm(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
-               desc=f"resolution → {out.name}", disable=not progress)
+               desc=f"{proto.name} → {out.name}", disable=not progress)
+    jobs = [Job(proto.name, config.to_dict(), run) for run in todo]
     try:
-        if workers <= 1:
-            for run in todo:
-                frame, trace = run_once(config, run, on_task=lambda: bar.update(1))
-                csv, txt = _run_paths(out, run)
-                atomic_write_text(txt, trace + "\n")
-                atomic_write_csv(csv, frame)
-        elif todo:
-            ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo / GL / torch state
-            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                futures = [pool.submit(_one, config, run, out) for run in todo]
-                for fut in as_completed(futures):
-                    fut.result()
-                    bar.update(per_run)
+        failures = executor.run(jobs, lambda job, output: write_run(out, job.run, output), bar.update)
     finally:
         bar.close()
+    if failures:
+        first = failures[0]
+        raise ItlError(f"{len(failures)} of {len(jobs)} runs failed (finished runs are kept; rerun to resume); "
+                       f"run {first.job.run}: {first.message}")
     if todo:  # wall-clock figures stay out of results.csv, which must be identical for a seed
         seconds = time.perf_counter() - started
         updates = len(todo) * per_run
         atomic_write_json(out / "timing.json", {"runs_done": len(todo), "workers": workers, "seconds": seconds,
                                                 "belief_updates": updates, "updates_per_second": updates / seconds})
-    return summarise(out, config)
+    return summarise(out, config, pairs)
 
 
-def summarise(out: Path, config: ResolutionConfig) -> pd.DataFrame:
+def agent_pairs(config: Any, pairs: Sequence[tuple[str, str]] | None = None) -> list[tuple[str, str]]:
+    """The comparisons to test: ``pairs`` (checked against the config's agents) or every pair of agents."""
+    if pairs is None:
+        return list(combinations(config.agents, 2))
+    missing = sorted({a for p in pairs for a in p} - set(config.agents))
+    if missing:
+        raise ItlError(f"comparison names agents that do not run: {', '.join(missing)}")
+    return [tuple(p) for p in pairs]  # type: ignore[misc]
+
+
+def summarise(out: Path, config: Any, pairs: Sequence[tuple[str, str]] | None = None) -> pd.DataFrame:
     """Merge finished runs and write results.csv, stats.csv, curves.png, traces.txt."""
+    proto = protocol_of(config)
     frames, traces = [], []
     for run in range(config.runs):
         csv, txt = _run_paths(out, run)
         frames.append(pd.read_csv(csv, keep_default_na=False))
         traces.append(txt.read_text())
-    results = pd.concat(frames, ignore_index=True)[RESULT_COLUMNS]
+    results = pd.concat(frames, ignore_index=True)[list(proto.columns)]
     results = results.sort_values(["run", "agent", "task"], kind="stable").reset_index(drop=True)
     atomic_write_csv(out / "results.csv", results)
-    pairs = list(combinations(config.agents, 2))
-    if pairs:
-        atomic_write_csv(out / "stats.csv", comparison_table(results, pairs))
-    learning_curves(results, out / "curves.png",
-                    title=f"reference resolution: {config.runs} runs × {config.tasks} tasks")
+    comparisons = agent_pairs(config, pairs)
+    if comparisons:
+        atomic_write_csv(out / "stats.csv", comparison_table(results, comparisons))
+    learning_curves(results, out / "curves.png", title=proto.title(config))
     atomic_write_text(out / "traces.txt", "\n".join(traces))
     return results
-
-
-def sweep_settings(name: str) -> tuple[str, list]:
-    if name not in SWEEPS:
-        raise ItlError(f"unknown sweep {name!r}; expected one of {', '.join(SWEEPS)}")
-    return SWEEPS[name]
-
-
-def _label(field_name: str, value: object) -> str:
-    if isinstance(value, tuple):
-        return f"{field_name}={value[0]}-{value[1]}"
-    return f"{field_name}={value}"
-
-
-def run_sweep(config: ResolutionConfig, name: str, out: str | Path, workers: int = 1,
-              progress: bool = True) -> pd.DataFrame:
-    """Sensitivity analysis: the experiment at each setting, difference curves and a p-value table.
-
-    ``p_value``/``mean_difference`` test the whole curves (pairs = run × task index, as the thesis);
-    ``p_value_final``/``final_difference`` only the last task's values, paired by run.
-    """
-    field_name, values = sweep_settings(name)
-    out = Path(out)
-    by_setting: dict[str, pd.DataFrame] = {}
-    rows = []
-    for value in values:
-        label = _label(field_name, value)
-        results = run_experiment(replace(config, **{field_name: value}), out / label.replace("=", "_"),
-                                 workers=workers, progress=progress)
-        by_setting[label] = results
-        for metric in ("cum_reward", "mean_f1"):
-            p, diff = paired_test(results, "sem", "base", metric)
-            p_final, gap = final_paired_test(results, "sem", "base", metric)
-            rows.append({"sweep": name, "setting": label, "metric": metric, "p_value": p,
-                         "mean_difference": diff, "final_difference": gap, "p_value_final": p_final})
-    table = pd.DataFrame(rows)
-    atomic_write_csv(out / "sweep.csv", table)
-    difference_curves(by_setting, out / "differences.png", title=f"π_sem − π_base, sweep over {name}")
-    return table

@@ -4,6 +4,9 @@
 grounds concepts in pixels.  ``synthetic`` draws the same label distribution with embeddings from
 noisy per-concept directions and no rendering; it exists for fast unit tests of the protocol, and
 results must never be reported from it.
+
+A simulated world keeps a handle on the (per-process) simulator and its scene description, so a
+move changes the simulated scene (see :class:`itl.interaction.world.World`).
 """
 
 from __future__ import annotations
@@ -12,24 +15,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from itl.logic.model import SPATIAL_RELATIONS, Model
-from itl.world import World
-
-COLOURS = ("red", "blue", "green", "yellow", "magenta", "cyan", "grey")
-SHAPES = ("cube", "cylinder", "rectangle")
-TEXTURES = ("plain", "dotted", "starry")
+from itl.interaction.world import World, relations_from_boxes
+from itl.logic.model import Model
+from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 WorldFactory = Callable[[int, int, int], World]  # (scene_id, seed, n_objects) -> World
-
-
-def relations_from_boxes(objects: tuple[str, ...], boxes: dict[str, tuple[float, float, float, float]]
-                         ) -> dict[str, frozenset[tuple[str, str]]]:
-    """DESIGN §8 on the top-down image, with the simulator's box convention (see sims.relations)."""
-    from sims.relations import holds
-
-    out = {r: frozenset((a, b) for a in objects for b in objects if a != b and holds(r, boxes[a], boxes[b]))
-           for r in SPATIAL_RELATIONS}
-    return {r: v for r, v in out.items() if v}
 
 
 def synthetic_world(scene_id: int, seed: int, n_objects: int, noise: float = 0.35) -> World:
@@ -75,7 +65,7 @@ def simulated_world_factory(featurizer: str = "default", **featurizer_args: obje
         boxes = {r["id"]: tuple(r["bbox"]) for r in records}
         model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes))
         x = np.asarray(feat(object_patches(obs["image"], records)), dtype=np.float64)
-        return World(scene_id, model, x, image=obs["image"], bboxes=boxes)
+        return World(scene_id, model, x, image=obs["image"], bboxes=boxes, env=env, spec=env.scene)
 
     return make
 

@@ -1,4 +1,10 @@
-"""Reference-resolution tasks "Show me r." sampled from a ground-truth world (DESIGN §9).
+"""Tasks and task streams (DESIGN §9): what the teacher asks, sampled from the ground truth.
+
+A :class:`Task` is anything with an index, a scene, an instruction message and its text; a
+:class:`Stream` is the scenes and tasks of one run, shared by every agent.  Each protocol samples its
+own stream (resolution: :func:`itl.experiments.resolution.make_stream`).
+
+Reference-resolution tasks "Show me r.":
 
 Sampling: a target object, a non-empty subset of its true labels, and a quantifier — with probability
 ``quantifier_prob`` one with consequences (`every` or `the n`, equally likely), else `a`; `the n`
@@ -8,17 +14,38 @@ takes n = the number of true satisfiers, so every sampled expression refers in t
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
+from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon
-from itl.language.messages import ShowMe, render
+from itl.language.messages import Message, Move, ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import candidates, referents
-from itl.world import World
+
+
+class Task(Protocol):
+    """What a conversation environment needs of a task."""
+
+    index: int
+    scene_id: int
+    text: str
+
+    @property
+    def instruction(self) -> Message: ...
+
+
+@dataclass(frozen=True)
+class Stream:
+    """The scenes and tasks of one run, shared by all agents (tasks in order, scenes by id)."""
+
+    worlds: Mapping[int, World]
+    tasks: Sequence[Task]
 
 
 @dataclass(frozen=True)
@@ -65,3 +92,24 @@ def sample_task(world: World, index: int, rng: np.random.Generator, quantifier_p
     ref = sample_refexpr(world, rng, quantifier_prob, lexicon)
     return ReferenceTask(index, world.scene_id, ref, render(ShowMe(ref), lexicon),
                          candidates(ref, world.model))
+
+
+@dataclass(frozen=True)
+class RearrangementTask:
+    """One "Move r_direct <relation> r_indirect." task (DESIGN §9.3)."""
+
+    index: int
+    scene_id: int
+    target: RefExpr
+    relation: str
+    landmark: RefExpr
+    text: str
+
+    @property
+    def instruction(self) -> Move:
+        return Move(self.target, self.relation, self.landmark)
+
+    @classmethod
+    def make(cls, index: int, scene_id: int, target: RefExpr, relation: str, landmark: RefExpr,
+             lexicon: Lexicon | None = None) -> RearrangementTask:
+        return cls(index, scene_id, target, relation, landmark, render(Move(target, relation, landmark), lexicon))

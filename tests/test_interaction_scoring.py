@@ -5,8 +5,8 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from itl.experiments.metrics import cumulative_reward, running_mean, set_f1
 from itl.experiments.statistics import comparison_table, mean_ci, paired_test
+from itl.interaction.scoring import cumulative_reward, running_mean, set_f1
 
 
 def test_set_f1_hand_cases():

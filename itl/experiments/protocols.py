@@ -1,0 +1,79 @@
+"""The registry of experiment protocols: what the generic runner needs to know about each one.
+
+A protocol declares its config dataclass (validating itself in ``__post_init__``, with ``to_dict`` /
+``from_dict`` and at least ``runs``, ``seed`` and ``agents``), its result columns (one tidy row per
+run × agent × task, with ``run``, ``agent``, ``task``, ``cum_reward`` and ``mean_f1``), an optional
+train phase run once per run before evaluation, and ``run``, which plays every agent through run
+``run`` and returns (rows, trace text).  ``run`` and ``train`` must be importable top-level functions
+so that a job can be executed in another process or on another machine.
+
+Protocols register themselves when their module is imported; :func:`get_protocol` imports the
+built-in ones on demand (dialogue, rearrangement and fruit will be added to ``BUILTIN``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from itl.errors import ItlError
+
+BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution"}
+
+RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
+TrainFn = Callable[[Any, int], Any]
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """One experiment protocol (see the module docstring)."""
+
+    name: str
+    config: type
+    columns: tuple[str, ...]
+    run: RunFn  # (config, run index, trained state or None, on_task callback) -> (rows, trace)
+    units: Callable[[Any], int]  # progress units (agent-tasks) per run
+    train: TrainFn | None = None  # (config, run index) -> trained state, passed to ``run``
+    preflight: Callable[[Any], None] | None = None  # checks that need no output folder (e.g. featurizer)
+    title: Callable[[Any], str] = lambda c: ""
+
+    def make_config(self, data: dict[str, Any]) -> Any:
+        return self.config.from_dict(data)
+
+    def field_names(self) -> list[str]:
+        return [f.name for f in dataclasses.fields(self.config)]
+
+
+_REGISTRY: dict[str, Protocol] = {}
+
+
+def register(protocol: Protocol) -> Protocol:
+    """Add ``protocol`` to the registry (re-registering the same name replaces it)."""
+    _REGISTRY[protocol.name] = protocol
+    return protocol
+
+
+def get_protocol(name: str) -> Protocol:
+    if name not in _REGISTRY and name in BUILTIN:
+        importlib.import_module(BUILTIN[name])
+    if name not in _REGISTRY:
+        raise ItlError(f"unknown protocol {name!r}; expected one of {', '.join(protocol_names())}")
+    return _REGISTRY[name]
+
+
+def protocol_names() -> list[str]:
+    return sorted(set(_REGISTRY) | set(BUILTIN))
+
+
+def protocol_of(config: Any) -> Protocol:
+    """The protocol whose config class ``config`` is an instance of."""
+    for name in protocol_names():
+        proto = get_protocol(name)
+        if isinstance(config, proto.config):
+            return proto
+    raise ItlError(f"{type(config).__name__} is not the config of a registered protocol")

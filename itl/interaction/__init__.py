@@ -1,0 +1,40 @@
+"""The interaction: worlds, the teacher, task streams, the conversation environment, agents, scoring.
+
+- :mod:`~itl.interaction.world` — a scene as ground truth + embeddings (+ the simulator), with moves;
+- :mod:`~itl.interaction.scenes` — world factories (MuJoCo or synthetic);
+- :mod:`~itl.interaction.tasks` — tasks and task streams;
+- :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol and the simulated oracle;
+- :mod:`~itl.interaction.actions` — the learner's pick / place actions;
+- :mod:`~itl.interaction.env` — ``ConversationEnv``, the one episode loop (Gymnasium style);
+- :mod:`~itl.interaction.agent` — agents as switch sets (π_sem, π_base, π_mix1, π_mix2, π_corr);
+- :mod:`~itl.interaction.scoring` — rewards, F1, learning curves.
+"""
+
+from itl.interaction.actions import Pick, Place
+from itl.interaction.agent import PRESETS, Agent, AgentSpec, agent_spec
+from itl.interaction.env import ConversationEnv, Percept
+from itl.interaction.scoring import Costs, reward
+from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream, Task
+from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
+from itl.interaction.world import World
+
+__all__ = [
+    "PRESETS",
+    "Agent",
+    "AgentSpec",
+    "ConversationEnv",
+    "Costs",
+    "Oracle",
+    "Percept",
+    "Pick",
+    "Place",
+    "RearrangementTask",
+    "ReferenceTask",
+    "SimulatedTeacher",
+    "Stream",
+    "Task",
+    "Teacher",
+    "World",
+    "agent_spec",
+    "reward",
+]

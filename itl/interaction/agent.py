@@ -1,0 +1,172 @@
+"""Learner agents as sets of switches (DESIGN §11) and the one agent class that plays any protocol.
+
+An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mix2 and π_corr:
+- ``grounding``: what Update stores from the teacher's answers — ``"sem"`` ξ_sem, ``"base"`` ξ_base,
+  ``"corrections-only"`` ξ_sem of corrections only (nothing from answers to "Show me" or questions);
+- ``decision``: the analysis of hypothetical answers inside the expected information gain (§10), or
+  None for an agent that takes no decisions (π_corr);
+- ``asks_questions``: whether the agent may ask (a protocol may allow none);
+- ``correction_coherence``: corrections analysed with the coherence conjunct (True), without it
+  (False), or not at all (None: the agent has no analysis of corrections).
+
+:class:`Agent` answers "Show me r." with the referent of r in its MAP model of Δ ∧ Φ(t) under the
+grounded weights (Φ(t), the instruction's truth condition, is conjoined hypothetically: it selects
+the referent but is not stored), and updates with the analysis its switches select.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from itl.analysis.reference import xi
+from itl.analysis.task import task_theory
+from itl.belief import DEFAULT_TAU
+from itl.belief.state import Belief
+from itl.errors import ItlError
+from itl.interaction.scoring import content_symbols
+from itl.language.messages import Correct, Message, PointAnswer, ShowMe
+from itl.logic.formula import RefExpr
+from itl.logic.model import Model
+from itl.logic.propositional import instantiate_ref
+from itl.logic.semantics import referents
+
+Grounding = Literal["sem", "base", "corrections-only"]
+Analysis = Literal["sem", "base"]
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    """One agent = one combination of switches (DESIGN §11's table)."""
+
+    name: str
+    grounding: Grounding
+    decision: Analysis | None
+    asks_questions: bool
+    correction_coherence: bool | None
+
+    def __post_init__(self) -> None:
+        if self.grounding not in ("sem", "base", "corrections-only"):
+            raise ItlError(f"agent {self.name}: grounding must be sem, base or corrections-only, not {self.grounding!r}")
+        if self.decision not in ("sem", "base", None):
+            raise ItlError(f"agent {self.name}: decision must be sem, base or None, not {self.decision!r}")
+
+    @property
+    def stores_answers(self) -> bool:
+        """Whether answers to "Show me r." and to questions enter Δ."""
+        return self.grounding != "corrections-only"
+
+    @property
+    def semantic(self) -> bool:
+        """Whether stored references are analysed with ξ_sem (FSA) rather than ξ_base."""
+        return self.grounding != "base"
+
+
+PRESETS: dict[str, AgentSpec] = {
+    "sem": AgentSpec("sem", "sem", "sem", True, True),
+    "base": AgentSpec("base", "base", "base", True, True),
+    "mix1": AgentSpec("mix1", "base", "sem", True, None),
+    "mix2": AgentSpec("mix2", "sem", "base", True, None),
+    "corr": AgentSpec("corr", "corrections-only", None, False, True),
+}
+
+
+def agent_spec(name: str) -> AgentSpec:
+    """A named preset (sem, base, mix1, mix2, corr)."""
+    if name not in PRESETS:
+        raise ItlError(f"unknown agent {name!r}; expected one of {', '.join(PRESETS)}")
+    return PRESETS[name]
+
+
+@dataclass
+class Agent:
+    """A learner with a lifelong belief, behaving as its switches say."""
+
+    spec: AgentSpec
+    tau: float = DEFAULT_TAU
+    priors: Mapping[str, float] = field(default_factory=dict)
+    belief: Belief | None = None
+    updates: int = 0
+    instruction: Message | None = None
+
+    @classmethod
+    def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None) -> Agent:
+        return cls(agent_spec(name), tau, dict(priors or {}))
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    # ---- the scene ---------------------------------------------------------------------------------
+    def start_scene(self, percept: Any) -> None:
+        """A new environment (``percept``: objects, embeddings, relations or relation_atoms()): Δ resets,
+        vocabulary and support memory persist."""
+        relations = percept.relations if hasattr(percept, "relations") else percept.relation_atoms()
+        if self.belief is None:
+            self.belief = Belief(percept.objects, percept.embeddings, tau=self.tau, priors=dict(self.priors),
+                                 relations=relations)
+        else:
+            self.belief.new_scene(percept.objects, percept.embeddings, relations=relations)
+
+    def _require(self) -> Belief:
+        if self.belief is None:
+            raise RuntimeError(f"agent {self.name}: start_scene() first")
+        return self.belief
+
+    # ---- playing through a ConversationEnv ---------------------------------------------------------
+    def begin(self, instruction: Message, info: Mapping[str, Any]) -> None:
+        """A task starts: a new scene resets Δ; the instruction is remembered."""
+        if info.get("new_scene", self.belief is None):
+            self.start_scene(info["percept"])
+        self.instruction = instruction
+
+    def act(self) -> Message:
+        """The learner's next message for the current task."""
+        match self.instruction:
+            case ShowMe():
+                return self.answer(self.instruction.ref)
+        raise ItlError(f"agent {self.name}: cannot act on {type(self.instruction).__name__}")
+
+    def observe(self, said: Message, reply: Message | None, info: Mapping[str, Any], source: str | None = None) -> None:
+        """Update the belief with the teacher's reply to what the learner said."""
+        match self.instruction, said:
+            case ShowMe(), PointAnswer():
+                self.observe_reference(self.instruction.ref, said.pointing, reply, source=source)
+
+    # ---- reference resolution -----------------------------------------------------------------------
+    def predict(self, ref: RefExpr) -> frozenset[str]:
+        """The designation the learner points at for "Show me r."."""
+        b = self._require()
+        b.extend_vocabulary(content_symbols(ref))
+        objects = b.objects
+        weights = b.weights("grounded")
+        theory = b.theory.conjoin(task_theory(ref, objects), source="instruction")
+        assignment, _ = theory.mpe(weights=weights)
+        true = [a for a, v in assignment.items() if v] + sorted(b.relations)
+        sets = referents(ref, Model.from_atoms(objects, true))
+        if not sets:
+            return frozenset()
+        if len(sets) == 1:
+            return next(iter(sets))
+        # `a` (or another quantifier admitting several sets): point at the member of the predicted
+        # referent with the highest posterior of φ; ties to the first object
+        members = sorted(set().union(*sets), key=objects.index)
+        post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
+        best = max(members, key=lambda o: (post[o], -objects.index(o)))
+        return frozenset({best})
+
+    def answer(self, ref: RefExpr) -> PointAnswer:
+        pointed = self.predict(ref)
+        objects = self._require().objects
+        return PointAnswer(pointing=tuple(sorted(pointed, key=objects.index)))
+
+    def observe_reference(self, ref: RefExpr, pointed: Sequence[str], feedback: Message | None,
+                          source: str | None = None) -> None:
+        """Update with ξ(r, D), D = the learner's own pointing after "Correct.", else the teacher's."""
+        if not self.spec.stores_answers:
+            return
+        b = self._require()
+        designated = list(pointed) if isinstance(feedback, Correct) else list(feedback.pointing)
+        b.update(xi(ref, designated, b.objects, semantic=self.spec.semantic), source=source)
+        self.updates += 1

@@ -1,0 +1,116 @@
+"""The conversation as an environment, in Gymnasium's style: one episode = one task (DESIGN §9).
+
+    env = ConversationEnv(stream, SimulatedTeacher())
+    instruction, info = env.reset(seed=0)              # the teacher's "Show me r." / "Move r1 left of r2."
+    reply, reward, terminated, truncated, info = env.step(learner_message)
+
+``reset`` moves to the next task of the stream (or ``options={"task": i}``); the teacher's RNG for the
+task is seeded by ``seed`` (default: the task index).  ``info["percept"]`` is what the learner may
+see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` says Δ must reset);
+``info["task"]`` and ``info["truth"]`` are for scoring and logging, never for the learner.
+
+The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol and scores with
+:mod:`itl.interaction.scoring`, so a human teacher replaces the simulated one without touching it.
+An episode ends (``terminated``) after the learner's answer to "Show me r." or after "You have
+executed the task correctly."; it is ``truncated`` after ``max_attempts`` corrections or ``max_turns``
+steps.  During rearrangement the environment performs the learner's pick / place in the world, and
+undoes the move after a correction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from itl.interaction.actions import Pick, Place
+from itl.interaction.scoring import DEFAULT_COSTS, Costs, reference_f1, reward
+from itl.interaction.tasks import ReferenceTask, Stream, Task
+from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
+from itl.interaction.world import World
+from itl.language.messages import ClarificationQuestion, ExplorationQuestion, Message, PointAnswer, TaskCorrect, ThisIs
+
+
+@dataclass(frozen=True)
+class Percept:
+    """What the learner perceives of the scene: never the ground-truth properties."""
+
+    scene_id: int
+    objects: tuple[str, ...]
+    embeddings: np.ndarray
+    relations: tuple[str, ...]
+    image: np.ndarray | None = None
+
+    @classmethod
+    def of(cls, world: World) -> Percept:
+        return cls(world.scene_id, world.objects, world.embeddings, tuple(world.relation_atoms()), world.image)
+
+
+class ConversationEnv:
+    """Episodes of teacher–learner conversation over a task stream; see the module docstring."""
+
+    def __init__(self, stream: Stream, teacher: Teacher | None = None, *, costs: Costs = DEFAULT_COSTS,
+                 max_attempts: int = 5, max_turns: int = 200):
+        if not isinstance(teacher or SimulatedTeacher(), Teacher):
+            raise TypeError(f"{teacher!r} does not implement the Teacher protocol (begin, respond)")
+        self.stream = stream
+        self.teacher: Teacher = teacher if teacher is not None else SimulatedTeacher()
+        self.costs, self.max_attempts, self.max_turns = costs, max_attempts, max_turns
+        self._next = 0
+        self._scene: int | None = None
+        self.task: Task | None = None
+        self.world: World | None = None
+        self.turns = self.attempts = 0
+        self.done = True
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Message, dict]:
+        """Start the next task (``options["task"]``: a task index instead); returns (instruction, info)."""
+        options = dict(options or {})
+        index = int(options.get("task", self._next))
+        if not 0 <= index < len(self.stream.tasks):
+            raise IndexError(f"task {index}: the stream has {len(self.stream.tasks)} tasks")
+        self.task = self.stream.tasks[index]
+        self.world = self.stream.worlds[self.task.scene_id]
+        self._next = index + 1
+        new_scene = self.task.scene_id != self._scene
+        self._scene = self.task.scene_id
+        self.turns = self.attempts = 0
+        self.done = False
+        instruction = self.teacher.begin(self.world, self.task, seed=seed)
+        return instruction, {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
+
+    def step(self, message: Message | Pick | Place) -> tuple[Message | None, float, bool, bool, dict]:
+        """The learner says or does ``message``; returns (teacher's reply or None, reward, terminated,
+        truncated, info)."""
+        if self.done or self.task is None or self.world is None:
+            raise RuntimeError("ConversationEnv.step: the episode is over; call reset()")
+        world, task = self.world, self.task
+        if isinstance(message, Pick):
+            world.pick(message.object)
+        elif isinstance(message, Place):
+            world.place(message.relation, message.landmark)
+        reply = self.teacher.respond(message)
+        r = reward(message, reply, self.costs)
+        info: dict[str, Any] = {"task": task}
+        terminated = False
+        if isinstance(message, PointAnswer) and isinstance(task, ReferenceTask):
+            truth = Oracle(world.model).satisfiers(task.ref)
+            info.update(truth=truth, correct=r > 0, f1=reference_f1(task.ref, message.pointing, truth))
+            terminated = True
+        elif isinstance(reply, TaskCorrect):
+            info["correct"] = True
+            terminated = True
+        elif isinstance(reply, ThisIs) and not isinstance(message, ExplorationQuestion | ClarificationQuestion):
+            self.attempts += 1
+            if isinstance(message, Pick):
+                world.undo()
+            elif isinstance(message, Place):
+                world.undo()
+                world.undo()
+        self.turns += 1
+        truncated = not terminated and (self.attempts >= self.max_attempts or self.turns >= self.max_turns)
+        self.done = terminated or truncated
+        info["percept"] = Percept.of(world)
+        info["attempts"] = self.attempts
+        return reply, r, terminated, truncated, info

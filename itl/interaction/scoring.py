@@ -1,0 +1,108 @@
+"""Rewards, per-task F1 and the learning curves built from them: the one place that scores (DESIGN §9, §11).
+
+Rewards are read off what the teacher *said*, so a human teacher scores the same way as the simulated
+one: "Correct." / "You have executed the task correctly." +1, "No. Here it is." (after an answer) and
+"No. This is r." −1, silence 0, a question −C(q) (Eq. 5.1).  F1 compares the learner's prediction with
+the ground truth and is only known when the teacher knows the truth.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from itl.language.messages import (
+    ClarificationQuestion,
+    Correct,
+    ExplorationQuestion,
+    HereItIs,
+    Message,
+    TaskCorrect,
+    ThisIs,
+)
+from itl.logic.formula import OBJECT, RefExpr
+
+
+@dataclass(frozen=True)
+class Costs:
+    """c_point and c_ref of Eq. 5.1 (DESIGN §9.2: 0.1 each; the fruit task uses 0.2 / 0.6)."""
+
+    point: float = 0.1
+    ref: float = 0.1
+
+
+DEFAULT_COSTS = Costs()
+
+
+def content_symbols(ref: RefExpr) -> list[str]:
+    """Unary content symbols of an expression, in order of first occurrence (not `object`)."""
+    seen: list[str] = []
+    for a in ref.rstr.atoms():
+        if len(a.args) == 1 and a.pred != OBJECT and a.pred not in seen:
+            seen.append(a.pred)
+    return seen
+
+
+def question_cost(question: Message, answer: Message, costs: Costs = DEFAULT_COSTS) -> float:
+    """C(q) = c_point·Obj(q) + c_ref·Sym(q): objects pointed at in the answer, content symbols asked about."""
+    if not isinstance(question, ExplorationQuestion | ClarificationQuestion):
+        raise TypeError(f"not a question: {question!r}")
+    n_objects = 1 if isinstance(question, ClarificationQuestion) else len(answer.pointing)
+    return costs.point * n_objects + costs.ref * len(content_symbols(question.ref))
+
+
+def reward(learner: Message | object, teacher: Message | None, costs: Costs = DEFAULT_COSTS) -> float:
+    """The reward of one exchange, from the teacher's reply to the learner's message or action."""
+    if isinstance(learner, ExplorationQuestion | ClarificationQuestion):
+        if teacher is None:
+            raise ValueError("a question needs an answer to be scored")
+        return -question_cost(learner, teacher, costs)
+    if isinstance(teacher, Correct | TaskCorrect):
+        return 1.0
+    if isinstance(teacher, HereItIs | ThisIs):
+        return -1.0
+    return 0.0
+
+
+def set_f1(predicted: Iterable[str], truth: Iterable[str]) -> float:
+    """Micro F1 of referent membership over the objects: 2TP / (2TP + FP + FN).
+
+    Objects in neither set are true negatives and do not count; two empty sets agree perfectly.
+    """
+    p, t = set(predicted), set(truth)
+    tp = len(p & t)
+    denom = 2 * tp + len(p - t) + len(t - p)
+    return 1.0 if denom == 0 else 2 * tp / denom
+
+
+def reference_f1(ref: RefExpr, pointed: Iterable[str], satisfiers: Iterable[str]) -> float:
+    """Eq. 4.12 for "Show me r.": for `a` 1 iff one true satisfier was pointed at, else F1 over the satisfiers."""
+    p = frozenset(pointed)
+    if ref.quantifier.kind == "a":
+        return 1.0 if len(p) == 1 and p <= frozenset(satisfiers) else 0.0
+    return set_f1(p, satisfiers)
+
+
+def rearrangement_f1(predicted: Sequence[Iterable[str]], truth: Sequence[Iterable[str]]) -> float:
+    """Micro F1 over the objects of both referents (direct, indirect), predicted vs true (DESIGN §9.3)."""
+    tp = fp = fn = 0
+    for p, t in zip(predicted, truth, strict=True):
+        ps, ts = set(p), set(t)
+        tp, fp, fn = tp + len(ps & ts), fp + len(ps - ts), fn + len(ts - ps)
+    denom = 2 * tp + fp + fn
+    return 1.0 if denom == 0 else 2 * tp / denom
+
+
+def cumulative_reward(rewards: Sequence[float]) -> np.ndarray:
+    """cR[t] = Σ_{i ≤ t} reward[i]."""
+    return np.cumsum(np.asarray(rewards, dtype=float))
+
+
+def running_mean(values: Sequence[float]) -> np.ndarray:
+    """mF1[t] = mean of values[0..t]."""
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        return arr
+    return np.cumsum(arr) / np.arange(1, arr.size + 1)

@@ -1,0 +1,173 @@
+"""The teacher: a protocol any teacher implements, and the simulated oracle behind it (DESIGN §9).
+
+A :class:`Teacher` is told the task (``begin``) and replies to each learner message or action
+(``respond``); ``None`` is silence.  The conversation loop (:class:`itl.interaction.env.ConversationEnv`)
+only talks to this protocol, so a human at the keyboard can replace :class:`SimulatedTeacher`.
+
+The simulated teacher knows the ground-truth model of the (possibly changing) world and answers
+truthfully:
+- "Show me r." → "Correct." iff the pointing is one of r's true referent sets, else "No. Here it is."
+  pointing at the first true referent set in object order;
+- "Before that, show me r." → "Here it is." pointing at Φ(r)^M (for `a`: one true satisfier drawn by
+  the task's seeded RNG); "Before that, is this r?" → "Yes." / "No.";
+- rearrangement monitoring: after a pick, silence if the object is a true direct object, else
+  "No. This is r_corr." pointing at it; after a place, silence if the landmark is a true indirect object,
+  else the correction pointing at the landmark; after "I have finished the task." "You have executed
+  the task correctly." or a correction pointing at a direct object still to be moved.  r_corr is `a` +
+  the object's full true description.
+The exploration answer is the language layer's :class:`HereItIs` (which renders as "No. Here it is.";
+the language layer has no separate "Here it is." message yet).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from itl.interaction.actions import Pick, Place
+from itl.interaction.tasks import RearrangementTask, ReferenceTask, Task
+from itl.interaction.world import World
+from itl.language.generator import describe
+from itl.language.messages import (
+    Answer,
+    ClarificationQuestion,
+    Correct,
+    ExplorationQuestion,
+    Finished,
+    HereItIs,
+    Message,
+    PointAnswer,
+    TaskCorrect,
+    ThisIs,
+)
+from itl.logic.formula import RefExpr
+from itl.logic.model import Model
+from itl.logic.quantifiers import Quantifier
+from itl.logic.semantics import candidates, referents
+
+
+@runtime_checkable
+class Teacher(Protocol):
+    """Anything that can teach: told the task, it replies to each learner message (None = silence)."""
+
+    def begin(self, world: World, task: Task, *, seed: int | None = None) -> Message:
+        """Start a task in ``world``; returns the instruction the teacher says."""
+        ...
+
+    def respond(self, message: Message | Pick | Place) -> Message | None:
+        """The reply to the learner's message or action."""
+        ...
+
+
+class Oracle:
+    """Ground-truth readings of referential expressions in a model (what the simulated teacher knows)."""
+
+    def __init__(self, model: Model):
+        self.model = model
+        self._order = {o: i for i, o in enumerate(model.objects)}
+
+    def referent(self, ref: RefExpr) -> frozenset[frozenset[str]]:
+        return referents(ref, self.model)
+
+    def satisfiers(self, ref: RefExpr) -> frozenset[str]:
+        """O': the objects that truly satisfy the restrictor."""
+        return candidates(ref, self.model)
+
+    def designation(self, ref: RefExpr) -> frozenset[str]:
+        """What the teacher points at: the first referent set in object order.
+
+        For `the n` / `every` that is the whole (unique) referent; for `a` the first true satisfier.
+        """
+        sets = self.referent(ref)
+        if not sets:
+            raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
+        return min(sets, key=lambda s: (len(s), sorted(self._order[o] for o in s)))
+
+    def is_correct(self, ref: RefExpr, pointed: Iterable[str]) -> bool:
+        """The pointing is one of the true referent sets."""
+        return frozenset(pointed) in self.referent(ref)
+
+    def ordered(self, objects: Iterable[str]) -> tuple[str, ...]:
+        return tuple(sorted(objects, key=self._order.__getitem__))
+
+    def feedback(self, ref: RefExpr, pointed: Iterable[str]) -> Message:
+        """"Correct." or "No. Here it is." with the true designation."""
+        if self.is_correct(ref, pointed):
+            return Correct()
+        return HereItIs(pointing=self.ordered(self.designation(ref)))
+
+    def full_description(self, obj: str) -> RefExpr:
+        """`a` + every true label of ``obj`` ("a dotted red cube")."""
+        labels = [p for p, ext in self.model.unary.items() if obj in ext]
+        return describe(Quantifier("a"), labels).to_refexpr()
+
+
+class SimulatedTeacher:
+    """The truthful oracle of DESIGN §9, judging against the world's *current* ground truth."""
+
+    def __init__(self) -> None:
+        self.world: World | None = None
+        self.task: Task | None = None
+        self._rng = np.random.default_rng(0)
+
+    @property
+    def oracle(self) -> Oracle:
+        if self.world is None:
+            raise RuntimeError("SimulatedTeacher: begin() a task first")
+        return Oracle(self.world.model)
+
+    def begin(self, world: World, task: Task, *, seed: int | None = None) -> Message:
+        self.world, self.task = world, task
+        self._rng = np.random.default_rng(task.index if seed is None else seed)
+        return task.instruction
+
+    def respond(self, message: Message | Pick | Place) -> Message | None:
+        oracle, task = self.oracle, self.task
+        match message:
+            case PointAnswer() if isinstance(task, ReferenceTask):
+                return oracle.feedback(task.ref, message.pointing)
+            case ExplorationQuestion():
+                return HereItIs(pointing=self._exploration_answer(message.ref))
+            case ClarificationQuestion():
+                (obj,) = message.pointing
+                return Answer(yes=obj in oracle.satisfiers(message.ref))
+            case Pick() if isinstance(task, RearrangementTask):
+                ok = message.object in oracle.satisfiers(task.target)
+                return None if ok else self._correction(message.object)
+            case Place() if isinstance(task, RearrangementTask):
+                ok = message.landmark in oracle.satisfiers(task.landmark)
+                return None if ok else self._correction(message.landmark)
+            case Finished() if isinstance(task, RearrangementTask):
+                left = still_to_move(task, oracle)
+                return TaskCorrect() if left is None else self._correction(left)
+        raise ValueError(f"the teacher cannot answer {message!r} during {type(task).__name__}")
+
+    def _exploration_answer(self, ref: RefExpr) -> tuple[str, ...]:
+        oracle = self.oracle
+        if ref.quantifier.kind == "a":
+            sat = oracle.ordered(oracle.satisfiers(ref))
+            if not sat:
+                raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
+            return (sat[int(self._rng.integers(len(sat)))],)
+        return oracle.ordered(oracle.designation(ref))
+
+    def _correction(self, obj: str) -> ThisIs:
+        return ThisIs(self.oracle.full_description(obj), pointing=(obj,))
+
+
+def in_place(task: RearrangementTask, obj: str, oracle: Oracle) -> bool:
+    """``obj`` stands in the task's relation to every member of some true referent set of the landmark."""
+    rel = oracle.model.binary.get(task.relation, frozenset())
+    return any(all((obj, lm) in rel for lm in s) for s in oracle.referent(task.landmark))
+
+
+def still_to_move(task: RearrangementTask, oracle: Oracle) -> str | None:
+    """None if the task is done (some true referent set of the target is wholly in place), else the
+    first true direct object (object order) that is not yet in place."""
+    sets = oracle.referent(task.target)
+    if any(all(in_place(task, o, oracle) for o in s) for s in sets):
+        return None
+    pending = [o for o in oracle.ordered(oracle.satisfiers(task.target)) if not in_place(task, o, oracle)]
+    return pending[0] if pending else oracle.ordered(oracle.satisfiers(task.target))[0]

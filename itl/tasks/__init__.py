@@ -1,1 +1,0 @@
-"""Task streams: what the teacher asks, sampled from the ground truth (DESIGN §9)."""
