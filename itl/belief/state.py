@@ -164,7 +164,8 @@ class Belief:
 
     @property
     def delta(self) -> tuple[tuple[Formula, str | None], ...]:
-        """Δ: the formulas conjoined in this scene, with the message each came from."""
+        """Δ: the formulas conjoined in this scene, with the message each came from — each grounded
+        against the relations observed when it was conjoined (its spatial atoms replaced by ⊤/⊥)."""
         return self._s.delta
 
     @property
@@ -266,6 +267,18 @@ class Belief:
         self._s = _relabel(replace(s, scene=scene, delta=(), memory=memory, cache={}), recompile=True)
         return self
 
+    def set_relations(self, relations: Iterable[str | Atom]) -> Belief:
+        """The observed spatial relations changed (an object was moved): later messages are read
+        against the new relations; Δ keeps the meaning its formulas had when they were said (they
+        were grounded against the relations of that moment).  Objects, V, S and Δ are unchanged.
+        Returns self."""
+        s = self._s
+        scene = _new_scene(s.scene.objects, relations)
+        if scene.relations == s.scene.relations:
+            return self
+        self._s = _relabel(replace(s, scene=scene, cache={}), recompile=True)
+        return self
+
     def set_prior(self, symbol: str, weight: float) -> Belief:
         """Override the base weight of ``symbol`` (known or not yet known); relabels the scene."""
         priors = dict(self._s.config.priors)
@@ -303,34 +316,45 @@ class Belief:
             return 0.0
         return float(self._s.theory.probability(f, weights=self.weights(kind)))
 
-    def map_assignment(self, kind: WeightKind = "grounded") -> dict[str, bool]:
-        """MAP_w(b): the most probable complete assignment of the grounded atoms given Δ (MPE).
+    def map_assignment(self, kind: WeightKind = "grounded", given: Formula | None = None) -> dict[str, bool]:
+        """MAP_w(b): the most probable complete assignment of the grounded atoms given Δ (MPE); with
+        ``given``, of Δ ∧ given — a hypothetical condition (e.g. the instruction's Φ(t)) that is not stored.
 
         Ties: see :data:`itl.belief.mpe.TIE_RULE` (false first, object-major)."""
-        key = ("mpe", kind)
+        key = ("mpe", kind, given)
         cache = self._s.cache
         if key not in cache:
-            cache[key] = canonical_mpe(self._s.theory, self.weights(kind), self.atoms())
+            theory = self._s.theory if given is None else self._given(given)
+            cache[key] = canonical_mpe(theory, self.weights(kind), self.atoms())
         return dict(cache[key])
 
-    def map_model(self, kind: WeightKind = "grounded") -> Any:
+    def map_model(self, kind: WeightKind = "grounded", given: Formula | None = None) -> Any:
         """The MAP assignment as an :class:`itl.logic.model.Model` (with the observed relations and
         the derived atoms of the user rules evaluated in it)."""
         from itl.logic.model import Model
 
-        true = [a for a, v in self.map_assignment(kind).items() if v]
+        true = [a for a, v in self.map_assignment(kind, given).items() if v]
         true += sorted(self._s.scene.relations)
-        true += self._derived_in_map(kind)
+        true += self._derived_in_map(kind, given)
         return Model.from_atoms(self.objects, true)
 
-    def _derived_in_map(self, kind: WeightKind) -> list[str]:
+    def _given(self, formula: Formula) -> Any:
+        """The theory Δ ∧ formula (ground, over known symbols), for hypothetical queries."""
+        f, new = _prepare(self._s, formula)
+        if new:
+            raise ItlError(f"hypothetical condition uses unknown symbols {', '.join(new)}; extend the vocabulary first")
+        if isinstance(f, Bottom):
+            raise InconsistentEvidence("the hypothetical condition is false in the observed scene", culprit=formula)
+        return self._s.theory if isinstance(f, Top) else self._s.theory.conjoin(f, source="hypothetical condition")
+
+    def _derived_in_map(self, kind: WeightKind, given: Formula | None = None) -> list[str]:
         """Derived atoms true in the MAP world: condition Δ on the world, read their (0/1) marginals."""
         queries = _derived_queries(self.objects, self._s.derived)
         if not queries:
             return []
         from itl.logic.formula import conj
 
-        world = conj(*(_parse_key(a) if v else ~_parse_key(a) for a, v in self.map_assignment(kind).items()))
+        world = conj(*(_parse_key(a) if v else ~_parse_key(a) for a, v in self.map_assignment(kind, given).items()))
         marg = self._s.theory.conjoin(world).marginals(weights=self.weights(kind))
         return [q for q in queries if marg.get(q, 0.0) > 0.5]
 
@@ -516,7 +540,9 @@ def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
             memory = memory.with_symbol(p, s.config.prior(p))
         s = replace(s, vocabulary=s.vocabulary + tuple(new), memory=memory)
         recompile = True
-    return _relabel(replace(s, delta=s.delta + ((formula, source),), cache={}), recompile=recompile,
+    # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a
+    # later move must not change what an earlier message meant)
+    return _relabel(replace(s, delta=s.delta + ((f, source),), cache={}), recompile=recompile,
                     conjoin=None if recompile else f)
 
 

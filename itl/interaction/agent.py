@@ -10,8 +10,9 @@ An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mi
   (False), or not at all (None: the agent has no analysis of corrections).
 
 :class:`Agent` answers "Show me r." with the referent of r in its MAP model of Δ ∧ Φ(t) under the
-grounded weights (Φ(t), the instruction's truth condition, is conjoined hypothetically: it selects
-the referent but is not stored), and updates with the analysis its switches select.
+grounded weights — the belief's MAP with its tie rule (:meth:`Belief.map_model` with ``given=Φ(t)``;
+Φ(t), the instruction's truth condition, is conjoined hypothetically: it selects the referent but is
+not stored) — and updates with the analysis its switches select.
 """
 
 from __future__ import annotations
@@ -28,7 +29,6 @@ from itl.errors import ItlError
 from itl.interaction.scoring import content_symbols
 from itl.language.messages import Correct, Message, PointAnswer, ShowMe
 from itl.logic.formula import RefExpr
-from itl.logic.model import Model
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import referents
 
@@ -129,7 +129,11 @@ class Agent:
         raise ItlError(f"agent {self.name}: cannot act on {type(self.instruction).__name__}")
 
     def observe(self, said: Message, reply: Message | None, info: Mapping[str, Any], source: str | None = None) -> None:
-        """Update the belief with the teacher's reply to what the learner said."""
+        """Update the belief with the teacher's reply to what the learner said (and with the relations
+        now observed, if a move changed them)."""
+        percept = info.get("percept")
+        if self.belief is not None and percept is not None and frozenset(percept.relations) != self.belief.relations:
+            self.belief.set_relations(percept.relations)
         match self.instruction, said:
             case ShowMe(), PointAnswer():
                 self.observe_reference(self.instruction.ref, said.pointing, reply, source=source)
@@ -141,10 +145,8 @@ class Agent:
         b.extend_vocabulary(content_symbols(ref))
         objects = b.objects
         weights = b.weights("grounded")
-        theory = b.theory.conjoin(task_theory(ref, objects), source="instruction")
-        assignment, _ = theory.mpe(weights=weights)
-        true = [a for a, v in assignment.items() if v] + sorted(b.relations)
-        sets = referents(ref, Model.from_atoms(objects, true))
+        phi_t = task_theory(ref, objects)
+        sets = referents(ref, b.map_model("grounded", given=phi_t))  # the belief's MAP, with its tie rule
         if not sets:
             return frozenset()
         if len(sets) == 1:
@@ -152,6 +154,7 @@ class Agent:
         # `a` (or another quantifier admitting several sets): point at the member of the predicted
         # referent with the highest posterior of φ; ties to the first object
         members = sorted(set().union(*sets), key=objects.index)
+        theory = b.theory.conjoin(phi_t, source="instruction")
         post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
         best = max(members, key=lambda o: (post[o], -objects.index(o)))
         return frozenset({best})
