@@ -13,9 +13,7 @@ from hypothesis import strategies as st
 
 from itl.analysis import (
     clarification_answer,
-    correction_after_finish,
-    correction_after_pick,
-    correction_after_place,
+    correction,
     task_sentence,
     task_theory,
 )
@@ -90,8 +88,8 @@ singular = st.builds(lambda q, r: parse_refexpr(f"<{q}x. {r}>"), st.sampled_from
 @settings(max_examples=40, deadline=None)
 @given(singular, objects, refs, st.booleans())
 def test_correction_after_pick_excludes_models_where_the_pick_was_right(corr, obj, direct, semantic) -> None:
-    full = correction_after_pick(corr, obj, direct, OBJECTS, semantic=semantic)
-    plain = correction_after_pick(corr, obj, direct, OBJECTS, semantic=semantic, with_coherence=False)
+    full = correction(corr, obj, OBJECTS, direct, semantic=semantic)
+    plain = correction(corr, obj, OBJECTS, direct, semantic=semantic, with_coherence=False)
     for model, true in every_model():
         picked_right = obj in candidates(direct, model)
         assert holds(plain, true) == said(corr, obj, model, semantic)
@@ -101,8 +99,8 @@ def test_correction_after_pick_excludes_models_where_the_pick_was_right(corr, ob
 @settings(max_examples=40, deadline=None)
 @given(singular, objects, refs, st.booleans())
 def test_correction_after_place_excludes_models_where_o_is_the_landmark(corr, obj, indirect, semantic) -> None:
-    full = correction_after_place(corr, obj, indirect, OBJECTS, semantic=semantic)
-    plain = correction_after_place(corr, obj, indirect, OBJECTS, semantic=semantic, with_coherence=False)
+    full = correction(corr, obj, OBJECTS, indirect, semantic=semantic)
+    plain = correction(corr, obj, OBJECTS, indirect, semantic=semantic, with_coherence=False)
     for model, true in every_model():
         assert holds(plain, true) == said(corr, obj, model, semantic)
         assert holds(full, true) == (said(corr, obj, model, semantic) and obj not in candidates(indirect, model))
@@ -111,6 +109,6 @@ def test_correction_after_place_excludes_models_where_o_is_the_landmark(corr, ob
 @settings(max_examples=30, deadline=None)
 @given(singular, objects, st.booleans())
 def test_correction_after_finish_is_just_the_reference(corr, obj, semantic) -> None:
-    f = correction_after_finish(corr, obj, OBJECTS, semantic=semantic)
+    f = correction(corr, obj, OBJECTS, semantic=semantic)
     for model, true in every_model():
         assert holds(f, true) == said(corr, obj, model, semantic)

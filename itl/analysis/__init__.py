@@ -5,15 +5,13 @@ Each module handles one kind of message and returns a ground propositional formu
 """
 
 from itl.analysis.clarification import clarification_answer
-from itl.analysis.correction import correction_after_finish, correction_after_pick, correction_after_place
+from itl.analysis.correction import correction
 from itl.analysis.reference import xi, xi_base, xi_sem
 from itl.analysis.task import task_sentence, task_theory
 
 __all__ = [
     "clarification_answer",
-    "correction_after_finish",
-    "correction_after_pick",
-    "correction_after_place",
+    "correction",
     "task_sentence",
     "task_theory",
     "xi",

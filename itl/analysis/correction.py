@@ -1,9 +1,10 @@
 """Analysis of a teacher correction "No. This is r_corr." pointing at o (DESIGN §4).
 
 The first conjunct ξ(r_corr, {o}) is what the correction says; the second is the coherence
-entailment of *when* it is said: a correction right after a pick means the picked object was not
-one to move, right after a place that o is not the landmark.  An agent without FSA of corrections
-(``with_coherence=False``) keeps only the first conjunct.
+entailment of *when* it is said: right after a pick, o (the picked object) was not one to move —
+¬φ_direct[x/o]; right after a place, o (the landmark used) is not the landmark — ¬φ_indirect[x/o];
+after "I have finished the task." there is none (o is a direct object still to be moved).  An agent
+without FSA of corrections (``with_coherence=False``) keeps only the first conjunct.
 """
 
 from __future__ import annotations
@@ -16,20 +17,11 @@ from itl.logic.propositional import instantiate_ref
 from itl.logic.simplify import mk_and, mk_not
 
 
-def correction_after_pick(corr: RefExpr, obj: str, direct: RefExpr, objects: Sequence[str],
-                          semantic: bool = True, with_coherence: bool = True) -> Formula:
-    """ξ(r_corr, {o}) ∧ ¬φ_direct[x/o]: the picked object o is not what had to be moved."""
+def correction(corr: RefExpr, obj: str, objects: Sequence[str], wrong: RefExpr | None = None,
+               semantic: bool = True, with_coherence: bool = True) -> Formula:
+    """ξ(r_corr, {o}) ∧ ¬φ_wrong[x/o] — ``wrong`` is r_direct after a pick, r_indirect after a place,
+    None after "I have finished" (then only ξ(r_corr, {o}))."""
     said = xi(corr, [obj], objects, semantic)
-    return mk_and(said, mk_not(instantiate_ref(direct, obj, objects))) if with_coherence else said
-
-
-def correction_after_place(corr: RefExpr, obj: str, indirect: RefExpr, objects: Sequence[str],
-                           semantic: bool = True, with_coherence: bool = True) -> Formula:
-    """ξ(r_corr, {o}) ∧ ¬φ_indirect[x/o]: the landmark o used by the learner is not the landmark."""
-    said = xi(corr, [obj], objects, semantic)
-    return mk_and(said, mk_not(instantiate_ref(indirect, obj, objects))) if with_coherence else said
-
-
-def correction_after_finish(corr: RefExpr, obj: str, objects: Sequence[str], semantic: bool = True) -> Formula:
-    """ξ(r_corr, {o}): o is a direct object that still has to be moved."""
-    return xi(corr, [obj], objects, semantic)
+    if wrong is None or not with_coherence:
+        return said
+    return mk_and(said, mk_not(instantiate_ref(wrong, obj, objects)))
