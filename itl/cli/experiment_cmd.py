@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 
 
@@ -56,7 +55,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
     p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim",
                    help="MuJoCo scenes (default) or the synthetic stand-in used by fast tests")
-    p.add_argument("--tau", type=float, default=DEFAULT_TAU, help="entropy threshold of the support sets (nats)")
+    p.add_argument("--tau", type=float, default=None,
+                   help="entropy threshold of the support sets in nats (default: itl.belief.DEFAULT_TAU, 0.65)")
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
     p.add_argument("--seed", type=int, default=0)
@@ -72,6 +72,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from itl.belief import DEFAULT_TAU
     from itl.experiments.resolution import ResolutionConfig
     from itl.experiments.runner import run_experiment
     from itl.experiments.sweeps import run_sweep
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
-                              scenes=args.scenes, tau=args.tau, seed=args.seed, priors=dict(args.prior))
+                              scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed, priors=dict(args.prior))
     if args.sweep:
         table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
                           pairs=args.compare)
