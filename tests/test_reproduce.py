@@ -12,12 +12,12 @@ Expected CON values are derived by hand here, not copied from a run:
 
 from __future__ import annotations
 
-import csv
 import io
 import math
 from fractions import Fraction as F
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from itl.cli import main
@@ -57,22 +57,21 @@ def test_con_under_base_weights_exact(beliefs, name) -> None:
 
 def test_table_4_1_csv(capsys) -> None:
     assert main(["reproduce", "table-4.1", "--format", "csv"]) == 0
-    rows = list(csv.reader(io.StringIO(capsys.readouterr().out)))
-    assert rows[0] == ["atom", "con_b1", "con_b2", "con_b23", "map_b1", "map_b2", "map_b23"]
-    body = {r[0]: r[1:] for r in rows[1:]}
-    assert list(body) == [f"{p}({o})" for p in ("red", "blue", "sphere", "cube") for o in ("o1", "o2", "o3", "o4")]
-    for p in ("red", "blue", "sphere", "cube"):
-        for o in ("o1", "o2", "o3", "o4"):
-            cells = body[f"{p}({o})"]
-            for i, n in enumerate(("b1", "b2", "b23")):
-                if p in EXPECTED_CON[n]:
-                    assert abs(float(cells[i]) - float(EXPECTED_CON[n][p][o])) <= 1e-12
-                    assert cells[3 + i] in ("0", "1")
-                else:
-                    assert cells[i] == "" and cells[3 + i] == ""
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    # tidy: one row per belief × aware atom, numeric columns without blanks
+    assert list(frame.columns) == ["belief", "atom", "con", "map"]
+    assert frame["con"].dtype == np.float64 and frame["map"].dtype == np.int64
+    assert frame.groupby("belief").size().to_dict() == {"b1": 8, "b2": 8, "b23": 12}
+    cell = {(r.belief, r.atom): r for r in frame.itertuples()}
+    for n, table in EXPECTED_CON.items():
+        for p, row in table.items():
+            for o, value in row.items():
+                assert abs(cell[(n, f"{p}({o})")].con - float(value)) <= 1e-12
+    assert not any(a.startswith("sphere") for a in frame["atom"])
     # MAP: the designated red cube and, in b23, the blue cube o4; ties resolved to false
-    assert body["red(o2)"][3:] == ["1", "1", "1"] and body["cube(o4)"][3:] == ["0", "0", "1"]
-    assert body["blue(o4)"][5] == "1" and body["red(o1)"][3:] == ["0", "0", "0"]
+    assert [cell[(n, "red(o2)")].map for n in ("b1", "b2", "b23")] == [1, 1, 1]
+    assert [cell[(n, "cube(o4)")].map for n in ("b1", "b2", "b23")] == [0, 0, 1]
+    assert cell[("b23", "blue(o4)")].map == 1 and [cell[(n, "red(o1)")].map for n in ("b1", "b2", "b23")] == [0, 0, 0]
 
 
 def test_table_4_1_text(capsys) -> None:
@@ -106,15 +105,21 @@ def test_table_4_2_grounding_by_hand(beliefs) -> None:
     np.testing.assert_allclose(zn, 0.8 * (x["o1"] + x["o3"]) / 2, atol=1e-12)
 
 
-def test_table_4_2_csv(capsys) -> None:
+def test_table_4_2_csv(capsys, beliefs) -> None:
     assert main(["reproduce", "table-4.2", "--format", "csv"]) == 0
-    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
-    assert {"belief", "atom", "grounded", "map", "support", "z_pos", "z_neg"} <= set(rows[0])
-    assert [(r["belief"]) for r in rows] == ["b1"] * 8 + ["b2"] * 8 + ["b23"] * 12
-    byatom = {(r["belief"], r["atom"]): r for r in rows}
-    assert float(byatom[("b1", "red(o2)")]["grounded"]) == 1.0
-    assert byatom[("b23", "blue(o4)")]["map"] == "1" and byatom[("b23", "red(o4)")]["grounded"] == "0.0"
-    assert byatom[("b1", "red(o1)")]["support"] == "-*" and byatom[("b2", "red(o1)")]["support"] == "-"
+    frame = pd.read_csv(io.StringIO(capsys.readouterr().out), keep_default_na=False)
+    assert {"belief", "atom", "grounded", "map", "support", "z_pos_1", "z_pos_2", "z_neg_1", "z_neg_2"} <= set(frame)
+    for c in ("label", "z_pos_1", "z_pos_2", "z_neg_1", "z_neg_2", "weight", "grounded"):
+        assert frame[c].dtype == np.float64, c
+    assert frame["map"].dtype == np.int64
+    assert list(frame["belief"]) == ["b1"] * 8 + ["b2"] * 8 + ["b23"] * 12
+    byatom = {(r.belief, r.atom): r for r in frame.itertuples()}
+    assert byatom[("b1", "red(o2)")].grounded == 1.0
+    assert byatom[("b23", "blue(o4)")].map == 1 and byatom[("b23", "red(o4)")].grounded == 0.0
+    assert byatom[("b1", "red(o1)")].support == "-*" and byatom[("b2", "red(o1)")].support == "-"
+    zp, zn = beliefs["b23"].prototypes.of("cube")
+    r = byatom[("b23", "cube(o1)")]
+    assert (r.z_pos_1, r.z_pos_2, r.z_neg_1, r.z_neg_2) == (zp[0], zp[1], zn[0], zn[1])
 
 
 def test_table_4_2_text(capsys) -> None:

@@ -116,7 +116,7 @@ def belief_document(belief: Any, *, scene: bool = True) -> dict[str, Any]:
         doc["scene"] = {
             "objects": list(belief.objects),
             "relations": sorted(belief.relations),
-            "rules": [{"origin": r.origin, "text": r.text} for r in belief.rules],
+            "rules": [{"origin": r.origin, "text": r.text, "name": r.name} for r in belief.rules()],
             "delta": [{"source": src, "formula": formula_to_json(f)} for f, src in belief.delta],
         }
     return doc
@@ -190,7 +190,7 @@ def load_belief(path: str | os.PathLike[str], objects: Sequence[str] | None = No
         sc = doc["scene"]
         if list(sc["objects"]) != list(memory.scene_objects):
             raise ValueError("scene objects do not match the memory's current entries")
-        saved_rules = [RuleSource(r["text"], r["origin"]) for r in sc["rules"]]
+        saved_rules = [RuleSource(r["text"], r["origin"], r.get("name")) for r in sc["rules"]]
         delta = [(formula_from_json(d["formula"]), d["source"]) for d in sc["delta"]]
         rels = list(sc["relations"])
     except (KeyError, TypeError, ValueError) as exc:
@@ -208,6 +208,9 @@ def _restore_scene(memory: Any, cfg: Any, relations: list[str], rules: list[Any]
     from itl.belief.state import Belief, _new_scene, _relabel, _Snapshot
 
     scene = _new_scene(memory.scene_objects, relations)
+    from itl.belief.rules import name_blocks
+
+    rules = list(name_blocks(rules))
     derived = frozenset(rule_heads(rules))
     snap = _Snapshot(cfg, scene, tuple(memory.symbols), tuple(rules), derived, tuple(delta), None, memory,
                      None, None, {}, {})

@@ -20,7 +20,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from itl.errors import ParseError
+from itl.errors import ItlError, ParseError
 from itl.grounding.weights import NETWORK_NAME
 from itl.logic.formula import OBJECT, Atom, Const, Formula
 
@@ -35,20 +35,46 @@ def atom_key(pred: str, *args: str) -> str:
 
 @dataclass(frozen=True)
 class RuleSource:
-    """A block of user/kb ProbLog text and where it came from (shown in the program and in errors)."""
+    """A named block of user/kb ProbLog text and where it came from (shown in the program and in errors).
+
+    ``name`` identifies the block for :meth:`Belief.add_rules` (re-adding a name replaces the block)
+    and :meth:`Belief.remove_rules`; a file's default name is its path as given."""
 
     text: str
     origin: str
+    name: str | None = None
+
+    @property
+    def label(self) -> str:
+        """How errors and the program text name the block."""
+        if self.name is None or self.name == self.origin:
+            return self.origin
+        return f"{self.origin} ({self.name!r})" if self.origin != "<user rules>" else f"rules {self.name!r}"
 
     @classmethod
-    def load(cls, source: str | os.PathLike[str]) -> RuleSource:
-        """A ``Path``/PathLike is read as a file; a ``str`` is ProbLog text."""
+    def load(cls, source: str | os.PathLike[str], name: str | None = None) -> RuleSource:
+        """A ``Path``/PathLike is read as a file; so is a one-line ``str`` ending in ``.pl`` (a missing
+        file is then an error, not ProbLog text); any other ``str`` is ProbLog text."""
+        if isinstance(source, str) and looks_like_path(source):
+            source = Path(source.strip())
+            if not source.is_file():
+                raise ItlError(f"rules file {str(source)!r} not found")
         if isinstance(source, os.PathLike):
             p = Path(source)
-            return cls(p.read_text(), str(p))
+            try:
+                text = p.read_text(encoding="utf-8")
+            except (OSError, UnicodeDecodeError) as exc:
+                raise ItlError(f"rules file {str(p)!r} cannot be read: {exc}") from None
+            return cls(text, str(p), name if name is not None else str(p))
         if not isinstance(source, str):
             raise TypeError(f"rules must be ProbLog text (str) or a path, not {type(source).__name__}")
-        return cls(source, "<user rules>")
+        return cls(source, "<user rules>", name)
+
+
+def looks_like_path(text: str) -> bool:
+    """A one-line string ending in ``.pl`` names a file (no ProbLog program is written like that)."""
+    t = text.strip()
+    return "\n" not in t and t.endswith(".pl") and ":-" not in t and "::" not in t
 
 
 def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
@@ -66,8 +92,10 @@ def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
         try:
             clauses = list(PrologString(src.text))
         except PLParseError as exc:
-            raise ParseError(f"{src.origin}: {exc}", src.text, getattr(exc, "column", None),
-                             getattr(exc, "line", None)) from exc
+            line, col = parse_error_location(exc)
+            where = f" line {line}, column {col}" if line is not None else ""
+            raise ParseError(f"{src.label}{where}: {getattr(exc, 'base_message', None) or exc}", src.text,
+                             None, None) from None
         for c in clauses:
             if isinstance(c, AnnotatedDisjunction):
                 targets = list(c.heads)
@@ -82,6 +110,53 @@ def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
                     continue
                 heads.add((str(h.functor), h.arity))
     return heads
+
+
+def parse_error_location(exc: object) -> tuple[int | None, int | None]:
+    """1-based (line, column) of a ProbLog parse error in the text it parsed (ProbLog's
+    ``location`` is (file, line, 0-based column))."""
+    loc = getattr(exc, "location", None)
+    if isinstance(loc, tuple) and len(loc) == 3 and isinstance(loc[1], int) and isinstance(loc[2], int):
+        return loc[1], loc[2] + 1
+    return None, None
+
+
+def evidence_atoms(rules: Sequence[RuleSource]) -> set[str]:
+    """Atoms the rules use as ``evidence/1,2`` (constraints, not quantities worth reporting)."""
+    from problog.logic import Term
+    from problog.program import PrologString
+
+    out: set[str] = set()
+    for src in rules:
+        for c in PrologString(src.text):
+            if isinstance(c, Term) and c.functor == "evidence" and c.arity in (1, 2):
+                target = c.args[0]
+                if target.functor == "\\+" and target.arity == 1:
+                    target = target.args[0]
+                out.add(str(target))
+    return out
+
+
+def rule_block_at(text: str, rules: Sequence[RuleSource], line: int) -> tuple[RuleSource, int] | None:
+    """The rule block of the program ``text`` that holds ``line`` (1-based), with the line number
+    inside the block; None when the line is not inside a block (the generated part of the program)."""
+    lines = text.splitlines()
+    for src in rules:
+        marker = f"% rules from {src.label}"
+        n = len(src.text.rstrip("\n").splitlines())
+        for i, ln in enumerate(lines):
+            if ln == marker and i + 1 < line <= i + 1 + n:
+                return src, line - (i + 1)
+    return None
+
+
+def block_of_text(rules: Sequence[RuleSource], needle: str) -> RuleSource | None:
+    """The first rule block whose text contains ``needle`` (spaces ignored)."""
+    squeeze = needle.replace(" ", "")
+    for src in rules:
+        if squeeze in src.text.replace(" ", ""):
+            return src
+    return None
 
 
 def neural_fact(pred: str, obj: str) -> str:
@@ -109,7 +184,7 @@ def base_program(objects: Sequence[str], vocabulary: Sequence[str], weights: Map
                 key = atom_key(p, o)
                 lines.append(neural_fact(p, o) if weights is None else f"{_fmt_weight(float(weights[key]))}::{key}.")
     for src in rules:
-        lines.append(f"% rules from {src.origin}")
+        lines.append(f"% rules from {src.label}")
         lines.append(src.text.rstrip("\n"))
     return "\n".join(lines) + "\n"
 

@@ -25,7 +25,7 @@ from typing import Any, Literal
 import numpy as np
 
 from itl.belief.mpe import canonical_mpe
-from itl.belief.program import RuleSource, atom_key, base_program, render_delta, rule_heads
+from itl.belief.program import RuleSource, atom_key, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
 from itl.grounding.prototypes import Prototypes, compute_prototypes
 from itl.grounding.support import SupportMemory, binary_entropy, check_embeddings
@@ -84,23 +84,10 @@ class _Snapshot:
 
 def _make_theory(scene: _Scene, vocabulary: Sequence[str], rules: Sequence[RuleSource],
                  weights: Mapping[str, float], derived: frozenset[tuple[str, int]]) -> Any:
-    from itl.reasoning import Theory
+    from itl.belief.rules import compile_belief_program
 
-    text = base_program(scene.objects, vocabulary, weights, scene.relations, rules)
-    queries = _derived_queries(scene.objects, derived)
-    if queries:
-        text += "% derived atoms (user rules)\n" + "".join(f"query({q}).\n" for q in queries)
-    return Theory.from_problog(text)
-
-
-def _derived_queries(objects: Sequence[str], derived: frozenset[tuple[str, int]]) -> list[str]:
-    out = []
-    for pred, arity in sorted(derived):
-        if arity == 1:
-            out += [atom_key(pred, o) for o in objects]
-        elif arity == 2:
-            out += [atom_key(pred, a, b) for a in objects for b in objects]
-    return out
+    return compile_belief_program(base_program(scene.objects, vocabulary, weights, scene.relations, rules),
+                                  rules, derived)
 
 
 class Belief:
@@ -119,7 +106,10 @@ class Belief:
                  relations: Iterable[str | Atom] = (), rules: Iterable[str | os.PathLike[str]] = (),
                  memory: SupportMemory | None = None, config: BeliefConfig | None = None):
         cfg = config or BeliefConfig(tau=tau, default_prior=default_prior, priors=dict(priors or {}))
-        rule_srcs = tuple(RuleSource.load(r) for r in ([rules] if isinstance(rules, str | os.PathLike) else rules))
+        from itl.belief.rules import name_blocks
+
+        rule_srcs = name_blocks([r if isinstance(r, RuleSource) else RuleSource.load(r)
+                                 for r in ([rules] if isinstance(rules, str | os.PathLike) else rules)])
         derived = frozenset(rule_heads(rule_srcs))
         scene = _new_scene(objects, relations)
         x = check_embeddings(embeddings, names=list(scene.objects))
@@ -179,8 +169,9 @@ class Belief:
     def relations(self) -> frozenset[str]:
         return self._s.scene.relations
 
-    @property
     def rules(self) -> tuple[RuleSource, ...]:
+        """The rule blocks (kb/ files, user text), in the order they enter the program; each has a
+        ``name`` (for :meth:`add_rules` / :meth:`remove_rules`), an ``origin`` and its ``text``."""
         return self._s.rules
 
     @property
@@ -274,15 +265,25 @@ class Belief:
         self._s = _relabel(replace(self._s, config=cfg, cache={}), recompile=False)
         return self
 
-    def add_rules(self, source: str | os.PathLike[str]) -> Belief:
-        """Add ProbLog rules (text or a file) that take part in every query from now on; returns self."""
-        src = RuleSource.load(source)
-        rules = self._s.rules + (src,)
-        derived = frozenset(rule_heads(rules))
-        clash = sorted(p for p, a in derived if a == 1 and p in self._s.vocabulary)
-        if clash:
-            raise ItlError(f"{src.origin}: defines {', '.join(clash)}, which the learner grounds as a symbol")
-        self._s = _relabel(replace(self._s, rules=rules, derived=derived, cache={}), recompile=True)
+    def add_rules(self, source: str | os.PathLike[str], name: str | None = None) -> Belief:
+        """Add ProbLog rules that take part in every query from now on; returns self.
+
+        ``source`` is ProbLog text, a ``Path``, or a ``str`` naming an existing ``.pl`` file.  A block
+        with the ``name`` of an existing block replaces it (a re-run notebook cell changes nothing);
+        a file's default name is its path, so re-adding a file replaces it too.  Unnamed text is
+        appended, except that the exact text of an existing block is not added twice.  Errors
+        (syntax, undefined predicates, rules that contradict Δ) name the block and a line in it;
+        the belief is then unchanged."""
+        from itl.belief.rules import with_rules
+
+        self._s = with_rules(self._s, RuleSource.load(source, name))
+        return self
+
+    def remove_rules(self, name: str) -> Belief:
+        """Remove the rule block called ``name`` (see :meth:`rules`); returns self."""
+        from itl.belief.rules import without_rules
+
+        self._s = without_rules(self._s, name)
         return self
 
     # ---- queries ------------------------------------------------------------------------------------
@@ -291,17 +292,44 @@ class Belief:
         key = ("marginals", kind)
         cache = self._s.cache
         if key not in cache:
-            cache[key] = dict(self._s.theory.marginals(weights=self.weights(kind)))
+            from itl.belief.display import reported_marginals
+
+            cache[key] = reported_marginals(self.atoms(), self._s.theory.marginals(weights=self.weights(kind)))
         return dict(cache[key])
 
-    def con(self, formula: Formula, kind: WeightKind = "grounded") -> float:
-        """CON_w(φ | b) = WMC(φ ∧ Δ) / WMC(Δ) of a ground formula."""
+    def con(self, formula: Formula | str, kind: WeightKind = "grounded") -> float:
+        """CON_w(φ | b) = WMC(φ ∧ Δ) / WMC(Δ) of a ground formula or ground ProbLog text
+        (``"cuboid(o1)"``, ``"\\+ red(o1), cube(o2)"``).  A predicate the learner does not know (not in V,
+        not defined by the rules, not an observed relation) is an error naming it."""
+        from itl.belief.query import belief_formula
+
+        return self._con(belief_formula(self, formula), kind)
+
+    def _con(self, formula: Formula, kind: WeightKind = "grounded") -> float:
         f = self._prepare(formula)
         if isinstance(f, Top):
             return 1.0
         if isinstance(f, Bottom):
             return 0.0
         return float(self._s.theory.probability(f, weights=self.weights(kind)))
+
+    def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
+              kind: WeightKind = "grounded") -> Any:
+        """A ProbLog query on the belief: a ground goal (``"cuboid(o1)"``, ``"\\+ red(o1), cube(o2)"``,
+        ``"s"``) gives CON_w(goal | b, evidence); a goal with variables (``"cube(X)"``) a pandas
+        DataFrame, one row per instance ProbLog derives.  ``evidence``: ground ProbLog text or a dict
+        ``{"red(o1)": True}``; it conditions this query only (Δ is unchanged)."""
+        from itl.belief.query import query_belief
+
+        return query_belief(self, query, evidence, kind)
+
+    def explain(self, atom: str, kind: WeightKind = "grounded") -> Any:
+        """Why the belief holds what it holds about ``atom``: the messages of Δ and the rules that
+        force or constrain it, its base and grounded weights, marginals, MAP value, and — when MAP
+        and the thresholded marginal disagree — the joint assignments that decide it."""
+        from itl.belief.explain import explain
+
+        return explain(self, atom, kind)
 
     def map_assignment(self, kind: WeightKind = "grounded") -> dict[str, bool]:
         """MAP_w(b): the most probable complete assignment of the grounded atoms given Δ (MPE).
@@ -325,7 +353,7 @@ class Belief:
 
     def _derived_in_map(self, kind: WeightKind) -> list[str]:
         """Derived atoms true in the MAP world: condition Δ on the world, read their (0/1) marginals."""
-        queries = _derived_queries(self.objects, self._s.derived)
+        queries = [q for q in self._s.theory.queries if "(" in q and q.count(",") <= 1]
         if not queries:
             return []
         from itl.logic.formula import conj
@@ -361,7 +389,7 @@ class Belief:
         """CON_w(φ[x/o] | b) for every object o: how likely each object satisfies the restrictor."""
         from itl.logic.propositional import instantiate_ref
 
-        return {o: self.con(instantiate_ref(ref, o, self.objects), kind) for o in self.objects}
+        return {o: self._con(instantiate_ref(ref, o, self.objects), kind) for o in self.objects}
 
     def entropy(self, kind: WeightKind = "grounded") -> float:
         """H[b] = Σ_A H(CON_w(A | b)) over the grounded atoms, in nats."""
@@ -371,17 +399,37 @@ class Belief:
     # ---- the program as text --------------------------------------------------------------------
     def program(self, *, resolved: bool = False, kind: WeightKind = "grounded") -> str:
         """The full ProbLog text of the belief.  ``resolved=False`` shows the grounded atoms as neural
-        facts ``nn(grounder, [o]) :: p(o).``; ``resolved=True`` gives the numeric weights (w_g, or w_b
-        with ``kind="base"``) — the exact program the engine compiles."""
-        s = self._s
-        header = (f"itl belief program — objects {', '.join(self.objects)}; vocabulary "
-                  f"{', '.join(self.vocabulary) or '(none)'}; tau = {s.config.tau} nats")
-        weights = self.weights(kind) if resolved else None
-        text = base_program(self.objects, self.vocabulary, weights, s.scene.relations, s.rules, header=header)
-        queries = _derived_queries(self.objects, s.derived)
-        if queries:
-            text += "% derived atoms (user rules)\n" + "".join(f"query({q}).\n" for q in queries)
-        return text + render_delta([(self._prepare(f), src) for f, src in s.delta])
+        facts ``nn(grounder, [o]) :: p(o).`` — DeepProbLog notation for display (a comment says so; no
+        engine here runs it); ``resolved=True`` gives the numeric weights (w_g, or w_b with
+        ``kind="base"``) and a ``query/1`` per atom of :meth:`marginals`: the exact program the
+        engine compiles, runnable by ``problog`` and ``itl infer`` (see :meth:`to_problog`)."""
+        from itl.belief.export import belief_program
+
+        return belief_program(self, resolved=resolved, kind=kind)
+
+    def to_problog(self, path: str | os.PathLike[str] | None = None, kind: WeightKind = "grounded") -> str:
+        """A self-contained ProbLog program of the belief (resolved weights, kb/ and user rules, Δ as
+        evidence, ``query/1`` per atom): ``problog FILE`` and ``itl infer FILE`` print
+        :meth:`marginals` (to 1e-9).  Written atomically to ``path`` when given; returns the text."""
+        from itl.belief.export import to_problog
+
+        return to_problog(self, path, kind)
+
+    def to_frame(self, what: str = "marginals") -> Any:
+        """pandas views: ``"marginals"`` (object, symbol, w_b, w_g, CON under both, MAP), ``"memory"``
+        (the support memory: one row per entry), ``"prototypes"`` (z⁺/z⁻ per symbol and dimension)."""
+        from itl.belief.display import belief_frame
+
+        return belief_frame(self, what)
+
+    def to_dot(self) -> str:
+        """The compiled circuit of Δ as Graphviz DOT text (see :meth:`itl.reasoning.Theory.to_dot`)."""
+        return self._s.theory.to_dot()
+
+    def _repr_html_(self) -> str:
+        from itl.belief.display import belief_html
+
+        return belief_html(self)
 
     # ---- persistence ------------------------------------------------------------------------------
     def save(self, path: str | os.PathLike[str], *, scene: bool = True) -> None:

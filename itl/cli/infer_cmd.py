@@ -15,7 +15,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("infer", help="exact inference on a ProbLog program (SDD fast path)")
     p.add_argument("program", help="ProbLog file (.pl)")
     p.add_argument("--format", choices=["text", "json"], default="text")
-    p.add_argument("--mpe", action="store_true", help="print the most probable assignment of the probabilistic atoms")
+    p.add_argument("--mpe", action="store_true", help="print the most probable assignment of the probabilistic atoms "
+                   "(sorted), its joint probability with the evidence (as `problog mpe`) and its conditional")
     p.set_defaults(func=run)
 
 
@@ -26,13 +27,16 @@ def run(args: argparse.Namespace) -> int:
         text = fh.read()
     th = Theory.from_problog(text)
     if args.mpe:
-        assign, p = th.mpe()
+        assign, conditional = th.mpe()
+        assign = dict(sorted(assign.items()))
+        joint = conditional * th.evidence_probability()  # P(assignment, evidence), what `problog mpe` prints
         if args.format == "json":
-            print(json.dumps({"assignment": assign, "probability": p}, indent=2))
+            print(json.dumps({"assignment": assign, "probability": joint, "conditional": conditional}, indent=2))
         else:
             for atom, value in assign.items():
                 print(f"{atom}:\t{'true' if value else 'false'}")
-            print(f"probability:\t{p:.10g}")
+            print(f"probability:\t{joint:.10g}\t(joint P(assignment, evidence), as `problog mpe` prints)")
+            print(f"conditional:\t{conditional:.10g}\t(P(assignment | evidence))")
         return 0
     marg = th.marginals()
     res = {q: marg[q] for q in th.queries}

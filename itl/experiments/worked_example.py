@@ -14,8 +14,6 @@ in a belief are empty (it is unaware of ``sphere`` throughout and of ``blue`` in
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
@@ -139,10 +137,6 @@ def _vec(v: np.ndarray) -> str:
     return "[" + ", ".join(f"{x:.4f}" for x in v) + "]"
 
 
-def _vec_csv(v: np.ndarray) -> str:
-    return " ".join(repr(float(x)) for x in v)
-
-
 def support_table(belief: Any) -> list[dict[str, Any]]:
     """Per symbol: S⁺/S⁻ (object ids), whether a fallback entry was used, z⁺ and z⁻."""
     mem, protos, tau = belief.memory, belief.prototypes, belief.tau
@@ -196,39 +190,52 @@ TABLE_4_2_COLUMNS = ["belief", "atom", "label", "support", "z_pos", "z_neg", "we
 
 # ---- rendering --------------------------------------------------------------------------------------
 
-def _csv(rows: Sequence[dict[str, Any]], columns: Sequence[str]) -> str:
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(columns)
-    for r in rows:
-        cells = []
-        for c in columns:
-            v = r[c]
-            if v is None:
-                cells.append("")
-            elif isinstance(v, np.ndarray):
-                cells.append(_vec_csv(v))
-            elif isinstance(v, float):
-                cells.append(repr(v))
-            else:
-                cells.append(str(v))
-        w.writerow(cells)
-    return buf.getvalue()
-
-
 def _grid(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     widths = [max(len(h), *(len(r[i]) for r in body)) for i, h in enumerate(header)]
     line = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)).rstrip()  # noqa: E731
     return "\n".join([line(header), line(["-" * w for w in widths]), *(line(r) for r in body)])
 
 
+def table_4_1_frame(rows: Sequence[dict[str, Any]] | None = None) -> Any:
+    """Table 4.1 as a tidy DataFrame: one row per belief × atom the learner is aware of, columns
+    ``belief, atom, con`` (float) and ``map`` (int 0/1) — no blanks, so every column stays numeric."""
+    import pandas as pd
+
+    rows = table_4_1() if rows is None else rows
+    data = [{"belief": n, "atom": r["atom"], "con": float(r[f"con_{n}"]), "map": int(r[f"map_{n}"])}
+            for n in BELIEFS for r in rows if r[f"con_{n}"] is not None]
+    return pd.DataFrame(data, columns=["belief", "atom", "con", "map"])
+
+
+def table_4_2_frame(rows: Sequence[dict[str, Any]] | None = None) -> Any:
+    """Table 4.2 as a DataFrame with z⁺/z⁻ split into one numeric column per dimension
+    (``z_pos_1, z_pos_2, ..., z_neg_1, ...``) and ``map`` as int 0/1."""
+    import pandas as pd
+
+    rows = table_4_2() if rows is None else rows
+    data = []
+    for r in rows:
+        row = {c: r[c] for c in TABLE_4_2_COLUMNS if c not in ("z_pos", "z_neg")}
+        row.update({f"z_pos_{d + 1}": float(v) for d, v in enumerate(r["z_pos"])})
+        row.update({f"z_neg_{d + 1}": float(v) for d, v in enumerate(r["z_neg"])})
+        data.append(row)
+    frame = pd.DataFrame(data)
+    dims = [c for c in frame.columns if c.startswith("z_")]
+    order = [c for c in TABLE_4_2_COLUMNS if c not in ("z_pos", "z_neg", "weight", "grounded", "map")]
+    return frame[order + dims + ["weight", "grounded", "map"]]
+
+
+def _frame_csv(frame: Any) -> str:
+    return frame.to_csv(index=False, lineterminator="\n")
+
+
 def render_table_4_1(rows: Sequence[dict[str, Any]], fmt: str = "text") -> str:
     if fmt == "csv":
-        return _csv(rows, TABLE_4_1_COLUMNS)
+        return _frame_csv(table_4_1_frame(rows))
     header = ["atom", *(f"CON {n}" for n in BELIEFS), *(f"MAP {n}" for n in BELIEFS)]
     body = [[r["atom"], *("—" if r[f"con_{n}"] is None else exact(r[f"con_{n}"]) for n in BELIEFS),
              *("—" if r[f"map_{n}"] is None else str(r[f"map_{n}"]) for n in BELIEFS)] for r in rows]
-    title = ("Table 4.1  CON_{w_b}(A | b) and MAP_{w_b}(b) of the worked example (thesis §4.3.2; DESIGN §7)\n"
+    title = ("Table 4.1  CON_{w_b}(A | b) and MAP_{w_b}(b) of the worked example (thesis §4.3.2)\n"
              "b1: \"a red cube\" -> {o2};  b2: \"the one red cube\" -> {o2};  "
              "b23: b2 + \"the one blue cube\" -> {o4};  base weights 0.5\n")
     notes = ("\n— : the learner is unaware of the symbol in that belief.\n" + MAP_TIE_RULE + ".\n")
@@ -238,7 +245,7 @@ def render_table_4_1(rows: Sequence[dict[str, Any]], fmt: str = "text") -> str:
 def render_table_4_2(rows: Sequence[dict[str, Any]], beliefs: dict[str, Any] | None = None,
                      fmt: str = "text") -> str:
     if fmt == "csv":
-        return _csv(rows, TABLE_4_2_COLUMNS)
+        return _frame_csv(table_4_2_frame(rows))
     beliefs = beliefs or build_beliefs()
     out = [f"Table 4.2  support, prototypes and grounded posteriors of the worked example (tau = {TAU} nats)",
            "w_g(p(o)) = sigmoid(cos(x_o, z+_p) - cos(x_o, z-_p));  grounded = CON_{w_g}(A | b);  "

@@ -62,7 +62,9 @@ def problog_error(exc: ProbLogError, text: str) -> ItlError:
     if isinstance(exc, PlParseError):
         return ParseError(f"ProbLog syntax error: {msg}", text, col, line)
     where = f" (line {line}, column {col})" if line is not None else ""
-    return ProgramError(f"ProbLog: {msg}{where}")
+    err = ProgramError(f"ProbLog: {msg}{where}")
+    err.reason, err.line, err.column = msg, line, col  # for callers that map lines back to their own text
+    return err
 
 
 def parse_term(key: str) -> Term:

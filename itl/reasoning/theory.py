@@ -99,9 +99,14 @@ class Theory:
             delta = comp.mgr.conjoin(delta, comp.formula(f, self._core.cache))
         return comp, delta
 
-    def conjoin(self, formula: Formula, *, source: str | None = None) -> Theory:
+    def conjoin(self, formula: Formula | str, *, source: str | None = None) -> Theory:
         """A new theory with Δ ∧ formula; raises InconsistentEvidence (naming ``source`` or the
-        formula) if that has no model, and this theory is unchanged either way."""
+        formula) if that has no model, and this theory is unchanged either way.  ``formula`` may be
+        ground ProbLog text (``"red(a), \\+ cube(b)"``), whose predicates must be defined.  Atoms of a
+        Formula that the program never defines are false (closed world); when that is what leaves
+        no model, the error names the unknown predicate instead."""
+        if isinstance(formula, str):
+            formula = self._text_formula(formula, "formula")
         if not formula.is_ground():
             raise ValueError(f"conjoin needs a ground formula, got {formula}")
         comp, fnode = self._core.compile(formula)
@@ -111,6 +116,7 @@ class Theory:
             base_comp, delta = self._migrate()
         new = comp.mgr.conjoin(delta, fnode)
         if new.is_false():
+            self._raise_unknown(formula)
             culprit = source if source is not None else formula
             raise InconsistentEvidence(f"inconsistent with what is known: {culprit}", culprit=culprit)
         name = f"{FORMULA_PREFIX}{len(self._formulas) + 1}"
@@ -120,6 +126,9 @@ class Theory:
 
     def with_weights(self, weights: Mapping[str, float]) -> Theory:
         """Same Δ, new weights for the named atoms (others keep theirs); no recompilation."""
+        from itl.reasoning.query import check_weight_names
+
+        check_weight_names(weights, self.atoms)
         merged = {**self._overrides, **{k: float(v) for k, v in weights.items()}}
         out = Theory(self._core, self._comp, self._delta, self._formulas, merged)
         out._log_weights(None)  # validate now
@@ -149,8 +158,26 @@ class Theory:
 
     @property
     def size(self) -> int:
-        """Size of the circuit of Δ (sum of decision-node sizes)."""
+        """Size of the circuit of Δ: the number of (prime, sub) elements summed over its decision
+        nodes — the measure WMC and MPE passes are linear in (PySDD ``SddNode.size``)."""
         return self._delta.size()
+
+    @property
+    def node_count(self) -> int:
+        """Number of decision nodes of the circuit of Δ (PySDD ``SddNode.count``)."""
+        return self._delta.count()
+
+    def to_dot(self, *, max_nodes: int = 2000) -> str:
+        """The circuit of Δ as Graphviz DOT text, literals named by their atoms (see itl.reasoning.dot)."""
+        from itl.reasoning.dot import sdd_to_dot
+
+        names = {v: at.name for v, at in enumerate(self._comp.atomics, start=1)}
+        return sdd_to_dot(self._delta, names, max_nodes=max_nodes)
+
+    def _repr_html_(self) -> str:
+        from itl.reasoning.dot import theory_html
+
+        return theory_html(self)
 
     @property
     def program_text(self) -> str:
@@ -212,8 +239,16 @@ class Theory:
             q.load(*lw)
         return _clip(math.exp(q.log_z - wmc.log_z)) if q.log_z > -math.inf else 0.0
 
-    def probability(self, formula: Formula, weights: Mapping[str, float] | None = None) -> float:
-        """CON_w(φ | Δ) = WMC(φ ∧ Δ) / WMC(Δ) for a ground formula φ."""
+    def probability(self, formula: Formula | str, weights: Mapping[str, float] | None = None, *,
+                    strict: bool | None = None) -> float:
+        """CON_w(φ | Δ) = WMC(φ ∧ Δ) / WMC(Δ) for a ground formula φ or ground ProbLog text
+        (``"\\+ red(a), cube(b)"``).  ``strict`` (default: True for text, False for a Formula) makes
+        an atom whose predicate the program does not define an error naming it; otherwise such atoms
+        are false (closed world)."""
+        if isinstance(formula, str):
+            formula = self._text_formula(formula, "query")
+        elif strict:
+            self._check_known(formula, "query")
         comp, fnode = self._core.compile(formula)
         if comp is self._comp:
             delta, lw = self._delta, self._log_weights(weights)
@@ -231,6 +266,48 @@ class Theory:
             return 1.0
         jz = Wmc(joint, *lw).log_z
         return _clip(math.exp(jz - z)) if jz > -math.inf else 0.0
+
+    def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
+              weights: Mapping[str, float] | None = None) -> object:
+        """A ProbLog query: ``"cuboid(a)"``, ``"\\+ red(a), cube(b)"``, ``"s"`` give P(goal | Δ, evidence);
+        a goal with variables (``"cube(X)"``) gives a pandas DataFrame with one row per instance the
+        program derives (the instances ``problog`` reports).  ``evidence`` is ground ProbLog text or a
+        dict ``{"red(a)": True}``.  Unknown predicates are errors with a close-match hint."""
+        from itl.reasoning.query import query_theory
+
+        return query_theory(self, query, evidence, weights)
+
+    def _text_formula(self, text: str, what: str) -> Formula:
+        from itl.reasoning.query import check_goal, defined_predicates, parse_goal, to_formula
+
+        goal = parse_goal(text, what=what)
+        check_goal(goal, defined_predicates(self._core.program), what)
+        if not goal.ground:
+            raise ValueError(f"{what} {text!r} must be ground (it has the variable {goal.variables[0]}); "
+                             "use query() for answers with variables")
+        return to_formula(goal.term, text)
+
+    def _unknown(self, formula: Formula) -> list[tuple[str, int]]:
+        from itl.reasoning.query import defined_predicates
+
+        known = defined_predicates(self._core.program)
+        return [(a.pred, len(a.args)) for a in formula.atoms() if (a.pred, len(a.args)) not in known]
+
+    def _check_known(self, formula: Formula, what: str) -> None:
+        from itl.reasoning.query import defined_predicates, unknown_predicate
+
+        missing = self._unknown(formula)
+        if missing:
+            raise unknown_predicate(*missing[0], defined_predicates(self._core.program), f"{what} {formula}")
+
+    def _raise_unknown(self, formula: Formula) -> None:
+        """An inconsistency caused by closed-world atoms of undefined predicates is a name error."""
+        if self._unknown(formula):
+            self._check_known(formula, "formula")
+
+    def evidence_probability(self, weights: Mapping[str, float] | None = None) -> float:
+        """P(evidence ∧ Δ) = WMC(Δ) under the (normalised) ProbLog weights."""
+        return math.exp(self._root_wmc(self._log_weights(weights)).log_z)
 
     def mpe(self, weights: Mapping[str, float] | None = None) -> tuple[dict[str, bool], float]:
         """Most probable complete assignment of the probabilistic atoms given Δ and evidence.
