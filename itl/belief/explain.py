@@ -35,6 +35,10 @@ class Explanation:
     messages: list[tuple[int, str, str, float]] = field(default_factory=list)  # (i, source, effect, CON alone)
     rules: list[tuple[str, str, str]] = field(default_factory=list)  # (block, role, clause)
     disagreement: str | None = None
+    map_world: dict[str, bool] | None = None  # set when MAP and the thresholded marginal disagree
+    map_probability: float | None = None  # P(MAP assignment | b)
+    flipped_world: dict[str, bool] | None = None  # the best assignment with the atom flipped
+    flipped_probability: float | None = None
 
     @property
     def con(self) -> float:
@@ -149,6 +153,7 @@ def explain(b: Any, atom: str, kind: str = "grounded") -> Explanation:
     # MAP vs thresholded marginal
     con = cg[key] if kind == "grounded" else cb[key]
     disagreement = None
+    p_map = p_alt = alt = None
     if key in mp and map_value != (con > 0.5):
         p_map = b.theory.probability(_world(mp), weights=weights)
         try:
@@ -162,13 +167,15 @@ def explain(b: Any, atom: str, kind: str = "grounded") -> Explanation:
 
                 alt_text += f" — a tie, and {TIE_RULE}"
         except InconsistentEvidence:
+            alt = p_alt = None
             alt_text = f"no assignment with {key} {'true' if not map_value else 'false'} is possible"
         disagreement = (f"MAP and the marginal disagree: CON = {con:.4f} but MAP has {key} "
                         f"{'true' if map_value else 'false'}.  The most probable joint assignment (true atoms) is "
                         f"{_true(mp)} (P = {p_map:.4g}); {alt_text}.  The marginal sums all assignments; MAP "
                         "is the single most probable one.")
     return Explanation(key, kind, s.base_weights.get(key), s.grounded_weights.get(key), cb[key], cg[key],
-                       bool(map_value), messages, _rules_about(b, a.pred), disagreement)
+                       bool(map_value), messages, _rules_about(b, a.pred), disagreement,
+                       dict(mp) if disagreement else None, p_map, alt, p_alt)
 
 
 __all__ = ["Explanation", "explain"]

@@ -1,0 +1,298 @@
+"""ProbLog-native surface of beliefs and theories: queries/evidence in ProbLog text (checked against the
+`problog` command on the same text), rule blocks, errors on their reproducers, the to_problog round trip,
+explanations, --mpe, frames and HTML."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from itl.belief import Belief
+from itl.cli import main
+from itl.errors import InconsistentEvidence, ItlError, ParseError
+from itl.experiments import worked_example as we
+from itl.logic.formula import Atom, Const, Not, Or, conj
+from itl.logic.lf_parser import parse_formula
+from itl.reasoning import Theory
+from itl.reasoning.query import UnknownName
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _problog_exe() -> str:
+    local = Path(sys.executable).parent / "problog"
+    return str(local) if local.exists() else (shutil.which("problog") or "problog")
+
+
+def problog(text: str, tmp_path: Path, *args: str) -> str:
+    path = tmp_path / "prog.pl"
+    path.write_text(text)
+    out = subprocess.run([_problog_exe(), *args, str(path)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def problog_marginals(text: str, tmp_path: Path) -> dict[str, float]:
+    """``problog --format prolog FILE``: the command's results at full precision."""
+    res = {}
+    for line in problog(text, tmp_path, "--format", "prolog").splitlines():
+        m = re.match(r"^problog_result\((.*), ([^,]+)\)\.$", line)
+        assert m, line
+        res[m.group(1)] = float(m.group(2))
+    return res
+
+
+PROGRAM = """\
+0.3::red(a). 0.6::red(b). 0.7::cube(a). 0.2::cube(b). 0.4::small(a).
+s :- red(X), cube(X).
+cuboid(X) :- cube(X).
+q(X) :- red(X), \\+ cube(X).
+"""
+
+
+@pytest.fixture()
+def b23() -> Belief:
+    return we.build_belief("b23")
+
+
+# ---- queries against the problog command --------------------------------------------------------
+
+@pytest.mark.parametrize("evidence", [None, "red(a)", "\\+ cube(b), small(a)"])
+def test_theory_query_equals_problog(tmp_path, evidence) -> None:
+    th = Theory.from_problog(PROGRAM)
+    ev_lines = ""
+    if evidence == "red(a)":
+        ev_lines = "evidence(red(a), true).\n"
+    elif evidence:
+        ev_lines = "evidence(cube(b), false).\nevidence(small(a), true).\n"
+    ref = problog_marginals(PROGRAM + ev_lines + "query(s). query(cuboid(X)). query(q(X)). "
+                            "both :- \\+ red(a), cube(b). query(both).\n", tmp_path)
+    assert th.query("s", evidence=evidence) == pytest.approx(ref["s"], abs=1e-9)  # an atom without arguments
+    assert th.query("\\+ red(a), cube(b)", evidence=evidence) == pytest.approx(ref["both"], abs=1e-9)
+    for pred in ("cuboid", "q"):
+        table = th.query(f"{pred}(X)", evidence=evidence)
+        got = dict(zip(table["query"], table["probability"], strict=True))
+        want = {k: v for k, v in ref.items() if k.startswith(pred + "(")}
+        # ProbLog drops instances that its evidence propagation makes impossible; we keep them, at 0
+        assert set(want) <= set(got) and list(table.columns) == ["X", "query", "probability"]
+        assert all(got[k] == 0.0 for k in set(got) - set(want))
+        if evidence is None:
+            assert set(got) == set(want)
+        for k, v in want.items():
+            assert got[k] == pytest.approx(v, abs=1e-9)
+    as_dict = {"red(a)": True} if evidence == "red(a)" else None
+    if as_dict:
+        assert th.query("s", evidence=as_dict) == pytest.approx(ref["s"], abs=1e-9)
+
+
+def test_belief_query_equals_problog(b23, tmp_path) -> None:
+    b23.add_rules("s :- red(X), cube(X).\nsupported(X) :- on(_, X).\non(o4, o1).\n", name="extra")
+    text = b23.to_problog()
+    ref = problog_marginals(text + "evidence(blue(o1), true).\nhas_red_cube(X) :- red(X), cube(X).\n"
+                            "query(has_red_cube(X)).\n", tmp_path)
+    assert b23.query("s", evidence="blue(o1)") == pytest.approx(ref["s"], abs=1e-9)
+    table = b23.query("red(X), cube(X)", evidence={"blue(o1)": True})
+    got = dict(zip(table["X"], table["probability"], strict=True))
+    assert set(got) == set(b23.objects)
+    for o, p in got.items():  # ProbLog omits instances its evidence propagation rules out; they are 0 here
+        assert p == pytest.approx(ref.get(f"has_red_cube({o})", 0.0), abs=1e-9)
+    # ground text and LF formulas agree; con takes ProbLog text
+    assert b23.con("\\+ red(o1), cube(o2)") == pytest.approx(
+        b23.con(conj(Not(Atom("red", (Const("o1"),))), Atom("cube", (Const("o2"),)))), abs=1e-15)
+    assert b23.query("cube(o4)") == 1.0
+    # a unary derived predicate reports only the instances ProbLog derives
+    assert b23.query("supported(X)")["query"].tolist() == ["supported(o1)"]
+
+
+# ---- names and typos -------------------------------------------------------------------------------
+
+def test_typos_are_errors_with_hints(b23) -> None:
+    with pytest.raises(UnknownName, match=r"unknown predicate 'cubiod/1' \(did you mean 'cube'\?\)"):
+        b23.con(parse_formula("cubiod(o1)"))
+    with pytest.raises(UnknownName, match="cubiod"):
+        b23.query("cube(X), cubiod(X)")
+    with pytest.raises(UnknownName, match="evidence 'rde\\(o1\\)'.*'red'"):
+        b23.query("cube(o1)", evidence="rde(o1)")
+    th = Theory.from_problog("0.3::red(a). 0.5::cube(a). rc(X) :- red(X), cube(X).\n")
+    assert th.probability("rc(a)") == pytest.approx(0.15, abs=1e-12)
+    with pytest.raises(UnknownName, match=r"'rde\(a\)' \(did you mean 'red\(a\)'"):
+        th.with_weights({"rde(a)": 0.2})
+    with pytest.raises(UnknownName, match="unknown predicate 'purple/1'"):
+        th.conjoin(parse_formula("purple(a)"))
+    with pytest.raises(UnknownName, match="'red' is defined with 1 argument"):
+        th.query("red(a, b)")
+    with pytest.raises(ParseError, match="column"):
+        th.query("red(a")
+
+
+# ---- rule blocks ---------------------------------------------------------------------------------------
+
+def test_rules_by_path_string_and_named_blocks(b23, tmp_path, monkeypatch) -> None:
+    rules = tmp_path / "my_rules.pl"
+    rules.write_text("cuboid(X) :- cube(X).\n")
+    monkeypatch.chdir(tmp_path)
+    b23.add_rules("my_rules.pl")
+    assert [r.name for r in b23.rules()] == ["my_rules.pl"]
+    assert b23.con("cuboid(o1)") == pytest.approx(b23.con("cube(o1)"), abs=1e-15)
+    with pytest.raises(ItlError, match="'missing.pl' not found"):
+        b23.add_rules("missing.pl")
+    # a re-run cell: the same named block replaces itself; P(big(o2)) stays 0.8 (not 0.96)
+    for _ in range(2):
+        b23.add_rules("0.8::big(X) :- cube(X).", name="big")
+        assert b23.marginals()["big(o2)"] == pytest.approx(0.8, abs=1e-12)
+    b23.add_rules("0.5::big(X) :- cube(X).", name="big")
+    assert b23.marginals()["big(o2)"] == pytest.approx(0.5, abs=1e-12)
+    # unnamed: the exact same text is not added twice
+    b23.add_rules("tall(X) :- cube(X).")
+    b23.add_rules("tall(X) :- cube(X).")
+    assert [r.name for r in b23.rules()] == ["my_rules.pl", "big", "rules_1"]
+    b23.remove_rules("big")
+    assert "big(o2)" not in b23.marginals() and [r.name for r in b23.rules()] == ["my_rules.pl", "rules_1"]
+    with pytest.raises(UnknownName, match="no rule block named 'bgi'"):
+        b23.remove_rules("bgi")
+
+
+def test_derived_atoms_reported(b23) -> None:
+    b23.add_rules("s :- red(X), cube(X).\nsupported(X) :- on(_, X).\non(o4, o1).\n"
+                  "clash :- object(X), red(X), blue(X).\nevidence(clash, false).\n")
+    m = b23.marginals()
+    assert m["s"] == 1.0  # no arguments; red(o2) ∧ cube(o2) is known
+    assert [k for k in m if k.startswith("supported")] == ["supported(o1)"]
+    assert "clash" not in m  # an evidence atom: its value is fixed by the evidence
+
+
+def test_rule_errors_point_into_the_users_text(b23) -> None:
+    before = b23.marginals()
+    with pytest.raises(ParseError) as exc:
+        b23.add_rules("cuboid(X) :- cube(X),", name="shapes")
+    assert str(exc.value) == "rules 'shapes' line 1, column 22: Incomplete statement"
+    with pytest.raises(ItlError) as exc:
+        b23.add_rules("cuboid(X) :- cube(X).\nquery(cuboidd(o1)).\n", name="shapes")
+    assert str(exc.value) == "rules 'shapes' line 2, column 7: No clauses found for 'cuboidd/1'"
+    # the rule, not the teacher's message, is the culprit
+    with pytest.raises(InconsistentEvidence) as exc:
+        b23.add_rules("evidence(red(o4), true).", name="wrong")
+    assert exc.value.culprit == "rules 'wrong'" and str(exc.value).startswith("rules 'wrong' contradicts the message")
+    assert b23.marginals() == before and b23.rules() == ()
+
+
+# ---- the program -----------------------------------------------------------------------------------------
+
+def test_program_display_and_resolved(b23) -> None:
+    shown = b23.program()
+    first = shown.splitlines()[1]
+    assert first.startswith("% display only:") and "nn(grounder, [o3]) :: red(o3)." in shown
+    resolved = b23.program(resolved=True)
+    assert "nn(" not in resolved
+    assert [ln for ln in resolved.splitlines() if ln.startswith("query(")] == [f"query({a})." for a in b23.marginals()]
+
+
+def _random_belief(data) -> Belief:
+    n = data.draw(st.integers(2, 3), label="objects")
+    objects = [f"o{i + 1}" for i in range(n)]
+    x = np.array(data.draw(st.lists(st.lists(st.floats(0.05, 1.0), min_size=2, max_size=2), min_size=n, max_size=n)))
+    b = Belief(objects, x, tau=0.7, vocabulary=["red", "cube"])
+    atoms = [Atom(p, (Const(o),)) for o in objects for p in ("red", "cube")]
+    for _ in range(data.draw(st.integers(0, 2), label="messages")):
+        lits = data.draw(st.lists(st.tuples(st.sampled_from(atoms), st.booleans()), min_size=1, max_size=3))
+        f = Or(tuple(a if v else Not(a) for a, v in lits))
+        try:
+            b.update(f, source=str(f))
+        except InconsistentEvidence:
+            pass
+    if data.draw(st.booleans(), label="rules"):
+        b.add_rules("s :- red(X), cube(X).\n0.7::big(X) :- cube(X).\n", name="r")
+    return b
+
+
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_to_problog_round_trip(tmp_path, data, capsys) -> None:
+    b = _random_belief(data)
+    path = tmp_path / "belief.pl"
+    text = b.to_problog(path)
+    assert path.read_text() == text
+    want = b.marginals()
+    got = problog_marginals(text, tmp_path)
+    assert set(got) == set(want)
+    for k, v in want.items():
+        assert got[k] == pytest.approx(v, abs=1e-9), k
+    capsys.readouterr()
+    assert main(["infer", str(path), "--format", "json"]) == 0
+    import json
+
+    ours = json.loads(capsys.readouterr().out)
+    assert set(ours) == set(want) and all(abs(ours[k] - want[k]) <= 1e-9 for k in want)
+
+
+# ---- inspection ------------------------------------------------------------------------------------------
+
+def test_mpe_joint_and_conditional_like_problog(tmp_path, capsys) -> None:
+    # every atom relevant (queried), so `problog mpe` maximises over the same atoms as we do
+    text = PROGRAM + "evidence(red(a), true).\nquery(red(_)). query(cube(_)). query(small(_)).\n"
+    ref = problog(text, tmp_path, "mpe")
+    joint_ref = float(ref.strip().splitlines()[-1].split(":")[1])
+    prog = tmp_path / "mpe.pl"
+    prog.write_text(text)
+    assert main(["infer", str(prog), "--mpe", "--format", "json"]) == 0
+    import json
+
+    res = json.loads(capsys.readouterr().out)
+    assert list(res["assignment"]) == sorted(res["assignment"])
+    assert res["probability"] == pytest.approx(joint_ref, abs=1e-12)
+    # conditional = joint / P(evidence), P(red(a)) = 0.3
+    assert res["conditional"] == pytest.approx(res["probability"] / 0.3, abs=1e-12)
+
+
+def test_explain(b23) -> None:
+    e = b23.explain("cube(o4)")
+    effects = {i: eff for i, _, eff, _ in e.messages}
+    assert effects[2] == "forces true" and effects[1] == "constrains"
+    assert e.base_weight == 0.5 and e.grounded_weight == b23.grounded_weights["cube(o4)"]
+    assert e.con_grounded == 1.0 and e.map_value is True and e.disagreement is None
+    assert "Δ2 'the one blue cube -> {o4}': forces true" in str(e)
+    # where MAP and the thresholded marginal differ, the two competing joint assignments are given
+    m, mp = b23.marginals(), b23.map_assignment()
+    differ = [a for a in b23.atoms() if mp[a] != (m[a] > 0.5)]
+    assert differ  # blue(o1) in b23 under w_g: CON < 0.5 but true in MAP
+    e = b23.explain(differ[0])
+    assert e.disagreement and e.map_world == mp
+    assert e.map_probability == pytest.approx(b23.con(conj(*(Atom(k[:k.index("(")], (Const(k[k.index("(") + 1:-1]),))
+                                                           if v else Not(Atom(k[:k.index("(")], (Const(k[k.index("(") + 1:-1]),)))
+                                                           for k, v in mp.items()))), abs=1e-12)
+    assert e.flipped_world[differ[0]] != mp[differ[0]] and e.flipped_probability <= e.map_probability
+    b23.add_rules("cuboid(X) :- cube(X).", name="shapes")
+    assert ("shapes", "defines", "cuboid(X) :- cube(X)") in b23.explain("cuboid(o1)").rules
+    with pytest.raises(UnknownName, match="did you mean"):
+        b23.explain("cubee(o1)")
+
+
+def test_theory_inspection_and_frames(b23) -> None:
+    th = b23.theory
+    assert th.size > 0 and th.node_count > 0
+    dot = b23.to_dot()
+    assert dot.startswith("digraph sdd {") and "cube(o1)" in dot and dot.count("shape=circle") == th.node_count
+    assert "<table>" in th._repr_html_() and "circuit size" in th._repr_html_()
+    html = b23._repr_html_()
+    assert all(o in html for o in b23.objects) and all(p in html for p in b23.vocabulary)
+    frame = b23.to_frame()
+    assert set(frame["atom"]) == set(b23.marginals())
+    row = frame.set_index("atom").loc["red(o1)"]
+    assert row.con_base == pytest.approx(0.4, abs=1e-12) and row.base_weight == 0.5
+    assert row.grounded_weight == b23.grounded_weights["red(o1)"] and frame["map"].dtype == bool
+    mem = b23.to_frame("memory")
+    assert list(mem.columns) == ["scene", "object", "x_1", "x_2", "y_red", "y_cube", "y_blue"] and len(mem) == 4
+    protos = b23.to_frame("prototypes").set_index("symbol")
+    zp, zn = b23.prototypes.of("cube")
+    assert (protos.loc["cube", "z_pos_1"], protos.loc["cube", "z_neg_2"]) == (zp[0], zn[1])
+    assert math.isclose(we.table_4_1_frame().query("belief == 'b23' and atom == 'cube(o1)'")["con"].item(), 0.2,
+                        abs_tol=1e-12)
