@@ -1,7 +1,8 @@
 """Writes the notebooks 01_exploring_inferences, 02_writing_rules, 03_reference_resolution (python notebooks/make_notebooks.py).
 
 The notebooks are generated so that their code stays reviewable as plain Python; every cell that
-shows a number also asserts it, and tests/test_notebooks.py executes both.
+shows a number also asserts it, and tests/test_notebooks.py executes them (figures must come out as
+images: the notebooks use the inline backend, which works headless).
 """
 
 from __future__ import annotations
@@ -25,26 +26,31 @@ NB1 = [
     md("""
 # Exploring inferences: the thesis's worked example, step by step
 
-Four objects, 2-D embeddings, τ = 0.7 nats, all base weights 0.5 (thesis §4.3.2, DESIGN §7).
-We follow one message through the whole pipeline:
+Four objects, 2-D embeddings, τ = 0.7 nats, all base weights 0.5 (thesis §4.3.2; `itl reproduce
+table-4.1|table-4.2` prints the same tables, see the README).  We follow one message through the whole pipeline:
 English → LF → analysed formula → ProbLog program → CON and MAP → support → prototypes → grounded weights.
 """),
     code("""
+%matplotlib inline
 from fractions import Fraction
+
+import matplotlib.pyplot as plt
 import numpy as np
-from itl.experiments import worked_example as we
-from itl.language.parser import parse_refexpr
+import pandas as pd
+from IPython.display import display
+
 from itl.analysis.reference import xi_base, xi_sem
 from itl.belief import Belief
+from itl.experiments import worked_example as we
+from itl.language.parser import parse_refexpr
 
-print(we.OBJECTS)
-print(we.EMBEDDINGS)
+pd.DataFrame(we.EMBEDDINGS, index=list(we.OBJECTS), columns=["x_1", "x_2"])
 """),
     md("## 1. English → logical form"),
     code("""
 ref = parse_refexpr("the one red cube")
-print(ref)
 assert str(ref) == "<_the_1_q x. red(x) ∧ cube(x)>"
+ref
 """),
     md("""
 ## 2. Formal semantic analysis
@@ -53,38 +59,52 @@ The teacher points at o2.  The base analysis only says o2 is a red cube; the ful
 *the one* entails about the rest of the scene: no other object is a red cube.
 """),
     code("""
-print("ξ_base:", xi_base(ref, ["o2"], we.OBJECTS))
 phi = xi_sem(ref, ["o2"], we.OBJECTS)
-print("ξ_sem: ", phi)
 assert "¬(red(o1) ∧ cube(o1))" in str(phi)
+pd.DataFrame({"analysis": ["ξ_base", "ξ_sem"], "formula": [str(xi_base(ref, ["o2"], we.OBJECTS)), str(phi)]})
 """),
-    md("## 3. The belief and its ProbLog program\n\nThe grounded atoms are neural facts of the prototype network `grounder`."),
+    md("## 3. The belief and its ProbLog program\n\nIn a notebook a belief shows itself as a grid: objects × symbols, "
+       "each cell CON under the grounded weights with the base weight w_b and grounded weight w_g below it."),
     code("""
 b = Belief(we.OBJECTS, we.EMBEDDINGS, tau=we.TAU)
 b.update(phi, source="the one red cube -> {o2}")
-print(b.program())
 assert "nn(grounder, [o1]) :: red(o1)." in b.program()
+b
 """),
-    md("Before compilation the neural facts are resolved to numbers (here the base weights w_b):"),
+    md("The program shows the grounded atoms as neural facts (display only, as its comment says); "
+       "`b.to_problog()` resolves them to the numbers the engine compiles:"),
     code("""
-print(b.program(resolved=True, kind="base").split("% Δ1")[0])
+print(b.program())
 """),
     md("## 4. CON and MAP under the base weights (Table 4.1, belief b2)"),
     code("""
-con = b.marginals("base")
 exact = we.exact_marginals(b, "base")
-for a in b.atoms():
-    print(f"{a:10s} CON = {exact[a]}   MAP = {int(b.map_assignment('base')[a])}")
+frame = b.to_frame()
+frame["con_base_exact"] = [str(exact[a]) for a in frame["atom"]]
 assert exact["red(o1)"] == Fraction(1, 3) and exact["red(o2)"] == 1
-assert abs(con["cube(o4)"] - 1 / 3) < 1e-12
+assert abs(frame.set_index("atom").loc["cube(o4)", "con_base"] - 1 / 3) < 1e-12
+frame
 """),
-    md("All three beliefs of the example side by side (what `itl reproduce table-4.1` prints):"),
+    md("All three beliefs of the example side by side (`itl reproduce table-4.1`), and a heatmap of CON "
+       "across b1, b2, b23 (blank: the learner is unaware of the symbol in that belief):"),
     code("""
 beliefs = we.build_beliefs()
-print(we.render_table_4_1(we.table_4_1(beliefs)))
-rows = {r["atom"]: r for r in we.table_4_1(beliefs)}
-assert abs(rows["red(o1)"]["con_b23"] - 0.4) < 1e-12 and abs(rows["cube(o1)"]["con_b23"] - 0.2) < 1e-12
-assert rows["sphere(o1)"]["con_b1"] is None
+t41 = we.table_4_1_frame()
+con = t41.pivot(index="atom", columns="belief", values="con").reindex(we.atoms())[list(we.BELIEFS)]
+assert abs(con.loc["red(o1)", "b23"] - 0.4) < 1e-12 and abs(con.loc["cube(o1)", "b23"] - 0.2) < 1e-12
+assert np.isnan(con.loc["sphere(o1)", "b1"])
+fig, ax = plt.subplots(figsize=(4, 6))
+im = ax.imshow(con.to_numpy(dtype=float), cmap="viridis", vmin=0, vmax=1, aspect="auto")
+ax.set_xticks(range(con.shape[1]), con.columns)
+ax.set_yticks(range(con.shape[0]), con.index)
+for i in range(con.shape[0]):
+    for j in range(con.shape[1]):
+        v = con.iat[i, j]
+        if not np.isnan(v):
+            ax.text(j, i, we.exact(v), ha="center", va="center", color="white" if v < 0.6 else "black")
+ax.set_title("CON_w_b(A | b)")
+fig.colorbar(im, ax=ax, shrink=0.6)
+plt.show()
 """),
     md("""
 ## 5. Support sets and prototypes
@@ -93,34 +113,42 @@ Labels y = CON_{w_b}: positive support S⁺ = {y > 0.5, H(y) ≤ τ}, negative S
 H(1/3) = 0.637 nats ≤ 0.7, so in b2 the three other objects are negative examples of `red`.
 """),
     code("""
-for s in we.support_table(b):
-    print(s["symbol"], "S+ =", s["pos"], "S- =", s["neg"], "z+ =", s["z_pos"].round(4), "z- =", s["z_neg"].round(4))
 zp, zn = b.prototypes.of("red")
 x = we.EMBEDDINGS
 assert np.allclose(zp, x[1]) and np.allclose(zn, (2 / 3) * (x[0] + x[2] + x[3]) / 3)
+display(b.to_frame("memory"))
+b.to_frame("prototypes")
 """),
     md("## 6. Grounded weights w_g(p(o)) = σ(cos(x, z⁺) − cos(x, z⁻)) and the grounded posteriors"),
     code("""
 def cos(a, c):
     return a @ c / np.linalg.norm(a) / np.linalg.norm(c)
 
+rows = []
 for i, o in enumerate(we.OBJECTS):
     w = 1 / (1 + np.exp(-(cos(x[i], zp) - cos(x[i], zn))))
-    print(o, "w_g(red) =", round(b.grounded_weights[f"red({o})"], 4), " CON_wg(red) =", round(b.marginals()[f"red({o})"], 4))
     assert abs(w - b.grounded_weights[f"red({o})"]) < 1e-12
+    rows.append({"object": o, "w_g(red) by hand": w, "w_g(red)": b.grounded_weights[f"red({o})"],
+                 "CON_w_g(red)": b.marginals()[f"red({o})"]})
 print("entropy of the belief:", round(b.entropy(), 4), "nats")
+pd.DataFrame(rows)
 """),
+    md("Table 4.2 (`itl reproduce table-4.2`) as a frame, z⁺/z⁻ one column per dimension:"),
     code("""
-print(we.render_table_4_2(we.table_4_2(beliefs), beliefs))
+we.table_4_2_frame()
 """),
-    md("## 7. The embeddings and the prototypes of b23"),
+    md("## 7. Why is an atom what it is?\n\n`explain` lists the messages and rules that force or constrain an atom; "
+       "where MAP and the thresholded marginal disagree it shows the two competing joint assignments."),
     code("""
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 b23 = beliefs["b23"]
+e = b23.explain("blue(o1)")
+assert e.disagreement is not None and e.flipped_probability <= e.map_probability
+e
+"""),
+    md("## 8. The embeddings and the prototypes of b23"),
+    code("""
 fig, axes = plt.subplots(1, len(b23.vocabulary), figsize=(4 * len(b23.vocabulary), 4))
-for ax, p in zip(axes, b23.vocabulary):
+for ax, p in zip(axes, b23.vocabulary, strict=True):
     zp, zn = b23.prototypes.of(p)
     ax.scatter(x[:, 0], x[:, 1], c=[b23.labels()[f"{p}({o})"] for o in we.OBJECTS], cmap="coolwarm", vmin=0, vmax=1, s=80)
     for i, o in enumerate(we.OBJECTS):
@@ -128,103 +156,139 @@ for ax, p in zip(axes, b23.vocabulary):
     ax.scatter(*zp, marker="+", s=200, c="red", label="z+")
     ax.scatter(*zn, marker="x", s=120, c="blue", label="z-")
     ax.set_title(f"{p}: labels (colour), w_g (text)")
-    ax.set_xlim(0, 1.1); ax.set_ylim(0, 1.0); ax.legend()
+    ax.set_xlim(0, 1.1)
+    ax.set_ylim(0, 1.0)
+    ax.legend()
 fig.tight_layout()
 assert len(axes) == 3
+plt.show()
+"""),
+    md("## 9. The circuit\n\n`to_dot()` gives the compiled SDD of Δ as Graphviz text, literals named by their atoms; "
+       "with the `graphviz` package and binary installed it renders as a picture."),
+    code("""
+from itl.reasoning.dot import render_dot
+
+small = Belief(["o1", "o2"], we.EMBEDDINGS[:2], tau=we.TAU)
+small.update(xi_sem(parse_refexpr("the one red cube"), ["o2"], small.objects))
+print(f"circuit size {small.theory.size}, {small.theory.node_count} decision nodes")
+render_dot(small.to_dot())
 """),
 ]
 
 NB2 = [
     md("""
-# Writing rules
+# Writing rules, asking queries
 
-The belief is a ProbLog program.  Users can add rules — from a string or a `.pl` file — and every
-query (marginals, MAP, grounding labels) takes them into account.  We start from belief b23 of the
-worked example.
+The belief is a ProbLog program, and you can talk to it in ProbLog: ask queries and give evidence in
+ProbLog syntax, add rules — from a string or a `.pl` file — and export a program the `problog`
+command runs.  We start from belief b23 of the worked example (notebook 01; `itl reproduce table-4.1` in the README).
 """),
     code("""
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+import kb
 from itl.experiments import worked_example as we
-from itl.reasoning import Theory
+
 
 def fresh():
     return we.build_belief("b23")
 
+
+b = fresh()
+b
+"""),
+    md("## 1. Queries and evidence in ProbLog syntax\n\n"
+       "A ground goal gives a probability; `,` is and, `;` or, `\\+` not.  A goal with variables gives a table "
+       "of the instances ProbLog derives.  Evidence (text or a dict) conditions this query only."),
+    code("""
+p = b.query("\\\\+ red(o1), cube(o2)")
+assert abs(p - b.con("\\\\+ red(o1), cube(o2)")) < 1e-15
+print("P(¬red(o1) ∧ cube(o2)) =", round(p, 4))
+print("P(cube(o1) | blue(o1)) =", round(b.query("cube(o1)", evidence="blue(o1)"), 4))
+assert b.query("cube(o1)", evidence={"blue(o1)": True}) == b.query("cube(o1)", evidence="blue(o1)")
+b.query("cube(X)")
+"""),
+    md("## 2. A derived predicate, an atom without arguments, and a probabilistic rule\n\n"
+       "Blocks are named, so re-running this cell replaces the block instead of adding it twice."),
+    code("""
+b.add_rules(\"\"\"
+cuboid(X) :- cube(X).
+red_cube_present :- red(X), cube(X).
+0.8::big(X) :- cube(X).
+\"\"\", name="shapes")
+b.add_rules("cuboid(X) :- cube(X).\\nred_cube_present :- red(X), cube(X).\\n0.8::big(X) :- cube(X).\\n", name="shapes")
+m = b.marginals()
+for o in we.OBJECTS:
+    assert abs(m[f"cuboid({o})"] - m[f"cube({o})"]) < 1e-12
+    assert abs(m[f"big({o})"] - 0.8 * m[f"cube({o})"]) < 1e-12  # one 0.8 rule, not two
+assert m["red_cube_present"] == 1.0
+assert b.map_model().unary["cuboid"] == frozenset({"o2", "o4"})
+pd.Series({k: v for k, v in m.items() if k.startswith(("cuboid", "big", "red_cube"))}, name="CON_w_g")
+"""),
+    md("## 3. Rules from a `.pl` file\n\n`kb/example_rules.pl` ships with the package: a derived predicate, a "
+       "probabilistic rule, an atom without arguments and a hard constraint (no object is both red and blue)."),
+    code("""
+print(kb.path("example_rules.pl").read_text())
+"""),
+    code("""
 b = fresh()
 before = b.marginals()
-print({a: round(p, 3) for a, p in before.items()})
-"""),
-    md("## 1. A derived predicate: `cuboid(X) :- cube(X).`"),
-    code("""
-b.add_rules("cuboid(X) :- cube(X).")
+b.add_rules(str(kb.path("example_rules.pl")))
 m = b.marginals()
-for o in we.OBJECTS:
-    print(o, "cube", round(m[f"cube({o})"], 4), "cuboid", round(m[f"cuboid({o})"], 4))
-    assert abs(m[f"cuboid({o})"] - m[f"cube({o})"]) < 1e-12
-print(b.map_model().unary["cuboid"])
-assert b.map_model().unary["cuboid"] == frozenset({"o2", "o4"})
-"""),
-    md("The rule appears in the program the engine compiles:"),
-    code("""
-print(b.program())
-assert "cuboid(X) :- cube(X)." in b.program()
-"""),
-    md("""
-## 2. Colours are exclusive — as one annotated disjunction
-
-An object has at most one colour.  Because `red` and `blue` are the network's neural facts, the
-user states the exclusivity as a constraint on them.  Independent facts conditioned on "not both"
-are exactly one annotated disjunction per object, `p_r'::red(o); p_b'::blue(o).`, with
-p_r' = p_r(1−p_b)/Z, p_b' = p_b(1−p_r)/Z, Z = 1 − p_r p_b — we check that equivalence below.
-"""),
-    code("""
-b = fresh()
-b.add_rules(\"\"\"
-colour_clash :- object(X), red(X), blue(X).
-evidence(colour_clash, false).
-\"\"\")
-w = b.grounded_weights  # the rule relabels the memory, so the network's weights change too
-m = b.marginals()
-print({a: round(p, 4) for a, p in m.items()})
 assert m["red(o1)"] < before["red(o1)"]
-
-# the same belief written with annotated disjunctions for the colours
-lines = []
-for o in we.OBJECTS:
-    r, bl = w[f"red({o})"], w[f"blue({o})"]
-    z = 1 - r * bl
-    lines.append(f"{r * (1 - bl) / z!r}::red({o}); {bl * (1 - r) / z!r}::blue({o}).")
-    lines.append(f"{w[f'cube({o})']!r}::cube({o}).")
-    lines.append(f"object({o}).")
-ad_text = "\\n".join(lines) + "\\n" + b.program(resolved=True).split("% Δ1")[1].split("\\n", 1)[1]
-print("\\n".join(lines[:3]))
-m_ad = Theory.from_problog(ad_text).marginals()
-for a in b.atoms():
-    assert abs(m_ad[a] - m[a]) < 1e-12, a
+# the constraint relabels the memory; check it by enumeration over o1's (red, blue, cube) worlds
+w = b.grounded_weights
+r, bl, c = w["red(o1)"], w["blue(o1)"], w["cube(o1)"]
+worlds = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1) if not (x and y) and not (z and (x or y))]
+mass = lambda t: (r if t[0] else 1 - r) * (bl if t[1] else 1 - bl) * (c if t[2] else 1 - c)  # noqa: E731
+assert abs(m["red(o1)"] - sum(mass(t) for t in worlds if t[0]) / sum(map(mass, worlds))) < 1e-12
+print([r.name for r in b.rules()])
+b
 """),
-    md("## 3. A rule of your own: a stack needs a cube underneath\n\n"
-       "Say the user knows that whatever is `on` something else is a cube (in this scene o4 sits on o1)."),
+    md("## 4. A self-contained program: `to_problog`\n\n"
+       "Resolved weights, the rules, Δ as evidence and a `query/1` per atom.  The `problog` command on that "
+       "file prints the belief's marginals."),
+    code("""
+out = Path(tempfile.mkdtemp()) / "b23.pl"
+text = b.to_problog(out)
+print("\\n".join(text.splitlines()[:12]), "\\n...")
+problog = Path(sys.executable).with_name("problog")  # the command the problog package installs
+problog = str(problog) if problog.exists() else shutil.which("problog")
+res = subprocess.run([problog, "--format", "prolog", str(out)], capture_output=True, text=True, check=True).stdout
+theirs = {}
+for line in res.splitlines():
+    atom, _, p = line.removeprefix("problog_result(").removesuffix(").").rpartition(", ")
+    theirs[atom] = float(p)
+ours = b.marginals()
+assert set(theirs) == set(ours) and all(abs(theirs[a] - ours[a]) < 1e-9 for a in ours)
+pd.DataFrame({"itl": ours, "problog": theirs})
+"""),
+    md("## 5. Errors point at your own text\n\n"
+       "A rule that contradicts what the teacher said is named as the culprit (the belief stays as it was); "
+       "syntax errors and typos name the line in your block, or the closest known name."),
     code("""
 b = fresh()
-b.add_rules(\"\"\"
-on(o4, o1).
-cube_required(X) :- on(X, _).
-violated :- cube_required(X), \\\\+ cube(X).
-evidence(violated, false).
-supported(X) :- on(_, X).
-\"\"\")
-m = b.marginals()
-print({a: round(p, 4) for a, p in m.items() if a.startswith(("cube", "supported"))})
-assert m["cube(o4)"] == 1.0 and m["supported(o1)"] == 1.0
+for attempt in (lambda: b.add_rules("evidence(red(o4), true).", name="o4 is red"),
+                lambda: b.add_rules("cuboid(X) :- cube(X),", name="typo"),
+                lambda: b.query("cubiod(o1)")):
+    try:
+        attempt()
+    except Exception as exc:
+        print(f"{type(exc).__name__}: {exc}")
+assert b.rules() == ()
 """),
-    md("## 4. How grounding changes: the labels of the support memory come from CON under base weights, so rules change them too"),
+    md("## 6. Why? `explain`"),
     code("""
-b = fresh()
-print("labels before:", {a: round(y, 3) for a, y in b.labels().items() if a.startswith("red")})
-b.add_rules("colour_clash :- object(X), red(X), blue(X).\\nevidence(colour_clash, false).")
-print("labels after: ", {a: round(y, 3) for a, y in b.labels().items() if a.startswith("red")})
-# o1 under base weights: worlds over (red, blue, cube) with cube -> no colour, and not both colours: 4
-assert abs(b.labels()["red(o1)"] - 1 / 4) < 1e-12
-print("MAP:", sorted(a for a, v in b.map_assignment().items() if v))
+b.add_rules("cuboid(X) :- cube(X).", name="shapes")
+print(b.explain("cube(o4)"))
+print()
+print(b.explain("cuboid(o1)"))
 """),
 ]
 
