@@ -296,3 +296,12 @@ def test_theory_inspection_and_frames(b23) -> None:
     assert (protos.loc["cube", "z_pos_1"], protos.loc["cube", "z_neg_2"]) == (zp[0], zn[1])
     assert math.isclose(we.table_4_1_frame().query("belief == 'b23' and atom == 'cube(o1)'")["con"].item(), 0.2,
                         abs_tol=1e-12)
+
+
+def test_named_blocks_survive_save_and_load(b23, tmp_path) -> None:
+    b23.add_rules("0.8::big(X) :- cube(X).", name="big")
+    b23.save(tmp_path / "m.json")
+    back = Belief.load(tmp_path / "m.json")
+    assert [r.name for r in back.rules()] == ["big"]
+    back.add_rules("0.8::big(X) :- cube(X).", name="big")  # still replaces, not duplicates
+    assert back.marginals() == pytest.approx(b23.marginals(), abs=1e-12)
