@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief.state import Belief
+from itl.grounding.fallback import SupportFallback
 from itl.language.messages import Correct, Message, PointAnswer
 from itl.logic.formula import OBJECT, RefExpr
 from itl.logic.model import Model
@@ -44,18 +45,21 @@ class ReferenceAgent:
     priors: Mapping[str, float] = field(default_factory=dict)
     belief: Belief | None = None
     updates: int = 0
+    fallback: SupportFallback = field(default_factory=SupportFallback)
 
     @classmethod
-    def make(cls, name: str, tau: float = 0.65, priors: Mapping[str, float] | None = None) -> ReferenceAgent:
+    def make(cls, name: str, tau: float = 0.65, priors: Mapping[str, float] | None = None,
+             fallback: SupportFallback | None = None) -> ReferenceAgent:
         if name not in AGENT_KINDS:
             raise ValueError(f"unknown agent {name!r}; expected one of {', '.join(AGENT_KINDS)}")
-        return cls(name, AGENT_KINDS[name], tau, dict(priors or {}))
+        return cls(name, AGENT_KINDS[name], tau, dict(priors or {}), fallback=fallback or SupportFallback())
 
     def start_scene(self, world: World) -> None:
         """A new environment: Δ resets, vocabulary and support memory persist."""
         if self.belief is None:
             self.belief = Belief(world.objects, world.embeddings, tau=self.tau, priors=dict(self.priors),
-                                 relations=world.relation_atoms())
+                                 relations=world.relation_atoms(), support_fallback=self.fallback.rule,
+                                 fallback_seed=self.fallback.seed)
         else:
             self.belief.new_scene(world.objects, world.embeddings, relations=world.relation_atoms())
 

@@ -3,13 +3,17 @@
 Format (``"format": "itl-belief", "version": 1``)::
 
     {"format": "itl-belief", "version": 1,
-     "config": {"tau": 0.65, "default_prior": 0.5, "priors": {"plain": 0.7}},
+     "config": {"tau": 0.65, "default_prior": 0.5, "priors": {"plain": 0.7},
+                "support_fallback": "random", "fallback_seed": 17},
      "vocabulary": ["red", "cube"],
      "memory": {"symbols": [...], "dim": 2, "scene": 0, "past": [entry...], "current": [entry...]},
      "scene": {"objects": [...], "relations": [...], "rules": [{"origin": ..., "text": ...}],
                "delta": [{"source": "...", "formula": <formula tree>}]}}      # optional
 
 an entry being ``{"scene": 0, "object": "o1", "x": [...], "y": [...]}`` (y in vocabulary order).
+``support_fallback``/``fallback_seed`` (the tie rule of an empty support set) were added later within
+version 1: a file without them was written when the rule was always ``first``, so it loads as ``first``
+(seed 0) — replaying its Δ then rebuilds exactly the prototypes it was saved with.
 Floats are written with ``repr`` (shortest round-trip text), so a load reproduces every bit.
 
 Writes go to a temporary file in the same directory, are flushed and fsync'ed, then ``os.replace``d
@@ -108,7 +112,8 @@ def belief_document(belief: Any, *, scene: bool = True) -> dict[str, Any]:
     doc: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
-        "config": {"tau": cfg.tau, "default_prior": cfg.default_prior, "priors": dict(cfg.priors)},
+        "config": {"tau": cfg.tau, "default_prior": cfg.default_prior, "priors": dict(cfg.priors),
+                   "support_fallback": cfg.support_fallback, "fallback_seed": cfg.fallback_seed},
         "vocabulary": list(belief.vocabulary),
         "memory": belief.memory.to_dict(),
     }
@@ -169,7 +174,9 @@ def load_belief(path: str | os.PathLike[str], objects: Sequence[str] | None = No
         c = doc["config"]
         if not isinstance(c, dict):
             raise ValueError("'config' must be an object")
-        cfg = BeliefConfig(tau=c["tau"], default_prior=c["default_prior"], priors=dict(c.get("priors", {})))
+        cfg = BeliefConfig(tau=c["tau"], default_prior=c["default_prior"], priors=dict(c.get("priors", {})),
+                           support_fallback=c.get("support_fallback", "first"),  # older files: always first
+                           fallback_seed=c.get("fallback_seed", 0))
         memory = SupportMemory.from_dict(doc["memory"])
         if list(memory.symbols) != list(doc["vocabulary"]):
             raise ValueError("'vocabulary' does not match the memory's symbols")

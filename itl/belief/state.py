@@ -27,6 +27,7 @@ import numpy as np
 from itl.belief.mpe import canonical_mpe
 from itl.belief.program import RuleSource, atom_key, base_program, render_delta, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
+from itl.grounding.fallback import SupportFallback
 from itl.grounding.prototypes import Prototypes, compute_prototypes
 from itl.grounding.support import SupportMemory, binary_entropy, check_embeddings
 from itl.grounding.weights import PrototypeGrounder
@@ -40,11 +41,15 @@ DEFAULT_TAU = 0.65  # DESIGN §6: experiments; the worked example uses 0.7
 
 @dataclass(frozen=True)
 class BeliefConfig:
-    """Hyper-parameters that persist with the memory: τ (nats) and the base weights (priors)."""
+    """Hyper-parameters that persist with the memory: τ (nats), the base weights (priors) and the tie
+    rule of an empty support set (``support_fallback`` ``first`` as DESIGN §6, or ``random`` drawn from
+    ``fallback_seed``, the thesis's reading, §9.1; see :mod:`itl.grounding.fallback`)."""
 
     tau: float = DEFAULT_TAU
     default_prior: float = 0.5
     priors: Mapping[str, float] = field(default_factory=dict)
+    support_fallback: str = "first"
+    fallback_seed: int = 0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
@@ -53,6 +58,11 @@ class BeliefConfig:
             if not (isinstance(w, int | float) and 0.0 <= w <= 1.0):
                 raise ItlError(f"prior of {name!r} must be a probability in [0, 1], got {w!r}")
         object.__setattr__(self, "priors", dict(self.priors))
+        SupportFallback(self.support_fallback, self.fallback_seed)  # validates the rule and its seed
+
+    @property
+    def fallback(self) -> SupportFallback:
+        return SupportFallback(self.support_fallback, self.fallback_seed)
 
     def prior(self, symbol: str) -> float:
         return float(self.priors.get(symbol, self.default_prior))
@@ -109,7 +119,8 @@ class Belief:
     Parameters: ``objects`` (ids) and ``embeddings`` (one row each) of the scene; ``vocabulary``
     symbols known from the start (usually none: the learner starts unaware); ``tau`` entropy threshold
     in nats; ``default_prior``/``priors`` base weights (per-symbol overrides may name symbols the
-    learner does not know yet); ``relations`` true observed relation atoms (``"left(o1,o2)"``,
+    learner does not know yet); ``support_fallback``/``fallback_seed`` the tie rule of an empty support
+    set (:class:`BeliefConfig`); ``relations`` true observed relation atoms (``"left(o1,o2)"``,
     closed world); ``rules`` ProbLog texts or paths (kb/ files, user rules); ``memory`` a support
     memory to continue from (its current scene is frozen and this scene starts).
     """
@@ -117,8 +128,10 @@ class Belief:
     def __init__(self, objects: Sequence[str], embeddings: Any, *, vocabulary: Iterable[str] = (),
                  tau: float = DEFAULT_TAU, default_prior: float = 0.5, priors: Mapping[str, float] | None = None,
                  relations: Iterable[str | Atom] = (), rules: Iterable[str | os.PathLike[str]] = (),
-                 memory: SupportMemory | None = None, config: BeliefConfig | None = None):
-        cfg = config or BeliefConfig(tau=tau, default_prior=default_prior, priors=dict(priors or {}))
+                 memory: SupportMemory | None = None, config: BeliefConfig | None = None,
+                 support_fallback: str = "first", fallback_seed: int = 0):
+        cfg = config or BeliefConfig(tau=tau, default_prior=default_prior, priors=dict(priors or {}),
+                                     support_fallback=support_fallback, fallback_seed=fallback_seed)
         rule_srcs = tuple(RuleSource.load(r) for r in ([rules] if isinstance(rules, str | os.PathLike) else rules))
         derived = frozenset(rule_heads(rule_srcs))
         scene = _new_scene(objects, relations)
@@ -543,7 +556,7 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None) -
     memory = s.memory.with_scene_labels(np.clip(y, 0.0, 1.0))
     # steps 3–4: prototypes from the whole memory, grounded weights for the scene
     if vocab:
-        protos = compute_prototypes(memory, s.config.tau)
+        protos = compute_prototypes(memory, s.config.tau, s.config.fallback, draw=len(s.delta))
         grounder = PrototypeGrounder.from_prototypes(protos)
         wg = grounder.predict(memory.scene_x)
         grounded = {atom_key(p, o): float(wg[i, j]) for i, o in enumerate(objects) for j, p in enumerate(vocab)}

@@ -48,6 +48,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--tau", type=float, default=0.65, help="entropy threshold of the support sets (nats)")
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
+    p.add_argument("--support-fallback", choices=["random", "first"], default="random",
+                   help="empty support set: a seeded random entry among the extreme ties (thesis, default) "
+                   "or the first in memory order")
+    p.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA",
+                   help="seeded Gaussian noise added to each embedding before normalisation (default 0)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     p.add_argument("--sweep", choices=["tasks-per-scene", "objects", "quantifier-prob"],
@@ -66,7 +71,10 @@ def run(args: argparse.Namespace) -> int:
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
-                              scenes=args.scenes, tau=args.tau, seed=args.seed, priors=dict(args.prior))
+                              scenes=args.scenes, tau=args.tau, seed=args.seed, priors=dict(args.prior),
+                              support_fallback=args.support_fallback, feature_noise=args.feature_noise)
+    print(f"reading: support-fallback={config.support_fallback}, feature-noise={config.feature_noise:g} "
+          "(Φ(t) hypothetical, a-referent member: the only ones implemented)")
     if args.sweep:
         if not {"sem", "base"} <= set(config.agents):
             raise ItlError("a sweep compares π_sem with π_base: --agents must include sem and base")

@@ -17,6 +17,7 @@ from itl.agents.reference import AGENT_KINDS, ReferenceAgent
 from itl.errors import ItlError
 from itl.experiments.metrics import cumulative_reward, running_mean, set_f1
 from itl.experiments.scenes import COLOURS, SHAPES, TEXTURES, WorldFactory, world_factory
+from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.language.messages import Correct, render
 from itl.tasks.reference import ReferenceTask, sample_task
 from itl.teacher import Teacher
@@ -42,10 +43,17 @@ class ResolutionConfig:
     tau: float = 0.65
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
+    support_fallback: str = "random"  # DESIGN §9.1 reading; "first" = memory order
+    feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (sim scenes only)
 
     def __post_init__(self) -> None:
         lo, hi = self.objects
         problems = []
+        if self.support_fallback not in FALLBACK_RULES:
+            problems.append(f"support fallback {self.support_fallback!r} is not one of {', '.join(FALLBACK_RULES)}")
+        if not (isinstance(self.feature_noise, int | float) and math.isfinite(self.feature_noise)
+                and self.feature_noise >= 0):
+            problems.append(f"feature noise {self.feature_noise!r} must be a non-negative number")
         if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1:
             problems.append("runs, tasks and tasks per scene must be positive")
         if not 1 <= lo <= hi:
@@ -69,6 +77,7 @@ class ResolutionConfig:
         d = dict(d)
         d["objects"] = tuple(d["objects"])
         d["agents"] = tuple(d["agents"])
+        d.setdefault("support_fallback", "first")  # folders written before the option: memory order
         return cls(**d)
 
 
@@ -82,7 +91,8 @@ class Stream:
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None) -> Stream:
     """Scenes and tasks of run ``run``, determined by (config.seed, run) alone."""
-    factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+    factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir,
+                                       feature_noise=config.feature_noise)
     rng = np.random.default_rng([config.seed, run])
     lo, hi = config.objects
     worlds: dict[int, World] = {}
@@ -111,7 +121,8 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
               on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
-    agent = ReferenceAgent.make(agent_name, tau=config.tau, priors=config.priors)
+    fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))  # same for every agent
+    agent = ReferenceAgent.make(agent_name, tau=config.tau, priors=config.priors, fallback=fallback)
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name}"]
     scene = None

@@ -50,11 +50,25 @@ def synthetic_world(scene_id: int, seed: int, n_objects: int, noise: float = 0.3
     return World(scene_id, model, np.vstack(rows), bboxes=boxes)
 
 
-def simulated_world_factory(featurizer: str = "default", **featurizer_args: object) -> WorldFactory:
-    """Worlds from the MuJoCo blocks scene, rendered top-down and featurized (imports mujoco lazily)."""
-    from itl.grounding.featurizers import get_featurizer
+def _noisy(world: World, seed: int, sigma: float) -> World:
+    from dataclasses import replace
+
+    from itl.grounding.featurizers import feature_noise
+
+    keys = [(0, seed, i) for i in range(len(world.objects))]  # as NoisyFeaturizer(seed=0) keys a patch
+    return replace(world, embeddings=feature_noise(world.embeddings, sigma, keys))
+
+
+def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0,
+                            **featurizer_args: object) -> WorldFactory:
+    """Worlds from the MuJoCo blocks scene, rendered top-down and featurized (imports mujoco lazily).
+
+    ``feature_noise`` σ > 0 adds seeded Gaussian noise to each embedding (keyed by the scene's seed and
+    the object's index, see :func:`itl.grounding.featurizers.feature_noise`)."""
+    from itl.grounding.featurizers import NoisyFeaturizer, get_featurizer
 
     feat = get_featurizer(featurizer, **featurizer_args)
+    noisy = NoisyFeaturizer(feat, feature_noise) if feature_noise else None
 
     env = None
 
@@ -74,16 +88,23 @@ def simulated_world_factory(featurizer: str = "default", **featurizer_args: obje
                 unary.setdefault(label, set()).add(r["id"])
         boxes = {r["id"]: tuple(r["bbox"]) for r in records}
         model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes))
-        x = np.asarray(feat(object_patches(obs["image"], records)), dtype=np.float64)
+        patches = object_patches(obs["image"], records)
+        x = noisy(patches, keys=[(seed, i) for i in range(len(patches))]) if noisy else feat(patches)
+        x = np.asarray(x, dtype=np.float64)
         return World(scene_id, model, x, image=obs["image"], bboxes=boxes)
 
     return make
 
 
-def world_factory(kind: str, featurizer: str = "default", featurizer_dir: str | None = None) -> WorldFactory:
-    """``featurizer_dir`` is the local checkpoint folder of a featurizer that needs weights (dinov2)."""
+def world_factory(kind: str, featurizer: str = "default", featurizer_dir: str | None = None,
+                  feature_noise: float = 0.0) -> WorldFactory:
+    """``featurizer_dir`` is the local checkpoint folder of a featurizer that needs weights (dinov2);
+    ``feature_noise`` σ degrades perception (seeded per scene and object) for either scene source."""
     if kind == "sim":
-        return simulated_world_factory(featurizer, **({"model_dir": featurizer_dir} if featurizer_dir else {}))
+        return simulated_world_factory(featurizer, feature_noise,
+                                       **({"model_dir": featurizer_dir} if featurizer_dir else {}))
     if kind == "synthetic":
-        return synthetic_world
+        if not feature_noise:
+            return synthetic_world
+        return lambda scene_id, seed, n: _noisy(synthetic_world(scene_id, seed, n), seed, feature_noise)
     raise ValueError(f"unknown scene source {kind!r}; expected 'sim' or 'synthetic'")

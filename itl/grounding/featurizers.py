@@ -8,10 +8,14 @@ Two implementations behind one interface (``dim`` and ``__call__(patches) -> (n,
   equally to the cosine similarity the prototype network uses.
 * ``"dinov2"`` — :class:`DinoV2Featurizer`, the CLS embedding of a DINOv2 model loaded from a local directory
   (``transformers``, no download; the thesis used ViT-S/14, d = 384).
+
+:class:`NoisyFeaturizer` wraps either to make perception harder on purpose (``--feature-noise σ``).
 """
 
 from __future__ import annotations
 
+import hashlib
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Protocol, runtime_checkable
@@ -190,6 +194,51 @@ class DinoV2Featurizer:
                 x = self._torch.from_numpy(np.stack([self._prep(p) for p in patches[i : i + self.batch_size]])).to(self.device)
                 out.append(self.model(pixel_values=x).pooler_output.float().cpu().numpy())
         return np.concatenate(out).astype(np.float32)
+
+
+NOISE_STREAM = 0x6E6F6973  # separates the noise draws from every other use of a scene's seed
+
+
+def feature_noise(x: np.ndarray, sigma: float, keys: Sequence[Sequence[int]]) -> np.ndarray:
+    """x' = unit(unit(x) + σ·ε), ε ~ N(0, I) drawn from ``keys[i]`` alone for row i.
+
+    The noise is added to the unit-norm embedding and the sum renormalised, so σ is a per-coordinate
+    standard deviation relative to a unit vector whatever the featurizer's scale; seeding each row from its
+    own key (e.g. (scene seed, object index)) makes it independent of batch order and process count.
+    σ = 0 returns the rows unit-normalised and otherwise unchanged."""
+    x = np.asarray(x, dtype=np.float64)
+    if not (math.isfinite(sigma) and sigma >= 0):
+        raise FeaturizerError(f"feature noise must be a non-negative number, got {sigma!r}")
+    if len(keys) != len(x):
+        raise FeaturizerError(f"{len(keys)} noise keys for {len(x)} embeddings")
+    norms = np.linalg.norm(x, axis=1, keepdims=True)
+    out = x / np.where(norms > 0, norms, 1.0)
+    if sigma == 0 or len(x) == 0:
+        return out
+    eps = np.stack([np.random.default_rng([NOISE_STREAM, *map(int, k)]).standard_normal(x.shape[1]) for k in keys])
+    out = out + sigma * eps
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+class NoisyFeaturizer:
+    """A featurizer whose output gets seeded Gaussian noise before (re)normalisation: a perception-difficulty
+    knob (the offline default separates concepts more easily than DINOv2 on the thesis's renders, README).
+
+    ``keys`` name each patch (e.g. ``(scene_seed, object_index)``); without them a patch is keyed by a hash
+    of its pixels, which is also order-independent.  ``seed`` shifts every draw."""
+
+    def __init__(self, base: Featurizer, sigma: float, seed: int = 0):
+        if not (isinstance(sigma, int | float) and math.isfinite(sigma) and sigma >= 0):
+            raise FeaturizerError(f"feature noise must be a non-negative number, got {sigma!r}")
+        self.base, self.sigma, self.seed = base, float(sigma), int(seed)
+        self.dim = base.dim
+
+    def __call__(self, patches: Sequence[np.ndarray], keys: Sequence[Sequence[int]] | None = None) -> np.ndarray:
+        x = self.base(patches)
+        if keys is None:
+            keys = [(int.from_bytes(hashlib.blake2b(np.ascontiguousarray(p).tobytes(), digest_size=8).digest(),
+                                    "little"),) for p in patches]
+        return feature_noise(x, self.sigma, [(self.seed, *k) for k in keys]).astype(np.float32)
 
 
 FEATURIZERS = ("default", "handcrafted", "dinov2")

@@ -2,8 +2,9 @@
 
 z⁺_p = mean over S⁺_p of y_p·x and z⁻_p = mean over S⁻_p of (1 − y_p)·x, where
 S⁺_p = {y_p > 0.5, H(y_p) ≤ τ} and S⁻_p = {y_p < 0.5, H(y_p) ≤ τ}.  An empty support set falls back
-to the single entry with the largest (+) / smallest (−) y_p, weighted the same way; ties go to the
-first entry in memory order (earlier scenes first, then object order).
+to the single entry with the largest (+) / smallest (−) y_p, weighted the same way; exact ties (up to
+``LABEL_EPS``) are broken by a :class:`~itl.grounding.fallback.SupportFallback`: the first entry in memory
+order (earlier scenes first, then object order; the default) or a seeded uniform draw.
 
 Sums over the frozen past of the memory are cached per τ, so recomputing prototypes after an update
 (or a hypothetical one) touches only the current scene's entries.
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from itl.grounding.fallback import SupportFallback
 from itl.grounding.support import LABEL_EPS, SupportMemory, support_masks
 
 
@@ -60,24 +62,33 @@ def _past_sums(memory: SupportMemory, tau: float) -> _PastSums:
     return cached
 
 
-def _fallback(memory: SupportMemory, j: int, positive: bool) -> tuple[int, np.ndarray]:
-    """Index and weighted vector of the most extreme entry for symbol column j (first on ties)."""
-    labels = np.concatenate([memory.past_y[:, j], memory.scene_y[:, j]])
+FIRST = SupportFallback()
+
+
+def fallback_ties(labels: np.ndarray, positive: bool) -> np.ndarray:
+    """Entry indices (memory order) whose label ties the largest (+) / smallest (−) one."""
     if positive:
-        best = labels.max()
-        i = int(np.flatnonzero(labels >= best - LABEL_EPS)[0])
-        w = labels[i]
-    else:
-        best = labels.min()
-        i = int(np.flatnonzero(labels <= best + LABEL_EPS)[0])
-        w = 1.0 - labels[i]
+        return np.flatnonzero(labels >= labels.max() - LABEL_EPS)
+    return np.flatnonzero(labels <= labels.min() + LABEL_EPS)
+
+
+def _fallback(memory: SupportMemory, j: int, positive: bool, rule: SupportFallback, draw: int
+              ) -> tuple[int, np.ndarray]:
+    """Index and weighted vector of the extreme entry for symbol column j chosen by ``rule``."""
+    labels = np.concatenate([memory.past_y[:, j], memory.scene_y[:, j]])
+    i = rule.choose(fallback_ties(labels, positive), memory.symbols[j], positive, memory.scene, draw)
+    w = labels[i] if positive else 1.0 - labels[i]
     n_past = memory.past_x.shape[0]
     x = memory.past_x[i] if i < n_past else memory.scene_x[i - n_past]
     return i, w * x
 
 
-def compute_prototypes(memory: SupportMemory, tau: float) -> Prototypes:
-    """All prototypes of ``memory`` under threshold ``tau`` (nats)."""
+def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallback = FIRST,
+                       draw: int = 0) -> Prototypes:
+    """All prototypes of ``memory`` under threshold ``tau`` (nats).
+
+    ``draw`` numbers the update within the current scene (the belief passes |Δ|); with a ``random``
+    fallback it selects the draw, so the same update point always makes the same choice."""
     v, d = len(memory.symbols), memory.dim
     if len(memory) == 0:
         raise ValueError("cannot compute prototypes from an empty support memory")
@@ -92,11 +103,11 @@ def compute_prototypes(memory: SupportMemory, tau: float) -> Prototypes:
         if pos_cnt[j]:
             positive[j] = pos_sum[j] / pos_cnt[j]
         else:
-            pfb[j], positive[j] = _fallback(memory, j, True)
+            pfb[j], positive[j] = _fallback(memory, j, True, fallback, draw)
         if neg_cnt[j]:
             negative[j] = neg_sum[j] / neg_cnt[j]
         else:
-            nfb[j], negative[j] = _fallback(memory, j, False)
+            nfb[j], negative[j] = _fallback(memory, j, False, fallback, draw)
     positive.setflags(write=False)
     negative.setflags(write=False)
     return Prototypes(memory.symbols, positive, negative, tuple(pfb), tuple(nfb))
