@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
+from itl.experiments.separability import nearest_prototype_accuracy
 from itl.grounding.featurizers import Featurizer, FeaturizerError, HandcraftedFeaturizer, get_featurizer
 from sims.concepts import CONCEPT_GROUPS
 
@@ -33,20 +34,6 @@ def test_default_featurizer_contract(dataset):
     assert np.allclose(np.linalg.norm(x, axis=1), 1.0, atol=1e-5) and (x >= 0).all()
     assert np.array_equal(x, f(patches[:6]))
     assert f([]).shape == (0, f.dim)
-
-
-def nearest_prototype_accuracy(x: np.ndarray, labels: list[str], k: int = 5, seed: int = 0) -> dict[str, float]:
-    """Per class: accuracy of cosine nearest-prototype classification, prototypes from k examples per class."""
-    rng = np.random.default_rng(seed)
-    classes = sorted(set(labels))
-    lab = np.array(labels)
-    train = {c: rng.choice(np.nonzero(lab == c)[0], size=k, replace=False) for c in classes}
-    protos = np.stack([x[train[c]].mean(0) for c in classes])
-    protos /= np.linalg.norm(protos, axis=1, keepdims=True)
-    used = np.concatenate(list(train.values()))
-    test = np.setdiff1d(np.arange(len(lab)), used)
-    pred = np.array(classes)[np.argmax(x[test] @ protos.T, 1)]
-    return {c: float(np.mean(pred[lab[test] == c] == c)) for c in classes}
 
 
 def test_default_featurizer_separates_concepts(dataset):

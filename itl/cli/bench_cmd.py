@@ -19,10 +19,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark the inference engine against ProbLog")
     p.add_argument(
         "what",
-        choices=["engine", "infer", "memory", "scene"],
+        choices=["engine", "infer", "memory", "scene", "separability"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
         "as whole processes; memory: RSS over many hypothetical updates; scene: simulation + featurizer time per "
-        "scene and an executed pick-and-place",
+        "scene and an executed pick-and-place; separability: nearest-prototype accuracy of the featurizer on "
+        "rendered blocks, at each --feature-noise",
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")
@@ -34,6 +35,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", default="0-7", help="infer: seeds of the 8x6x3 files, e.g. 0-7 or 0,3,5")
     p.add_argument("--no-problog", action="store_true", help="engine: skip the ProbLog baseline")
     p.add_argument("--updates", type=int, default=10_000, help="memory: number of hypothetical updates")
+    p.add_argument("--feature-noise", default="0", metavar="SIGMAS",
+                   help="separability: comma-separated noise levels, e.g. 0,0.02,0.05")
+    p.add_argument("--scene-seeds", default="100-139", help="separability: scenes to render (8 blocks each)")
+    p.add_argument("--draws", type=int, default=20, help="separability: draws of the 5 examples per class")
+    p.add_argument("--out", metavar="CSV", help="separability: also write the tidy table to this CSV file")
     p.set_defaults(func=run)
 
 
@@ -54,9 +60,36 @@ def _scene(args: argparse.Namespace) -> int:
     return 0
 
 
+def _separability(args: argparse.Namespace) -> int:
+    from itl.errors import ItlError
+    from itl.experiments import separability as sep
+
+    try:
+        sigmas = [float(v) for v in args.feature_noise.split(",") if v.strip()]
+        seeds = _seeds(args.scene_seeds)
+    except ValueError:
+        raise ItlError(f"--feature-noise/--scene-seeds: expected numbers, got {args.feature_noise!r} / "
+                       f"{args.scene_seeds!r}") from None
+    if not sigmas or any(not s >= 0 for s in sigmas) or args.draws < 1 or not seeds:
+        raise ItlError("--feature-noise needs non-negative values, --draws a positive count, --scene-seeds seeds")
+    table = sep.separability(sep.render_blocks(seeds), sigmas, draws=args.draws)
+    if args.out:
+        from itl.experiments.io import atomic_write_csv
+
+        atomic_write_csv(args.out, table)
+    if args.format == "json":
+        print(table.to_json(orient="records", indent=1))
+    else:
+        print(sep.format_table(table))
+        print(f"({len(seeds)} scenes x {sep.N_OBJECTS} blocks, seeds {args.scene_seeds}, {args.draws} draws)")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     if args.what == "scene":
         return _scene(args)
+    if args.what == "separability":
+        return _separability(args)
     from itl.reasoning import bench
 
     mem = args.mem_cap or None
