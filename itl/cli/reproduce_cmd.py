@@ -1,23 +1,46 @@
-"""``itl reproduce table-4.1|table-4.2 [--format text|csv]``: the thesis's worked-example tables."""
+"""``itl reproduce table-4.1|table-4.2 [--format text|csv]``: the thesis's worked-example tables;
+``itl reproduce chapter-4 --out DIR``: the chapter's experiments under every reading, beside Tables 4.3/4.4."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-TABLES = ("table-4.1", "table-4.2")
+from itl.errors import ItlError
+
+TABLES = ("table-4.1", "table-4.2", "chapter-4")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("reproduce", help="reproduce a table of the thesis (worked example, DESIGN §7)",
-                              description="Print a table of the thesis's worked example computed by itl.")
+    p = subparsers.add_parser("reproduce", help="reproduce a table of the thesis (worked example, chapter 4)",
+                              description="Print a table of the thesis's worked example computed by itl, or run "
+                              "chapter 4's experiments and write them beside the thesis's Tables 4.3 and 4.4.")
     p.add_argument("table", choices=TABLES, help="table-4.1: CON/MAP under base weights; "
-                   "table-4.2: support, prototypes, grounded posteriors and MAP")
+                   "table-4.2: support, prototypes, grounded posteriors and MAP; "
+                   "chapter-4: the protocol under each reading and the three sweeps (needs --out)")
     p.add_argument("--format", choices=("text", "csv"), default="text", help="text for people (default) or CSV")
+    g = p.add_argument_group("chapter-4")
+    g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
+    g.add_argument("--readings", default="all",
+                   help="comma-separated reading names of the plan (see --plan), or 'all'")
+    g.add_argument("--sweep-reading", default="thesis", help="the reading the three sweeps run under")
+    g.add_argument("--sweep-holds", choices=("tasks", "scenes"), default="tasks",
+                   help="tasks-per-scene sweep: hold N = --tasks fixed (default) or the number of scenes")
+    g.add_argument("--no-sweeps", action="store_true", help="only the default protocol under each reading")
+    g.add_argument("--plan", action="store_true", help="print the plan of runs and exit")
+    g.add_argument("--runs", type=int, default=5)
+    g.add_argument("--tasks", type=int, default=60)
+    g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
+    g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--workers", type=int, default=1)
+    g.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.table == "chapter-4":
+        return _chapter_4(args)
     from itl.experiments import worked_example as we
 
     beliefs = we.build_beliefs()
@@ -26,4 +49,44 @@ def run(args: argparse.Namespace) -> int:
     else:
         text = we.render_table_4_2(we.table_4_2(beliefs), beliefs, args.format)
     sys.stdout.write(text)
+    return 0
+
+
+def _chapter_4(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from itl.experiments import chapter4 as c4
+    from itl.experiments.resolution import ResolutionConfig
+
+    by_name = {r.name: r for r in c4.READINGS}
+    names = list(by_name) if args.readings == "all" else [n.strip() for n in args.readings.split(",") if n.strip()]
+    unknown = [n for n in [*names, args.sweep_reading] if n not in by_name]
+    if unknown or not names:
+        raise ItlError(f"unknown reading {', '.join(unknown) or '(none)'}; the plan has {', '.join(by_name)}")
+    if args.workers < 1:
+        raise ItlError(f"--workers must be at least 1, got {args.workers}")
+    base = ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, feature_noise=args.feature_noise,
+                            seed=args.seed)
+    runs = c4.plan([by_name[n] for n in names], () if args.no_sweeps else tuple(c4.SWEEP_VALUES),
+                   by_name[args.sweep_reading], args.sweep_holds, base)
+    if args.plan:
+        print(c4.plan_text(runs))
+        return 0
+    if not args.out:
+        raise ItlError("chapter-4 needs --out DIR")
+    # every reading is written by the plan: the base config carries the protocol, not a reading
+    base = dataclasses.replace(base, support_fallback="random")
+    skipped: list[str] = []
+
+    def on_skip(run: c4.PlannedRun, why: str) -> None:
+        skipped.append(run.folder)
+        print(f"itl reproduce: skipped {why}", file=sys.stderr)
+
+    status = c4.execute(runs, base, args.out, workers=args.workers, progress=not args.no_progress, on_skip=on_skip)
+    tables = c4.assemble(runs, args.out, status)
+    print(tables["readings"].to_string(index=False))
+    print(f"wrote {args.out}/table_4_3.csv, table_4_4.csv, readings.csv, plan.json and the plots")
+    if skipped:
+        raise ItlError(f"{len(skipped)} of {len(status)} runs were not run (options not yet available); "
+                       "their rows say 'not run'")
     return 0

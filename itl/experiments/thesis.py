@@ -1,0 +1,264 @@
+"""The thesis's results (DESIGN §11) as data, each finding a checkable predicate, and the tables that set
+ours beside them (``table_4_3.csv``, ``table_4_4.csv``, ``readings.csv``).
+
+A :class:`Finding` states what the thesis reports about one setting × metric — its p-value where DESIGN
+§11 gives one, and a claim: the direction and significance (``greater``: π_a above π_b with p < 0.05 on
+the curve test; ``significant``; ``not_significant``), a final-value claim (``final_below``: π_a's last
+value below π_b's), a per-agent claim (``falls``: the agent's mean cR ends below its start, 0;
+``ends_positive``), or a trend across the settings of a sweep (``grows``: the mean curve difference
+increases along the settings; ``weaker``: the last setting's p-value is larger than the first's).
+Significance is the thesis's: the paired t-test on the learning curves (pairs = run × task index);
+the test on final values (pairs = runs) is reported beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from itl.experiments.statistics import curve_matrix, final_paired_test, paired_test
+
+ALPHA = 0.05
+METRICS = ("cum_reward", "mean_f1")
+METRIC_NAMES = {"cum_reward": "cR", "mean_f1": "mF1"}
+MAIN = "main"  # the default protocol: 2 tasks per scene, 6-8 objects, quantifier probability 0.7
+CLAIMS = ("greater", "significant", "not_significant", "final_below", "falls", "ends_positive", "grows", "weaker")
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One reported result.  ``comparison`` is ``"a-b"`` (agents) or one agent; ``settings`` the sweep
+    settings it is about (one, or several for a trend); ``claims`` must all hold for a match."""
+
+    table: str
+    settings: tuple[str, ...]
+    metric: str
+    comparison: str
+    claims: tuple[str, ...]
+    thesis_p: float | None
+    statement: str
+
+    def __post_init__(self) -> None:
+        bad = [c for c in self.claims if c not in CLAIMS]
+        if bad or self.metric not in METRICS:
+            raise ValueError(f"finding {self.statement!r}: unknown claims {bad} or metric {self.metric!r}")
+
+    @property
+    def setting(self) -> str:
+        return self.settings[0] if len(self.settings) == 1 else " < ".join(self.settings)
+
+    def check(self, stats: Mapping[str, Mapping[str, float]]) -> bool | None:
+        """Whether the claims hold for ``stats`` (setting -> :func:`comparison_stats` or
+        :func:`agent_stats` of this finding's metric); None when a setting is missing."""
+        if any(s not in stats for s in self.settings):
+            return None
+        first, last = stats[self.settings[0]], stats[self.settings[-1]]
+        ok = True
+        for claim in self.claims:
+            if claim == "greater":
+                ok &= first["p_value"] < ALPHA and first["mean_difference"] > 0
+            elif claim == "significant":
+                ok &= first["p_value"] < ALPHA
+            elif claim == "not_significant":
+                ok &= not first["p_value"] < ALPHA
+            elif claim == "final_below":
+                ok &= first["final_difference"] < 0
+            elif claim == "falls":
+                ok &= first["final_mean"] < 0
+            elif claim == "ends_positive":
+                ok &= first["final_mean"] > 0
+            elif claim == "grows":
+                diffs = [stats[s]["mean_difference"] for s in self.settings]
+                ok &= all(b > a for a, b in zip(diffs, diffs[1:], strict=False))
+            elif claim == "weaker":
+                ok &= last["p_value"] > first["p_value"]
+        return bool(ok)
+
+
+def _f(table: str, setting: str | tuple[str, ...], metric: str, comparison: str, claims: str, p: float | None,
+       statement: str) -> Finding:
+    settings = (setting,) if isinstance(setting, str) else tuple(setting)
+    return Finding(table, settings, metric, comparison, tuple(claims.split()), p, statement)
+
+
+CR, MF1 = "cum_reward", "mean_f1"
+TPS = ("tasks_per_scene=1", "tasks_per_scene=2", "tasks_per_scene=3")
+OBJ = ("objects=4-6", "objects=6-8", "objects=8-10")
+QP = ("quantifier_prob=0.5", "quantifier_prob=0.7", "quantifier_prob=0.9")
+
+TABLE_4_3: tuple[Finding, ...] = (
+    _f("4.3", MAIN, CR, "sem-base", "greater", 7.6e-13, "π_sem > π_base on cR, p < 0.05"),
+    _f("4.3", MAIN, MF1, "sem-base", "greater", 4.3e-13, "π_sem > π_base on mF1, p < 0.05"),
+    _f("4.3", MAIN, CR, "sem", "falls", None, "π_sem's cR falls over the 60 tasks (ends below 0)"),
+    _f("4.3", MAIN, CR, "base", "falls", None, "π_base's cR falls over the 60 tasks (ends below 0)"),
+)
+
+TABLE_4_4: tuple[Finding, ...] = (
+    _f("4.4", TPS[0], MF1, "sem-base", "significant", 2e-24, "significant on mF1"),
+    _f("4.4", TPS[1], MF1, "sem-base", "significant", 4e-13, "significant on mF1"),
+    _f("4.4", TPS[2], MF1, "sem-base", "significant", 3e-43, "significant on mF1"),
+    _f("4.4", TPS, MF1, "sem-base", "grows", None, "the mF1 gap grows with tasks per scene"),
+    _f("4.4", OBJ[0], CR, "sem-base", "not_significant", 0.07, "not significant on cR"),
+    _f("4.4", OBJ[0], MF1, "sem-base", "not_significant", 0.4, "not significant on mF1"),
+    _f("4.4", OBJ[2], MF1, "sem-base", "significant", 1e-2, "significant on mF1"),
+    _f("4.4", (OBJ[1], OBJ[2]), MF1, "sem-base", "weaker", None, "8-10 objects weaker than 6-8 on mF1"),
+    _f("4.4", QP[0], MF1, "sem-base", "significant", 4e-19, "significant on mF1"),
+    _f("4.4", QP[2], MF1, "sem-base", "significant final_below", 8e-9,
+       "significant on mF1, and π_sem's final mF1 below π_base's"),
+)
+# the settings and metrics of Table 4.4 that DESIGN §11 gives no thesis value for still get a row
+TABLE_4_4_SETTINGS: tuple[str, ...] = TPS + OBJ + QP
+
+
+def _pairs(table: str, rows: Sequence[tuple[str, float | None, float | None]], setting: str = MAIN
+           ) -> tuple[Finding, ...]:
+    """Pairwise comparisons (comparison, p on cR, p on mF1; None = not given): significant iff p < 0.05."""
+    out = []
+    for comparison, p_cr, p_mf in rows:
+        for metric, p in ((CR, p_cr), (MF1, p_mf)):
+            if p is None:
+                continue
+            sig = p < ALPHA
+            out.append(_f(table, setting, metric, comparison, "significant" if sig else "not_significant", p,
+                          "significant" if sig else "not significant"))
+    return tuple(out)
+
+
+TABLE_5_1: tuple[Finding, ...] = _pairs("5.1", [
+    ("sem-base", 3.7e-18, 4.2e-20), ("sem-mix1", 9.3e-21, 4.3e-28), ("sem-mix2", 1.1e-2, 2.3e-23),
+    ("base-mix1", 0.12, 1.7e-5), ("base-mix2", 2.6e-21, 8.8e-9), ("mix1-mix2", 1.1e-24, 0.87),
+]) + (
+    _f("5.1", MAIN, CR, "sem", "ends_positive", None, "Fig. 5.2: π_sem ends with cR > 0"),
+    _f("5.1", MAIN, CR, "mix2", "ends_positive", None, "Fig. 5.2: π_mix2 ends with cR > 0"),
+)
+
+TABLE_6_2: tuple[Finding, ...] = (
+    _pairs("6.2", [("sem-base", 1e-22, 1e-30), ("sem-corr", 4e-26, 3e-42), ("base-corr", 1e-21, 4e-8)],
+           "priors=default")
+    + _pairs("6.2", [("sem-base", 0.7, 5e-37), ("base-corr", None, 0.9)], "priors=optimistic")
+    + _pairs("6.2", [("sem-base", 0.7, 3e-17)], "priors=pessimistic")
+)
+TABLE_6_2_NOTES = ("Optimistic priors pull π_base's mF1 down to π_corr's (the base-corr mF1 row under "
+                   "optimistic priors: not significant).",)
+
+
+@dataclass(frozen=True)
+class ReportedValue:
+    """A mean ± 95% CI the thesis prints (Table 6.4, fruit domain, real robot); ``marked`` = its asterisk."""
+
+    agent: str
+    metric: str
+    mean: float
+    ci: float
+    marked: bool = False
+
+
+TABLE_6_4: tuple[ReportedValue, ...] = (
+    ReportedValue("corr", CR, -3.70, 0.53), ReportedValue("corr", MF1, 50.54, 3.72),
+    ReportedValue("base", CR, -3.45, 0.72), ReportedValue("base", MF1, 45.11, 3.08),
+    ReportedValue("sem", CR, 0.47, 0.44, marked=True), ReportedValue("sem", MF1, 51.63, 3.99),
+)
+
+
+# ---- our side: statistics of results frames ----------------------------------------------------------
+
+def comparison_stats(results: pd.DataFrame, a: str, b: str, metric: str) -> dict[str, float]:
+    """Curve test (pairs = run × task) and final-value test (pairs = runs) of π_a − π_b on ``metric``."""
+    p, diff = paired_test(results, a, b, metric)
+    p_final, gap = final_paired_test(results, a, b, metric)
+    return {"p_value": p, "mean_difference": diff, "p_value_final": p_final, "final_difference": gap}
+
+
+def agent_stats(results: pd.DataFrame, agent: str, metric: str) -> dict[str, float]:
+    """The agent's mean over runs of its last value."""
+    return {"final_mean": float(curve_matrix(results, agent, metric)[:, -1].mean())}
+
+
+def _stats(results: pd.DataFrame, comparison: str, metric: str) -> dict[str, float]:
+    if "-" in comparison:
+        a, b = comparison.split("-")
+        return comparison_stats(results, a, b, metric)
+    return agent_stats(results, comparison, metric)
+
+
+TABLE_COLUMNS = ["table", "reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value",
+                 "mean_difference", "p_value_final", "final_difference", "final_mean", "significant",
+                 "finding_matched", "status"]
+
+
+def _row(finding: Finding | None, table: str, reading: str, setting: str, metric: str, comparison: str,
+         by_setting: Mapping[str, pd.DataFrame]) -> dict[str, Any]:
+    settings = finding.settings if finding else (setting,)
+    missing = [s for s in settings if s not in by_setting]
+    stats = {s: _stats(by_setting[s], comparison, metric) for s in settings if s in by_setting}
+    one = stats.get(settings[0], {}) if len(settings) == 1 else {}
+    nan = float("nan")
+    p = one.get("p_value", nan)
+    matched = finding.check(stats) if finding else None
+    return {"table": table, "reading": reading, "setting": finding.setting if finding else setting,
+            "metric": METRIC_NAMES[metric], "comparison": comparison,
+            "finding": finding.statement if finding else "(no thesis value in DESIGN §11)",
+            "thesis_p": finding.thesis_p if finding and finding.thesis_p is not None else nan,
+            "p_value": p, "mean_difference": one.get("mean_difference", nan),
+            "p_value_final": one.get("p_value_final", nan), "final_difference": one.get("final_difference", nan),
+            "final_mean": one.get("final_mean", nan),
+            "significant": "" if math.isnan(p) else bool(p < ALPHA),
+            "finding_matched": "" if matched is None else matched,
+            "status": "not run: " + ", ".join(missing) if missing else "ok"}
+
+
+def findings_table(findings: Sequence[Finding], by_setting: Mapping[str, pd.DataFrame], reading: str,
+                   grid: Sequence[str] = (), table: str | None = None, comparison: str = "sem-base"
+                   ) -> pd.DataFrame:
+    """One row per finding, plus one per ``grid`` setting × metric no finding covers (our values only)."""
+    table = table or (findings[0].table if findings else "")
+    rows = [_row(f, f.table, reading, f.setting, f.metric, f.comparison, by_setting) for f in findings]
+    covered = {(f.settings[0], f.metric) for f in findings if len(f.settings) == 1 and f.comparison == comparison}
+    for s in grid:
+        for metric in METRICS:
+            if (s, metric) not in covered:
+                rows.append(_row(None, table, reading, s, metric, comparison, by_setting))
+    order = {s: i for i, s in enumerate(grid)}
+    metric_order = {METRIC_NAMES[m]: i for i, m in enumerate(METRICS)}
+    frame = pd.DataFrame(rows, columns=TABLE_COLUMNS)
+    # by setting (grid order), a trend after the settings it spans, cR before mF1; findings order otherwise
+    keys = [(order.get(s.split(" < ")[-1], -1), " < " in s, metric_order[m])
+            for s, m in zip(frame["setting"], frame["metric"], strict=True)]
+    idx = sorted(range(len(keys)), key=keys.__getitem__) if grid else list(range(len(keys)))
+    return frame.iloc[idx].reset_index(drop=True)
+
+
+def table_4_3(results: pd.DataFrame | None, reading: str) -> pd.DataFrame:
+    """Table 4.3 (π_sem vs π_base, default protocol) with the thesis's p-values beside ours."""
+    return findings_table(TABLE_4_3, {} if results is None else {MAIN: results}, reading)
+
+
+def table_4_4(by_setting: Mapping[str, pd.DataFrame], reading: str) -> pd.DataFrame:
+    """Table 4.4 (the sweeps): every setting × metric, with the thesis's p-value and claim where given."""
+    return findings_table(TABLE_4_4, by_setting, reading, grid=TABLE_4_4_SETTINGS)
+
+
+READINGS_COLUMNS = ["reading", "a_referent", "task_theory", "support_fallback", "metric", "final_difference",
+                    "p_value_final", "mean_difference", "p_value", "significant", "status"]
+
+
+def readings_table(by_reading: Mapping[str, pd.DataFrame | None], options: Mapping[str, Mapping[str, str]]
+                   ) -> pd.DataFrame:
+    """The π_sem − π_base gap (final value and curve) and its p per reading; ``None`` = not run."""
+    rows = []
+    nan = float("nan")
+    for name, opts in options.items():
+        results = by_reading.get(name)
+        for metric in METRICS:
+            s = comparison_stats(results, "sem", "base", metric) if results is not None else {}
+            p = s.get("p_value", nan)
+            rows.append({"reading": name, **{k: opts.get(k, "") for k in READINGS_COLUMNS[1:4]},
+                         "metric": METRIC_NAMES[metric], "final_difference": s.get("final_difference", nan),
+                         "p_value_final": s.get("p_value_final", nan), "mean_difference": s.get("mean_difference", nan),
+                         "p_value": p, "significant": "" if math.isnan(p) else bool(p < ALPHA),
+                         "status": "ok" if results is not None else "not run"})
+    return pd.DataFrame(rows, columns=READINGS_COLUMNS)

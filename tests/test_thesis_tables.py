@@ -1,0 +1,132 @@
+"""The thesis's findings as predicates and the tables that set ours beside them, on synthetic results
+frames whose answers are known (p-values checked against scipy directly)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy import stats
+
+from itl.experiments import thesis
+
+RUNS, TASKS = 4, 10
+
+
+def frame(curves: dict[str, dict[str, np.ndarray]]) -> pd.DataFrame:
+    """Tidy results from agent -> metric -> runs × tasks matrix (rows in a shuffled order)."""
+    rows = []
+    for agent, metrics in curves.items():
+        for r in range(RUNS):
+            for t in range(TASKS):
+                rows.append({"run": r, "agent": agent, "task": t, **{m: float(v[r, t]) for m, v in metrics.items()}})
+    return pd.DataFrame(rows).sample(frac=1.0, random_state=0).reset_index(drop=True)
+
+
+def curves(gap: float, seed: int, final_gap: float | None = None, base_level: float = 0.0) -> pd.DataFrame:
+    rng = np.random.default_rng(seed)
+    out = {}
+    for agent, shift in (("sem", gap), ("base", 0.0)):
+        cr = base_level + shift * np.arange(TASKS) + rng.normal(0, 1, (RUNS, TASKS))
+        f1 = 0.5 + shift * 0.1 + rng.normal(0, 0.05, (RUNS, TASKS))
+        if final_gap is not None and agent == "sem":
+            f1[:, -1] = 0.5 + final_gap + rng.normal(0, 0.01, RUNS)
+        out[agent] = {"cum_reward": cr, "mean_f1": f1}
+    if final_gap is not None:
+        out["base"]["mean_f1"][:, -1] = 0.5 + rng.normal(0, 0.01, RUNS)
+    return frame(out)
+
+
+def scipy_curve_p(results: pd.DataFrame, metric: str) -> tuple[float, float]:
+    m = {a: results[results.agent == a].sort_values(["run", "task"])[metric].to_numpy().reshape(RUNS, TASKS)
+         for a in ("sem", "base")}
+    return float(stats.ttest_rel(m["sem"].ravel(), m["base"].ravel()).pvalue), float(
+        stats.ttest_rel(m["sem"][:, -1], m["base"][:, -1]).pvalue)
+
+
+def test_table_4_3_against_scipy_and_the_findings() -> None:
+    res = curves(gap=1.0, seed=1, base_level=-1.0)
+    table = thesis.table_4_3(res, "thesis")
+    assert list(table.columns) == thesis.TABLE_COLUMNS
+    assert list(zip(table.metric, table.comparison, strict=True)) == [("cR", "sem-base"), ("mF1", "sem-base"),
+                                                                      ("cR", "sem"), ("cR", "base")]
+    for metric, row in zip(("cum_reward", "mean_f1"), table.itertuples(), strict=False):
+        p, p_final = scipy_curve_p(res, metric)
+        assert row.p_value == pytest.approx(p, rel=1e-12) and row.p_value_final == pytest.approx(p_final, rel=1e-12)
+        assert row.significant is True and row.finding_matched is True and row.status == "ok"
+    assert table.thesis_p.tolist()[:2] == [7.6e-13, 4.3e-13]
+    sem_final = res[(res.agent == "sem") & (res.task == TASKS - 1)].cum_reward.mean()
+    base_final = res[(res.agent == "base") & (res.task == TASKS - 1)].cum_reward.mean()
+    assert sem_final > 0 > base_final
+    assert table.final_mean.tolist()[2:] == pytest.approx([sem_final, base_final], abs=1e-12)
+    assert table.finding_matched.tolist()[2:] == [False, True]  # π_sem's cR rises: the thesis's fall is not matched
+
+
+def test_table_4_3_without_results_says_not_run() -> None:
+    table = thesis.table_4_3(None, "thesis")
+    assert (table.status == "not run: main").all() and (table.finding_matched == "").all()
+    assert table.p_value.isna().all() and (table.significant == "").all()
+
+
+def test_table_4_4_grid_claims_and_trends() -> None:
+    by_setting = {s: curves(gap=1.0, seed=i) for i, s in enumerate(thesis.TABLE_4_4_SETTINGS)}
+    by_setting["objects=4-6"] = curves(gap=0.0, seed=50)  # same distribution: not significant
+    by_setting["quantifier_prob=0.9"] = curves(gap=1.0, seed=51, final_gap=-0.2)  # ends below on mF1
+    for k, s in enumerate(thesis.TPS):  # a gap growing with tasks per scene
+        by_setting[s] = curves(gap=0.5 * (k + 1), seed=60 + k)
+    table = thesis.table_4_4(by_setting, "thesis")
+    single = table[~table.setting.str.contains("<")]
+    assert sorted(zip(single.setting, single.metric, strict=True)) == sorted(
+        (s, m) for s in thesis.TABLE_4_4_SETTINGS for m in ("cR", "mF1"))
+    for row in single.itertuples():
+        metric = {"cR": "cum_reward", "mF1": "mean_f1"}[row.metric]
+        p, p_final = scipy_curve_p(by_setting[row.setting], metric)
+        assert row.p_value == pytest.approx(p, rel=1e-12) and row.p_value_final == pytest.approx(p_final, rel=1e-12)
+        assert row.significant is bool(p < 0.05)
+    cell = table.set_index(["setting", "metric"])
+    p46 = scipy_curve_p(by_setting["objects=4-6"], "mean_f1")[0]
+    assert cell.loc[("objects=4-6", "mF1"), "finding_matched"] is bool(p46 >= 0.05)
+    assert cell.loc[("quantifier_prob=0.9", "mF1"), "finding_matched"] is True
+    assert cell.loc[("objects=6-8", "cR"), "finding_matched"] == ""  # no thesis value for that cell
+    assert cell.loc[(" < ".join(thesis.TPS), "mF1"), "finding_matched"] is True
+    weaker = cell.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"]
+    p68, p810 = (scipy_curve_p(by_setting[s], "mean_f1")[0] for s in ("objects=6-8", "objects=8-10"))
+    assert weaker is bool(p810 > p68)
+    # a shrinking gap does not match "grows"; a missing setting gives no verdict
+    for k, s in enumerate(thesis.TPS):
+        by_setting[s] = curves(gap=0.5 * (3 - k), seed=70 + k)
+    del by_setting["objects=8-10"]
+    again = thesis.table_4_4(by_setting, "thesis").set_index(["setting", "metric"])
+    assert again.loc[(" < ".join(thesis.TPS), "mF1"), "finding_matched"] is False
+    assert again.loc[("objects=8-10", "mF1"), "status"] == "not run: objects=8-10"
+    assert again.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"] == ""
+
+
+def test_readings_table_against_scipy() -> None:
+    res = curves(gap=0.3, seed=9)
+    opts = {"thesis": {"a_referent": "set", "task_theory": "stored", "support_fallback": "random"},
+            "previous": {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}}
+    table = thesis.readings_table({"previous": res}, opts)
+    assert table.reading.tolist() == ["thesis", "thesis", "previous", "previous"]
+    assert table.status.tolist() == ["not run", "not run", "ok", "ok"]
+    for row, metric in zip(table.iloc[2:].itertuples(), ("cum_reward", "mean_f1"), strict=True):
+        p, p_final = scipy_curve_p(res, metric)
+        last = res[res.task == TASKS - 1].pivot(index="run", columns="agent", values=metric)
+        assert row.p_value_final == pytest.approx(p_final, rel=1e-12) and row.p_value == pytest.approx(p, rel=1e-12)
+        assert row.final_difference == pytest.approx((last["sem"] - last["base"]).mean(), abs=1e-12)
+        assert row.support_fallback == "first"
+
+
+@pytest.mark.parametrize("findings", [thesis.TABLE_4_3, thesis.TABLE_4_4, thesis.TABLE_5_1, thesis.TABLE_6_2])
+def test_thesis_data_is_consistent(findings) -> None:
+    """A claim of (non-)significance agrees with the thesis's own p-value; sweep settings are in the grid."""
+    for f in findings:
+        if f.thesis_p is not None and ("significant" in f.claims or "greater" in f.claims):
+            assert f.thesis_p < 0.05, f
+        if "not_significant" in f.claims:
+            assert f.thesis_p is not None and f.thesis_p >= 0.05, f
+        if f.table == "4.4":
+            assert set(f.settings) <= set(thesis.TABLE_4_4_SETTINGS)
+    assert not math.isnan(sum(v.mean for v in thesis.TABLE_6_4))
