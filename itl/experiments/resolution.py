@@ -44,7 +44,7 @@ class ResolutionConfig:
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
     support_fallback: str = "random"  # DESIGN §9.1 reading; "first" = memory order
-    feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (sim scenes only)
+    feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
 
     def __post_init__(self) -> None:
         lo, hi = self.objects
