@@ -17,6 +17,7 @@ import pandas as pd
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 from itl.experiments.protocols import Protocol, register
+from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.scenes import WorldFactory, world_factory
@@ -47,10 +48,17 @@ class ResolutionConfig:
     tau: float = DEFAULT_TAU
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
+    support_fallback: str = "random"  # DESIGN §9.1 reading; "first" = memory order
+    feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
 
     def __post_init__(self) -> None:
         lo, hi = self.objects
         problems = []
+        if self.support_fallback not in FALLBACK_RULES:
+            problems.append(f"support fallback {self.support_fallback!r} is not one of {', '.join(FALLBACK_RULES)}")
+        if not (isinstance(self.feature_noise, int | float) and math.isfinite(self.feature_noise)
+                and self.feature_noise >= 0):
+            problems.append(f"feature noise {self.feature_noise!r} must be a non-negative number")
         if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1:
             problems.append("runs, tasks and tasks per scene must be positive")
         if not 1 <= lo <= hi:
@@ -74,12 +82,14 @@ class ResolutionConfig:
         d = dict(d)
         d["objects"] = tuple(d["objects"])
         d["agents"] = tuple(d["agents"])
+        d.setdefault("support_fallback", "first")  # folders written before the option: memory order
         return cls(**d)
 
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None) -> Stream:
     """Scenes and tasks of run ``run``, determined by (config.seed, run) alone."""
-    factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+    factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir,
+                                       feature_noise=config.feature_noise)
     rng = np.random.default_rng([config.seed, run])
     lo, hi = config.objects
     worlds: dict[int, World] = {}
@@ -108,7 +118,8 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
               on_task: Callable[[], None] | None = None, teacher: Teacher | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
-    agent = Agent.make(agent_name, tau=config.tau, priors=config.priors)
+    fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))  # same for every agent
+    agent = Agent.make(agent_name, tau=config.tau, priors=config.priors, fallback=fallback)
     env = ConversationEnv(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name}"]

@@ -26,6 +26,7 @@ from itl.analysis.task import task_theory
 from itl.belief import DEFAULT_TAU
 from itl.belief.state import Belief
 from itl.errors import ItlError
+from itl.grounding.fallback import SupportFallback
 from itl.interaction.scoring import content_symbols
 from itl.language.messages import Correct, Message, PointAnswer, ShowMe
 from itl.logic.formula import RefExpr
@@ -89,10 +90,12 @@ class Agent:
     belief: Belief | None = None
     updates: int = 0
     instruction: Message | None = None
+    fallback: SupportFallback = field(default_factory=SupportFallback)
 
     @classmethod
-    def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None) -> Agent:
-        return cls(agent_spec(name), tau, dict(priors or {}))
+    def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None,
+             fallback: SupportFallback | None = None) -> Agent:
+        return cls(agent_spec(name), tau, dict(priors or {}), fallback=fallback or SupportFallback())
 
     @property
     def name(self) -> str:
@@ -105,7 +108,8 @@ class Agent:
         relations = percept.relations if hasattr(percept, "relations") else percept.relation_atoms()
         if self.belief is None:
             self.belief = Belief(percept.objects, percept.embeddings, tau=self.tau, priors=dict(self.priors),
-                                 relations=relations)
+                                 relations=relations, support_fallback=self.fallback.rule,
+                                 fallback_seed=self.fallback.seed)
         else:
             self.belief.new_scene(percept.objects, percept.embeddings, relations=relations)
 
