@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import torch
 
+from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import compute_prototypes
 from itl.grounding.support import EmbeddingError, SupportMemory, binary_entropy, check_embeddings
-from itl.grounding.weights import PrototypeGrounder
 
 
 def reference_prototypes(x: np.ndarray, y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:

@@ -1,5 +1,5 @@
 % Belief program: 8 objects x 13 predicates, 4 'exactly c' constraints over per-object conjunctions
-% (itl.reasoning.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.
+% (itl.benchmarking.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.
 0.3296::red(o1).
 0.7604::blue(o1).
 0.9113::green(o1).

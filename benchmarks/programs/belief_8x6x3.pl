@@ -1,6 +1,6 @@
 % Belief program: 8 objects x 6 predicates, 3 'exactly c' constraints over per-object conjunctions
-% (itl.reasoning.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text
-% plus query/1 for every atom.  Regenerate: python -m itl.reasoning.workloads benchmarks/programs
+% (itl.benchmarking.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text
+% plus query/1 for every atom.  Regenerate: python -m itl.benchmarking.workloads benchmarks/programs
 % ProbLog's cost on files of this shape varies by two orders of magnitude with the constraints drawn;
 % the `problog FILE` command (SDD, no auto-gc), 2-core machine, ProbLog 2.3.0, seeds 0..7:
 %   0: 0.31 s, 1: 0.34 s, 2: 5.4 s, 3: 37.8 s (3.2 GB), 4: 0.26 s, 5: 2.9 s, 6: 0.70 s, 7: 4.6 s (421 MB).

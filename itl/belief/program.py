@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from itl.errors import ParseError
-from itl.grounding.weights import NETWORK_NAME
+from itl.grounding.network import NETWORK_NAME
 from itl.logic.formula import OBJECT, Atom, Const, Formula
 
 # repr() of a float is the shortest text that reads back to the same double: the resolved program is

@@ -27,9 +27,9 @@ import numpy as np
 from itl.belief.mpe import canonical_mpe
 from itl.belief.program import RuleSource, atom_key, base_program, render_delta, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
+from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import Prototypes, compute_prototypes
 from itl.grounding.support import SupportMemory, binary_entropy, check_embeddings
-from itl.grounding.weights import PrototypeGrounder
 from itl.logic.formula import OBJECT, Atom, Bottom, Const, Formula, Quantified, RefExpr, Top, Var
 from itl.logic.propositional import condition
 

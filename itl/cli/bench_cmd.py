@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _scene(args: argparse.Namespace) -> int:
-    from sims.bench import bench_pick_place, bench_scenes
+    from itl.benchmarking.scene import bench_pick_place, bench_scenes
 
     res = {"scenes": bench_scenes(seed=args.seed), "pick_place": bench_pick_place()}
     if args.format == "json":
@@ -57,7 +57,7 @@ def _scene(args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     if args.what == "scene":
         return _scene(args)
-    from itl.reasoning import bench
+    from itl.benchmarking import engine as bench
 
     mem = args.mem_cap or None
     if args.what == "memory":

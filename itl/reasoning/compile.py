@@ -23,7 +23,7 @@ from pysdd.sdd import SddManager, SddNode
 from itl.logic.formula import And as AndF
 from itl.logic.formula import Atom, Bottom, Count, Formula, Iff, Implies, Not, Or, Top
 from itl.reasoning import counting
-from itl.reasoning.grounding import Atomic, GroundProgram
+from itl.reasoning.ground_program import Atomic, GroundProgram
 from itl.reasoning.render import atom_text
 from itl.reasoning.vtree import OrderKey, build_vtree, object_major_key
 

@@ -14,7 +14,7 @@ from fractions import Fraction
 
 from itl.logic.formula import Atom, Formula
 from itl.logic.propositional import holds
-from itl.reasoning.grounding import GroundProgram
+from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.render import atom_text
 
 

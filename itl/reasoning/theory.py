@@ -19,7 +19,7 @@ from itl.errors import InconsistentEvidence
 from itl.logic.formula import Formula
 from itl.reasoning.circuit import Wmc, mpe
 from itl.reasoning.compile import Compiler
-from itl.reasoning.grounding import GroundProgram
+from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.render import atom_text, render_program
 from itl.reasoning.vtree import OrderKey
 

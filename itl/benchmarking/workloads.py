@@ -122,13 +122,13 @@ PROGRAM_FILES: dict[str, tuple[tuple[int, int, int, int], str]] = {
     "belief_8x13x4.pl": (
         (8, 4, 13, 0),
         "% Belief program: 8 objects x 13 predicates, 4 'exactly c' constraints over per-object conjunctions\n"
-        "% (itl.reasoning.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.\n",
+        "% (itl.benchmarking.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.\n",
     ),
     "belief_8x6x3.pl": (
         (8, 3, 6, 7),
         "% Belief program: 8 objects x 6 predicates, 3 'exactly c' constraints over per-object conjunctions\n"
-        "% (itl.reasoning.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text\n"
-        "% plus query/1 for every atom.  Regenerate: python -m itl.reasoning.workloads benchmarks/programs\n"
+        "% (itl.benchmarking.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text\n"
+        "% plus query/1 for every atom.  Regenerate: python -m itl.benchmarking.workloads benchmarks/programs\n"
         "% ProbLog's cost on files of this shape varies by two orders of magnitude with the constraints drawn;\n"
         "% the `problog FILE` command (SDD, no auto-gc), 2-core machine, ProbLog 2.3.0, seeds 0..7:\n"
         "%   0: 0.31 s, 1: 0.34 s, 2: 5.4 s, 3: 37.8 s (3.2 GB), 4: 0.26 s, 5: 2.9 s, 6: 0.70 s, 7: 4.6 s (421 MB).\n"

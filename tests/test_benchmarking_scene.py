@@ -1,6 +1,6 @@
 """The simulation benchmark reports what it claims (no timing assertions)."""
 
-from sims.bench import bench_scenes
+from itl.benchmarking.scene import bench_scenes
 
 
 def test_bench_scenes_fields():

@@ -172,7 +172,8 @@ def bench_one(
     mem_gib: float | None = MEM_CAP_GIB,
 ) -> Row:
     """One table row: itl timings on ``workloads.make(...)``; ProbLog both ways on base + first utterance."""
-    from itl.reasoning import Theory, workloads
+    from itl.benchmarking import workloads
+    from itl.reasoning import Theory
 
     w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
     t0 = time.perf_counter()
@@ -370,7 +371,7 @@ class InferRow:
 
 def infer_files(seeds: list[int], directory: str | Path) -> list[tuple[str, Path]]:
     """Write the 8×6×3 file of each seed and belief_8x13x4.pl into ``directory``."""
-    from itl.reasoning import workloads
+    from itl.benchmarking import workloads
 
     out = []
     for s in seeds:
@@ -475,7 +476,8 @@ def bench_memory(updates: int = 10_000, n_objects: int = 8, seed: int = 0) -> di
     """Peak RSS before/after many hypothetical updates (conjoin + marginals, then dropped)."""
     import psutil
 
-    from itl.reasoning import Theory, workloads
+    from itl.benchmarking import workloads
+    from itl.reasoning import Theory
 
     w = workloads.make(n_objects, 4, seed=seed)
     th = Theory.from_problog(w.program)

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
+from itl.benchmarking import engine as bench
+from itl.benchmarking import workloads
 from itl.cli.bench_cmd import _seeds
-from itl.reasoning import bench, workloads
 
 PROGRAMS = Path(__file__).resolve().parents[1] / "benchmarks" / "programs"
 
