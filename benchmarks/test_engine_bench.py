@@ -11,7 +11,8 @@ import random
 
 import pytest
 
-from itl.reasoning import Theory, workloads
+from itl.benchmarking import workloads
+from itl.reasoning import Theory
 
 
 @pytest.fixture(scope="module", params=[4, 8, 16])
