@@ -502,3 +502,26 @@ def bench_memory(updates: int = 10_000, n_objects: int = 8, seed: int = 0) -> di
         "growth_mb": (samples[-1] - samples[0]) / 2**20,
         "live_sdd_nodes": th._comp.mgr.live_count(),
     }
+
+
+def bench_map(n_objects: int = 8, n_predicates: int = 13, n_constraints: int = 4, seed: int = 0,
+              repeats: int = 20) -> dict:
+    """Median / min ms of ``Belief.map_assignment`` (MAP with the tie rule) on a fresh theory value,
+    i.e. including reading the circuit, for grounded weights and for base weights (all 0.5: every
+    model of Δ ties)."""
+    from itl.belief.mpe import canonical_mpe
+    from itl.benchmarking import workloads
+
+    b = workloads.belief(n_objects, n_constraints, n_predicates, seed)
+    out: dict = {"objects": n_objects, "symbols": n_predicates, "constraints": n_constraints,
+                 "circuit_size": b.theory.size}
+    for kind in ("grounded", "base"):
+        weights, times = b.weights(kind), []
+        for _ in range(repeats):
+            th = b.theory.with_weights({})  # same Δ, no cached circuit reading
+            t = time.perf_counter()
+            canonical_mpe(th, weights, b.atoms())
+            times.append(time.perf_counter() - t)
+        out[f"{kind}_median_ms"] = 1000 * statistics.median(times)
+        out[f"{kind}_min_ms"] = 1000 * min(times)
+    return out

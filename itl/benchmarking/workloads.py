@@ -107,6 +107,21 @@ def belief_theory(n_objects: int, n_constraints: int = 4, n_predicates: int = 13
     return th
 
 
+def belief(n_objects: int, n_constraints: int = 4, n_predicates: int = 13, seed: int = 0, dim: int = 8):
+    """A :class:`~itl.belief.Belief` aware of ``n_predicates`` symbols (prior 0.5) whose Δ is
+    ``make(...)``'s base plus its first utterance; embeddings are seeded Gaussian rows."""
+    import numpy as np
+
+    from itl.belief import Belief
+
+    w = make(n_objects, n_constraints, n_predicates, seed=seed)
+    x = np.random.default_rng(seed).normal(size=(n_objects, dim))
+    b = Belief(w.objects, x, vocabulary=w.predicates)
+    for f in [*w.base, w.utterances[0]]:
+        b.update(f)
+    return b
+
+
 def query_text(th) -> str:
     """``th.program_text`` plus ``query/1`` for every probabilistic atom: a file for ``problog``/``itl infer``."""
     return th.program_text + "".join(f"query({a}).\n" for a in th.atoms)

@@ -1,4 +1,5 @@
-"""``itl bench engine|infer|memory|scene``: inference vs ProbLog (in- and whole-process), memory, simulation speed."""
+"""``itl bench engine|infer|memory|map|scene``: inference vs ProbLog (in- and whole-process), memory, MAP with
+the tie rule, simulation speed."""
 
 from __future__ import annotations
 
@@ -19,9 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark the inference engine against ProbLog")
     p.add_argument(
         "what",
-        choices=["engine", "infer", "memory", "scene"],
+        choices=["engine", "infer", "memory", "map", "scene"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
-        "as whole processes; memory: RSS over many hypothetical updates; scene: simulation + featurizer time per "
+        "as whole processes; memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
+        "rule) at --objects (first value) x --predicates; scene: simulation + featurizer time per "
         "scene and an executed pick-and-place",
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
@@ -69,6 +71,17 @@ def run(args: argparse.Namespace) -> int:
         else:
             for k, v in res.items():
                 print(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}")
+        return 0
+    if args.what == "map":
+        n = int(args.objects.split(",")[0]) if "," not in args.objects else 8
+        res = bench.bench_map(n, args.predicates, args.constraints, args.seed)
+        if args.format == "json":
+            print(json.dumps(res, indent=2))
+        else:
+            print(f"MAP (tie rule) at {res['objects']} objects x {res['symbols']} symbols, {res['constraints']} "
+                  f"constraints (circuit size {res['circuit_size']}):")
+            for kind in ("grounded", "base"):
+                print(f"  {kind} weights: median {res[kind + '_median_ms']:.1f} ms, min {res[kind + '_min_ms']:.1f} ms")
         return 0
     text = args.format == "text"
     if args.what == "infer":

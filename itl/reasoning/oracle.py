@@ -9,7 +9,7 @@ and the Δ formulas are checked, and exact ``Fraction`` weights are summed.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
 
 from itl.logic.formula import Atom, Formula
@@ -158,6 +158,23 @@ class Oracle:
         """The most probable total choice consistent with Δ, and P(choice | Δ, evidence)."""
         truth, w, _ = max(self._models, key=lambda x: x[1])
         return {self.index_name[i]: v for i, v in truth.items() if i not in self.hidden}, w / self.z
+
+    def mpe_tie_rule(self, order: Sequence[str]) -> dict[str, bool]:
+        """Among the most probable total choices (exact weights), the lexicographically smallest on
+        ``order`` (atom names; false < true): the MAP tie rule of :mod:`itl.belief.mpe`, by brute force."""
+        top = max(w for _, w, _ in self._models)
+        index = {name: i for i, name in self.index_name.items()}
+        best = min((t for t, w, _ in self._models if w == top),
+                   key=lambda t: tuple(t.get(index[k], False) for k in order))
+        return {k: best.get(index[k], False) for k in order}
+
+    def weight_of(self, assignment: Mapping[str, bool]) -> Fraction:
+        """P(total choice | Δ, evidence) of a choice given by its atoms' values (0 if not a model)."""
+        index = {name: i for i, name in self.index_name.items()}
+        for t, w, _ in self._models:
+            if all(t.get(i, False) == assignment[name] for name, i in index.items() if i not in self.hidden):
+                return w / self.z
+        return Fraction(0)
 
     def mpe_value(self) -> Fraction:
         return max(w for _, w, _ in self._models) / self.z

@@ -17,9 +17,10 @@ from pysdd.sdd import SddNode
 
 from itl.errors import InconsistentEvidence
 from itl.logic.formula import Formula
-from itl.reasoning.circuit import Wmc, mpe
+from itl.reasoning.circuit import Wmc
 from itl.reasoning.compile import Compiler
 from itl.reasoning.ground_program import GroundProgram
+from itl.reasoning.maxproduct import FlatSdd, flatten, mpe
 from itl.reasoning.render import atom_text, render_program
 from itl.reasoning.vtree import OrderKey
 
@@ -62,7 +63,8 @@ class _Core:
 class Theory:
     """See module docstring.  Build with :meth:`from_problog`."""
 
-    __slots__ = ("_core", "_comp", "_delta", "_formulas", "_overrides", "_lw", "_wmc", "_qwmc", "__weakref__")
+    __slots__ = ("_core", "_comp", "_delta", "_formulas", "_overrides", "_lw", "_wmc", "_qwmc", "_flat",
+                 "__weakref__")
 
     def __init__(self, core: _Core, comp: Compiler, delta: SddNode, formulas: tuple, overrides: Mapping[str, float]):
         self._core, self._comp, self._delta = core, comp, delta
@@ -71,6 +73,7 @@ class Theory:
         self._lw: tuple[list[float], list[float]] | None = None
         self._wmc: Wmc | None = None
         self._qwmc: dict[str, Wmc] = {}
+        self._flat: FlatSdd | None = None
 
     # -- construction ----------------------------------------------------------------------
     @classmethod
@@ -232,23 +235,52 @@ class Theory:
         jz = Wmc(joint, *lw).log_z
         return _clip(math.exp(jz - z)) if jz > -math.inf else 0.0
 
-    def mpe(self, weights: Mapping[str, float] | None = None) -> tuple[dict[str, bool], float]:
+    def mpe(self, weights: Mapping[str, float] | None = None, *, prefer_false: Sequence[str] = (),
+            tol: float = 0.0) -> tuple[dict[str, bool], float]:
         """Most probable complete assignment of the probabilistic atoms given Δ and evidence.
 
         The probability returned is conditional: P(assignment | Δ, evidence) =
         P(assignment, evidence) / P(evidence).  AD members are reported as booleans (the hidden
-        "none" atom is not).  Ties go to the first maximal branch of the circuit.
+        "none" atom is not).  Ties: see :meth:`mpe_assignment`.
         """
         lw = self._log_weights(weights)
         z = self._root_wmc(lw).log_z
-        assign, best = mpe(self._comp.mgr, self._delta, *lw)
+        out, best = self._mpe(lw, prefer_false, tol)
+        return out, _clip(math.exp(best - z))
+
+    def mpe_assignment(self, weights: Mapping[str, float] | None = None, *, prefer_false: Sequence[str] = (),
+                       tol: float = 0.0) -> dict[str, bool]:
+        """The MPE assignment alone (one max-product pass and one decode; no WMC pass).
+
+        Ties: among assignments whose probability is within a relative ``tol`` of the best, the
+        lexicographically smallest on ``prefer_false`` (atom names; false < true, in that order)
+        wins; atoms not listed, and every atom when the list is empty, follow the circuit (first
+        maximal branch; a free atom is true when w ≥ 1 − w).  Raises InconsistentEvidence when no
+        model has positive weight.
+        """
+        lw = self._log_weights(weights)
+        out, best = self._mpe(lw, prefer_false, tol)
+        if best == -math.inf:
+            raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
+        return out
+
+    def _mpe(self, lw: tuple[list[float], list[float]], prefer_false: Sequence[str],
+             tol: float) -> tuple[dict[str, bool], float]:
         comp = self._comp
+        if self._flat is None:
+            self._flat = flatten(comp.mgr, self._delta)
+        unknown = [a for a in prefer_false if a not in comp.var_of_name]
+        if unknown:
+            raise KeyError(f"not atoms of the theory: {', '.join(unknown)}")
+        priority = [comp.var_of_name[a] for a in prefer_false]
+        log_tol = -math.log1p(-tol) if tol else 0.0  # p ≥ (1 − tol)·best  ⇔  log p ≥ log best − log_tol
+        assign, best = mpe(self._flat, *lw, priority=priority, tol=log_tol)
         out = {
             at.name: assign.get(v, lw[0][v] >= lw[1][v])
             for v, at in enumerate(comp.atomics, start=1)
             if at.probability is not None
         }
-        return out, _clip(math.exp(best - z))
+        return out, best
 
     def entropy(self, weights: Mapping[str, float] | None = None) -> float:
         """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms (each AD member counted as a
