@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+from sims.errors import SceneError as SimSceneError
+from sims.errors import SimError
+
+__all__ = ["ArityError", "InconsistentEvidence", "ItlError", "ParseError", "SceneError", "SimError"]
+
 
 class ItlError(Exception):
     """Base class of every error the library raises on bad input."""
@@ -24,8 +29,9 @@ class ArityError(ItlError, ValueError):
     """A predicate used with two different numbers of arguments."""
 
 
-class SceneError(ItlError, ValueError):
-    """A malformed or empty scene description."""
+class SceneError(ItlError, SimSceneError):
+    """A malformed or empty scene description (also a :class:`sims.errors.SceneError`, so one
+    ``except`` catches the simulator's and the library's scene errors alike)."""
 
 
 class InconsistentEvidence(ItlError):

@@ -18,7 +18,7 @@ MIN_OBJECTS, MAX_OBJECTS = 4, 10
 
 
 def check_count(n: int, lo: int = MIN_OBJECTS, hi: int = MAX_OBJECTS) -> int:
-    from itl.errors import SceneError
+    from sims.errors import SceneError
 
     if not isinstance(n, int | np.integer) or not lo <= n <= hi:
         raise SceneError(f"number of objects must be an integer in [{lo}, {hi}], got {n!r}")

@@ -63,7 +63,7 @@ class TabletopEnv:
 
     def __init__(self, domain: str = "blocks", n_objects: int | None = None, mode: str = "kinematic",
                  image_size: tuple[int, int] = IMAGE_SIZE):
-        from itl.errors import SceneError
+        from sims.errors import SceneError
 
         if domain not in DOMAINS:
             raise SceneError(f"unknown domain {domain!r}; expected one of {', '.join(DOMAINS)}")
@@ -156,7 +156,7 @@ class TabletopEnv:
 
     def _require(self) -> None:
         if self.scene is None:
-            from itl.errors import SceneError
+            from sims.errors import SceneError
 
             raise SceneError("call reset() before using the environment")
 

@@ -1,8 +1,15 @@
-"""Simulator errors; subclasses of :class:`itl.errors.SceneError` so the CLI prints them on one line."""
+"""Simulator errors.  ``sims`` imports nothing from ``itl``; :class:`itl.errors.SceneError` subclasses
+:class:`SceneError` here, and the ``itl`` CLI prints any :class:`SimError` on one line."""
 
 from __future__ import annotations
 
-from itl.errors import SceneError
+
+class SimError(ValueError):
+    """Base class of every error the simulator raises on a bad request."""
+
+
+class SceneError(SimError):
+    """A malformed scene request: unknown domain/mode/variety, object count, missing robot model, no reset."""
 
 
 class PlacementError(SceneError):

@@ -48,7 +48,7 @@ def simulated_detector_score(rng: np.random.Generator, variety: str) -> float:
 def sample_apple(rng: np.random.Generator, obj_id: str, variety: str | None = None) -> ObjectSpec:
     variety = variety or str(rng.choice(VARIETIES))
     if variety not in VARIETY_RANGES:
-        from itl.errors import SceneError
+        from sims.errors import SceneError
 
         raise SceneError(f"unknown apple variety {variety!r}; expected one of {', '.join(VARIETIES)}")
     (r0, r1), (a0, a1) = _SIZES[variety]

@@ -15,7 +15,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from itl.errors import SceneError
+from sims.errors import SceneError
 
 BASE_POS: tuple[float, float, float] = (0.0, 0.42, 0.0)  # behind the workspace, out of the top view
 BASE_YAW = -math.pi / 2  # the arm's +x (its reach direction) points at the viewer (-y)

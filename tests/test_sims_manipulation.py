@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from itl.errors import SceneError
 from sims.env import TabletopEnv, upright
+from sims.errors import SceneError
 from sims.relations import holds
 
 

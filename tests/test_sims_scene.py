@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from itl.errors import SceneError
 from sims.blocks import sample_blocks_scene
 from sims.concepts import BLOCK_CONCEPTS, COLOUR_RANGES, COLOURS, SHAPES, TEXTURES, VARIETIES
 from sims.env import TabletopEnv
+from sims.errors import SceneError
 from sims.fruit import sample_fruit_scene
 from sims.scene import boxes_overlap
 

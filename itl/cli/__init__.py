@@ -42,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from itl.errors import ItlError
+    from itl.errors import ItlError, SimError
 
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except ItlError as exc:
+    except (ItlError, SimError) as exc:
         print(f"itl {args.command}: error: {exc}", file=sys.stderr)
         return 1
     except OSError as exc:  # unreadable input, unwritable output folder, full disk, ...
