@@ -4,7 +4,8 @@
 ``program`` shows the belief as ProbLog text; ``save`` / ``Belief.load`` persist the lifelong memory.
 """
 
+from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.persistence import MemoryFileError
-from itl.belief.state import DEFAULT_TAU, Belief, BeliefConfig
+from itl.belief.state import Belief
 
 __all__ = ["Belief", "BeliefConfig", "DEFAULT_TAU", "MemoryFileError"]

@@ -21,12 +21,15 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from itl.belief.config import BeliefConfig
+from itl.belief.program import RuleSource
 from itl.errors import ItlError
 from itl.files import atomic_write_text
+from itl.grounding.support import SupportMemory
 from itl.logic.formula import (
     FALSE,
     TRUE,
@@ -158,12 +161,25 @@ def _reject_constant(name: str) -> Any:
     raise ValueError(f"invalid number {name} (NaN/Infinity are not allowed)")
 
 
-def load_belief(path: str | os.PathLike[str], objects: Sequence[str] | None = None, embeddings: Any = None, *,
-                relations: Iterable[Any] = (), rules: Iterable[Any] = ()) -> Any:
-    from itl.belief.program import RuleSource
-    from itl.belief.state import Belief, BeliefConfig
-    from itl.grounding.support import SupportMemory
+@dataclass(frozen=True)
+class SavedScene:
+    objects: list[str]
+    relations: list[str]
+    rules: list[RuleSource]
+    delta: list[tuple[Formula, str | None]]
 
+
+@dataclass(frozen=True)
+class SavedBelief:
+    """A memory file's content, checked: what :meth:`itl.belief.Belief.load` rebuilds a belief from."""
+
+    config: BeliefConfig
+    memory: SupportMemory
+    scene: SavedScene | None
+
+
+def read_belief(path: str | os.PathLike[str]) -> SavedBelief:
+    """Read and validate a memory file; MemoryFileError names what is wrong."""
     doc = read_document(path)
     try:
         c = doc["config"]
@@ -178,41 +194,16 @@ def load_belief(path: str | os.PathLike[str], objects: Sequence[str] | None = No
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
         raise MemoryFileError(path, f"malformed content: {what}") from None
-
-    if objects is not None:  # continue the lifelong memory in a new scene
-        if embeddings is None:
-            raise ItlError("load: objects given without embeddings")
-        return Belief(objects, embeddings, relations=relations, rules=rules, memory=memory, config=cfg)
-
     if "scene" not in doc:
-        raise MemoryFileError(path, "holds no scene; pass objects and embeddings to continue in a new scene")
+        return SavedBelief(cfg, memory, None)
     try:
         sc = doc["scene"]
         if list(sc["objects"]) != list(memory.scene_objects):
             raise ValueError("scene objects do not match the memory's current entries")
-        saved_rules = [RuleSource(r["text"], r["origin"]) for r in sc["rules"]]
-        delta = [(formula_from_json(d["formula"]), d["source"]) for d in sc["delta"]]
-        rels = list(sc["relations"])
+        scene = SavedScene(list(sc["objects"]), list(sc["relations"]),
+                           [RuleSource(r["text"], r["origin"]) for r in sc["rules"]],
+                           [(formula_from_json(d["formula"]), d["source"]) for d in sc["delta"]])
     except (KeyError, TypeError, ValueError) as exc:
         what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
         raise MemoryFileError(path, f"malformed scene: {what}") from None
-    return _restore_scene(memory, cfg, rels, saved_rules + [RuleSource.load(r) for r in rules], delta, path)
-
-
-def _restore_scene(memory: Any, cfg: Any, relations: list[str], rules: list[Any],
-                   delta: list[tuple[Formula, str | None]], path: Any) -> Any:
-    """Rebuild the saved scene exactly: the memory's past stays frozen, the scene's Δ is replayed."""
-    from dataclasses import replace
-
-    from itl.belief.program import rule_heads
-    from itl.belief.state import Belief, _new_scene, _relabel, _Snapshot
-
-    scene = _new_scene(memory.scene_objects, relations)
-    derived = frozenset(rule_heads(rules))
-    snap = _Snapshot(cfg, scene, tuple(memory.symbols), tuple(rules), derived, tuple(delta), None, memory,
-                     None, None, {}, {})
-    try:
-        snap = _relabel(snap, recompile=True)
-    except ItlError as exc:
-        raise MemoryFileError(path, f"saved scene cannot be restored: {exc}") from None
-    return Belief._wrap(replace(snap, cache={}))
+    return SavedBelief(cfg, memory, scene)

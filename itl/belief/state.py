@@ -16,7 +16,6 @@ weight vectors, never by recompiling.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -24,7 +23,9 @@ from typing import Any, Literal
 
 import numpy as np
 
+from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.mpe import canonical_mpe
+from itl.belief.persistence import MemoryFileError, read_belief, save_belief
 from itl.belief.program import RuleSource, atom_key, base_program, render_delta, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
 from itl.grounding.network import PrototypeGrounder
@@ -34,29 +35,6 @@ from itl.logic.formula import OBJECT, Atom, Bottom, Const, Formula, Quantified, 
 from itl.logic.propositional import condition
 
 WeightKind = Literal["grounded", "base"]
-
-DEFAULT_TAU = 0.65  # DESIGN §6: experiments; the worked example uses 0.7
-
-
-@dataclass(frozen=True)
-class BeliefConfig:
-    """Hyper-parameters that persist with the memory: τ (nats) and the base weights (priors)."""
-
-    tau: float = DEFAULT_TAU
-    default_prior: float = 0.5
-    priors: Mapping[str, float] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
-            raise ItlError(f"entropy threshold tau must be a non-negative number of nats, got {self.tau!r}")
-        for name, w in [("default prior", self.default_prior), *self.priors.items()]:
-            if not (isinstance(w, int | float) and 0.0 <= w <= 1.0):
-                raise ItlError(f"prior of {name!r} must be a probability in [0, 1], got {w!r}")
-        object.__setattr__(self, "priors", dict(self.priors))
-
-    def prior(self, symbol: str) -> float:
-        return float(self.priors.get(symbol, self.default_prior))
-
 
 @dataclass(frozen=True, eq=False)
 class _Scene:
@@ -387,8 +365,6 @@ class Belief:
     def save(self, path: str | os.PathLike[str], *, scene: bool = True) -> None:
         """Atomically write the lifelong memory (vocabulary, support, priors, τ) and, unless
         ``scene=False``, the current scene (objects, relations, Δ, rules) as JSON."""
-        from itl.belief.persistence import save_belief
-
         save_belief(self, path, scene=scene)
 
     @classmethod
@@ -396,9 +372,17 @@ class Belief:
              *, relations: Iterable[str | Atom] = (), rules: Iterable[str | os.PathLike[str]] = ()) -> Belief:
         """Restore a saved belief.  With ``objects``/``embeddings`` the saved memory continues in that
         new scene; without them the saved scene (and its Δ) is restored exactly."""
-        from itl.belief.persistence import load_belief
-
-        return load_belief(path, objects, embeddings, relations=relations, rules=rules)
+        saved = read_belief(path)
+        if objects is not None:  # continue the lifelong memory in a new scene
+            if embeddings is None:
+                raise ItlError("load: objects given without embeddings")
+            return cls(objects, embeddings, relations=relations, rules=rules, memory=saved.memory,
+                       config=saved.config)
+        if saved.scene is None:
+            raise MemoryFileError(path, "holds no scene; pass objects and embeddings to continue in a new scene")
+        sc = saved.scene
+        return _restore_scene(saved.memory, saved.config, sc.relations,
+                              [*sc.rules, *(RuleSource.load(r) for r in rules)], sc.delta, path)
 
     def delta_formula(self) -> Formula:
         """Δ as one ground formula over the grounded atoms (observed atoms substituted): what the
@@ -560,6 +544,20 @@ def _conjoin(theory: Any, f: Formula, source: str | None) -> Any:
         if source and source not in str(exc):
             raise InconsistentEvidence(f"{exc} (message: {source!r})", culprit=source) from exc
         raise
+
+
+def _restore_scene(memory: SupportMemory, cfg: BeliefConfig, relations: Sequence[str], rules: Sequence[RuleSource],
+                   delta: Sequence[tuple[Formula, str | None]], path: Any) -> Belief:
+    """Rebuild a saved scene exactly: the memory's past stays frozen, the scene's Δ is replayed."""
+    scene = _new_scene(memory.scene_objects, relations)
+    derived = frozenset(rule_heads(rules))
+    snap = _Snapshot(cfg, scene, tuple(memory.symbols), tuple(rules), derived, tuple(delta), None, memory,
+                     None, None, {}, {})
+    try:
+        snap = _relabel(snap, recompile=True)
+    except ItlError as exc:
+        raise MemoryFileError(path, f"saved scene cannot be restored: {exc}") from None
+    return Belief._wrap(replace(snap, cache={}))
 
 
 __all__ = ["Belief", "BeliefConfig", "DEFAULT_TAU"]

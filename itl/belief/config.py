@@ -1,0 +1,31 @@
+"""Belief hyper-parameters that persist with the memory: τ and the base weights (priors)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from itl.errors import ItlError
+
+DEFAULT_TAU = 0.65  # DESIGN §6: experiments; the worked example uses 0.7
+
+
+@dataclass(frozen=True)
+class BeliefConfig:
+    """Hyper-parameters that persist with the memory: τ (nats) and the base weights (priors)."""
+
+    tau: float = DEFAULT_TAU
+    default_prior: float = 0.5
+    priors: Mapping[str, float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
+            raise ItlError(f"entropy threshold tau must be a non-negative number of nats, got {self.tau!r}")
+        for name, w in [("default prior", self.default_prior), *self.priors.items()]:
+            if not (isinstance(w, int | float) and 0.0 <= w <= 1.0):
+                raise ItlError(f"prior of {name!r} must be a probability in [0, 1], got {w!r}")
+        object.__setattr__(self, "priors", dict(self.priors))
+
+    def prior(self, symbol: str) -> float:
+        return float(self.priors.get(symbol, self.default_prior))
