@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from itl.logic.quantifiers import Quantifier
+from itl.logic.symbols import ASCII, UNICODE
 
 OBJECT = "object"  # the special predicate true of every object
 
@@ -75,9 +76,13 @@ class Formula:
         return Not(self)
 
     def __str__(self) -> str:  # thesis notation
-        from itl.logic.notation import to_string
-
         return to_string(self)
+
+    # binding strength in LF text (higher binds tighter); connectives override it
+    _level = 5
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        raise TypeError(f"cannot print {type(self).__name__}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,6 +92,9 @@ class Top(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return self
 
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["true"]
+
 
 @dataclass(frozen=True, slots=True)
 class Bottom(Formula):
@@ -94,6 +102,9 @@ class Bottom(Formula):
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return self
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["false"]
 
 
 TRUE = Top()
@@ -119,6 +130,9 @@ class Atom(Formula):
         """ProbLog-style ground name, e.g. ``red(o1)`` or ``left(o1,o2)``."""
         return f"{self.pred}({','.join(str(t) for t in self.args)})" if self.args else self.pred
 
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{self.pred}({', '.join(t.name for t in self.args)})" if self.args else self.pred
+
 
 @dataclass(frozen=True, slots=True)
 class Not(Formula):
@@ -129,6 +143,9 @@ class Not(Formula):
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return Not(self.arg.substitute(mapping))
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["not"] + _operand(self.arg, 4, sym)
 
 
 @dataclass(frozen=True, slots=True)
@@ -141,6 +158,11 @@ class And(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return And(tuple(a.substitute(mapping) for a in self.args))
 
+    _level = 4
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return _nary(self, sym["and"], sym["true"], sym)
+
 
 @dataclass(frozen=True, slots=True)
 class Or(Formula):
@@ -151,6 +173,11 @@ class Or(Formula):
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return Or(tuple(a.substitute(mapping) for a in self.args))
+
+    _level = 3
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return _nary(self, sym["or"], sym["false"], sym)
 
 
 @dataclass(frozen=True, slots=True)
@@ -164,6 +191,11 @@ class Implies(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return Implies(self.left.substitute(mapping), self.right.substitute(mapping))
 
+    _level = 2
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{_operand(self.left, 2, sym)} {sym['implies']} {_operand(self.right, 2, sym)}"
+
 
 @dataclass(frozen=True, slots=True)
 class Iff(Formula):
@@ -175,6 +207,11 @@ class Iff(Formula):
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return Iff(self.left.substitute(mapping), self.right.substitute(mapping))
+
+    _level = 1
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{_operand(self.left, 1, sym)} {sym['iff']} {_operand(self.right, 1, sym)}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,6 +232,9 @@ class Quantified(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         inner = {v: t for v, t in mapping.items() if v != self.var}
         return Quantified(self.quantifier, self.var, self.rstr.substitute(inner), self.body.substitute(inner))
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{self.quantifier.symbol} {self.var.name}.({self.rstr._text(sym)}, {self.body._text(sym)})"
 
 
 CountOp = Literal["==", ">=", "<="]
@@ -224,6 +264,9 @@ class Count(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         return Count(tuple(a.substitute(mapping) for a in self.args), self.op, self.k)
 
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"#[{', '.join(a._text(sym) for a in self.args)}] {sym[self.op]} {self.k}"
+
 
 @dataclass(frozen=True, slots=True)
 class RefExpr:
@@ -234,9 +277,32 @@ class RefExpr:
     rstr: Formula
 
     def __str__(self) -> str:
-        from itl.logic.notation import to_string
-
         return to_string(self)
+
+
+def to_string(f: Formula | RefExpr, ascii: bool = False) -> str:
+    """LF text of a formula or referential expression (thesis notation unless ``ascii``).
+
+    The printer and the parser (:mod:`itl.logic.lf_parser`) are exact inverses on formula trees:
+    an operand is parenthesised whenever it binds no tighter than its parent operator, so an n-ary
+    ``And`` nested inside an ``And`` stays visible as ``(a ∧ b) ∧ c``.  Precedence, loosest first:
+    ↔, →, ∨, ∧, ¬.
+    """
+    sym = ASCII if ascii else UNICODE
+    if isinstance(f, RefExpr):
+        return f"<{f.quantifier.symbol} {f.var.name}. {f.rstr._text(sym)}>"
+    return f._text(sym)
+
+
+def _operand(f: Formula, parent_level: int, sym: Mapping[str, str]) -> str:
+    text = f._text(sym)
+    return f"({text})" if f._level <= parent_level else text
+
+
+def _nary(f: And | Or, op: str, unit: str, sym: Mapping[str, str]) -> str:
+    if len(f.args) < 2:  # degenerate n-ary nodes: print their meaning
+        return f.args[0]._text(sym) if f.args else unit
+    return f" {op} ".join(_operand(a, f._level, sym) for a in f.args)
 
 
 def conj(*args: Formula) -> Formula:

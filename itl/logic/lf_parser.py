@@ -40,9 +40,9 @@ from itl.logic.formula import (
     Term,
     Var,
 )
-from itl.logic.notation import is_variable_name
 from itl.logic.quantifiers import Quantifier, UnknownQuantifier
 from itl.logic.signature import signature
+from itl.logic.symbols import is_variable_name
 
 _TOKEN = re.compile(
     r"(?P<ws>\s+)"

@@ -17,8 +17,8 @@ from typing import Any
 
 from itl.errors import ArityError, SceneError
 from itl.logic.formula import OBJECT, Atom
-from itl.logic.notation import is_variable_name
 from itl.logic.signature import merge_signature
+from itl.logic.symbols import is_variable_name
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 SPATIAL_RELATIONS = ("left", "right", "front", "behind")

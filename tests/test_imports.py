@@ -1,0 +1,96 @@
+"""The module import graph of itl, sims and kb is acyclic, and sims never imports itl.
+
+Rule: every ``import`` / ``from ... import`` in a module counts, at top level or inside a function
+(a function-local import only postpones a cycle, it does not remove it), except under
+``if TYPE_CHECKING:``.  ``from a.b import c`` is an edge to ``a.b.c`` when that is a module, else
+to ``a.b``.  Implicit imports of parent packages are not edges (every submodule would otherwise
+"cycle" through its package's ``__init__``).
+"""
+
+from __future__ import annotations
+
+import ast
+from graphlib import CycleError, TopologicalSorter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("itl", "sims", "kb")
+
+
+def module_files() -> dict[str, Path]:
+    out = {}
+    for pkg in PACKAGES:
+        for path in (ROOT / pkg).rglob("*.py"):
+            parts = path.relative_to(ROOT).with_suffix("").parts
+            name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+            out[name] = path
+    return out
+
+
+def _type_checking_nodes(tree: ast.AST) -> set[int]:
+    skip: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            for sub in node.body:
+                skip.update(id(n) for n in ast.walk(sub))
+    return skip
+
+
+def imports_of(name: str, path: Path, modules: set[str]) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    skip = _type_checking_nodes(tree)
+    is_pkg = path.name == "__init__.py"
+    out: set[str] = set()
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:  # relative import
+                anchor = name.split(".") if is_pkg else name.split(".")[:-1]
+                anchor = anchor[: len(anchor) - (node.level - 1)]
+                base = ".".join(anchor + ([base] if base else []))
+            targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in modules else base for a in node.names]
+        else:
+            continue
+        for t in targets:
+            while t and t not in modules:  # "import a.b.c" of a non-module attribute: its module
+                t = t.rpartition(".")[0]
+            if t and t != name:
+                out.add(t)
+    return out
+
+
+def graph() -> dict[str, set[str]]:
+    files = module_files()
+    names = set(files)
+    return {name: imports_of(name, path, names) for name, path in files.items()}
+
+
+def test_every_package_is_seen() -> None:
+    g = graph()
+    assert {"itl.logic.formula", "itl.belief.state", "sims.env", "kb"} <= set(g)
+
+
+def test_import_graph_is_acyclic() -> None:
+    try:
+        tuple(TopologicalSorter(graph()).static_order())
+    except CycleError as exc:
+        raise AssertionError(f"import cycle: {' -> '.join(exc.args[1])}") from None
+
+
+def test_sims_imports_nothing_from_itl() -> None:
+    offenders = {m: sorted(t for t in deps if t.split(".")[0] == "itl")
+                 for m, deps in graph().items() if m.split(".")[0] == "sims"}
+    assert {m: d for m, d in offenders.items() if d} == {}
+
+
+def test_the_cycle_detector_detects_cycles() -> None:
+    """The test above would notice a cycle: a known one, built by hand, is reported."""
+    try:
+        tuple(TopologicalSorter({"a": {"b"}, "b": {"a"}}).static_order())
+    except CycleError:
+        return
+    raise AssertionError("graphlib did not report a cycle")
