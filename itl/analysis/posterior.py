@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 
 from itl.analysis.marginals import analysed_marginals
+from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Formula
 from itl.logic.model import Model
 from itl.logic.propositional import condition
@@ -19,7 +20,7 @@ from itl.logic.signature import check_compatible, signature
 def unary_atom_keys(predicates: Iterable[str], objects: Iterable[str]) -> list[str]:
     """``p(o)`` keys, predicate-major in the given orders."""
     objs = list(objects)
-    return [f"{p}({o})" for p in predicates for o in objs]
+    return [atom_key(p, o) for p in predicates for o in objs]
 
 
 def posterior_marginals(formula: Formula, model: Model, predicates: Iterable[str] | None = None,

@@ -22,15 +22,12 @@ from pathlib import Path
 
 from itl.errors import ParseError
 from itl.grounding.network import NETWORK_NAME
+from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom, Const, Formula
 
 # repr() of a float is the shortest text that reads back to the same double: the resolved program is
 # exactly the weights the engine uses.
 _fmt_weight = repr
-
-
-def atom_key(pred: str, *args: str) -> str:
-    return f"{pred}({','.join(args)})"
 
 
 @dataclass(frozen=True)

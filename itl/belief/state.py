@@ -26,13 +26,15 @@ import numpy as np
 from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.mpe import canonical_mpe
 from itl.belief.persistence import MemoryFileError, read_belief, save_belief
-from itl.belief.program import RuleSource, atom_key, base_program, render_delta, rule_heads
+from itl.belief.program import RuleSource, base_program, render_delta, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
 from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import Prototypes, compute_prototypes
-from itl.grounding.support import SupportMemory, binary_entropy, check_embeddings
-from itl.logic.formula import OBJECT, Atom, Bottom, Const, Formula, Quantified, RefExpr, Top, Var
+from itl.grounding.support import SupportMemory, check_embeddings
+from itl.logic.atoms import atom_key
+from itl.logic.formula import OBJECT, Atom, Bottom, Formula, Quantified, RefExpr, Top, Var
 from itl.logic.propositional import condition
+from itl.reasoning.entropy import binary_entropy
 
 WeightKind = Literal["grounded", "base"]
 
@@ -308,7 +310,7 @@ class Belief:
             return []
         from itl.logic.formula import conj
 
-        world = conj(*(_parse_key(a) if v else ~_parse_key(a) for a, v in self.map_assignment(kind).items()))
+        world = conj(*(Atom.from_key(a) if v else ~Atom.from_key(a) for a, v in self.map_assignment(kind).items()))
         marg = self._s.theory.conjoin(world).marginals(weights=self.weights(kind))
         return [q for q in queries if marg.get(q, 0.0) > 0.5]
 
@@ -402,12 +404,6 @@ class Belief:
 
 # ---- pure transition functions ---------------------------------------------------------------------
 
-def _parse_key(key: str) -> Atom:
-    pred, _, rest = key.partition("(")
-    args = tuple(Const(a) for a in rest.rstrip(")").split(",")) if rest else ()
-    return Atom(pred, args)
-
-
 def _check_symbol(symbol: str, derived: frozenset[tuple[str, int]]) -> None:
     if not isinstance(symbol, str) or not symbol or not symbol[0].islower() or not symbol.replace("_", "a").isalnum():
         raise ItlError(f"{symbol!r} is not a valid predicate symbol (lowercase letter, then letters/digits/_)")
@@ -428,10 +424,10 @@ def _new_scene(objects: Sequence[str], relations: Iterable[str | Atom]) -> _Scen
         dup = next(o for i, o in enumerate(objs) if o in objs[:i])
         raise SceneError(f"object {dup!r} is listed twice")
     if hasattr(relations, "binary") and hasattr(relations, "objects"):  # an itl.logic.model.Model
-        relations = [f"{r}({a},{b})" for r, ext in relations.binary.items() for a, b in sorted(ext)]
+        relations = [atom_key(r, a, b) for r, ext in relations.binary.items() for a, b in sorted(ext)]
     rels = set()
     for r in relations:
-        atom = r if isinstance(r, Atom) else _parse_key(str(r).replace(" ", ""))
+        atom = r if isinstance(r, Atom) else Atom.from_key(str(r))
         if len(atom.args) != 2:
             raise ArityError(f"observed relation {atom.key} must have two arguments")
         for t in atom.args:

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from itl.belief.mpe import TIE_RULE
+from itl.logic.atoms import atom_key
 
 OBJECTS: tuple[str, ...] = ("o1", "o2", "o3", "o4")
 EMBEDDINGS = np.array([[0.7, 0.2], [0.1, 0.7], [0.6, 0.1], [0.9, 0.8]])
@@ -83,7 +84,7 @@ def build_beliefs() -> dict[str, Any]:
 
 def atoms() -> list[str]:
     """Rows of both tables: red, blue, sphere, cube over o1..o4."""
-    return [f"{p}({o})" for p in SYMBOLS for o in OBJECTS]
+    return [atom_key(p, o) for p in SYMBOLS for o in OBJECTS]
 
 
 def exact(value: float, max_denominator: int = 100) -> str:

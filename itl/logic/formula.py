@@ -12,6 +12,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Literal
 
+from itl.logic.atoms import atom_key, parse_atom_key
 from itl.logic.quantifiers import Quantifier
 from itl.logic.symbols import ASCII, UNICODE
 
@@ -127,8 +128,14 @@ class Atom(Formula):
 
     @property
     def key(self) -> str:
-        """ProbLog-style ground name, e.g. ``red(o1)`` or ``left(o1,o2)``."""
-        return f"{self.pred}({','.join(str(t) for t in self.args)})" if self.args else self.pred
+        """ProbLog-style ground name, e.g. ``red(o1)`` or ``left(o1,o2)`` (:mod:`itl.logic.atoms`)."""
+        return atom_key(self.pred, *(t.name for t in self.args))
+
+    @classmethod
+    def from_key(cls, key: str) -> Atom:
+        """The ground atom a key names (arguments are constants)."""
+        pred, args = parse_atom_key(key)
+        return cls(pred, tuple(Const(a) for a in args))
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return f"{self.pred}({', '.join(t.name for t in self.args)})" if self.args else self.pred

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from itl.errors import ArityError, SceneError
+from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom
 from itl.logic.signature import merge_signature
 from itl.logic.symbols import is_variable_name
@@ -67,14 +68,14 @@ class Model:
 
     def true_atoms(self) -> frozenset[str]:
         """Keys (``red(o1)``, ``left(o1,o2)``) of every true atom except `object`."""
-        out = {f"{p}({o})" for p, ext in self.unary.items() for o in ext}
-        out |= {f"{p}({a},{b})" for p, ext in self.binary.items() for a, b in ext}
+        out = {atom_key(p, o) for p, ext in self.unary.items() for o in ext}
+        out |= {atom_key(p, a, b) for p, ext in self.binary.items() for a, b in ext}
         return frozenset(out)
 
     def relation_facts(self, relations: Iterable[str] | None = None) -> dict[str, bool]:
         """Every ground binary atom over the objects for the given relations, with its truth value."""
         rels = sorted(self.binary) if relations is None else list(relations)
-        return {f"{r}({a},{b})": (a, b) in self.binary.get(r, ()) for r in rels for a in self.objects
+        return {atom_key(r, a, b): (a, b) in self.binary.get(r, ()) for r in rels for a in self.objects
                 for b in self.objects}
 
     @classmethod

@@ -20,6 +20,7 @@ from problog.logic import Constant, Term, Var
 from problog.program import PrologString
 
 from itl.errors import ItlError, ParseError
+from itl.logic.atoms import parse_atom_key
 
 LABEL = "itl"  # label of the names we ground ourselves (kept by cycle breaking)
 
@@ -69,13 +70,9 @@ def parse_term(key: str) -> Term:
     """A ground atom string such as ``left(o1,o2)`` as a ProbLog term (cheap path for plain names)."""
     if "(" not in key:
         return Term(key)
-    functor, _, rest = key.partition("(")
-    if rest.endswith(")") and "'" not in rest and "(" not in rest and '"' not in rest:
-        args = []
-        for a in rest[:-1].split(","):
-            a = a.strip()
-            args.append(Constant(int(a)) if a.lstrip("-").isdigit() else Term(a))
-        return Term(functor, *args)
+    functor, args = parse_atom_key(key)
+    if key.endswith(")") and "'" not in key and '"' not in key and not any("(" in a for a in args):
+        return Term(functor, *(Constant(int(a)) if a.lstrip("-").isdigit() else Term(a) for a in args))
     return Term.from_string(key)
 
 

@@ -11,6 +11,8 @@ from collections.abc import Callable, Sequence
 
 from pysdd.sdd import Vtree
 
+from itl.logic.atoms import parse_atom_key
+
 _DIGITS = re.compile(r"(\d+)")
 
 OrderKey = Callable[[str], object]
@@ -22,22 +24,8 @@ def natural(text: str) -> tuple:
 
 
 def split_atom(name: str) -> tuple[str, tuple[str, ...]]:
-    """``left(o1,o2)`` -> ("left", ("o1", "o2")); tolerant of nested terms (kept whole)."""
-    name = name.split("#", 1)[0]
-    if "(" not in name or not name.endswith(")"):
-        return name, ()
-    pred, _, rest = name.partition("(")
-    args, depth, cur = [], 0, ""
-    for ch in rest[:-1]:
-        if ch == "," and depth == 0:
-            args.append(cur.strip())
-            cur = ""
-            continue
-        depth += ch in "(["
-        depth -= ch in ")]"
-        cur += ch
-    args.append(cur.strip())
-    return pred, tuple(args)
+    """``left(o1,o2)`` -> ("left", ("o1", "o2")), ignoring a ``#...`` suffix of ProbLog's names."""
+    return parse_atom_key(name.split("#", 1)[0])
 
 
 def object_major_key(name: str) -> tuple:
