@@ -11,9 +11,10 @@ from problog import get_evaluatable
 from problog.program import PrologString
 
 from itl.errors import InconsistentEvidence, ParseError
+from itl.logic.enumeration import probability
 from itl.logic.formula import Atom, Const, Count, Iff, Implies, Not, conj, disj
 from itl.reasoning import Theory, formula_to_problog
-from itl.reasoning.oracle import Oracle, enumerate_formula
+from itl.reasoning.oracle import Oracle
 from itl.reasoning.render import render_program
 
 TOL = 1e-9
@@ -237,7 +238,7 @@ def test_render_counting_is_compact_and_exact():
 
 def test_enumerate_formula():
     f = Count((A("a"), A("b"), A("c")), ">=", 2)
-    p = enumerate_formula(f, {"a": 0.5, "b": 0.5, "c": 0.5})
+    p = probability(f, {"a": 0.5, "b": 0.5, "c": 0.5})
     assert p == 0.5
     th = Theory.from_problog("0.5::a. 0.5::b. 0.5::c.\n")
     assert abs(th.probability(f) - 0.5) < 1e-12

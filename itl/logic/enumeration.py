@@ -46,6 +46,24 @@ def _check_atoms(formula: Formula, atoms: Sequence[str]) -> list[str]:
     return present
 
 
+def probability(formula: Formula, weights: Mapping[str, float | Fraction] | None = None) -> Fraction:
+    """P(formula) when each atom it mentions is independently true with its weight (default 0.5), exactly."""
+    relevant = list(dict.fromkeys(a.key for a in ground_atoms(formula)))
+    w = {a: _weight(weights, a) for a in relevant}
+    total = Fraction(0)
+    for world in worlds(relevant):
+        if holds(formula, world):
+            total += _mass(world, relevant, w)
+    return total
+
+
+def _mass(world: frozenset[str], atoms: Sequence[str], w: Mapping[str, Fraction]) -> Fraction:
+    mass = Fraction(1)
+    for a in atoms:
+        mass *= w[a] if a in world else 1 - w[a]
+    return mass
+
+
 def weighted_marginals(formula: Formula, atoms: Sequence[str],
                        weights: Mapping[str, float | Fraction] | None = None) -> tuple[Fraction, dict[str, Fraction]]:
     """(Z, P(atom | formula) for every atom), exactly; Z is the weighted model count of the formula."""
@@ -57,9 +75,7 @@ def weighted_marginals(formula: Formula, atoms: Sequence[str],
     for world in worlds(relevant):
         if not holds(formula, world):
             continue
-        mass = Fraction(1)
-        for a in relevant:
-            mass *= w[a] if a in world else 1 - w[a]
+        mass = _mass(world, relevant, w)
         z += mass
         for a in world:
             true_mass[a] += mass

@@ -1,4 +1,7 @@
-"""Brute-force enumerator: the test oracle for every number the engine reports (small programs).
+"""Brute-force enumerator of ProbLog programs: the test oracle for every number the engine reports.
+
+(Formulas over independent atoms are enumerated by :mod:`itl.logic.enumeration`; this module adds
+what a program brings: annotated disjunctions, derived atoms and evidence.)
 
 It shares only ProbLog's grounding with the fast path: every total choice (one value per
 independent probabilistic fact, one alternative per annotated disjunction incl. "none") is
@@ -21,21 +24,6 @@ from itl.reasoning.render import atom_text
 def evaluate(f: Formula, value: Mapping[str, bool] | Callable[[Atom], bool]) -> bool:
     """Truth of a ground formula; ``value`` maps atom strings (or is a function of the Atom)."""
     return holds(f, value if callable(value) else (lambda a: bool(value.get(a.key, False))))
-
-
-def enumerate_formula(formula: Formula, weights: Mapping[str, float]) -> Fraction:
-    """P(formula) when each atom A is independently true with probability ``weights[A]``
-    (atoms missing from ``weights`` count as 0.5)."""
-    keys = sorted({a.key for a in formula.atoms()})
-    total = Fraction(0)
-    for bits in itertools.product((False, True), repeat=len(keys)):
-        w = Fraction(1)
-        for k, b in zip(keys, bits, strict=True):
-            p = Fraction(weights.get(k, 0.5))
-            w *= p if b else 1 - p
-        if w and evaluate(formula, dict(zip(keys, bits, strict=True))):
-            total += w
-    return total
 
 
 class Oracle:
