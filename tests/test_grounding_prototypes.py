@@ -10,7 +10,8 @@ import torch
 
 from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import compute_prototypes
-from itl.grounding.support import EmbeddingError, SupportMemory, binary_entropy, check_embeddings
+from itl.grounding.support import EmbeddingError, SupportMemory, check_embeddings
+from itl.reasoning.entropy import binary_entropy
 
 
 def reference_prototypes(x: np.ndarray, y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:

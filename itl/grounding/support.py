@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from itl.errors import ItlError
+from itl.reasoning.entropy import binary_entropy
 
 # Labels come out of floating-point model counting: 0.5 may arrive as 0.49999999999999994.  Every
 # comparison in the support rules (y > 0.5, H(y) <= tau, ties between extremes) uses this slack so a
@@ -55,15 +56,6 @@ def check_embeddings(x: Any, *, names: Sequence[str] | None = None, dim: int | N
                              "(cosine similarity is undefined)")
     arr.setflags(write=False)
     return arr
-
-
-def binary_entropy(y: np.ndarray | float) -> np.ndarray:
-    """H(y) = -y ln y - (1-y) ln(1-y) in nats, with H(0) = H(1) = 0."""
-    y = np.asarray(y, dtype=np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = np.where(y > 0.0, -y * np.log(np.where(y > 0.0, y, 1.0)), 0.0)
-        b = np.where(y < 1.0, -(1.0 - y) * np.log(np.where(y < 1.0, 1.0 - y, 1.0)), 0.0)
-    return a + b
 
 
 def support_masks(y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:

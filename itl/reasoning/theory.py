@@ -19,6 +19,7 @@ from itl.errors import InconsistentEvidence
 from itl.logic.formula import Formula
 from itl.reasoning.circuit import Wmc
 from itl.reasoning.compile import Compiler
+from itl.reasoning.entropy import binary_entropy
 from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.maxproduct import FlatSdd, flatten, mpe
 from itl.reasoning.render import atom_text, render_program
@@ -26,13 +27,6 @@ from itl.reasoning.vtree import OrderKey
 
 FORMULA_PREFIX = "itl_delta_"
 _FORMULA_CACHE_LIMIT = 4096
-
-
-def binary_entropy(y: float) -> float:
-    """H(y) in nats, with H(0) = H(1) = 0."""
-    if y <= 0.0 or y >= 1.0:
-        return 0.0
-    return -y * math.log(y) - (1.0 - y) * math.log(1.0 - y)
 
 
 class _Core:
@@ -286,7 +280,7 @@ class Theory:
         """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms (each AD member counted as a
         binary atom; the hidden "none" atom excluded); derived queries are not included."""
         m = self.marginals(weights)
-        return sum(binary_entropy(m[a]) for a in self.atoms)
+        return float(binary_entropy([m[a] for a in self.atoms]).sum())
 
     def __repr__(self) -> str:
         return f"Theory({len(self.atoms)} atoms, {len(self._formulas)} formulas, size {self.size})"

@@ -1,0 +1,21 @@
+"""Binary entropy in nats, H(y) = −y ln y − (1−y) ln(1−y) (DESIGN §5), vectorised.
+
+Exact at the ends: H(0) = H(1) = 0 (no 0·log 0 warnings), and values outside (0, 1) — rounding
+of a marginal — count as certain.  Inside (0, 1) it is the plain formula, term by term, so results
+are bit-for-bit those of the textbook expression.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+
+def binary_entropy(y: np.ndarray | Sequence[float] | float) -> np.ndarray:
+    """H(y) elementwise (a 0-d array for a scalar)."""
+    y = np.asarray(y, dtype=np.float64)
+    inside = (y > 0.0) & (y < 1.0)
+    safe = np.where(inside, y, 0.5)
+    h = -safe * np.log(safe) + -(1.0 - safe) * np.log(1.0 - safe)
+    return np.where(inside, h, 0.0)

@@ -1,0 +1,22 @@
+"""Binary entropy: exact at 0 and 1, textbook formula inside, vectorised."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+from itl.reasoning.entropy import binary_entropy
+
+
+def test_ends_are_exactly_zero_without_warnings() -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        h = binary_entropy([0.0, 1.0, -1e-17, 1.0 + 1e-16])
+    assert h.tolist() == [0.0, 0.0, 0.0, 0.0]
+
+
+def test_inside_equals_the_formula_bit_for_bit() -> None:
+    ys = [1e-300, 1e-9, 0.1, 1 / 3, 0.5, 0.73, 1 - 1e-9]
+    want = [-y * math.log(y) + -(1.0 - y) * math.log(1.0 - y) for y in ys]
+    assert binary_entropy(ys).tolist() == want
+    assert float(binary_entropy(0.5)) == math.log(2)
