@@ -14,7 +14,9 @@ import numpy as np
 from sims.errors import PlacementError
 from sims.scene import GAP, WORKSPACE, ObjectSpec, Pose, boxes_overlap, pixel_bbox
 
-RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind", "inside")
+DIRECTIONS: tuple[str, ...] = ("left", "right", "front", "behind")
+"""The directional relations; the same names as ``itl.logic.model.SPATIAL_RELATIONS`` (a test checks)."""
+RELATIONS: tuple[str, ...] = (*DIRECTIONS, "inside")  # inside: the fruit domain's basket
 _ALIASES = {"left_of": "left", "right_of": "right", "in_front_of": "front", "inside_of": "inside"}
 
 

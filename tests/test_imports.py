@@ -94,3 +94,12 @@ def test_the_cycle_detector_detects_cycles() -> None:
     except CycleError:
         return
     raise AssertionError("graphlib did not report a cycle")
+
+
+def test_sims_relation_names_agree_with_itl() -> None:
+    """sims may not import itl, so it keeps its geometry keyed by name; the names must be itl's."""
+    from itl.language.vocabulary import RELATION_PHRASES
+    from itl.logic.model import SPATIAL_RELATIONS
+    from sims.relations import DIRECTIONS
+
+    assert DIRECTIONS == SPATIAL_RELATIONS == tuple(RELATION_PHRASES)

@@ -6,7 +6,7 @@ domain lexicon (``kb/lexicon_<domain>.pl``, :mod:`.lexicon`).
 """
 
 from itl.language.description import Description
-from itl.language.generator import GenerationError, describe, generate, generate_labels
+from itl.language.generator import GenerationError, describe, generate, generate_labels, order_labels
 from itl.language.lexicon import Lexicon
 from itl.language.messages import (
     Answer,
@@ -30,6 +30,6 @@ from itl.language.parser import parse_description, parse_refexpr
 __all__ = [
     "Answer", "ClarificationQuestion", "Correct", "Description", "ExplorationQuestion", "Finished",
     "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe",
-    "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "parse_description",
+    "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "order_labels", "parse_description",
     "parse_message", "parse_refexpr", "render",
 ]

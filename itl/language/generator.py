@@ -61,11 +61,20 @@ def describe(quantifier: Quantifier | str, symbols: Iterable[str], relation: str
     lexicon = Lexicon.default() if lexicon is None else lexicon
     if isinstance(quantifier, str):
         quantifier = Quantifier.from_symbol(quantifier)
+    ordered = order_labels(symbols, lexicon)
+    if not ordered or not lexicon.is_noun(ordered[-1]):
+        ordered = (*ordered, OBJECT)
+    return Description(quantifier, ordered, relation, landmark)
+
+
+def order_labels(symbols: Iterable[str], lexicon: Lexicon | None = None) -> tuple[str, ...]:
+    """Labels in the canonical modifier order: textures, unknown symbols (alphabetical), colours,
+    then the nouns (shapes, ...); ``object`` is dropped.  E.g. {cube, red, dotted} -> dotted, red, cube."""
+    lexicon = Lexicon.default() if lexicon is None else lexicon
     labels = set(symbols) - {OBJECT}
     nouns = sorted((s for s in labels if lexicon.is_noun(s)), key=lambda s: (lexicon.rank(s), s))
     modifiers = sorted(labels - set(nouns), key=lambda s: (_RANK[lexicon.word_class(s)], lexicon.rank(s), s))
-    ordered = (*modifiers, *nouns) if nouns else (*modifiers, OBJECT)
-    return Description(quantifier, ordered, relation, landmark)
+    return (*modifiers, *nouns)
 
 
 def generate_labels(quantifier: Quantifier | str, symbols: Iterable[str], relation: str | None = None,

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import re
 
+from itl.logic.model import SPATIAL_RELATIONS
+
 NUMBER_WORDS: dict[str, int] = {
     "one": 1, "two": 2, "three": 3, "four": 4, "five": 5,
     "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10,
@@ -16,13 +18,10 @@ NUMBER_WORDS: dict[str, int] = {
 WORD_FOR_NUMBER: dict[int, str] = {n: w for w, n in NUMBER_WORDS.items()}
 
 #: spatial relation symbol -> the words that express it before a landmark
-RELATION_PHRASES: dict[str, tuple[str, ...]] = {
-    "left": ("to", "the", "left", "of"),
-    "right": ("to", "the", "right", "of"),
-    "front": ("in", "front", "of"),
-    "behind": ("behind",),
-}
-RELATIONS = frozenset(RELATION_PHRASES)
+_PHRASES = {"left": ("to", "the", "left", "of"), "right": ("to", "the", "right", "of"),
+            "front": ("in", "front", "of"), "behind": ("behind",)}
+RELATION_PHRASES: dict[str, tuple[str, ...]] = {r: _PHRASES[r] for r in SPATIAL_RELATIONS}
+RELATIONS = frozenset(SPATIAL_RELATIONS)
 
 DETERMINER_WORDS = frozenset({"a", "an", "every", "all", "the", "both", "exactly", "at", "most", "least", "but"})
 PREPOSITION_WORDS = frozenset({"to", "of", "left", "right", "in", "front", "behind", "inside"})

@@ -22,7 +22,8 @@ from itl.logic.signature import merge_signature
 from itl.logic.symbols import is_variable_name
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-SPATIAL_RELATIONS = ("left", "right", "front", "behind")
+SPATIAL_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind")
+"""The spatial relation symbols (one table; sims keeps its geometry keyed by the same names)."""
 
 
 @dataclass(frozen=True)
