@@ -23,7 +23,7 @@ from pathlib import Path
 from itl.errors import ParseError
 from itl.grounding.network import NETWORK_NAME
 from itl.logic.atoms import atom_key
-from itl.logic.formula import OBJECT, Atom, Const, Formula
+from itl.logic.formula import OBJECT, Formula
 
 # repr() of a float is the shortest text that reads back to the same double: the resolved program is
 # exactly the weights the engine uses.
@@ -109,11 +109,6 @@ def base_program(objects: Sequence[str], vocabulary: Sequence[str], weights: Map
         lines.append(f"% rules from {src.origin}")
         lines.append(src.text.rstrip("\n"))
     return "\n".join(lines) + "\n"
-
-
-def grounded_atoms(objects: Sequence[str], vocabulary: Sequence[str]) -> list[Atom]:
-    """p(o) for every o ∈ O, p ∈ V in object-major order (the compilation order)."""
-    return [Atom(p, (Const(o),)) for o in objects for p in vocabulary]
 
 
 def delta_name(index: int) -> str:

@@ -31,13 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"itl {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in COMMANDS.values():
-        try:
-            mod = importlib.import_module(f"itl.cli.{module}")
-        except ModuleNotFoundError as exc:  # command not built yet
-            if exc.name != f"itl.cli.{module}":
-                raise
-            continue
-        mod.register(sub)
+        importlib.import_module(f"itl.cli.{module}").register(sub)
     return parser
 
 

@@ -51,10 +51,8 @@ def run(args: argparse.Namespace) -> int:
     formula = xi(ref, designated, model.objects, semantic=not args.base)
     text = to_string(formula, ascii=args.ascii)
     if args.problog:
-        try:
-            from itl.reasoning.render import formula_to_problog
-        except ImportError:
-            raise ItlError("ProbLog rendering (itl.reasoning.render) is not available yet") from None
+        from itl.reasoning.render import formula_to_problog
+
         try:
             print(formula_to_problog(formula, args.problog).rstrip())
         except ValueError as exc:

@@ -9,7 +9,6 @@ the dialogue policy cost O(|current scene|), never a copy of the lifelong store.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -224,14 +223,3 @@ class SupportMemory:
                 and self.past_ids == other.past_ids and self.scene_objects == other.scene_objects
                 and np.array_equal(self.past_x, other.past_x) and np.array_equal(self.past_y, other.past_y)
                 and np.array_equal(self.scene_x, other.scene_x) and np.array_equal(self.scene_y, other.scene_y))
-
-
-def prior_vector(symbols: Sequence[str], priors: Mapping[str, float], default: float) -> dict[str, float]:
-    """Base weight of every symbol: the override if any, else the default."""
-    out = {}
-    for s in symbols:
-        w = float(priors.get(s, default))
-        if not (0.0 <= w <= 1.0) or math.isnan(w):
-            raise ItlError(f"prior of {s!r} must lie in [0, 1], got {w}")
-        out[s] = w
-    return out

@@ -13,7 +13,7 @@ so the output is linear in the number of objects per quantifier (never an expone
 
 from __future__ import annotations
 
-from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 
 from itl.errors import ItlError
 from itl.logic.formula import (
@@ -188,6 +188,3 @@ def ground_atoms(formula: Formula) -> tuple[Atom, ...]:
         seen.setdefault(a, None)
     return tuple(seen)
 
-
-def atom_keys(atoms: Iterable[Atom]) -> list[str]:
-    return [a.key for a in atoms]

@@ -6,7 +6,7 @@ clash is reported as an ArityError naming the predicate instead of silently eval
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 
 from itl.errors import ArityError
 from itl.logic.formula import OBJECT, Formula, RefExpr
@@ -38,8 +38,3 @@ def check_compatible(sig: Mapping[str, int], other: Mapping[str, int], what: str
             raise ArityError(f"predicate '{pred}' is used with {arity} argument{'s' if arity != 1 else ''} "
                              f"but has {other[pred]} in {what}")
 
-
-def unary_predicates(sig: Mapping[str, int], exclude: Iterable[str] = (OBJECT,)) -> list[str]:
-    """Sorted unary predicate names, without `object`."""
-    skip = set(exclude)
-    return sorted(p for p, a in sig.items() if a == 1 and p not in skip)
