@@ -44,6 +44,7 @@ from itl.logic.formula import (
     Not,
     Or,
     Top,
+    fold,
 )
 
 FORMAT = "itl-belief"
@@ -60,23 +61,21 @@ class MemoryFileError(ItlError):
 
 # ---- formula trees <-> JSON ---------------------------------------------------------------------------
 
+_TAG = {Top: "true", Bottom: "false", Not: "not", And: "and", Or: "or", Implies: "implies", Iff: "iff", Count: "count"}
+
+
 def formula_to_json(f: Formula) -> Any:
     """A ground propositional formula as nested lists: ``["and", ...]``, ``["atom", "red", "o1"]``."""
+    return fold(f, _node_json)
+
+
+def _node_json(f: Formula, children: tuple[Any, ...]) -> Any:
     if isinstance(f, Atom):
         return ["atom", f.pred, *[str(t) for t in f.args]]
-    if isinstance(f, Top):
-        return ["true"]
-    if isinstance(f, Bottom):
-        return ["false"]
-    if isinstance(f, Not):
-        return ["not", formula_to_json(f.arg)]
-    if isinstance(f, And | Or):
-        return ["and" if isinstance(f, And) else "or", *[formula_to_json(a) for a in f.args]]
-    if isinstance(f, Implies | Iff):
-        return ["implies" if isinstance(f, Implies) else "iff", formula_to_json(f.left), formula_to_json(f.right)]
-    if isinstance(f, Count):
-        return ["count", f.op, f.k, *[formula_to_json(a) for a in f.args]]
-    raise TypeError(f"cannot save a {type(f).__name__} node: Δ holds ground propositional formulas")
+    tag = _TAG.get(type(f))
+    if tag is None:
+        raise TypeError(f"cannot save a {type(f).__name__} node: Δ holds ground propositional formulas")
+    return [tag, f.op, f.k, *children] if isinstance(f, Count) else [tag, *children]
 
 
 def formula_from_json(data: Any) -> Formula:

@@ -8,9 +8,9 @@ hashable so they can be used as cache keys by the reasoning engine.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 from itl.logic.atoms import atom_key, parse_atom_key
 from itl.logic.quantifiers import Quantifier
@@ -44,7 +44,16 @@ class Formula:
     __slots__ = ()
 
     def children(self) -> tuple[Formula, ...]:
+        """The direct subformulas, left to right (the generic traversal: see :func:`fold`)."""
         return ()
+
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        """The same node over new ``children`` (same length as :meth:`children`); leaves return self."""
+        return self
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        """Truth of a connective from its children's truth values, consumed lazily (short-circuit)."""
+        raise TypeError(f"{type(self).__name__} has no truth function of its children")
 
     def free_vars(self) -> frozenset[Var]:
         out: frozenset[Var] = frozenset()
@@ -62,7 +71,7 @@ class Formula:
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         """Capture-avoiding for our use: quantified variables shadow the mapping."""
-        raise NotImplementedError
+        return self.rebuild(tuple(c.substitute(mapping) for c in self.children()))
 
     def is_ground(self) -> bool:
         return not self.free_vars() and not any(isinstance(t, Var) for a in self.atoms() for t in a.args)
@@ -90,8 +99,8 @@ class Formula:
 class Top(Formula):
     """The true formula (empty conjunction)."""
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return self
+    def truth(self, values: Iterator[bool]) -> bool:
+        return True
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return sym["true"]
@@ -101,8 +110,8 @@ class Top(Formula):
 class Bottom(Formula):
     """The false formula (empty disjunction)."""
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return self
+    def truth(self, values: Iterator[bool]) -> bool:
+        return False
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return sym["false"]
@@ -148,8 +157,11 @@ class Not(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.arg,)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Not(self.arg.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Not(children[0])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return not next(values)
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return sym["not"] + _operand(self.arg, 4, sym)
@@ -162,8 +174,11 @@ class And(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return And(tuple(a.substitute(mapping) for a in self.args))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return And(tuple(children))
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return all(values)
 
     _level = 4
 
@@ -178,8 +193,11 @@ class Or(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Or(tuple(a.substitute(mapping) for a in self.args))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Or(tuple(children))
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return any(values)
 
     _level = 3
 
@@ -195,8 +213,11 @@ class Implies(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Implies(self.left.substitute(mapping), self.right.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Implies(children[0], children[1])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return (not next(values)) or next(values)
 
     _level = 2
 
@@ -212,8 +233,11 @@ class Iff(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Iff(self.left.substitute(mapping), self.right.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Iff(children[0], children[1])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return next(values) == next(values)
 
     _level = 1
 
@@ -239,6 +263,9 @@ class Quantified(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         inner = {v: t for v, t in mapping.items() if v != self.var}
         return Quantified(self.quantifier, self.var, self.rstr.substitute(inner), self.body.substitute(inner))
+
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Quantified(self.quantifier, self.var, children[0], children[1])
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return f"{self.quantifier.symbol} {self.var.name}.({self.rstr._text(sym)}, {self.body._text(sym)})"
@@ -268,8 +295,12 @@ class Count(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Count(tuple(a.substitute(mapping) for a in self.args), self.op, self.k)
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Count(tuple(children), self.op, self.k)
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        n = sum(values)
+        return n == self.k if self.op == "==" else n >= self.k if self.op == ">=" else n <= self.k
 
     def _text(self, sym: Mapping[str, str]) -> str:
         return f"#[{', '.join(a._text(sym) for a in self.args)}] {sym[self.op]} {self.k}"
@@ -285,6 +316,15 @@ class RefExpr:
 
     def __str__(self) -> str:
         return to_string(self)
+
+
+def fold(f: Formula, fn: Callable[[Formula, tuple[Any, ...]], Any]) -> Any:
+    """Bottom-up fold: ``fn(node, results of its children)``, like NLTK expressions' ``visit``.
+
+    ``fold(f, lambda n, kids: n.rebuild(kids))`` rebuilds ``f``; a simplifier passes smarter
+    constructors.  Shared subtrees are folded once per occurrence (formulas are trees here).
+    """
+    return fn(f, tuple(fold(c, fn) for c in f.children()))
 
 
 def to_string(f: Formula | RefExpr, ascii: bool = False) -> str:

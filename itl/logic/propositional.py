@@ -20,23 +20,15 @@ from itl.logic.formula import (
     FALSE,
     OBJECT,
     TRUE,
-    And,
     Atom,
-    Bottom,
     Const,
-    Count,
     Formula,
-    Iff,
-    Implies,
-    Not,
-    Or,
     Quantified,
     RefExpr,
-    Top,
     Var,
 )
 from itl.logic.quantifiers import Quantifier
-from itl.logic.simplify import mk_and, mk_count, mk_iff, mk_implies, mk_not, mk_or
+from itl.logic.simplify import mk_and, mk_count, mk_implies, mk_not, mk_or, mk_rebuild
 
 
 def quantifier_constraint(q: Quantifier, rstr: Sequence[Formula], body: Sequence[Formula]) -> Formula:
@@ -89,25 +81,11 @@ def instantiate_ref(ref: RefExpr, obj: str, objects: Collection[str]) -> Formula
 def _ground(f: Formula, objs: list[str]) -> Formula:
     if isinstance(f, Atom):
         return TRUE if f.pred == OBJECT and len(f.args) == 1 else f
-    if isinstance(f, Top | Bottom):
-        return f
-    if isinstance(f, Not):
-        return mk_not(_ground(f.arg, objs))
-    if isinstance(f, And):
-        return mk_and(*(_ground(a, objs) for a in f.args))
-    if isinstance(f, Or):
-        return mk_or(*(_ground(a, objs) for a in f.args))
-    if isinstance(f, Implies):
-        return mk_implies(_ground(f.left, objs), _ground(f.right, objs))
-    if isinstance(f, Iff):
-        return mk_iff(_ground(f.left, objs), _ground(f.right, objs))
-    if isinstance(f, Count):
-        return mk_count((_ground(a, objs) for a in f.args), f.op, f.k)
     if isinstance(f, Quantified):
         rstr = [_ground(f.rstr.substitute({f.var: Const(o)}), objs) for o in objs]
         body = [_ground(f.body.substitute({f.var: Const(o)}), objs) for o in objs]
         return quantifier_constraint(f.quantifier, rstr, body)
-    raise TypeError(f"cannot propositionalise {type(f).__name__}")
+    return mk_rebuild(f, tuple(_ground(c, objs) for c in f.children()))
 
 
 def condition(formula: Formula, facts: Mapping[str, bool] | Callable[[Atom], bool | None]) -> Formula:
@@ -123,21 +101,9 @@ def condition(formula: Formula, facts: Mapping[str, bool] | Callable[[Atom], boo
                 return TRUE
             value = lookup(f)
             return f if value is None else (TRUE if value else FALSE)
-        if isinstance(f, Not):
-            return mk_not(go(f.arg))
-        if isinstance(f, And):
-            return mk_and(*(go(a) for a in f.args))
-        if isinstance(f, Or):
-            return mk_or(*(go(a) for a in f.args))
-        if isinstance(f, Implies):
-            return mk_implies(go(f.left), go(f.right))
-        if isinstance(f, Iff):
-            return mk_iff(go(f.left), go(f.right))
-        if isinstance(f, Count):
-            return mk_count((go(a) for a in f.args), f.op, f.k)
         if isinstance(f, Quantified):
             raise ItlError("condition() needs a propositional formula; propositionalise it first")
-        return f
+        return mk_rebuild(f, tuple(go(c) for c in f.children()))
 
     return go(formula)
 
@@ -155,26 +121,9 @@ def holds(formula: Formula, true_atoms: Collection[str] | Callable[[Atom], bool]
         if callable(true_atoms):
             return bool(true_atoms(f))
         return (f.pred == OBJECT and len(f.args) == 1) or f.key in true_atoms
-    if isinstance(f, Top):
-        return True
-    if isinstance(f, Bottom):
-        return False
-    if isinstance(f, Not):
-        return not holds(f.arg, true_atoms)
-    if isinstance(f, And):
-        return all(holds(a, true_atoms) for a in f.args)
-    if isinstance(f, Or):
-        return any(holds(a, true_atoms) for a in f.args)
-    if isinstance(f, Implies):
-        return (not holds(f.left, true_atoms)) or holds(f.right, true_atoms)
-    if isinstance(f, Iff):
-        return holds(f.left, true_atoms) == holds(f.right, true_atoms)
-    if isinstance(f, Count):
-        n = sum(holds(a, true_atoms) for a in f.args)
-        return n == f.k if f.op == "==" else n >= f.k if f.op == ">=" else n <= f.k
     if isinstance(f, Quantified):
         raise ItlError("holds() needs a propositional formula; propositionalise it first")
-    raise TypeError(f"cannot evaluate {type(f).__name__}")
+    return f.truth(holds(c, true_atoms) for c in f.children())
 
 
 def ground_atoms(formula: Formula) -> tuple[Atom, ...]:

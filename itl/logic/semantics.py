@@ -13,19 +13,11 @@ from itertools import combinations
 
 from itl.errors import ItlError
 from itl.logic.formula import (
-    And,
     Atom,
-    Bottom,
     Const,
-    Count,
     Formula,
-    Iff,
-    Implies,
-    Not,
-    Or,
     Quantified,
     RefExpr,
-    Top,
     Var,
 )
 from itl.logic.model import Model
@@ -126,28 +118,11 @@ def _term(t: Var | Const, assignment: Mapping[Var, str]) -> str:
 def _eval(f: Formula, model: Model, a: dict[Var, str]) -> bool:
     if isinstance(f, Atom):
         return model.holds(f.pred, tuple(_term(t, a) for t in f.args))
-    if isinstance(f, Top):
-        return True
-    if isinstance(f, Bottom):
-        return False
-    if isinstance(f, Not):
-        return not _eval(f.arg, model, a)
-    if isinstance(f, And):
-        return all(_eval(g, model, a) for g in f.args)
-    if isinstance(f, Or):
-        return any(_eval(g, model, a) for g in f.args)
-    if isinstance(f, Implies):
-        return (not _eval(f.left, model, a)) or _eval(f.right, model, a)
-    if isinstance(f, Iff):
-        return _eval(f.left, model, a) == _eval(f.right, model, a)
     if isinstance(f, Quantified):
         rstr = _extension(f.var, f.rstr, model, a)
         body = _extension(f.var, f.body, model, a)
         return truth_condition(f.quantifier, rstr, body)
-    if isinstance(f, Count):
-        true = sum(_eval(g, model, a) for g in f.args)
-        return true == f.k if f.op == "==" else true >= f.k if f.op == ">=" else true <= f.k
-    raise TypeError(f"cannot evaluate {type(f).__name__}")
+    return f.truth(_eval(g, model, a) for g in f.children())
 
 
 def _extension(var: Var, f: Formula, model: Model, a: dict[Var, str]) -> frozenset[str]:

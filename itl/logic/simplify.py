@@ -7,9 +7,9 @@ the engine never sees a Count that is decided already.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 
-from itl.logic.formula import FALSE, TRUE, And, Bottom, Count, CountOp, Formula, Iff, Implies, Not, Or, Top
+from itl.logic.formula import FALSE, TRUE, And, Bottom, Count, CountOp, Formula, Iff, Implies, Not, Or, Quantified, Top
 
 
 def mk_not(f: Formula) -> Formula:
@@ -106,18 +106,24 @@ def mk_count(args: Iterable[Formula], op: CountOp, k: int) -> Formula:
     return Count(tuple(rest), op, k_left)
 
 
+_SMART: dict[type, Callable[[Formula, Sequence[Formula]], Formula]] = {
+    Not: lambda f, kids: mk_not(kids[0]),
+    And: lambda f, kids: mk_and(*kids),
+    Or: lambda f, kids: mk_or(*kids),
+    Implies: lambda f, kids: mk_implies(kids[0], kids[1]),
+    Iff: lambda f, kids: mk_iff(kids[0], kids[1]),
+    Count: lambda f, kids: mk_count(kids, f.op, f.k),  # type: ignore[attr-defined]
+}
+
+
+def mk_rebuild(f: Formula, children: Sequence[Formula]) -> Formula:
+    """``f.rebuild(children)`` through the simplifying constructor of its connective (if it has one)."""
+    smart = _SMART.get(type(f))
+    return smart(f, children) if smart is not None else f.rebuild(children)
+
+
 def simplify(f: Formula) -> Formula:
     """Rebuild ``f`` bottom-up with the simplifying constructors (quantifiers are left as they are)."""
-    if isinstance(f, Not):
-        return mk_not(simplify(f.arg))
-    if isinstance(f, And):
-        return mk_and(*(simplify(a) for a in f.args))
-    if isinstance(f, Or):
-        return mk_or(*(simplify(a) for a in f.args))
-    if isinstance(f, Implies):
-        return mk_implies(simplify(f.left), simplify(f.right))
-    if isinstance(f, Iff):
-        return mk_iff(simplify(f.left), simplify(f.right))
-    if isinstance(f, Count):
-        return mk_count((simplify(a) for a in f.args), f.op, f.k)
-    return f
+    if isinstance(f, Quantified):
+        return f
+    return mk_rebuild(f, tuple(simplify(c) for c in f.children()))

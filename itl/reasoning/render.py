@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from functools import cache
 
 from itl.logic.formula import And as AndF
-from itl.logic.formula import Atom, Bottom, Count, Formula, Iff, Implies, Not, Or, Top
+from itl.logic.formula import Atom, Bottom, Count, Formula, Iff, Implies, Not, Or, Top, fold
 
 COUNT_OPS = {"==": "count_eq", ">=": "count_ge", "<=": "count_le"}
 _PLAIN = re.compile(r"^[a-z][A-Za-z0-9_]*$")
@@ -47,9 +47,7 @@ def counting_prelude() -> str:
 
 def needs_counting(formula: Formula) -> bool:
     """Whether the rendering of ``formula`` calls the counting predicates."""
-    if isinstance(formula, Count):
-        return True
-    return any(needs_counting(c) for c in formula.children())
+    return fold(formula, lambda f, kids: isinstance(f, Count) or any(kids))
 
 
 class _Renderer:
