@@ -18,9 +18,12 @@ wins and a free variable is true when w(x) ≥ w(¬x).
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import math
 import os
 import tempfile
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -55,20 +58,41 @@ class FlatSdd:
 
 
 # tags of the SDD file format as numbers no node id, vtree position or literal can take
-_TAGS = {"D": -(10**15) - 1, "L": -(10**15) - 2, "T": -(10**15) - 3, "F": -(10**15) - 4}
-_KIND_OF_TAG = {_TAGS["D"]: DECISION, _TAGS["L"]: LITERAL, _TAGS["T"]: TRUE, _TAGS["F"]: FALSE}
+_TAG_BASE = -(10**15)
+_TAGS = {"D": _TAG_BASE - 1, "L": _TAG_BASE - 2, "T": _TAG_BASE - 3, "F": _TAG_BASE - 4}
+_KIND_OF_CODE = np.array([-1, DECISION, LITERAL, TRUE, FALSE])  # indexed by _TAG_BASE - code
+
+
+_scratch = threading.local()
+
+
+def _scratch_file() -> bytes:
+    """A per-thread scratch file for ``sdd_save`` (in RAM where /dev/shm exists), removed at exit.
+
+    Reused across calls: creating and unlinking a file per call costs more than the read itself.
+    """
+    path = getattr(_scratch, "path", None)
+    if path is None:
+        shm = "/dev/shm"
+        where = shm if os.path.isdir(shm) and os.access(shm, os.W_OK) else None
+        fd, name = tempfile.mkstemp(prefix="itl-sdd-", suffix=".sdd", dir=where)
+        os.close(fd)
+        atexit.register(_remove, name)
+        path = _scratch.path = name.encode()
+    return path
+
+
+def _remove(name: str) -> None:
+    with contextlib.suppress(OSError):
+        os.unlink(name)
 
 
 def flatten(mgr: SddManager, root: SddNode) -> FlatSdd:
     """Read ``root`` (via the SDD library's file format) and the manager's vtree into flat lists."""
-    fd, path = tempfile.mkstemp(prefix="itl-sdd-", suffix=".sdd")
-    os.close(fd)
-    try:
-        root.save(path.encode())
-        with open(path, encoding="ascii") as fh:
-            text = fh.read()
-    finally:
-        os.unlink(path)
+    path = _scratch_file()
+    root.save(path)
+    with open(path, encoding="ascii") as fh:
+        text = fh.read()
     left, right, leaf_var, lo_d, hi_d, vroot = _vtree(mgr.vtree())
     npos = max(lo_d) + 1
     lo = [0] * (npos + 1)
@@ -99,7 +123,7 @@ def flatten(mgr: SddManager, root: SddNode) -> FlatSdd:
     first = np.repeat(start + 4, count)  # token index of each element field
     within = np.arange(int(offset[-1])) - np.repeat(offset[:-1], count)
     elements = idmap[tok[first + within]]
-    kind = [_KIND_OF_TAG[int(x)] for x in tags.tolist()]
+    kind = _KIND_OF_CODE[_TAG_BASE - tags].tolist()
     return FlatSdd(kind, vt.tolist(), lit.tolist(), elements.tolist(), offset.tolist(), n - 1,
                    left, right, lo, hi, leaf_var, vroot, npos)
 
@@ -127,10 +151,6 @@ def _vtree(root: Vtree):
             left[p], right[p] = lp, rp
             lo[p], hi[p] = lo[lp], hi[rp]
     return left, right, leaf_var, lo, hi, root.position()
-
-
-def _mask_then_position(c: tuple[float, int, int]) -> tuple[int, int]:
-    return c[1], c[2]
 
 
 def mpe(flat: FlatSdd, pos: list[float], neg: list[float], *, priority: Sequence[int] = (),
@@ -172,7 +192,6 @@ def mpe(flat: FlatSdd, pos: list[float], neg: list[float], *, priority: Sequence
     msk = [0] * n  # bits of the priority variables true in the node's best assignment of its span
     arg = [-1] * n  # the chosen element of a decision node
     ties = bool(bit)
-    false_ = math.inf  # sentinel: no element yet
     for i in range(n):
         k = kind[i]
         if k == DECISION:
@@ -191,21 +210,26 @@ def mpe(flat: FlatSdd, pos: list[float], neg: list[float], *, priority: Sequence
                         best, first = x, j
                 val[i], arg[i] = best, first
                 continue
-            ml, mr = span_mask[lv], span_mask[rv]
-            cands = []
-            best = -false_
+            best, first = -math.inf, -1
+            xs = []
             for j in range(o0, o1, 2):
-                p, s = elements[j], elements[j + 1]
+                s = elements[j + 1]
                 if kind[s] == FALSE:
                     continue
+                p = elements[j]
                 x = val[p] + (sl - span[vt[p]]) + val[s] + (sr - span[vt[s]])
-                if x > best:
-                    best = x
-                cands.append((x, msk[p] | (ml - span_mask[vt[p]]) | msk[s] | (mr - span_mask[vt[s]]), j))
-            if len(cands) == 1:
-                _, msk[i], arg[i] = cands[0]
-            else:  # the smallest bit-vector among the elements within tol of the best
-                _, msk[i], arg[i] = min((c for c in cands if c[0] >= best - tol), key=_mask_then_position)
+                xs.append((x, j))
+                if first < 0 or x > best:
+                    best, first = x, j
+            ml, mr = span_mask[lv], span_mask[rv]
+            best_m = -1
+            for x, j in xs:  # the smallest bit-vector among the elements within tol of the best
+                if x >= best - tol:
+                    p, s = elements[j], elements[j + 1]
+                    m = msk[p] | (ml - span_mask[vt[p]]) | msk[s] | (mr - span_mask[vt[s]])
+                    if best_m < 0 or m < best_m:
+                        first, best_m = j, m
+            msk[i], arg[i] = best_m, first
             val[i] = best
         elif k == LITERAL:
             x = lit[i]
