@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from itl.benchmarking import engine as bench
-from itl.benchmarking import workloads
+from itl.benchmarking import infer, sandbox, tables, workloads
 from itl.cli.bench_cmd import _seeds
 
 PROGRAMS = Path(__file__).resolve().parents[1] / "benchmarks" / "programs"
@@ -33,7 +33,7 @@ def test_engine_row_problog_both_modes_agree():
     assert row.circuit_size > 0 and row.itl_compile_ms > 0 and row.problog_gc_mb > 0
     table = bench.format_table([row], 60)
     assert len(table.splitlines()) == 3 and max(map(len, table.splitlines())) <= 120
-    assert '"problog_default_s"' in bench.to_json([row])
+    assert '"problog_default_s"' in tables.to_json([row])
 
 
 def test_engine_row_over_cap_is_a_lower_bound():
@@ -45,51 +45,51 @@ def test_engine_row_over_cap_is_a_lower_bound():
 
 
 def test_run_capped_statuses():
-    ok = bench.run_capped([sys.executable, "-c", "print(input())"], 30, stdin_text="hi\n")
+    ok = sandbox.run_capped([sys.executable, "-c", "print(input())"], 30, stdin_text="hi\n")
     assert (ok.status, ok.stdout, ok.returncode) == ("ok", "hi\n", 0) and ok.peak_mb > 0
-    oom = bench.run_capped([sys.executable, "-c", "b = bytearray(3 * 2**30)"], 30, mem_gib=1.0)
+    oom = sandbox.run_capped([sys.executable, "-c", "b = bytearray(3 * 2**30)"], 30, mem_gib=1.0)
     assert oom.status == "oom"
-    slow = bench.run_capped([sys.executable, "-c", "import time; time.sleep(60)"], 0.5)
+    slow = sandbox.run_capped([sys.executable, "-c", "import time; time.sleep(60)"], 0.5)
     assert slow.status == "cap"
-    err = bench.run_capped([sys.executable, "-c", "raise SystemExit(3)"], 30)
+    err = sandbox.run_capped([sys.executable, "-c", "raise SystemExit(3)"], 30)
     assert (err.status, err.returncode) == ("error", 3)
 
 
 def test_parse_and_compare_outputs():
     a = "a:\t0.14634146\nb:\t0.51219512\n"
-    assert bench.parse_marginals(a) == {"a": 0.14634146, "b": 0.51219512}
-    assert bench.parse_marginals("count(x,1):\t0.5\n") == {"count(x,1)": 0.5}
-    assert bench.compare_outputs(a, a) == ("bytes", 0.0)
-    assert bench.compare_outputs(a, "  a:\t0.14634146 \nb:\t0.51219512\n")[0] == "tol"
-    status, d = bench.compare_outputs(a, "a:\t0.14634146\nb:\t0.51219513\n")
+    assert infer.parse_marginals(a) == {"a": 0.14634146, "b": 0.51219512}
+    assert infer.parse_marginals("count(x,1):\t0.5\n") == {"count(x,1)": 0.5}
+    assert infer.compare_outputs(a, a) == ("bytes", 0.0)
+    assert infer.compare_outputs(a, "  a:\t0.14634146 \nb:\t0.51219512\n")[0] == "tol"
+    status, d = infer.compare_outputs(a, "a:\t0.14634146\nb:\t0.51219513\n")
     assert status == "no" and d == pytest.approx(1e-8)
-    assert bench.compare_outputs(a, "a:\t0.14634146\n") == ("no", None)
-    assert bench.compare_outputs(a, "Traceback ...") == ("no", None)
+    assert infer.compare_outputs(a, "a:\t0.14634146\n") == ("no", None)
+    assert infer.compare_outputs(a, "Traceback ...") == ("no", None)
 
 
 def test_infer_row_on_a_tiny_file(tmp_path):
     prog = tmp_path / "tiny.pl"
     prog.write_text("0.3::a. 0.6::b.\nc :- a, b.\nevidence(c, false).\nquery(a). query(b).\n")
-    row = bench.infer_row("tiny", prog, cap=60)
+    row = infer.infer_row("tiny", prog, cap=60)
     assert row.problog_status == row.itl_status == "ok"
     assert row.identical == "bytes" and row.ratio is not None and not row.ratio_lower_bound
-    s = bench.infer_summary([row])
+    s = infer.infer_summary([row])
     assert s["all_identical"] and s["median_ratio"] == row.ratio
-    lines = bench.format_infer_table([row], 60).splitlines()
+    lines = infer.format_infer_table([row], 60).splitlines()
     assert len(lines) == 2 and lines[1].split()[-1] == "bytes"
-    assert "identical: yes" in bench.format_infer_summary(s)
+    assert "identical: yes" in infer.format_infer_summary(s)
 
 
 def test_infer_summary_slow_files_and_lower_bounds():
     rows = [
-        bench.InferRow("f1", 0.3, 80, "ok", 0.25, 30, "ok", 1.2, False, "bytes", 0.0),
-        bench.InferRow("f2", 6.0, 900, "ok", 0.25, 30, "ok", 24.0, False, "bytes", 0.0),
-        bench.InferRow("f3", 120.0, 3000, "cap", 0.25, 30, "ok", 480.0, True, "-", None),
+        infer.InferRow("f1", 0.3, 80, "ok", 0.25, 30, "ok", 1.2, False, "bytes", 0.0),
+        infer.InferRow("f2", 6.0, 900, "ok", 0.25, 30, "ok", 24.0, False, "bytes", 0.0),
+        infer.InferRow("f3", 120.0, 3000, "cap", 0.25, 30, "ok", 480.0, True, "-", None),
     ]
-    s = bench.infer_summary(rows)
+    s = infer.infer_summary(rows)
     assert s["median_ratio"] == 24.0 and s["ratio_is_lower_bound"]
     assert s["slow_files"] == {"f2": 24.0, "f3": 480.0} and not s["all_identical"]
-    assert ">120" in bench.format_infer_table(rows, 120) and ">480x" in bench.format_infer_table(rows, 120)
+    assert ">120" in infer.format_infer_table(rows, 120) and ">480x" in infer.format_infer_table(rows, 120)
 
 
 def test_seed_ranges():

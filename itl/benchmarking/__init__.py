@@ -1,7 +1,9 @@
 """Benchmark harness behind ``itl bench`` and benchmarks/: workloads, capped subprocesses, tables.
 
-Modules: ``workloads`` (seeded belief-shaped programs and the committed program files), ``engine``
-(itl vs ProbLog in- and whole-process, memory over many hypothetical updates; each ProbLog run in a
-capped subprocess), ``scene`` (simulation + featurizer time per scene, executed pick-and-place).
-Nothing in the library imports this package.
+Modules: ``workloads`` (seeded belief-shaped programs and the committed program files),
+``sandbox`` (capped subprocesses: wall-clock cap, RLIMIT_AS, exact peak RSS), ``engine`` (itl vs
+ProbLog in-process, memory over many hypothetical updates, MAP with the tie rule), ``infer``
+(whole processes, ``problog FILE`` vs ``itl infer FILE``), ``tables`` (table cells, JSON rows),
+``scene`` (simulation + featurizer time per scene, executed pick-and-place).  Nothing in the
+library imports this package.
 """

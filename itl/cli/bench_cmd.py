@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if args.what == "scene":
         return _scene(args)
     from itl.benchmarking import engine as bench
+    from itl.benchmarking import infer, tables
 
     mem = args.mem_cap or None
     if args.what == "memory":
@@ -86,21 +87,21 @@ def run(args: argparse.Namespace) -> int:
     text = args.format == "text"
     if args.what == "infer":
         if text:
-            print(bench.format_infer_table([], args.cap), flush=True)
-        rows = bench.bench_infer(
+            print(infer.format_infer_table([], args.cap), flush=True)
+        rows = infer.bench_infer(
             _seeds(args.seeds),
             args.cap,
             mem,
-            progress=(lambda r: print(bench.format_infer_table([r], args.cap, header=False), flush=True))
+            progress=(lambda r: print(infer.format_infer_table([r], args.cap, header=False), flush=True))
             if text
             else None,
         )
-        summary = bench.infer_summary(rows)
+        summary = infer.infer_summary(rows)
         if text:
-            print(bench.format_infer_summary(summary))
+            print(infer.format_infer_summary(summary))
             print("(wall time of each whole process; MB = peak RSS of the child, from os.wait4)")
         else:
-            print(json.dumps({"rows": json.loads(bench.to_json(rows)), "summary": summary}, indent=2))
+            print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
         return 0
     rows = []
     for i, n in enumerate(int(x) for x in args.objects.split(",") if x.strip()):
@@ -118,5 +119,5 @@ def run(args: argparse.Namespace) -> int:
             "'>': a lower bound)"
         )
     else:
-        print(bench.to_json(rows))
+        print(tables.to_json(rows))
     return 0
