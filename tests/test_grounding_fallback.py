@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from itl.belief import Belief
-from itl.belief.state import BeliefConfig
+from itl.belief.config import BeliefConfig
 from itl.errors import ItlError
 from itl.experiments import worked_example as we
 from itl.grounding.fallback import SupportFallback, derive_seed

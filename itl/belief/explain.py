@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import html
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -123,9 +124,9 @@ def _mentions(term: Any, pred: str) -> bool:
     return any(_mentions(a, pred) for a in getattr(term, "args", ()))
 
 
-def explain(b: Any, atom: str, kind: str = "grounded") -> Explanation:
+def explain(b: Any, atom: str, kind: str = "grounded", *, base_theory: Callable[[], Any]) -> Explanation:
+    """``base_theory()`` compiles the belief's base program without Δ (passed in by the belief)."""
     from itl.belief.mpe import canonical_mpe
-    from itl.belief.state import _make_theory
     from itl.errors import InconsistentEvidence
 
     cg, cb = b.marginals("grounded"), b.marginals("base")
@@ -144,7 +145,7 @@ def explain(b: Any, atom: str, kind: str = "grounded") -> Explanation:
     messages = []
     mentioned = [(i, f, src) for i, (f, src) in enumerate(s.delta, start=1) if key in {x.key for x in f.atoms()}]
     if mentioned:
-        base = _make_theory(s.scene, s.vocabulary, s.rules, s.base_weights, s.derived)
+        base = base_theory()
         for i, f, src in mentioned:
             g = b._prepare(f)
             p = base.conjoin(g).probability(a, weights=s.base_weights)

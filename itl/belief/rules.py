@@ -15,7 +15,7 @@ satisfies names that block, not the teacher's message.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Any
 
@@ -49,7 +49,7 @@ def derivable_atoms(theory: Any, derived: frozenset[tuple[str, int]], exclude: s
     from problog.errors import ProbLogError
     from problog.logic import Term
 
-    from itl.reasoning.grounding import problog_error
+    from itl.reasoning.ground_program import problog_error
 
     program = theory._core.program
     out: list[str] = []
@@ -72,7 +72,7 @@ def derivable_atoms(theory: Any, derived: frozenset[tuple[str, int]], exclude: s
 def compile_belief_program(text: str, rules: Sequence[RuleSource], derived: frozenset[tuple[str, int]]) -> Any:
     """Ground and compile the base program (parts 1-3) with a ``query/1`` per derivable derived atom."""
     from itl.reasoning import Theory
-    from itl.reasoning.grounding import ProgramError
+    from itl.reasoning.ground_program import ProgramError
 
     try:
         theory = Theory.from_problog(text)
@@ -114,10 +114,9 @@ def _evidence_block(exc: InconsistentEvidence, rules: Sequence[RuleSource]) -> I
     return InconsistentEvidence(f"{src.label}: its evidence leaves no model: {exc}", culprit=src.label)
 
 
-def with_rules(s: Any, src: RuleSource) -> Any:
-    """The snapshot with ``src`` added (or replacing the block of the same name), relabelled."""
-    from itl.belief.state import _relabel
-
+def with_rules(s: Any, src: RuleSource, relabel: Callable[..., Any]) -> Any:
+    """The snapshot with ``src`` added (or replacing the block of the same name), relabelled by
+    ``relabel`` (the belief's transition function, passed in so this module does not import it)."""
     rules = list(s.rules)
     if src.name is None:
         if any(r.text == src.text for r in rules):
@@ -137,7 +136,7 @@ def with_rules(s: Any, src: RuleSource) -> Any:
         raise ItlError(f"{src.label}: defines {', '.join(clash)}, which the learner grounds as a symbol")
     _check_delta_keeps_meaning(s, derived)
     try:
-        return _relabel(replace(s, rules=rules_t, derived=derived, cache={}), recompile=True)
+        return relabel(replace(s, rules=rules_t, derived=derived, cache={}), recompile=True)
     except InconsistentEvidence as exc:
         if exc.culprit == src.label:
             raise
@@ -149,9 +148,8 @@ def with_rules(s: Any, src: RuleSource) -> Any:
         raise
 
 
-def without_rules(s: Any, name: str) -> Any:
-    """The snapshot without the block called ``name``."""
-    from itl.belief.state import _relabel
+def without_rules(s: Any, name: str, relabel: Callable[..., Any]) -> Any:
+    """The snapshot without the block called ``name``, relabelled by ``relabel``."""
     from itl.reasoning.query import UnknownName, hint
 
     names = [r.name for r in s.rules]
@@ -161,7 +159,7 @@ def without_rules(s: Any, name: str) -> Any:
     rules = tuple(r for r in s.rules if r.name != name)
     derived = frozenset(rule_heads(rules))
     _check_delta_keeps_meaning(s, derived, removing=name)
-    return _relabel(replace(s, rules=rules, derived=derived, cache={}), recompile=True)
+    return relabel(replace(s, rules=rules, derived=derived, cache={}), recompile=True)
 
 
 def _check_delta_keeps_meaning(s: Any, derived: frozenset[tuple[str, int]], removing: str | None = None) -> None:

@@ -16,7 +16,6 @@ weight vectors, never by recompiling.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -24,49 +23,20 @@ from typing import Any, Literal
 
 import numpy as np
 
+from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.mpe import canonical_mpe
-from itl.belief.program import RuleSource, atom_key, base_program, rule_heads
+from itl.belief.persistence import MemoryFileError, read_belief, save_belief
+from itl.belief.program import RuleSource, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
-from itl.grounding.fallback import SupportFallback
+from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import Prototypes, compute_prototypes
-from itl.grounding.support import SupportMemory, binary_entropy, check_embeddings
-from itl.grounding.weights import PrototypeGrounder
-from itl.logic.formula import OBJECT, Atom, Bottom, Const, Formula, Quantified, RefExpr, Top, Var
+from itl.grounding.support import SupportMemory, check_embeddings
+from itl.logic.atoms import atom_key
+from itl.logic.formula import OBJECT, Atom, Bottom, Formula, Quantified, RefExpr, Top, Var
 from itl.logic.propositional import condition
+from itl.reasoning.entropy import binary_entropy
 
 WeightKind = Literal["grounded", "base"]
-
-DEFAULT_TAU = 0.65  # DESIGN §6: experiments; the worked example uses 0.7
-
-
-@dataclass(frozen=True)
-class BeliefConfig:
-    """Hyper-parameters that persist with the memory: τ (nats), the base weights (priors) and the tie
-    rule of an empty support set (``support_fallback`` ``first`` as DESIGN §6, or ``random`` drawn from
-    ``fallback_seed``, the thesis's reading, §9.1; see :mod:`itl.grounding.fallback`)."""
-
-    tau: float = DEFAULT_TAU
-    default_prior: float = 0.5
-    priors: Mapping[str, float] = field(default_factory=dict)
-    support_fallback: str = "first"
-    fallback_seed: int = 0
-
-    def __post_init__(self) -> None:
-        if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
-            raise ItlError(f"entropy threshold tau must be a non-negative number of nats, got {self.tau!r}")
-        for name, w in [("default prior", self.default_prior), *self.priors.items()]:
-            if not (isinstance(w, int | float) and 0.0 <= w <= 1.0):
-                raise ItlError(f"prior of {name!r} must be a probability in [0, 1], got {w!r}")
-        object.__setattr__(self, "priors", dict(self.priors))
-        SupportFallback(self.support_fallback, self.fallback_seed)  # validates the rule and its seed
-
-    @property
-    def fallback(self) -> SupportFallback:
-        return SupportFallback(self.support_fallback, self.fallback_seed)
-
-    def prior(self, symbol: str) -> float:
-        return float(self.priors.get(symbol, self.default_prior))
-
 
 @dataclass(frozen=True, eq=False)
 class _Scene:
@@ -302,14 +272,14 @@ class Belief:
         the belief is then unchanged."""
         from itl.belief.rules import with_rules
 
-        self._s = with_rules(self._s, RuleSource.load(source, name))
+        self._s = with_rules(self._s, RuleSource.load(source, name), _relabel)
         return self
 
     def remove_rules(self, name: str) -> Belief:
         """Remove the rule block called ``name`` (see :meth:`rules`); returns self."""
         from itl.belief.rules import without_rules
 
-        self._s = without_rules(self._s, name)
+        self._s = without_rules(self._s, name, _relabel)
         return self
 
     # ---- queries ------------------------------------------------------------------------------------
@@ -355,7 +325,9 @@ class Belief:
         and the thresholded marginal disagree — the joint assignments that decide it."""
         from itl.belief.explain import explain
 
-        return explain(self, atom, kind)
+        s = self._s
+        return explain(self, atom, kind, base_theory=lambda: _make_theory(s.scene, s.vocabulary, s.rules,
+                                                                          s.base_weights, s.derived))
 
     def map_assignment(self, kind: WeightKind = "grounded", given: Formula | None = None) -> dict[str, bool]:
         """MAP_w(b): the most probable complete assignment of the grounded atoms given Δ (MPE); with
@@ -395,7 +367,8 @@ class Belief:
             return []
         from itl.logic.formula import conj
 
-        world = conj(*(_parse_key(a) if v else ~_parse_key(a) for a, v in self.map_assignment(kind, given).items()))
+        world = conj(*(Atom.from_key(a) if v else ~Atom.from_key(a)
+                       for a, v in self.map_assignment(kind, given).items()))
         marg = self._s.theory.conjoin(world).marginals(weights=self.weights(kind))
         return [q for q in queries if marg.get(q, 0.0) > 0.5]
 
@@ -472,8 +445,6 @@ class Belief:
     def save(self, path: str | os.PathLike[str], *, scene: bool = True) -> None:
         """Atomically write the lifelong memory (vocabulary, support, priors, τ) and, unless
         ``scene=False``, the current scene (objects, relations, Δ, rules) as JSON."""
-        from itl.belief.persistence import save_belief
-
         save_belief(self, path, scene=scene)
 
     @classmethod
@@ -481,9 +452,17 @@ class Belief:
              *, relations: Iterable[str | Atom] = (), rules: Iterable[str | os.PathLike[str]] = ()) -> Belief:
         """Restore a saved belief.  With ``objects``/``embeddings`` the saved memory continues in that
         new scene; without them the saved scene (and its Δ) is restored exactly."""
-        from itl.belief.persistence import load_belief
-
-        return load_belief(path, objects, embeddings, relations=relations, rules=rules)
+        saved = read_belief(path)
+        if objects is not None:  # continue the lifelong memory in a new scene
+            if embeddings is None:
+                raise ItlError("load: objects given without embeddings")
+            return cls(objects, embeddings, relations=relations, rules=rules, memory=saved.memory,
+                       config=saved.config)
+        if saved.scene is None:
+            raise MemoryFileError(path, "holds no scene; pass objects and embeddings to continue in a new scene")
+        sc = saved.scene
+        return _restore_scene(saved.memory, saved.config, sc.relations,
+                              [*sc.rules, *(RuleSource.load(r) for r in rules)], sc.delta, path)
 
     def delta_formula(self) -> Formula:
         """Δ as one ground formula over the grounded atoms (observed atoms substituted): what the
@@ -502,12 +481,6 @@ class Belief:
 
 
 # ---- pure transition functions ---------------------------------------------------------------------
-
-def _parse_key(key: str) -> Atom:
-    pred, _, rest = key.partition("(")
-    args = tuple(Const(a) for a in rest.rstrip(")").split(",")) if rest else ()
-    return Atom(pred, args)
-
 
 def _check_symbol(symbol: str, derived: frozenset[tuple[str, int]]) -> None:
     if not isinstance(symbol, str) or not symbol or not symbol[0].islower() or not symbol.replace("_", "a").isalnum():
@@ -529,10 +502,10 @@ def _new_scene(objects: Sequence[str], relations: Iterable[str | Atom]) -> _Scen
         dup = next(o for i, o in enumerate(objs) if o in objs[:i])
         raise SceneError(f"object {dup!r} is listed twice")
     if hasattr(relations, "binary") and hasattr(relations, "objects"):  # an itl.logic.model.Model
-        relations = [f"{r}({a},{b})" for r, ext in relations.binary.items() for a, b in sorted(ext)]
+        relations = [atom_key(r, a, b) for r, ext in relations.binary.items() for a, b in sorted(ext)]
     rels = set()
     for r in relations:
-        atom = r if isinstance(r, Atom) else _parse_key(str(r).replace(" ", ""))
+        atom = r if isinstance(r, Atom) else Atom.from_key(str(r))
         if len(atom.args) != 2:
             raise ArityError(f"observed relation {atom.key} must have two arguments")
         for t in atom.args:
@@ -647,6 +620,23 @@ def _conjoin(theory: Any, f: Formula, source: str | None) -> Any:
         if source and source not in str(exc):
             raise InconsistentEvidence(f"{exc} (message: {source!r})", culprit=source) from exc
         raise
+
+
+def _restore_scene(memory: SupportMemory, cfg: BeliefConfig, relations: Sequence[str], rules: Sequence[RuleSource],
+                   delta: Sequence[tuple[Formula, str | None]], path: Any) -> Belief:
+    """Rebuild a saved scene exactly: the memory's past stays frozen, the scene's Δ is replayed."""
+    from itl.belief.rules import name_blocks
+
+    scene = _new_scene(memory.scene_objects, relations)
+    rules = name_blocks(rules)
+    derived = frozenset(rule_heads(rules))
+    snap = _Snapshot(cfg, scene, tuple(memory.symbols), tuple(rules), derived, tuple(delta), None, memory,
+                     None, None, {}, {})
+    try:
+        snap = _relabel(snap, recompile=True)
+    except ItlError as exc:
+        raise MemoryFileError(path, f"saved scene cannot be restored: {exc}") from None
+    return Belief._wrap(replace(snap, cache={}))
 
 
 __all__ = ["Belief", "BeliefConfig", "DEFAULT_TAU"]

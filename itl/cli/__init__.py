@@ -31,18 +31,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"itl {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in COMMANDS.values():
-        try:
-            mod = importlib.import_module(f"itl.cli.{module}")
-        except ModuleNotFoundError as exc:  # command not built yet
-            if exc.name != f"itl.cli.{module}":
-                raise
-            continue
-        mod.register(sub)
+        importlib.import_module(f"itl.cli.{module}").register(sub)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    from itl.errors import ItlError
+    from itl.errors import ItlError, SimError
 
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -51,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
-    except ItlError as exc:
+    except (ItlError, SimError) as exc:
         print(f"itl {args.command}: error: {exc}", file=sys.stderr)
         return 1
     except OSError as exc:  # unreadable input, unwritable output folder, full disk, ...

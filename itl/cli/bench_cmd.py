@@ -1,4 +1,5 @@
-"""``itl bench engine|infer|memory|scene``: inference vs ProbLog (in- and whole-process), memory, simulation speed."""
+"""``itl bench engine|infer|memory|map|scene``: inference vs ProbLog (in- and whole-process), memory, MAP with
+the tie rule, simulation speed."""
 
 from __future__ import annotations
 
@@ -19,9 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark the inference engine against ProbLog")
     p.add_argument(
         "what",
-        choices=["engine", "infer", "memory", "scene", "separability"],
+        choices=["engine", "infer", "memory", "map", "scene", "separability"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
-        "as whole processes; memory: RSS over many hypothetical updates; scene: simulation + featurizer time per "
+        "as whole processes; memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
+        "rule) at --objects (first value) x --predicates; scene: simulation + featurizer time per "
         "scene and an executed pick-and-place; separability: nearest-prototype accuracy of the featurizer on "
         "rendered blocks, at each --feature-noise",
     )
@@ -44,7 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _scene(args: argparse.Namespace) -> int:
-    from sims.bench import bench_pick_place, bench_scenes
+    from itl.benchmarking.scene import bench_pick_place, bench_scenes
 
     res = {"scenes": bench_scenes(seed=args.seed), "pick_place": bench_pick_place()}
     if args.format == "json":
@@ -90,7 +92,8 @@ def run(args: argparse.Namespace) -> int:
         return _scene(args)
     if args.what == "separability":
         return _separability(args)
-    from itl.reasoning import bench
+    from itl.benchmarking import engine as bench
+    from itl.benchmarking import infer, tables
 
     mem = args.mem_cap or None
     if args.what == "memory":
@@ -103,24 +106,35 @@ def run(args: argparse.Namespace) -> int:
             for k, v in res.items():
                 print(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}")
         return 0
+    if args.what == "map":
+        n = int(args.objects.split(",")[0]) if "," not in args.objects else 8
+        res = bench.bench_map(n, args.predicates, args.constraints, args.seed)
+        if args.format == "json":
+            print(json.dumps(res, indent=2))
+        else:
+            print(f"MAP (tie rule) at {res['objects']} objects x {res['symbols']} symbols, {res['constraints']} "
+                  f"constraints (circuit size {res['circuit_size']}):")
+            for kind in ("grounded", "base"):
+                print(f"  {kind} weights: median {res[kind + '_median_ms']:.1f} ms, min {res[kind + '_min_ms']:.1f} ms")
+        return 0
     text = args.format == "text"
     if args.what == "infer":
         if text:
-            print(bench.format_infer_table([], args.cap), flush=True)
-        rows = bench.bench_infer(
+            print(infer.format_infer_table([], args.cap), flush=True)
+        rows = infer.bench_infer(
             _seeds(args.seeds),
             args.cap,
             mem,
-            progress=(lambda r: print(bench.format_infer_table([r], args.cap, header=False), flush=True))
+            progress=(lambda r: print(infer.format_infer_table([r], args.cap, header=False), flush=True))
             if text
             else None,
         )
-        summary = bench.infer_summary(rows)
+        summary = infer.infer_summary(rows)
         if text:
-            print(bench.format_infer_summary(summary))
+            print(infer.format_infer_summary(summary))
             print("(wall time of each whole process; MB = peak RSS of the child, from os.wait4)")
         else:
-            print(json.dumps({"rows": json.loads(bench.to_json(rows)), "summary": summary}, indent=2))
+            print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
         return 0
     rows = []
     for i, n in enumerate(int(x) for x in args.objects.split(",") if x.strip()):
@@ -138,5 +152,5 @@ def run(args: argparse.Namespace) -> int:
             "'>': a lower bound)"
         )
     else:
-        print(bench.to_json(rows))
+        print(tables.to_json(rows))
     return 0

@@ -9,7 +9,6 @@ the dialogue policy cost O(|current scene|), never a copy of the lifelong store.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -17,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from itl.errors import ItlError
+from itl.reasoning.entropy import binary_entropy
 
 # Labels come out of floating-point model counting: 0.5 may arrive as 0.49999999999999994.  Every
 # comparison in the support rules (y > 0.5, H(y) <= tau, ties between extremes) uses this slack so a
@@ -55,15 +55,6 @@ def check_embeddings(x: Any, *, names: Sequence[str] | None = None, dim: int | N
                              "(cosine similarity is undefined)")
     arr.setflags(write=False)
     return arr
-
-
-def binary_entropy(y: np.ndarray | float) -> np.ndarray:
-    """H(y) = -y ln y - (1-y) ln(1-y) in nats, with H(0) = H(1) = 0."""
-    y = np.asarray(y, dtype=np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a = np.where(y > 0.0, -y * np.log(np.where(y > 0.0, y, 1.0)), 0.0)
-        b = np.where(y < 1.0, -(1.0 - y) * np.log(np.where(y < 1.0, 1.0 - y, 1.0)), 0.0)
-    return a + b
 
 
 def support_masks(y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
@@ -232,14 +223,3 @@ class SupportMemory:
                 and self.past_ids == other.past_ids and self.scene_objects == other.scene_objects
                 and np.array_equal(self.past_x, other.past_x) and np.array_equal(self.past_y, other.past_y)
                 and np.array_equal(self.scene_x, other.scene_x) and np.array_equal(self.scene_y, other.scene_y))
-
-
-def prior_vector(symbols: Sequence[str], priors: Mapping[str, float], default: float) -> dict[str, float]:
-    """Base weight of every symbol: the override if any, else the default."""
-    out = {}
-    for s in symbols:
-        w = float(priors.get(s, default))
-        if not (0.0 <= w <= 1.0) or math.isnan(w):
-            raise ItlError(f"prior of {s!r} must lie in [0, 1], got {w}")
-        out[s] = w
-    return out

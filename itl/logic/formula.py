@@ -8,11 +8,13 @@ hashable so they can be used as cache keys by the reasoning engine.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
+from itl.logic.atoms import atom_key, parse_atom_key
 from itl.logic.quantifiers import Quantifier
+from itl.logic.symbols import ASCII, UNICODE
 
 OBJECT = "object"  # the special predicate true of every object
 
@@ -42,7 +44,16 @@ class Formula:
     __slots__ = ()
 
     def children(self) -> tuple[Formula, ...]:
+        """The direct subformulas, left to right (the generic traversal: see :func:`fold`)."""
         return ()
+
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        """The same node over new ``children`` (same length as :meth:`children`); leaves return self."""
+        return self
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        """Truth of a connective from its children's truth values, consumed lazily (short-circuit)."""
+        raise TypeError(f"{type(self).__name__} has no truth function of its children")
 
     def free_vars(self) -> frozenset[Var]:
         out: frozenset[Var] = frozenset()
@@ -60,7 +71,7 @@ class Formula:
 
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         """Capture-avoiding for our use: quantified variables shadow the mapping."""
-        raise NotImplementedError
+        return self.rebuild(tuple(c.substitute(mapping) for c in self.children()))
 
     def is_ground(self) -> bool:
         return not self.free_vars() and not any(isinstance(t, Var) for a in self.atoms() for t in a.args)
@@ -75,25 +86,35 @@ class Formula:
         return Not(self)
 
     def __str__(self) -> str:  # thesis notation
-        from itl.logic.notation import to_string
-
         return to_string(self)
+
+    # binding strength in LF text (higher binds tighter); connectives override it
+    _level = 5
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        raise TypeError(f"cannot print {type(self).__name__}")
 
 
 @dataclass(frozen=True, slots=True)
 class Top(Formula):
     """The true formula (empty conjunction)."""
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return self
+    def truth(self, values: Iterator[bool]) -> bool:
+        return True
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["true"]
 
 
 @dataclass(frozen=True, slots=True)
 class Bottom(Formula):
     """The false formula (empty disjunction)."""
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return self
+    def truth(self, values: Iterator[bool]) -> bool:
+        return False
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["false"]
 
 
 TRUE = Top()
@@ -116,8 +137,17 @@ class Atom(Formula):
 
     @property
     def key(self) -> str:
-        """ProbLog-style ground name, e.g. ``red(o1)`` or ``left(o1,o2)``."""
-        return f"{self.pred}({','.join(str(t) for t in self.args)})" if self.args else self.pred
+        """ProbLog-style ground name, e.g. ``red(o1)`` or ``left(o1,o2)`` (:mod:`itl.logic.atoms`)."""
+        return atom_key(self.pred, *(t.name for t in self.args))
+
+    @classmethod
+    def from_key(cls, key: str) -> Atom:
+        """The ground atom a key names (arguments are constants)."""
+        pred, args = parse_atom_key(key)
+        return cls(pred, tuple(Const(a) for a in args))
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{self.pred}({', '.join(t.name for t in self.args)})" if self.args else self.pred
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,8 +157,14 @@ class Not(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.arg,)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Not(self.arg.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Not(children[0])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return not next(values)
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return sym["not"] + _operand(self.arg, 4, sym)
 
 
 @dataclass(frozen=True, slots=True)
@@ -138,8 +174,16 @@ class And(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return And(tuple(a.substitute(mapping) for a in self.args))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return And(tuple(children))
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return all(values)
+
+    _level = 4
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return _nary(self, sym["and"], sym["true"], sym)
 
 
 @dataclass(frozen=True, slots=True)
@@ -149,8 +193,16 @@ class Or(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Or(tuple(a.substitute(mapping) for a in self.args))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Or(tuple(children))
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return any(values)
+
+    _level = 3
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return _nary(self, sym["or"], sym["false"], sym)
 
 
 @dataclass(frozen=True, slots=True)
@@ -161,8 +213,16 @@ class Implies(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Implies(self.left.substitute(mapping), self.right.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Implies(children[0], children[1])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return (not next(values)) or next(values)
+
+    _level = 2
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{_operand(self.left, 2, sym)} {sym['implies']} {_operand(self.right, 2, sym)}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -173,8 +233,16 @@ class Iff(Formula):
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Iff(self.left.substitute(mapping), self.right.substitute(mapping))
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Iff(children[0], children[1])
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        return next(values) == next(values)
+
+    _level = 1
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{_operand(self.left, 1, sym)} {sym['iff']} {_operand(self.right, 1, sym)}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,6 +263,12 @@ class Quantified(Formula):
     def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
         inner = {v: t for v, t in mapping.items() if v != self.var}
         return Quantified(self.quantifier, self.var, self.rstr.substitute(inner), self.body.substitute(inner))
+
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Quantified(self.quantifier, self.var, children[0], children[1])
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"{self.quantifier.symbol} {self.var.name}.({self.rstr._text(sym)}, {self.body._text(sym)})"
 
 
 CountOp = Literal["==", ">=", "<="]
@@ -221,8 +295,15 @@ class Count(Formula):
     def children(self) -> tuple[Formula, ...]:
         return self.args
 
-    def substitute(self, mapping: Mapping[Var, Term]) -> Formula:
-        return Count(tuple(a.substitute(mapping) for a in self.args), self.op, self.k)
+    def rebuild(self, children: Sequence[Formula]) -> Formula:
+        return Count(tuple(children), self.op, self.k)
+
+    def truth(self, values: Iterator[bool]) -> bool:
+        n = sum(values)
+        return n == self.k if self.op == "==" else n >= self.k if self.op == ">=" else n <= self.k
+
+    def _text(self, sym: Mapping[str, str]) -> str:
+        return f"#[{', '.join(a._text(sym) for a in self.args)}] {sym[self.op]} {self.k}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -234,9 +315,41 @@ class RefExpr:
     rstr: Formula
 
     def __str__(self) -> str:
-        from itl.logic.notation import to_string
-
         return to_string(self)
+
+
+def fold(f: Formula, fn: Callable[[Formula, tuple[Any, ...]], Any]) -> Any:
+    """Bottom-up fold: ``fn(node, results of its children)``, like NLTK expressions' ``visit``.
+
+    ``fold(f, lambda n, kids: n.rebuild(kids))`` rebuilds ``f``; a simplifier passes smarter
+    constructors.  Shared subtrees are folded once per occurrence (formulas are trees here).
+    """
+    return fn(f, tuple(fold(c, fn) for c in f.children()))
+
+
+def to_string(f: Formula | RefExpr, ascii: bool = False) -> str:
+    """LF text of a formula or referential expression (thesis notation unless ``ascii``).
+
+    The printer and the parser (:mod:`itl.logic.lf_parser`) are exact inverses on formula trees:
+    an operand is parenthesised whenever it binds no tighter than its parent operator, so an n-ary
+    ``And`` nested inside an ``And`` stays visible as ``(a ∧ b) ∧ c``.  Precedence, loosest first:
+    ↔, →, ∨, ∧, ¬.
+    """
+    sym = ASCII if ascii else UNICODE
+    if isinstance(f, RefExpr):
+        return f"<{f.quantifier.symbol} {f.var.name}. {f.rstr._text(sym)}>"
+    return f._text(sym)
+
+
+def _operand(f: Formula, parent_level: int, sym: Mapping[str, str]) -> str:
+    text = f._text(sym)
+    return f"({text})" if f._level <= parent_level else text
+
+
+def _nary(f: And | Or, op: str, unit: str, sym: Mapping[str, str]) -> str:
+    if len(f.args) < 2:  # degenerate n-ary nodes: print their meaning
+        return f.args[0]._text(sym) if f.args else unit
+    return f" {op} ".join(_operand(a, f._level, sym) for a in f.args)
 
 
 def conj(*args: Formula) -> Formula:

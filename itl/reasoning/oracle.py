@@ -1,4 +1,7 @@
-"""Brute-force enumerator: the test oracle for every number the engine reports (small programs).
+"""Brute-force enumerator of ProbLog programs: the test oracle for every number the engine reports.
+
+(Formulas over independent atoms are enumerated by :mod:`itl.logic.enumeration`; this module adds
+what a program brings: annotated disjunctions, derived atoms and evidence.)
 
 It shares only ProbLog's grounding with the fast path: every total choice (one value per
 independent probabilistic fact, one alternative per annotated disjunction incl. "none") is
@@ -9,33 +12,18 @@ and the Δ formulas are checked, and exact ``Fraction`` weights are summed.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from fractions import Fraction
 
 from itl.logic.formula import Atom, Formula
 from itl.logic.propositional import holds
-from itl.reasoning.grounding import GroundProgram
+from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.render import atom_text
 
 
 def evaluate(f: Formula, value: Mapping[str, bool] | Callable[[Atom], bool]) -> bool:
     """Truth of a ground formula; ``value`` maps atom strings (or is a function of the Atom)."""
     return holds(f, value if callable(value) else (lambda a: bool(value.get(a.key, False))))
-
-
-def enumerate_formula(formula: Formula, weights: Mapping[str, float]) -> Fraction:
-    """P(formula) when each atom A is independently true with probability ``weights[A]``
-    (atoms missing from ``weights`` count as 0.5)."""
-    keys = sorted({a.key for a in formula.atoms()})
-    total = Fraction(0)
-    for bits in itertools.product((False, True), repeat=len(keys)):
-        w = Fraction(1)
-        for k, b in zip(keys, bits, strict=True):
-            p = Fraction(weights.get(k, 0.5))
-            w *= p if b else 1 - p
-        if w and evaluate(formula, dict(zip(keys, bits, strict=True))):
-            total += w
-    return total
 
 
 class Oracle:
@@ -158,6 +146,23 @@ class Oracle:
         """The most probable total choice consistent with Δ, and P(choice | Δ, evidence)."""
         truth, w, _ = max(self._models, key=lambda x: x[1])
         return {self.index_name[i]: v for i, v in truth.items() if i not in self.hidden}, w / self.z
+
+    def mpe_tie_rule(self, order: Sequence[str]) -> dict[str, bool]:
+        """Among the most probable total choices (exact weights), the lexicographically smallest on
+        ``order`` (atom names; false < true): the MAP tie rule of :mod:`itl.belief.mpe`, by brute force."""
+        top = max(w for _, w, _ in self._models)
+        index = {name: i for i, name in self.index_name.items()}
+        best = min((t for t, w, _ in self._models if w == top),
+                   key=lambda t: tuple(t.get(index[k], False) for k in order))
+        return {k: best.get(index[k], False) for k in order}
+
+    def weight_of(self, assignment: Mapping[str, bool]) -> Fraction:
+        """P(total choice | Δ, evidence) of a choice given by its atoms' values (0 if not a model)."""
+        index = {name: i for i, name in self.index_name.items()}
+        for t, w, _ in self._models:
+            if all(t.get(i, False) == assignment[name] for name, i in index.items() if i not in self.hidden):
+                return w / self.z
+        return Fraction(0)
 
     def mpe_value(self) -> Fraction:
         return max(w for _, w, _ in self._models) / self.z

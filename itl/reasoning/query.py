@@ -200,7 +200,7 @@ def check_weight_names(names: Iterable[str], atoms: Iterable[str]) -> None:
 def substitutions(program: Any, goal: Goal) -> list[dict[str, str]]:
     """Bindings of the goal's variables for which ProbLog's engine can derive the goal (in any world),
     in ProbLog's order, without duplicates."""
-    from itl.reasoning.grounding import problog_error
+    from itl.reasoning.ground_program import problog_error
 
     head = Term(GOAL_HEAD, *[Var(v) for v in goal.variables])
     db = program.db.extend()

@@ -107,6 +107,21 @@ def belief_theory(n_objects: int, n_constraints: int = 4, n_predicates: int = 13
     return th
 
 
+def belief(n_objects: int, n_constraints: int = 4, n_predicates: int = 13, seed: int = 0, dim: int = 8):
+    """A :class:`~itl.belief.Belief` aware of ``n_predicates`` symbols (prior 0.5) whose Δ is
+    ``make(...)``'s base plus its first utterance; embeddings are seeded Gaussian rows."""
+    import numpy as np
+
+    from itl.belief import Belief
+
+    w = make(n_objects, n_constraints, n_predicates, seed=seed)
+    x = np.random.default_rng(seed).normal(size=(n_objects, dim))
+    b = Belief(w.objects, x, vocabulary=w.predicates)
+    for f in [*w.base, w.utterances[0]]:
+        b.update(f)
+    return b
+
+
 def query_text(th) -> str:
     """``th.program_text`` plus ``query/1`` for every probabilistic atom: a file for ``problog``/``itl infer``."""
     return th.program_text + "".join(f"query({a}).\n" for a in th.atoms)
@@ -122,13 +137,13 @@ PROGRAM_FILES: dict[str, tuple[tuple[int, int, int, int], str]] = {
     "belief_8x13x4.pl": (
         (8, 4, 13, 0),
         "% Belief program: 8 objects x 13 predicates, 4 'exactly c' constraints over per-object conjunctions\n"
-        "% (itl.reasoning.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.\n",
+        "% (itl.benchmarking.workloads.make(8, 4, 13, seed=0), base + first utterance), as Theory.program_text.\n",
     ),
     "belief_8x6x3.pl": (
         (8, 3, 6, 7),
         "% Belief program: 8 objects x 6 predicates, 3 'exactly c' constraints over per-object conjunctions\n"
-        "% (itl.reasoning.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text\n"
-        "% plus query/1 for every atom.  Regenerate: python -m itl.reasoning.workloads benchmarks/programs\n"
+        "% (itl.benchmarking.workloads.make(8, 3, 6, seed=7), base + first utterance), as Theory.program_text\n"
+        "% plus query/1 for every atom.  Regenerate: python -m itl.benchmarking.workloads benchmarks/programs\n"
         "% ProbLog's cost on files of this shape varies by two orders of magnitude with the constraints drawn;\n"
         "% the `problog FILE` command (SDD, no auto-gc), 2-core machine, ProbLog 2.3.0, seeds 0..7:\n"
         "%   0: 0.31 s, 1: 0.34 s, 2: 5.4 s, 3: 37.8 s (3.2 GB), 4: 0.26 s, 5: 2.9 s, 6: 0.70 s, 7: 4.6 s (421 MB).\n"
