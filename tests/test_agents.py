@@ -33,13 +33,22 @@ def test_sem_stores_consequences_base_does_not():
 
 
 def test_correct_keeps_own_pointing_and_priors_apply():
+    from itl.analysis.task import task_theory
+    from itl.logic.semantics import candidates
+
     ref = parse_refexpr("a red object")
-    agent = Agent.make("base", priors={"red": 0.7})
-    agent.start_scene(_world())
-    assert content_symbols(ref) == ["red"]
-    pointed = agent.predict(ref)
-    assert len(pointed) == 1 and agent.belief.base_weights["red(o1)"] == 0.7
-    agent.observe_reference(ref, tuple(pointed), Correct())
-    (o,) = pointed
-    assert abs(agent.belief.labels()[f"red({o})"] - 1.0) < 1e-12
-    assert agent.updates == 1
+    for reading in ("member", "set"):
+        agent = Agent.make("base", priors={"red": 0.7}, a_referent=reading)
+        agent.start_scene(_world())
+        assert content_symbols(ref) == ["red"]
+        pointed = agent.predict(ref)
+        assert agent.belief.base_weights["red(o1)"] == 0.7
+        in_map = candidates(ref, agent.belief.map_model("grounded", given=task_theory(ref, agent.belief.objects)))
+        if reading == "member":
+            assert len(pointed) == 1 and pointed <= in_map
+        else:  # every satisfier of the MAP model
+            assert pointed == in_map and len(pointed) >= 1
+        agent.observe_reference(ref, tuple(pointed), Correct())
+        for o in pointed:
+            assert abs(agent.belief.labels()[f"red({o})"] - 1.0) < 1e-12
+        assert agent.updates == 1

@@ -51,7 +51,7 @@ def test_reset_step_termination_and_reward():
         assert info["percept"].objects == stream.worlds[task.scene_id].objects
         scenes.append(info["new_scene"])
         oracle = Oracle(stream.worlds[task.scene_id].model)
-        truth = oracle.designation(task.ref)
+        truth = oracle.shown(task.ref, task.a_referent)
         wrong = tuple(o for o in info["percept"].objects if o not in truth)[:1] or truth
         for pointing, expect in ((tuple(sorted(truth)), 1.0), (wrong, -1.0 if set(wrong) != set(truth) else 1.0)):
             env.reset(options={"task": task.index})
@@ -59,7 +59,7 @@ def test_reset_step_termination_and_reward():
             assert terminated and not truncated and reward == expect
             assert isinstance(reply, Correct) == (expect > 0) and isinstance(reply, Correct | HereItIs)
             assert step["correct"] == (expect > 0)
-            assert step["f1"] == reference_f1(task.ref, pointing, oracle.satisfiers(task.ref))
+            assert step["f1"] == reference_f1(task.ref, pointing, oracle.satisfiers(task.ref), task.a_referent)
             with pytest.raises(RuntimeError, match="episode is over"):
                 env.step(PointAnswer(pointing=pointing))
     assert scenes == [True, False] * 3  # two tasks per scene; options={"task"} does not reset the scene twice

@@ -17,8 +17,11 @@ from sims.concepts import COLOURS, SHAPES
 LABELS = ["red", "blue", "cube", "dotted"]
 
 
-def _truth(kind, n, pointed, sat):
-    """Whether `pointed` is a correct answer, straight from DESIGN §2's referent column."""
+def _truth(kind, n, pointed, sat, reading):
+    """Whether `pointed` is a correct answer, straight from DESIGN §2's referent column; for `a` under
+    the "set" reading (§9.1) the referent {{o} : o ∈ sat} must equal {{o} : o ∈ pointed}."""
+    if kind == "a" and reading == "set":
+        return pointed == sat and len(sat) >= 1
     if kind == "a":
         return len(pointed) == 1 and pointed <= sat
     if kind == "every":
@@ -32,11 +35,11 @@ def _truth(kind, n, pointed, sat):
     st.lists(st.sets(st.sampled_from(LABELS)), min_size=n, max_size=n),
     st.sets(st.sampled_from(LABELS), min_size=1, max_size=2),
     st.sampled_from(["a", "every", "the"]), st.integers(1, 3),
-    st.sets(st.integers(0, n - 1)))))
+    st.sets(st.integers(0, n - 1)), st.sampled_from(["set", "member"]))))
 def test_teacher_agrees_with_set_theoretic_referents(case):
     from itl.logic.model import Model
 
-    n, labels, symbols, kind, count, pointed_idx = case
+    n, labels, symbols, kind, count, pointed_idx, reading = case
     objects = tuple(f"o{i + 1}" for i in range(n))
     unary = {p: frozenset(o for o, ls in zip(objects, labels, strict=True) if p in ls) for p in LABELS}
     model = Model(objects, unary)
@@ -48,18 +51,21 @@ def test_teacher_agrees_with_set_theoretic_referents(case):
     sat = frozenset(o for o in objects if all(o in unary[s] for s in symbols))
     pointed = frozenset(objects[i] for i in pointed_idx)
     teacher = Oracle(model)
-    assert teacher.is_correct(ref, pointed) == _truth(kind, count, pointed, sat)
+    truth = _truth(kind, count, pointed, sat, reading)
+    assert teacher.is_correct(ref, pointed, reading) == truth
     if not teacher.referent(ref):  # referential failure: nothing to point at
-        assert not _truth(kind, count, pointed, sat)
+        assert not truth
         return
-    feedback = teacher.feedback(ref, pointed)
-    if _truth(kind, count, pointed, sat):
+    feedback = teacher.feedback(ref, pointed, reading)
+    if truth:
         assert isinstance(feedback, Correct)
     else:
         assert isinstance(feedback, HereItIs)
-        assert _truth(kind, count, frozenset(feedback.pointing), sat)
-        if kind == "a":  # the first true satisfier in object order
+        assert _truth(kind, count, frozenset(feedback.pointing), sat, reading)
+        if kind == "a" and reading == "member":  # the first true satisfier in object order
             assert feedback.pointing == (min(sat, key=objects.index),)
+        if kind == "a" and reading == "set":  # every true satisfier, in object order
+            assert feedback.pointing == tuple(o for o in objects if o in sat)
 
 
 def test_sampled_tasks_refer_and_follow_quantifier_probability():

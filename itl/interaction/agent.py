@@ -9,10 +9,15 @@ An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mi
 - ``correction_coherence``: corrections analysed with the coherence conjunct (True), without it
   (False), or not at all (None: the agent has no analysis of corrections).
 
-:class:`Agent` answers "Show me r." with the referent of r in its MAP model of Δ ∧ Φ(t) under the
-grounded weights — the belief's MAP with its tie rule (:meth:`Belief.map_model` with ``given=Φ(t)``;
-Φ(t), the instruction's truth condition, is conjoined hypothetically: it selects the referent but is
-not stored) — and updates with the analysis its switches select.
+:class:`Agent` answers "Show me r." with the referent of r in its MAP model M̂ of Δ ∧ Φ(t) under the
+grounded weights — the belief's MAP with its tie rule — and updates with the analysis its switches
+select.  Two readings of the protocol (DESIGN §9.1) shape this for every agent alike:
+- ``task_theory``: ``"stored"`` (the thesis, Algorithm 2 line 4) runs Update(b, Φ(t)) when the task
+  starts, so Φ(t) enters Δ *and* relabels the support memory; ``"hypothetical"`` only conjoins Φ(t) to
+  select M̂ (:meth:`Belief.map_model` with ``given``) and stores nothing;
+- ``a_referent`` (told by the environment with the task): under ``"set"`` the answer to "Show me a φ."
+  points at every satisfier of φ in M̂; under ``"member"`` at the one with the highest posterior of φ.
+A truthful teacher never makes Δ inconsistent: every stored Φ(t) and answer is true in the ground truth.
 """
 
 from __future__ import annotations
@@ -27,13 +32,21 @@ from itl.belief import DEFAULT_TAU
 from itl.belief.state import Belief
 from itl.errors import ItlError
 from itl.interaction.scoring import content_symbols
-from itl.language.messages import Correct, Message, PointAnswer, ShowMe
+from itl.interaction.tasks import check_a_referent
+from itl.language.messages import Correct, Message, PointAnswer, ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
-from itl.logic.semantics import referents
+from itl.logic.semantics import candidates, referents
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
+TASK_THEORIES = ("stored", "hypothetical")  # DESIGN §9.1 reading `task-theory`, the thesis's first
+
+
+def check_task_theory(task_theory: str) -> str:
+    if task_theory not in TASK_THEORIES:
+        raise ItlError(f"task-theory must be one of {', '.join(TASK_THEORIES)}, not {task_theory!r}")
+    return task_theory
 
 
 @dataclass(frozen=True)
@@ -81,7 +94,7 @@ def agent_spec(name: str) -> AgentSpec:
 
 @dataclass
 class Agent:
-    """A learner with a lifelong belief, behaving as its switches say."""
+    """A learner with a lifelong belief, behaving as its switches say (and the protocol's readings)."""
 
     spec: AgentSpec
     tau: float = DEFAULT_TAU
@@ -89,10 +102,18 @@ class Agent:
     belief: Belief | None = None
     updates: int = 0
     instruction: Message | None = None
+    task_theory: str = "stored"
+    a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
+    _stored: RefExpr | None = field(default=None, repr=False)  # the r whose Φ(t) is in this scene's Δ
+
+    def __post_init__(self) -> None:
+        check_task_theory(self.task_theory)
+        check_a_referent(self.a_referent)
 
     @classmethod
-    def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None) -> Agent:
-        return cls(agent_spec(name), tau, dict(priors or {}))
+    def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None,
+             task_theory: str = "stored", a_referent: str = "set") -> Agent:
+        return cls(agent_spec(name), tau, dict(priors or {}), task_theory=task_theory, a_referent=a_referent)
 
     @property
     def name(self) -> str:
@@ -108,6 +129,7 @@ class Agent:
                                  relations=relations)
         else:
             self.belief.new_scene(percept.objects, percept.embeddings, relations=relations)
+        self._stored = None
 
     def _require(self) -> Belief:
         if self.belief is None:
@@ -116,10 +138,21 @@ class Agent:
 
     # ---- playing through a ConversationEnv ---------------------------------------------------------
     def begin(self, instruction: Message, info: Mapping[str, Any]) -> None:
-        """A task starts: a new scene resets Δ; the instruction is remembered."""
+        """A task starts: a new scene resets Δ; the instruction (and the task's reading of `a`) is
+        remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs."""
         if info.get("new_scene", self.belief is None):
             self.start_scene(info["percept"])
         self.instruction = instruction
+        self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
+        if isinstance(instruction, ShowMe) and self.task_theory == "stored":
+            self.store_task(instruction.ref, source=render(instruction))
+
+    def store_task(self, ref: RefExpr, source: str | None = None) -> None:
+        """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
+        b = self._require()
+        b.update(task_theory(ref, b.objects), source=source)
+        b.extend_vocabulary(content_symbols(ref))  # no-op unless Φ(t) simplified away a symbol
+        self._stored = ref
 
     def act(self) -> Message:
         """The learner's next message for the current task."""
@@ -140,21 +173,25 @@ class Agent:
 
     # ---- reference resolution -----------------------------------------------------------------------
     def predict(self, ref: RefExpr) -> frozenset[str]:
-        """The designation the learner points at for "Show me r."."""
+        """The designation the learner points at for "Show me r.": r's referent in M̂ = MAP_{w_g}(b ∧ Φ(t))
+        — Φ(t) already in Δ if it was stored for r, else conjoined hypothetically."""
         b = self._require()
         b.extend_vocabulary(content_symbols(ref))
         objects = b.objects
-        weights = b.weights("grounded")
-        phi_t = task_theory(ref, objects)
-        sets = referents(ref, b.map_model("grounded", given=phi_t))  # the belief's MAP, with its tie rule
+        phi_t = None if self._stored == ref else task_theory(ref, objects)
+        model = b.map_model("grounded", given=phi_t)  # the belief's MAP, with its tie rule
+        if ref.quantifier.kind == "a" and self.a_referent == "set":
+            return candidates(ref, model)  # R̂ = {{o} : o satisfies φ in M̂}: point at all of them
+        sets = referents(ref, model)
         if not sets:
             return frozenset()
         if len(sets) == 1:
             return next(iter(sets))
-        # `a` (or another quantifier admitting several sets): point at the member of the predicted
-        # referent with the highest posterior of φ; ties to the first object
+        # `a` under "member" (or another quantifier admitting several sets): point at the member of the
+        # predicted referent with the highest posterior of φ; ties to the first object
         members = sorted(set().union(*sets), key=objects.index)
-        theory = b.theory.conjoin(phi_t, source="instruction")
+        theory = b.theory if phi_t is None else b.theory.conjoin(phi_t, source="instruction")
+        weights = b.weights("grounded")
         post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
         best = max(members, key=lambda o: (post[o], -objects.index(o)))
         return frozenset({best})
@@ -166,7 +203,8 @@ class Agent:
 
     def observe_reference(self, ref: RefExpr, pointed: Sequence[str], feedback: Message | None,
                           source: str | None = None) -> None:
-        """Update with ξ(r, D), D = the learner's own pointing after "Correct.", else the teacher's."""
+        """Update with ξ(r, D), D = the learner's own pointing after "Correct.", else the teacher's
+        (for `a` under ``"set"``: every satisfier, so ξ_base = ξ_sem = ∧_{o∈D} φ[x/o])."""
         if not self.spec.stores_answers:
             return
         b = self._require()

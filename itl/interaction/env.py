@@ -6,7 +6,8 @@
 
 ``reset`` moves to the next task of the stream (or ``options={"task": i}``); the teacher's RNG for the
 task is seeded by ``seed`` (default: the task index).  ``info["percept"]`` is what the learner may
-see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` says Δ must reset);
+see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` says Δ must reset;
+``info["a_referent"]`` what "Show me a φ." asks for, one satisfier or all, DESIGN §9.1);
 ``info["task"]`` and ``info["truth"]`` are for scoring and logging, never for the learner.
 
 The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol and scores with
@@ -78,7 +79,10 @@ class ConversationEnv:
         self.turns = self.attempts = 0
         self.done = False
         instruction = self.teacher.begin(self.world, self.task, seed=seed)
-        return instruction, {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
+        info = {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
+        if isinstance(self.task, ReferenceTask):  # what "Show me a φ." asks for: the learner may know it
+            info["a_referent"] = self.task.a_referent
+        return instruction, info
 
     def step(self, message: Message | Pick | Place) -> tuple[Message | None, float, bool, bool, dict]:
         """The learner says or does ``message``; returns (teacher's reply or None, reward, terminated,
@@ -96,7 +100,8 @@ class ConversationEnv:
         terminated = False
         if isinstance(message, PointAnswer) and isinstance(task, ReferenceTask):
             truth = Oracle(world.model).satisfiers(task.ref)
-            info.update(truth=truth, correct=r > 0, f1=reference_f1(task.ref, message.pointing, truth))
+            info.update(truth=truth, correct=r > 0,
+                        f1=reference_f1(task.ref, message.pointing, truth, task.a_referent))
             terminated = True
         elif isinstance(reply, TaskCorrect):
             info["correct"] = True

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from itl.interaction.tasks import check_a_referent
 from itl.language.messages import (
     ClarificationQuestion,
     Correct,
@@ -77,10 +78,15 @@ def set_f1(predicted: Iterable[str], truth: Iterable[str]) -> float:
     return 1.0 if denom == 0 else 2 * tp / denom
 
 
-def reference_f1(ref: RefExpr, pointed: Iterable[str], satisfiers: Iterable[str]) -> float:
-    """Eq. 4.12 for "Show me r.": for `a` 1 iff one true satisfier was pointed at, else F1 over the satisfiers."""
+def reference_f1(ref: RefExpr, pointed: Iterable[str], satisfiers: Iterable[str], a_referent: str = "set") -> float:
+    """Eq. 4.12 for "Show me r.": F1 between the pointed objects and the true satisfiers — except for
+    `a` under the ``"member"`` reading, where it is 1 iff exactly one true satisfier was pointed at.
+
+    Under ``"set"`` (the thesis, DESIGN §9.1) `a` r's referent is {{o} : o satisfies φ}, so precision
+    and recall compare the predicted with the true satisfier sets, like `every` and `the n`."""
+    check_a_referent(a_referent)
     p = frozenset(pointed)
-    if ref.quantifier.kind == "a":
+    if ref.quantifier.kind == "a" and a_referent == "member":
         return 1.0 if len(p) == 1 and p <= frozenset(satisfiers) else 0.0
     return set_f1(p, satisfiers)
 

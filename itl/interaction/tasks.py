@@ -10,6 +10,11 @@ Sampling: a target object, a non-empty subset of its true labels, and a quantifi
 ``quantifier_prob`` one with consequences (`every` or `the n`, equally likely), else `a`; `the n`
 takes n = the number of true satisfiers, so every sampled expression refers in the ground truth
 (checked again against reference semantics before a task is kept).
+
+What "Show me a φ." asks for is a reading of the protocol (DESIGN §9.1 "Readings"), carried by the
+task so that the teacher, the scoring and the learner agree on it: ``a_referent="set"`` (the thesis)
+reads `a` r's referent as the set of sets {{o} : o satisfies φ}, so the answer must point at *all*
+satisfiers; ``"member"`` accepts any one satisfier.  Other quantifiers read the same either way.
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from typing import Protocol
 
 import numpy as np
 
+from itl.errors import ItlError
 from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon
@@ -27,6 +33,14 @@ from itl.language.messages import Message, Move, ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import candidates, referents
+
+A_REFERENTS = ("set", "member")  # DESIGN §9.1 reading `a-referent`, the thesis's first
+
+
+def check_a_referent(a_referent: str) -> str:
+    if a_referent not in A_REFERENTS:
+        raise ItlError(f"a-referent must be one of {', '.join(A_REFERENTS)}, not {a_referent!r}")
+    return a_referent
 
 
 class Task(Protocol):
@@ -57,6 +71,10 @@ class ReferenceTask:
     ref: RefExpr
     text: str
     satisfiers: frozenset[str]  # O' in the ground truth
+    a_referent: str = "set"  # what "Show me a φ." asks for: all satisfiers (set) or one (member)
+
+    def __post_init__(self) -> None:
+        check_a_referent(self.a_referent)
 
     @property
     def instruction(self) -> ShowMe:
@@ -88,10 +106,11 @@ def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: floa
 
 
 def sample_task(world: World, index: int, rng: np.random.Generator, quantifier_prob: float,
-                lexicon: Lexicon | None = None) -> ReferenceTask:
+                lexicon: Lexicon | None = None, a_referent: str = "set") -> ReferenceTask:
+    """A "Show me r." task; the reading does not touch ``rng``, so every reading sees the same stream."""
     ref = sample_refexpr(world, rng, quantifier_prob, lexicon)
     return ReferenceTask(index, world.scene_id, ref, render(ShowMe(ref), lexicon),
-                         candidates(ref, world.model))
+                         candidates(ref, world.model), a_referent)
 
 
 @dataclass(frozen=True)

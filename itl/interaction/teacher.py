@@ -6,8 +6,12 @@ only talks to this protocol, so a human at the keyboard can replace :class:`Simu
 
 The simulated teacher knows the ground-truth model of the (possibly changing) world and answers
 truthfully:
-- "Show me r." → "Correct." iff the pointing is one of r's true referent sets, else "No. Here it is."
-  pointing at the first true referent set in object order;
+- "Show me r." → "Correct." iff the pointing is r's true referent, else "No. Here it is." pointing at
+  it.  For `a` that depends on the task's ``a_referent`` reading (DESIGN §9.1): ``"set"`` (the
+  thesis) compares sets of sets, R̂ = Φ(r)^M, so the pointing must be *all* true satisfiers and the
+  teacher points at all of them; ``"member"`` accepts any one true satisfier and points at the first
+  in object order.  Other quantifiers: the pointing must be one of the true referent sets, and the
+  teacher points at the first in object order;
 - "Before that, show me r." → "Here it is." pointing at Φ(r)^M (for `a`: one true satisfier drawn by
   the task's seeded RNG); "Before that, is this r?" → "Yes." / "No.";
 - rearrangement monitoring: after a pick, silence if the object is a true direct object, else
@@ -27,7 +31,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from itl.interaction.actions import Pick, Place
-from itl.interaction.tasks import RearrangementTask, ReferenceTask, Task
+from itl.interaction.tasks import RearrangementTask, ReferenceTask, Task, check_a_referent
 from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.messages import (
@@ -85,18 +89,36 @@ class Oracle:
             raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
         return min(sets, key=lambda s: (len(s), sorted(self._order[o] for o in s)))
 
-    def is_correct(self, ref: RefExpr, pointed: Iterable[str]) -> bool:
-        """The pointing is one of the true referent sets."""
-        return frozenset(pointed) in self.referent(ref)
+    def shown(self, ref: RefExpr, a_referent: str = "set") -> frozenset[str]:
+        """What the answer to "Show me r." designates: for `a` under ``"set"`` every true satisfier
+        (R = {{o} : o satisfies φ}, pointed at together), otherwise :meth:`designation`."""
+        check_a_referent(a_referent)
+        if ref.quantifier.kind == "a" and a_referent == "set":
+            sat = self.satisfiers(ref)
+            if not sat:
+                raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
+            return sat
+        return self.designation(ref)
+
+    def is_correct(self, ref: RefExpr, pointed: Iterable[str], a_referent: str = "set") -> bool:
+        """The pointing is r's referent: for `a` under ``"set"`` R̂ = Φ(r)^M as sets of sets, i.e. the
+        pointed objects are exactly the true satisfiers (and there is one); otherwise the pointing is
+        one of the true referent sets (for `a`: one true satisfier)."""
+        check_a_referent(a_referent)
+        p = frozenset(pointed)
+        if ref.quantifier.kind == "a" and a_referent == "set":
+            sat = self.satisfiers(ref)
+            return bool(sat) and p == sat
+        return p in self.referent(ref)
 
     def ordered(self, objects: Iterable[str]) -> tuple[str, ...]:
         return tuple(sorted(objects, key=self._order.__getitem__))
 
-    def feedback(self, ref: RefExpr, pointed: Iterable[str]) -> Message:
-        """"Correct." or "No. Here it is." with the true designation."""
-        if self.is_correct(ref, pointed):
+    def feedback(self, ref: RefExpr, pointed: Iterable[str], a_referent: str = "set") -> Message:
+        """"Correct." or "No. Here it is." pointing at what the answer should have shown."""
+        if self.is_correct(ref, pointed, a_referent):
             return Correct()
-        return HereItIs(pointing=self.ordered(self.designation(ref)))
+        return HereItIs(pointing=self.ordered(self.shown(ref, a_referent)))
 
     def full_description(self, obj: str) -> RefExpr:
         """`a` + every true label of ``obj`` ("a dotted red cube")."""
@@ -127,7 +149,7 @@ class SimulatedTeacher:
         oracle, task = self.oracle, self.task
         match message:
             case PointAnswer() if isinstance(task, ReferenceTask):
-                return oracle.feedback(task.ref, message.pointing)
+                return oracle.feedback(task.ref, message.pointing, task.a_referent)
             case ExplorationQuestion():
                 return HereItIs(pointing=self._exploration_answer(message.ref))
             case ClarificationQuestion():
