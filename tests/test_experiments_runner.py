@@ -26,7 +26,7 @@ def test_same_seed_same_csv(tmp_path):
         assert g["cum_reward"].tolist() == g["reward"].cumsum().tolist()
         assert g["mean_f1"].tolist() == pytest.approx(g["f1"].expanding().mean().tolist(), abs=1e-12)
     stats = pd.read_csv(tmp_path / "a" / "stats.csv")
-    assert list(stats.columns) == ["comparison", "metric", "p_value", "mean_difference"]
+    assert list(stats.columns) == ["a_referent", "task_theory", "comparison", "metric", "p_value", "mean_difference"]
     assert (tmp_path / "a" / "curves.png").stat().st_size > 10_000
     traces = (tmp_path / "a" / "traces.txt").read_text()
     assert traces.count("Teacher: Show me") == CFG.runs * CFG.tasks * len(CFG.agents)

@@ -22,13 +22,15 @@ def run(args: argparse.Namespace) -> int:
     from itl.errors import ItlError
     from itl.experiments.io import atomic_write_csv, atomic_write_text
     from itl.experiments.pictures import mark_referents
-    from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig, make_stream, run_agent
+    from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig, make_stream, reading_text, run_agent
 
     if args.tasks < 1:
         raise ItlError(f"--tasks must be positive, got {args.tasks}")
     config = ResolutionConfig(runs=1, tasks=args.tasks, seed=args.seed, scenes=args.scenes)
     print(f"itl demo: {args.tasks} 'Show me …' tasks, {config.tasks_per_scene} per scene, "
           f"{config.objects[0]}-{config.objects[1]} objects, seed {args.seed}; the learner knows no content word.")
+    print(f"reading (DESIGN §9.1, the thesis's): {reading_text(config)} — for 'a' the learner points at every "
+          "object it takes to satisfy φ, and is right iff those are exactly the true ones.")
     stream = make_stream(config, 0)
     rows: list[dict] = []
     for agent in config.agents:

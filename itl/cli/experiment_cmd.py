@@ -59,6 +59,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="entropy threshold of the support sets in nats (default: itl.belief.DEFAULT_TAU, 0.65)")
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
+    p.add_argument("--a-referent", choices=["set", "member"], default="set",
+                   help="what 'Show me a φ.' asks for: all satisfiers, correct iff they equal the true ones "
+                        "(the thesis, default) or any one satisfier (DESIGN §9.1)")
+    p.add_argument("--task-theory", choices=["stored", "hypothetical"], default="stored",
+                   help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
+                        "default) or only conjoined to select the MAP referent")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
@@ -73,7 +79,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from itl.belief import DEFAULT_TAU
-    from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.resolution import ResolutionConfig, reading_text
     from itl.experiments.runner import run_experiment
     from itl.experiments.sweeps import run_sweep
 
@@ -82,7 +88,8 @@ def run(args: argparse.Namespace) -> int:
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
-                              scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed, priors=dict(args.prior))
+                              scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed,
+                              priors=dict(args.prior), a_referent=args.a_referent, task_theory=args.task_theory)
     if args.sweep:
         table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
                           pairs=args.compare)
@@ -94,5 +101,6 @@ def run(args: argparse.Namespace) -> int:
     last = results[results["task"] == results["task"].max()]
     summary = last.groupby("agent")[["cum_reward", "mean_f1"]].agg(["mean", "std"])
     print(summary.to_string())
+    print(f"{config.runs} runs × {config.tasks} tasks; reading: {reading_text(config)}")
     print(f"wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt")
     return 0

@@ -8,7 +8,9 @@ train phase run once per run before evaluation, and ``run``, which plays every a
 so that a job can be executed in another process or on another machine.
 
 Protocols register themselves when their module is imported; :func:`get_protocol` imports the
-built-in ones on demand (dialogue, rearrangement and fruit will be added to ``BUILTIN``).
+built-in ones on demand (dialogue, rearrangement and fruit will be added to ``BUILTIN``).  ``reading``
+names the protocol's interpretive choices (option → value); the runner writes them beside every
+statistic, so a stats table says which reading produced it.
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ class Protocol:
     train: TrainFn | None = None  # (config, run index) -> trained state, passed to ``run``
     preflight: Callable[[Any], None] | None = None  # checks that need no output folder (e.g. featurizer)
     title: Callable[[Any], str] = lambda c: ""
+    reading: Callable[[Any], dict[str, str]] = lambda c: {}  # the config's named readings (DESIGN §9.1)
 
     def make_config(self, data: dict[str, Any]) -> Any:
         return self.config.from_dict(data)

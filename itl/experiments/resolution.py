@@ -3,6 +3,12 @@
 A run samples its scenes and tasks from ``seed`` and the run index alone, so every agent faces the
 identical stream and the same seed reproduces the same CSV.  Rows are tidy: one per run × agent × task.
 Each agent plays the stream through one :class:`~itl.interaction.env.ConversationEnv`.
+
+The protocol's readings (DESIGN §9.1, defaults = the thesis) are config fields, recorded in every
+results folder's config.json and printed with the summary: ``a_referent`` (``set``: "Show me a φ."
+asks for all satisfiers; ``member``: for one) travels with each task to the teacher, the scoring and
+the learner; ``task_theory`` (``stored``: Update(b, Φ(t)) at the start of each task; ``hypothetical``:
+Φ(t) only selects the MAP referent) is how every agent reads the instruction.
 """
 
 from __future__ import annotations
@@ -17,15 +23,19 @@ import pandas as pd
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 from itl.experiments.protocols import Protocol, register
-from itl.interaction.agent import PRESETS, Agent
+from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.scenes import WorldFactory, world_factory
 from itl.interaction.scoring import cumulative_reward, running_mean
-from itl.interaction.tasks import ReferenceTask, Stream, sample_task
+from itl.interaction.tasks import A_REFERENTS, ReferenceTask, Stream, sample_task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import render
 from sims.concepts import COLOURS, SHAPES, TEXTURES
+
+READING_FIELDS = ("a_referent", "task_theory")  # the DESIGN §9.1 readings this protocol implements
+# what a results folder written before a reading existed used (config.json without the field)
+PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical"}
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", "predicted", "truth", "correct",
                   "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
@@ -47,10 +57,16 @@ class ResolutionConfig:
     tau: float = DEFAULT_TAU
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
+    a_referent: str = "set"  # DESIGN §9.1 readings; the thesis's first
+    task_theory: str = "stored"
 
     def __post_init__(self) -> None:
         lo, hi = self.objects
         problems = []
+        if self.a_referent not in A_REFERENTS:
+            problems.append(f"a-referent {self.a_referent!r} is not one of {', '.join(A_REFERENTS)}")
+        if self.task_theory not in TASK_THEORIES:
+            problems.append(f"task-theory {self.task_theory!r} is not one of {', '.join(TASK_THEORIES)}")
         if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1:
             problems.append("runs, tasks and tasks per scene must be positive")
         if not 1 <= lo <= hi:
@@ -74,7 +90,18 @@ class ResolutionConfig:
         d = dict(d)
         d["objects"] = tuple(d["objects"])
         d["agents"] = tuple(d["agents"])
+        for k, v in PREVIOUS_READING.items():  # folders written before the option: what the code did then
+            d.setdefault(k, v)
         return cls(**d)
+
+    def reading(self) -> dict[str, str]:
+        """The protocol's readings (DESIGN §9.1) as field → value, e.g. {"a_referent": "set", ...}."""
+        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+
+
+def reading_text(config: ResolutionConfig) -> str:
+    """``a-referent=set, task-theory=stored``: the reading a results folder was made with (as CLI options)."""
+    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
 
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None) -> Stream:
@@ -90,7 +117,8 @@ def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None
         worlds[scene_id] = world
         for _ in range(config.tasks_per_scene):
             if len(tasks) < config.tasks:
-                tasks.append(sample_task(world, len(tasks), rng, config.quantifier_prob))
+                tasks.append(sample_task(world, len(tasks), rng, config.quantifier_prob,
+                                         a_referent=config.a_referent))
     return Stream(worlds, tasks)
 
 
@@ -108,10 +136,11 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
               on_task: Callable[[], None] | None = None, teacher: Teacher | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
-    agent = Agent.make(agent_name, tau=config.tau, priors=config.priors)
+    agent = Agent.make(agent_name, tau=config.tau, priors=config.priors, task_theory=config.task_theory,
+                       a_referent=config.a_referent)
     env = ConversationEnv(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
-    trace = [f"=== run {run} · agent π_{agent_name}"]
+    trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
     for _ in stream.tasks:
         instruction, info = env.reset()
         task, world = info["task"], stream.worlds[info["task"].scene_id]
@@ -169,5 +198,6 @@ PROTOCOL = register(Protocol(
     run=_run,
     units=lambda c: c.tasks * len(c.agents),
     preflight=_preflight,
-    title=lambda c: f"reference resolution: {c.runs} runs × {c.tasks} tasks",
+    title=lambda c: f"reference resolution: {c.runs} runs × {c.tasks} tasks ({reading_text(c)})",
+    reading=ResolutionConfig.reading,
 ))

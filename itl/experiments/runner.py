@@ -2,7 +2,8 @@
 
 Layout of ``out``: ``config.json``; ``runs/run_NNN.csv`` and ``runs/run_NNN.txt`` (written atomically
 by the driver when a run finishes, so an interrupted experiment resumes from its finished runs); then
-the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents), ``curves.png`` and
+the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents, beside the
+protocol's readings), ``curves.png`` and
 ``traces.txt``; ``timing.json`` holds the wall time of the last invocation (kept out of the CSV, which
 depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.executors` executor.
 """
@@ -99,6 +100,14 @@ def agent_pairs(config: Any, pairs: Sequence[tuple[str, str]] | None = None) -> 
     return [tuple(p) for p in pairs]  # type: ignore[misc]
 
 
+def with_reading(table: pd.DataFrame, proto: Protocol, config: Any) -> pd.DataFrame:
+    """``table`` with the protocol's readings (e.g. a_referent, task_theory) as leading constant columns."""
+    table = table.copy()
+    for i, (name, value) in enumerate(proto.reading(config).items()):
+        table.insert(i, name, value)
+    return table
+
+
 def summarise(out: Path, config: Any, pairs: Sequence[tuple[str, str]] | None = None) -> pd.DataFrame:
     """Merge finished runs and write results.csv, stats.csv, curves.png, traces.txt."""
     proto = protocol_of(config)
@@ -112,7 +121,7 @@ def summarise(out: Path, config: Any, pairs: Sequence[tuple[str, str]] | None = 
     atomic_write_csv(out / "results.csv", results)
     comparisons = agent_pairs(config, pairs)
     if comparisons:
-        atomic_write_csv(out / "stats.csv", comparison_table(results, comparisons))
+        atomic_write_csv(out / "stats.csv", with_reading(comparison_table(results, comparisons), proto, config))
     learning_curves(results, out / "curves.png", title=proto.title(config))
     atomic_write_text(out / "traces.txt", "\n".join(traces))
     return results

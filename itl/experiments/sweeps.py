@@ -20,6 +20,7 @@ from itl.errors import ItlError
 from itl.experiments.executors import Executor
 from itl.experiments.io import atomic_write_csv
 from itl.experiments.plots import difference_curves
+from itl.experiments.protocols import protocol_of
 from itl.experiments.runner import agent_pairs, run_experiment
 from itl.experiments.statistics import final_paired_test, paired_test
 
@@ -86,7 +87,8 @@ def run_sweep(config: Any, sweep: str | tuple[str, Sequence[Any]], out: str | Pa
     writes ``sweep.csv`` and difference curves for each compared pair (default: every pair of agents).
 
     ``p_value``/``mean_difference`` test the whole curves (pairs = run × task index, as the thesis);
-    ``p_value_final``/``final_difference`` only the last task's values, paired by run.
+    ``p_value_final``/``final_difference`` only the last task's values, paired by run.  Each row starts
+    with the protocol's readings of its setting (e.g. ``a_referent``, ``task_theory``).
     """
     if isinstance(sweep, str):
         name, field_name, values = parse_sweep(type(config), sweep)
@@ -108,11 +110,12 @@ def run_sweep(config: Any, sweep: str | tuple[str, Sequence[Any]], out: str | Pa
         results = run_experiment(setting, out / label.replace("=", "_"), workers=workers, progress=progress,
                                  executor=executor)
         by_setting[label] = results
+        reading = protocol_of(config).reading(setting)  # per setting: a sweep may be over a reading
         for a, b in comparisons:
             for metric in ("cum_reward", "mean_f1"):
                 p, diff = paired_test(results, a, b, metric)
                 p_final, gap = final_paired_test(results, a, b, metric)
-                rows.append({"sweep": name, "setting": label, "comparison": f"{a}-{b}", "metric": metric,
+                rows.append({**reading, "sweep": name, "setting": label, "comparison": f"{a}-{b}", "metric": metric,
                              "p_value": p, "mean_difference": diff, "final_difference": gap, "p_value_final": p_final})
     table = pd.DataFrame(rows)
     atomic_write_csv(out / "sweep.csv", table)
