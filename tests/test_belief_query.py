@@ -36,7 +36,8 @@ def _problog_exe() -> str:
 def problog(text: str, tmp_path: Path, *args: str) -> str:
     path = tmp_path / "prog.pl"
     path.write_text(text)
-    out = subprocess.run([_problog_exe(), *args, str(path)], capture_output=True, text=True, timeout=120)
+    out = subprocess.run([_problog_exe(), *args, str(path)], capture_output=True, text=True, timeout=120,
+                         cwd=tmp_path)  # `problog mpe` writes a scratch file `resulttable` into its cwd
     assert out.returncode == 0, out.stderr
     return out.stdout
 
