@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from problog.constraint import ConstraintAD
 from problog.cycles import break_cycles
 from problog.formula import LogicDAG
 from pysdd.sdd import SddManager, SddNode
@@ -23,7 +22,7 @@ from pysdd.sdd import SddManager, SddNode
 from itl.logic.formula import And as AndF
 from itl.logic.formula import Atom, Bottom, Count, Formula, Iff, Implies, Not, Or, Top
 from itl.reasoning import counting
-from itl.reasoning.grounding import Atomic, GroundProgram
+from itl.reasoning.grounding import Atomic, GroundProgram, ProgramError
 from itl.reasoning.render import atom_text
 from itl.reasoning.vtree import OrderKey, build_vtree, object_major_key
 
@@ -67,17 +66,9 @@ class Compiler:
 
     # -- AD groups and weights ------------------------------------------------------------
     def _ad_groups(self) -> list[tuple[list[int], int | None]]:
-        """Nontrivial AD groups as (member variables, extra variable)."""
-        out = []
-        for c in self.program.lf.constraints():
-            if not isinstance(c, ConstraintAD):
-                raise NotImplementedError(f"unsupported ProbLog constraint {c}")
-            if not c.is_nontrivial():
-                continue
-            members = [self._var_of_node(n) for n in sorted(c.nodes)]
-            extra = self._var_of_node(c.extra_node) if c.extra_node else None
-            out.append((members, extra))
-        return out
+        """Nontrivial AD groups as (member variables, extra variable), see ``GroundProgram.ad_groups``."""
+        return [([self._var_of_node(n) for n in nodes], self._var_of_node(extra) if extra else None)
+                for nodes, extra in self.program.ad_groups()]
 
     def _var_of_node(self, index: int) -> int:
         return self.var_of[self.program.lf.get_node(index).identifier]
@@ -105,9 +96,8 @@ class Compiler:
         for members, extra in self.ad_groups:
             total = sum(p[m] for m in members)
             if total > 1.0 + 1e-9:
-                raise ValueError(
-                    f"annotated disjunction weights sum to {total} > 1: {[self.atomics[m - 1].name for m in members]}"
-                )
+                names = ", ".join(self.atomics[m - 1].name for m in members)
+                raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names})")
             for m in members:
                 in_ad.add(m)
             if extra is not None:
@@ -126,11 +116,12 @@ class Compiler:
         for members, extra in self.ad_groups:
             lits = [mgr.literal(m) for m in members] + ([mgr.literal(extra)] if extra else [])
             base = mgr.conjoin(base, counting.exactly(mgr, sorted(lits, key=self._lit_pos), 1))
+        self.ad_base = base  # exclusivity alone: where the search for a zero-probability culprit starts
         self.unsat_evidence: str | None = None  # the first evidence after which no model is left
-        for name, node in self.program.evidence:
+        for (name, node), value in zip(self.program.evidence, self.program.evidence_values, strict=True):
             base = mgr.conjoin(base, self.lf_node(node))
             if self.unsat_evidence is None and base.is_false():
-                self.unsat_evidence = f"evidence({name}, {'false' if node is not None and node < 0 else 'true'})"
+                self.unsat_evidence = f"evidence({name}, {'true' if value else 'false'})"
         return base
 
     def _lit_pos(self, lit: SddNode) -> int:
@@ -173,9 +164,10 @@ class Compiler:
                     raise _Cycle()
                 grey.add(index)
                 stack.append((index, True))
-                stack.extend((abs(c), False) for c in node.children if abs(c) not in memo)
+                stack.extend((abs(c), False) for c in node.children if c and abs(c) not in memo)
                 continue
-            parts = [memo[abs(c)] if c > 0 else mgr.negate(memo[abs(c)]) for c in node.children]
+            # a child 0 is ProbLog's TRUE (cycles can leave one in an or-node)
+            parts = [mgr.true() if c == 0 else memo[c] if c > 0 else mgr.negate(memo[-c]) for c in node.children]
             if kind == "conj":
                 acc = mgr.true()
                 for p in parts:
@@ -191,7 +183,11 @@ class Compiler:
     def _go_cyclic(self) -> None:
         """Positive recursion: let ProbLog break the cycles (LogicDAG) and compile that instead."""
         lf = self.program.lf
-        self._dag = break_cycles(lf, LogicDAG())
+        try:
+            self._dag = break_cycles(lf, LogicDAG())
+        except AssertionError:  # ProbLog 2.3.0's own pipeline fails the same way on these programs
+            raise ProgramError("ProbLog cannot break the cycles of this program (a cycle through a "
+                               "certainly true atom); ProbLog's own pipeline fails on it too") from None
         by_name = {}
         for name, idx, label in self._dag.get_names_with_label():
             by_name[(str(name), label)] = idx

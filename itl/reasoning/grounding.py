@@ -79,31 +79,140 @@ def parse_term(key: str) -> Term:
     return Term.from_string(key)
 
 
+def _probability(prob: object, atom: object, text: str = "") -> float:
+    """A ground atom's probability as a float in [0, 1], refused (as ProbLog does) outside it."""
+    line, col = _location(text, getattr(prob, "location", None))
+    where = f" (line {line}, column {col})" if line is not None else ""
+    if prob is True or prob is None:
+        return 1.0
+    if isinstance(prob, Term):
+        try:
+            value = float(prob)
+        except (ValueError, TypeError, ProbLogError) as exc:
+            why = getattr(exc, "base_message", None) or str(exc)
+            raise ProgramError(f"non-numeric probability {prob} of {atom}{where}: {why}") from None
+    else:
+        value = float(prob)
+    if not -1e-9 <= value <= 1.0 + 1e-9:  # ProbLog's tolerance (SemiringProbability.value)
+        raise ProgramError(f"probability {prob} of {atom} is not in [0, 1]{where}")
+    return min(1.0, max(0.0, value))
+
+
 class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
     def __init__(self, texts: str | Sequence[str]):
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
         self.engine = DefaultEngine(label_all=True)
+        self._resolved: set[int] = set()  # nodes grounded on demand: relevant, as queries are
         try:
             self.db = self.engine.prepare(PrologString(self.text))
-            self.lf = LogicFormula(label_all=True, database=self.db)
-            self.engine.ground_all(self.db, target=self.lf)
+            self._ground()
             self._enumerate_fact_predicates()
+            skip = self._overweight_predicates()
+            if skip:  # keep their predicates out of the enumeration: grounded on demand, checked then
+                self._ground()
+                self._enumerate_fact_predicates(skip)
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
+        except RecursionError:
+            raise ProgramError("ProbLog: the program is nested too deeply to ground") from None
         self.queries: list[tuple[str, int | None]] = [(str(n), k) for n, k in self.lf.queries()]
         self.evidence: list[tuple[str, int | None]] = [(str(n), k) for n, k in self.lf.evidence()]
+        #: the value of each evidence, in the order of ``evidence`` (a negated key loses it for a constant)
+        self.evidence_values: list[bool] = [True] * len(self.lf.get_names(self.lf.LABEL_EVIDENCE_POS)) + [
+            False
+        ] * len(self.lf.get_names(self.lf.LABEL_EVIDENCE_NEG))
         self.version = 0  # bumped whenever an on-demand grounding adds atoms or AD members
+        self.ad_groups()  # refuse an over-weight AD that queries or evidence reach, as ProbLog does
+
+    def _ground(self) -> None:
+        self.lf = LogicFormula(label_all=True, database=self.db)
+        self.engine.ground_all(self.db, target=self.lf)
+
+    # -- annotated disjunctions -----------------------------------------------------------------
+    def _ads(self) -> list[tuple[object, list[int], float]]:
+        """Nontrivial ADs of the ground formula as (constraint, member nodes, sum of weights)."""
+        from problog.constraint import ConstraintAD
+
+        out = []
+        for c in self.lf.constraints():
+            if not isinstance(c, ConstraintAD):
+                raise ProgramError(f"unsupported ProbLog constraint {c}")
+            if c.is_nontrivial():
+                nodes = sorted(c.nodes)
+                total = sum(_probability(self.lf.get_node(n).probability, self._head(n), self.text) for n in nodes)
+                out.append((c, nodes, total))
+        return out
+
+    def _head(self, index: int) -> Term:
+        """The atom an AD member stands for (ProbLog names some members ``choice(G, I, head)``)."""
+        name = self.lf.get_node(index).name
+        if isinstance(name, Term) and name.functor == "choice" and name.arity == 3:
+            return name.args[2]
+        return name
+
+    def _overweight_predicates(self) -> set[tuple[str, int]]:
+        return {(h.functor, h.arity) for _, nodes, total in self._ads() if total > 1.0 + 1e-9
+                for h in map(self._head, nodes) if isinstance(h, Term)}
+
+    def _reachable_atoms(self) -> set[int]:
+        """Atom nodes the queries, the evidence and the on-demand groundings depend on."""
+        roots = [k for _, k in self.lf.queries()] + [k for _, k in self.lf.evidence()] + list(self._resolved)
+        stack = [abs(k) for k in roots if isinstance(k, int) and k != 0]
+        seen: set[int] = set()
+        atoms = set()
+        while stack:
+            i = stack.pop()
+            if i in seen:
+                continue
+            seen.add(i)
+            node = self.lf.get_node(i)
+            if type(node).__name__ == "atom":
+                atoms.add(i)
+            else:
+                stack.extend(abs(c) for c in node.children if c)
+        return atoms
+
+    def ad_groups(self) -> list[tuple[list[int], int | None]]:
+        """The exclusivity groups to compile, as (member nodes, "no choice" node), with ProbLog's semantics.
+
+        An AD whose weights sum to at most 1 (+1e-9) is one group.  One that sums above 1 is refused
+        (ProbLog's ``InvalidValue``) when queries, evidence or on-demand groundings reach two of its
+        members or more; ProbLog never checks one that they do not reach, and answers as if only the
+        members they reach (at most one) were in it, so here too its other members are independent.
+        """
+        out = []
+        reachable: set[int] | None = None
+        for c, nodes, total in self._ads():
+            extra = c.extra_node or None
+            if total <= 1.0 + 1e-9:
+                out.append((nodes, extra))
+                continue
+            if reachable is None:
+                reachable = self._reachable_atoms()
+            live = [n for n in nodes if n in reachable]
+            weights = [_probability(self.lf.get_node(n).probability, None) for n in live]
+            if len(live) >= 2 and sum(weights) > 1.0 + 1e-9:
+                names = ", ".join(str(self._head(n)) for n in nodes)
+                first = self.lf.get_node(nodes[0]).probability
+                line, col = _location(self.text, getattr(first, "location", None))
+                where = f" (line {line}, column {col})" if line is not None else ""
+                raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names}){where}")
+            if len(live) >= 2:
+                out.append((live, extra))
+        return out
 
     # -- enumeration of fact predicates -----------------------------------------------------
-    def _enumerate_fact_predicates(self) -> None:
+    def _enumerate_fact_predicates(self, skip: set[tuple[str, int]] = frozenset()) -> None:
         """Ground every predicate that consists of ground facts / unconditional ADs only."""
         self._complete: set[tuple[str, int]] = set()
         self._nodes: dict[str, int | None] = {}
         db = self.db
         for _, node in db.enum_nodes():
             if type(node).__name__ != "define":
+                continue
+            if (node.functor, node.arity) in skip:
                 continue
             if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
                 term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
@@ -156,9 +265,22 @@ class GroundProgram:
             raise problog_error(exc, self.text) from None
         node = self.lf._names.get(LABEL, {}).get(term)
         self._nodes[key] = node
+        if isinstance(node, int) and node != 0:
+            self._resolved.add(node)
         if len(self.lf) != n_before or self._constraint_signature() != c_before:
             self.version += 1
         return node
+
+    def atom_node(self, name: str) -> int | None:
+        """LogicFormula node of a probabilistic atom's name (its fact alone, or the or-node of all its
+        clauses); None for names that are not atoms of the program (e.g. ``a#2``)."""
+        if name in self._nodes:
+            return self._nodes[name]
+        try:
+            parse_term(name)
+        except Exception:  # noqa: BLE001 - internal names (AD choices) do not parse as atoms
+            return None
+        return self.resolve(name)
 
     def _defined(self, term: Term) -> bool:
         return self.db.find(term) is not None or self.db.get_builtin(term.signature) is not None
@@ -195,14 +317,7 @@ class GroundProgram:
             if node.is_extra:
                 prob, name = None, f"{node.name}"
             else:
-                prob = node.probability
-                if isinstance(prob, Term):
-                    try:
-                        prob = float(prob)
-                    except (ValueError, TypeError):
-                        raise ProgramError(f"non-numeric probability {prob} of {node.name}") from None
-                elif prob is True:
-                    prob = 1.0
+                prob = _probability(node.probability, node.name, self.text)
                 name = known.get(index) or (str(node.name) if node.name is not None else f"atom{index}")
             if name in seen:  # same atom from two clauses: keep the names distinct
                 seen[name] += 1

@@ -176,23 +176,47 @@ class Theory:
         else:
             self._wmc.load(*lw)
         if self._wmc.log_z == -math.inf:
-            raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
+            raise self._zero_error(lw)
         return self._wmc
+
+    def _zero_error(self, lw: tuple[list[float], list[float]]) -> InconsistentEvidence:
+        """Name the first evidence or conjoined formula after which Δ has probability zero."""
+        comp = self._comp
+        acc = comp.ad_base
+        steps = [(f"evidence({name}, {'true' if value else 'false'})", comp.lf_node(node))
+                 for (name, node), value in zip(self._core.program.evidence, self._core.program.evidence_values,
+                                                strict=True)]
+        steps += [(str(source if source is not None else f), comp.formula(f, self._core.cache))
+                  for _, f, source in self._formulas]
+        for culprit, node in steps:
+            acc = comp.mgr.conjoin(acc, node)
+            if Wmc(acc, *lw).log_z == -math.inf:
+                return InconsistentEvidence(f"{culprit} has probability zero under these weights", culprit=culprit)
+        return InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
 
     def marginals(self, weights: Mapping[str, float] | None = None) -> dict[str, float]:
         """P(A | Δ, evidence) for every probabilistic atom and every query, in one WMC pass
         (derived queries: one extra pass each).  ``weights`` override the theory's for this call."""
+        comp = self._comp
+        program = self._core.program
+        keys = {at.name: program.atom_node(at.name) for at in comp.atomics if at.probability is not None}
+        if self._core.current() is not comp:  # grounding an atom's other clauses grew the program
+            comp, delta = self._migrate()
+            return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights)
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
-        comp = self._comp
         out = {}
         for v, at in enumerate(comp.atomics, start=1):
-            if at.probability is not None:
-                out[at.name] = _clip(wmc.marginal(v))
-        for name, key in self._core.program.queries:
-            if name in out:
+            if at.probability is None:
                 continue
-            out[name] = self._query(name, key, lw, wmc)
+            key = keys[at.name]
+            if key is None or _is_atom_node(program, key, at):
+                out[at.name] = _clip(wmc.marginal(v))
+            else:  # the atom has other clauses too: its probability is not its fact's
+                out[at.name] = self._query(at.name, key, lw, wmc)
+        for name, key in program.queries:
+            if name not in out:
+                out[name] = self._query(name, key, lw, wmc)
         return out
 
     def _query(self, name: str, key: int | None, lw, wmc: Wmc) -> float:
@@ -241,6 +265,8 @@ class Theory:
         """
         lw = self._log_weights(weights)
         z = self._root_wmc(lw).log_z
+        if not self._comp.atomics:  # no probabilistic atom: the empty assignment, certainly (as ProbLog)
+            return {}, 1.0
         assign, best = mpe(self._comp.mgr, self._delta, *lw)
         comp = self._comp
         out = {
@@ -258,6 +284,14 @@ class Theory:
 
     def __repr__(self) -> str:
         return f"Theory({len(self.atoms)} atoms, {len(self._formulas)} formulas, size {self.size})"
+
+
+def _is_atom_node(program: GroundProgram, key: int, at: object) -> bool:
+    """Whether LogicFormula node ``key`` is the probabilistic atom ``at`` itself (not a rule's or node)."""
+    if key <= 0:
+        return False
+    node = program.lf.get_node(key)
+    return type(node).__name__ == "atom" and node.identifier == at.identifier
 
 
 def _clip(p: float) -> float:
