@@ -7,7 +7,7 @@ from collections.abc import Iterable
 from itl.language.messages import Correct, HereItIs, Message
 from itl.logic.formula import RefExpr
 from itl.logic.model import Model
-from itl.logic.semantics import candidates, referents
+from itl.logic.semantics import candidates, first_referent_set, is_referent_set, referents
 
 
 class Teacher:
@@ -29,14 +29,14 @@ class Teacher:
 
         For `the n` / `every` that is the whole (unique) referent; for `a` the first true satisfier.
         """
-        sets = self.referent(ref)
-        if not sets:
+        first = first_referent_set(ref.quantifier, self.satisfiers(ref), self.model.objects)
+        if first is None:
             raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
-        return min(sets, key=lambda s: (len(s), sorted(self._order[o] for o in s)))
+        return first
 
     def is_correct(self, ref: RefExpr, pointed: Iterable[str]) -> bool:
         """The pointing is one of the true referent sets."""
-        return frozenset(pointed) in self.referent(ref)
+        return is_referent_set(ref.quantifier, self.satisfiers(ref), frozenset(pointed))
 
     def feedback(self, ref: RefExpr, pointed: Iterable[str]) -> Message:
         """"Correct." or "No. Here it is." with the true designation."""

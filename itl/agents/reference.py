@@ -19,7 +19,7 @@ from itl.language.messages import Correct, Message, PointAnswer
 from itl.logic.formula import OBJECT, RefExpr
 from itl.logic.model import Model
 from itl.logic.propositional import instantiate_ref
-from itl.logic.semantics import referents
+from itl.logic.semantics import candidates, count_referents, referents
 from itl.world import World
 
 AGENT_KINDS = {"sem": True, "base": False}
@@ -73,14 +73,16 @@ class ReferenceAgent:
         theory = b.theory.conjoin(task_theory(ref, objects), source="instruction")
         assignment, _ = theory.mpe(weights=weights)
         true = [a for a, v in assignment.items() if v] + sorted(b.relations)
-        sets = referents(ref, Model.from_atoms(objects, true))
-        if not sets:
+        model = Model.from_atoms(objects, true)
+        count = count_referents(ref, model)  # never enumerate: the sets are not needed beyond one
+        if count == 0:
             return frozenset()
-        if len(sets) == 1:
-            return next(iter(sets))
+        if count == 1:
+            return next(iter(referents(ref, model)))
         # `a` (or another quantifier admitting several sets): point at the member of the predicted
-        # referent with the highest posterior of φ; ties to the first object
-        members = sorted(set().union(*sets), key=objects.index)
+        # referent with the highest posterior of φ; ties to the first object.  With two sets or more,
+        # every candidate is in one of them.
+        members = sorted(candidates(ref, model), key=objects.index)
         post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
         best = max(members, key=lambda o: (post[o], -objects.index(o)))
         return frozenset({best})

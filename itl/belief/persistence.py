@@ -22,7 +22,6 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Iterable, Sequence
-from pathlib import Path
 from typing import Any
 
 from itl.errors import ItlError
@@ -129,18 +128,26 @@ def save_belief(belief: Any, path: str | os.PathLike[str], *, scene: bool = True
 
 def read_document(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Parse and check the envelope of a memory file; MemoryFileError names what is wrong."""
+    from itl.inputs import MAX_NESTING, InputError, read_bytes
+
     try:
-        raw = Path(path).read_bytes()
+        raw = read_bytes(path, "memory")
+    except InputError as exc:
+        raise MemoryFileError(path, str(exc).split(": ", 1)[-1]) from None
     except FileNotFoundError:
         raise MemoryFileError(path, "no such file") from None
     except IsADirectoryError:
         raise MemoryFileError(path, "is a directory, not a memory file") from None
     try:
-        doc = json.loads(raw.decode("utf-8"), parse_constant=_reject_constant)
+        from itl.inputs import load_json
+
+        doc = load_json(raw.decode("utf-8"), "memory", MAX_NESTING + 16, parse_constant=_reject_constant)
     except UnicodeDecodeError as exc:
         raise MemoryFileError(path, f"not UTF-8 text (byte {exc.start}); not an itl memory file") from None
     except json.JSONDecodeError as exc:
         raise MemoryFileError(path, f"corrupted or not JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+    except InputError as exc:
+        raise MemoryFileError(path, str(exc).split(": ", 1)[-1]) from None
     except ValueError as exc:
         raise MemoryFileError(path, str(exc)) from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:

@@ -45,7 +45,9 @@ class RuleSource:
         """A ``Path``/PathLike is read as a file; a ``str`` is ProbLog text."""
         if isinstance(source, os.PathLike):
             p = Path(source)
-            return cls(p.read_text(), str(p))
+            from itl.inputs import read_text
+
+            return cls(read_text(p, "rules"), str(p))
         if not isinstance(source, str):
             raise TypeError(f"rules must be ProbLog text (str) or a path, not {type(source).__name__}")
         return cls(source, "<user rules>")
@@ -68,6 +70,9 @@ def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
         except PLParseError as exc:
             raise ParseError(f"{src.origin}: {exc}", src.text, getattr(exc, "column", None),
                              getattr(exc, "line", None)) from exc
+        except RecursionError:
+            raise ParseError(f"{src.origin}: nested too deeply to parse (a rule body of thousands of parts?)",
+                             src.text) from None
         for c in clauses:
             if isinstance(c, AnnotatedDisjunction):
                 targets = list(c.heads)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 # subcommand name -> module under itl.cli
@@ -29,6 +30,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     parser = argparse.ArgumentParser(prog="itl", description="Interactive task learning from embodied conversation.")
     parser.add_argument("--version", action="version", version=f"itl {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the Python traceback of an unexpected error (also: ITL_DEBUG=1)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in COMMANDS.values():
         try:
@@ -58,9 +61,25 @@ def main(argv: list[str] | None = None) -> int:
         where = f": {exc.filename}" if exc.filename else ""
         print(f"itl {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"itl {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM/SIGHUP where a command turns them into this
+        print(f"itl {args.command}: {exc or 'interrupted'}", file=sys.stderr)
+        return 128 + getattr(exc, "signum", 2)
+    except RecursionError:
+        if _debug(args):
+            raise
+        print(f"itl {args.command}: error: input nested too deeply", file=sys.stderr)
+        return 1
+    except Exception as exc:  # noqa: BLE001 - no traceback reaches a user: one line, the traceback on request
+        if _debug(args):
+            raise
+        first = (str(exc).strip().splitlines() or [""])[0]
+        print(f"itl {args.command}: internal error: {type(exc).__name__}: {first} "
+              "(run with --debug or ITL_DEBUG=1 for the traceback)", file=sys.stderr)
+        return 1
+
+
+def _debug(args: argparse.Namespace) -> bool:
+    return bool(getattr(args, "debug", False)) or os.environ.get("ITL_DEBUG", "") not in ("", "0")
 
 
 if __name__ == "__main__":

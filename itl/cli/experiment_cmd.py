@@ -58,11 +58,20 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from itl.experiments.resolution import ResolutionConfig
-    from itl.experiments.runner import run_experiment, run_sweep
+    from itl.experiments.shutdown import signals_interrupt
 
     if args.workers < 1:
         raise ItlError(f"--workers must be at least 1, got {args.workers}")
+    if not args.out.strip():
+        raise ItlError("--out is empty: name an output folder")
+    with signals_interrupt():  # SIGTERM/SIGHUP stop the workers too, as Ctrl-C does
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.runner import run_experiment, run_sweep
+
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,

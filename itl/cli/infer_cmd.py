@@ -20,10 +20,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from itl.inputs import read_text
     from itl.reasoning import Theory
 
-    with open(args.program, encoding="utf-8") as fh:
-        text = fh.read()
+    text = read_text(args.program, "program")
     th = Theory.from_problog(text)
     if args.mpe:
         assign, p = th.mpe()

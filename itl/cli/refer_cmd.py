@@ -6,6 +6,9 @@ import argparse
 import json
 
 from itl.cli.parse_cmd import add_expression_arguments
+from itl.errors import ItlError
+
+PRINT_LIMIT = 10_000  # referent sets printed at most; --count reports any size
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -13,6 +16,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               description="Evaluate an expression against the scene's labels and relations and print "
                                           'its referent as JSON {"referent": [[...], ...]} (empty list = failure).')
     p.add_argument("--scene", required=True, metavar="SCENE.json", help="scene file (objects, labels, relations)")
+    p.add_argument("--count", action="store_true",
+                   help='print only the number of referent sets, {"count": N} (no limit; never enumerates)')
     add_expression_arguments(p)
     p.set_defaults(func=run)
 
@@ -28,9 +33,15 @@ def sorted_referent(sets, objects) -> list[list[str]]:
 def run(args: argparse.Namespace) -> int:
     from itl.cli.parse_cmd import read_refexpr
     from itl.logic.model import load_scene
-    from itl.logic.semantics import referents
+    from itl.logic.semantics import count_referents, referents
 
     model = load_scene(args.scene)
     ref = read_refexpr(args.expr, args.lf, args.domain)
+    count = count_referents(ref, model)
+    if args.count:
+        print(json.dumps({"count": count}))
+        return 0
+    if count > PRINT_LIMIT:
+        raise ItlError(f"the referent has {count} sets, more than {PRINT_LIMIT} to print; use --count")
     print(json.dumps({"referent": sorted_referent(referents(ref, model), model.objects)}))
     return 0

@@ -55,6 +55,15 @@ class ResolutionConfig:
         unknown = [a for a in self.agents if a not in AGENT_KINDS]
         if unknown or not self.agents:
             problems.append(f"unknown agents {unknown}; expected some of {', '.join(AGENT_KINDS)}")
+        twice = sorted({a for a in self.agents if self.agents.count(a) > 1})
+        if twice:
+            problems.append(f"agents {', '.join(twice)} named more than once")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            problems.append(f"seed must be a non-negative integer, got {self.seed}")
+        unused = sorted(set(self.priors) - set(COLOURS + SHAPES + TEXTURES))
+        if unused:  # a misspelt symbol would otherwise leave its prior at the default, silently
+            problems.append(f"priors for {', '.join(unused)}: no task of this protocol uses "
+                            f"{'it' if len(unused) == 1 else 'them'} (its symbols: {', '.join(COLOURS + SHAPES + TEXTURES)})")
         if problems:
             raise ItlError("; ".join(problems))
 

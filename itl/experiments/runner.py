@@ -8,7 +8,6 @@ wall time of the last invocation (kept out of the CSV, which depends on the seed
 
 from __future__ import annotations
 
-import json
 import multiprocessing
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -23,7 +22,9 @@ from itl.errors import ItlError
 from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.plots import difference_curves, learning_curves
 from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig, run_once
+from itl.experiments.resume import check_config, run_finished
 from itl.experiments.scenes import world_factory
+from itl.experiments.shutdown import workers_stopped_on_error
 from itl.experiments.statistics import comparison_table, final_paired_test, paired_test
 
 SWEEPS: dict[str, tuple[str, list]] = {
@@ -35,22 +36,6 @@ SWEEPS: dict[str, tuple[str, list]] = {
 
 def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
     return out / "runs" / f"run_{run:03d}.csv", out / "runs" / f"run_{run:03d}.txt"
-
-
-def _check_config(out: Path, config: ResolutionConfig) -> None:
-    """Resuming is only safe into a folder made by the same protocol."""
-    path = out / "config.json"
-    if path.exists():
-        try:  # through the dataclass, so that settings added since keep their defaults
-            old = ResolutionConfig.from_dict(json.loads(path.read_text())).to_dict()
-        except (OSError, ValueError, TypeError, KeyError) as exc:
-            raise ItlError(f"{path}: unreadable experiment config ({exc}); use a new --out") from exc
-        if old != config.to_dict():
-            changed = sorted(k for k in set(old) | set(config.to_dict()) if old.get(k) != config.to_dict().get(k))
-            raise ItlError(f"{out} holds an experiment with other settings ({', '.join(changed)}); "
-                           "use a new --out to start afresh")
-    else:
-        atomic_write_json(path, config.to_dict())
 
 
 def _one(config: ResolutionConfig, run: int, out: Path) -> int:
@@ -66,8 +51,9 @@ def run_experiment(config: ResolutionConfig, out: str | Path, workers: int = 1, 
     out = Path(out)
     world_factory(config.scenes, config.featurizer, config.featurizer_dir)  # bad featurizer: fail before writing
     out.mkdir(parents=True, exist_ok=True)
-    _check_config(out, config)
-    todo = [r for r in range(config.runs) if not _run_paths(out, r)[0].exists()]
+    trusted = check_config(out, config, atomic_write_json)
+    rows = config.tasks * len(config.agents)
+    todo = [r for r in range(config.runs) if not (trusted and run_finished(*_run_paths(out, r), r, rows, RESULT_COLUMNS))]
     started = time.perf_counter()
     per_run = config.tasks * len(config.agents)
     bar = tqdm(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
@@ -81,7 +67,7 @@ def run_experiment(config: ResolutionConfig, out: str | Path, workers: int = 1, 
                 atomic_write_csv(csv, frame)
         elif todo:
             ctx = multiprocessing.get_context("spawn")  # no forked MuJoCo / GL / torch state
-            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool, workers_stopped_on_error(pool):
                 futures = [pool.submit(_one, config, run, out) for run in todo]
                 for fut in as_completed(futures):
                     fut.result()

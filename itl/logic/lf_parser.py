@@ -23,6 +23,7 @@ import re
 from dataclasses import dataclass
 
 from itl.errors import ParseError
+from itl.inputs import check_nesting
 from itl.logic.formula import (
     FALSE,
     TRUE,
@@ -278,6 +279,7 @@ def _token_column(parser: _Parser, name: str) -> int:
 
 def parse_formula(text: str) -> Formula:
     """Parse one formula (free variables allowed); ParseError names the column, ArityError the predicate."""
+    check_nesting(text)
     parser = _Parser(text)
     formula = parser.formula()
     parser.expect_eof()
@@ -287,6 +289,7 @@ def parse_formula(text: str) -> Formula:
 
 def parse_refexpr(text: str) -> RefExpr:
     """Parse ``<Q x. φ>``; φ may mention no free variable other than x."""
+    check_nesting(text)
     parser = _Parser(text)
     ref = parser.refexpr()
     parser.expect_eof()

@@ -176,10 +176,12 @@ def model_from_scene(data: Any) -> Model:
 
 def load_scene(path: str | Path) -> Model:
     """Read SCENE.json; malformed JSON or content raises SceneError naming the file."""
+    from itl.inputs import load_json, read_text
+
     path = Path(path)
-    text = path.read_text(encoding="utf-8")
+    text = read_text(path, "scene")
     try:
-        data = json.loads(text)
+        data = load_json(text, f"scene {path}")
     except json.JSONDecodeError as exc:
         raise SceneError(f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
     try:

@@ -8,7 +8,8 @@ cube" with two cubes) is the empty set of candidates.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Set
+import math
+from collections.abc import Mapping, Sequence, Set
 from itertools import combinations
 
 from itl.errors import ItlError
@@ -58,14 +59,74 @@ def truth_condition(q: Quantifier, rstr: Set[str], body: Set[str]) -> bool:
     raise ValueError(f"no truth condition for {q.symbol}")  # pragma: no cover
 
 
+MAX_REFERENTS = 100_000  # referent sets enumerated at most; count_referents has no limit
+
+
+class ReferentLimit(ItlError):
+    """A referent with more sets than the enumeration limit (its size is still known: ``count``)."""
+
+    def __init__(self, q: Quantifier, count: int, limit: int):
+        self.count, self.limit = count, limit
+        super().__init__(f"the referent of {q.symbol} has {count} sets, more than the limit of {limit} "
+                         "to enumerate (count them instead: count_referents, itl refer --count)")
+
+
 def _subsets(items: Set[str], sizes: range) -> frozenset[frozenset[str]]:
     ordered = sorted(items)
     return frozenset(frozenset(c) for k in sizes for c in combinations(ordered, k))
 
 
-def referent_sets(q: Quantifier, candidates: Set[str]) -> frozenset[frozenset[str]]:
-    """The referent (set of sets A ⊆ O') that ``Q`` constructs from O' = ``candidates``."""
+def referent_sizes(q: Quantifier, size: int) -> range:
+    """The sizes of the sets in the referent ``Q`` constructs from |O'| = ``size`` objects (every set of
+    such a size is in it, except for every/the/both, whose one set is O' itself)."""
+    kind, n, m = q.kind, q.n, q.m
+    if kind == "a":
+        return range(1, 2) if size >= 1 else range(0)
+    if kind == "every":
+        return range(size, size + 1) if size >= 1 else range(0)
+    if kind in ("the", "both"):
+        want = 2 if kind == "both" else n
+        return range(size, size + 1) if size == want else range(0)
+    if kind == "exactly":
+        return range(n, n + 1) if n <= size else range(0)  # type: ignore[operator]
+    if kind == "at_most":
+        return range(0, min(n, size) + 1)  # type: ignore[type-var]
+    if kind == "at_least":
+        return range(n, size + 1)  # type: ignore[arg-type]
+    if kind == "all_but":
+        return range(size - n, size - n + 1) if size > n else range(0)  # type: ignore[operator]
+    if kind == "of_the":
+        return range(n, n + 1) if size == m and n <= size else range(0)  # type: ignore[operator]
+    raise ValueError(f"no referent constructor for {q.symbol}")  # pragma: no cover
+
+
+def referent_count(q: Quantifier, size: int) -> int:
+    """|referent| from |O'| alone: Σ over the admitted sizes k of C(|O'|, k) (one set for every/the)."""
+    return sum(math.comb(size, k) for k in referent_sizes(q, size))
+
+
+def is_referent_set(q: Quantifier, candidates: Set[str], chosen: Set[str]) -> bool:
+    """Whether ``chosen`` is one of the referent's sets, without enumerating them."""
+    chosen = frozenset(chosen)
+    return chosen <= frozenset(candidates) and len(chosen) in referent_sizes(q, len(candidates))
+
+
+def first_referent_set(q: Quantifier, candidates: Set[str], order: Sequence[str]) -> frozenset[str] | None:
+    """The smallest referent set, earliest objects of ``order`` first (None on referential failure)."""
+    sizes = referent_sizes(q, len(candidates))
+    if not sizes:
+        return None
+    return frozenset([o for o in order if o in candidates][: sizes[0]])
+
+
+def referent_sets(q: Quantifier, candidates: Set[str], limit: int = MAX_REFERENTS) -> frozenset[frozenset[str]]:
+    """The referent (set of sets A ⊆ O') that ``Q`` constructs from O' = ``candidates``.
+
+    Raises :class:`ReferentLimit` when it has more than ``limit`` sets (see :func:`referent_count`)."""
     o = frozenset(candidates)
+    count = referent_count(q, len(o))
+    if count > limit:
+        raise ReferentLimit(q, count, limit)
     size, kind, n, m = len(o), q.kind, q.n, q.m
     if kind == "a":
         return _subsets(o, range(1, 2))
@@ -165,6 +226,13 @@ def candidates(ref: RefExpr, model: Model) -> frozenset[str]:
     return extension(ref.var, ref.rstr, model)
 
 
-def referents(ref: RefExpr, model: Model) -> frozenset[frozenset[str]]:
-    """The referent of ``<Q x.φ>`` in ``model``: a set of object sets; empty on referential failure."""
-    return referent_sets(ref.quantifier, candidates(ref, model))
+def referents(ref: RefExpr, model: Model, limit: int = MAX_REFERENTS) -> frozenset[frozenset[str]]:
+    """The referent of ``<Q x.φ>`` in ``model``: a set of object sets; empty on referential failure.
+
+    Raises :class:`ReferentLimit` beyond ``limit`` sets; :func:`count_referents` only counts."""
+    return referent_sets(ref.quantifier, candidates(ref, model), limit)
+
+
+def count_referents(ref: RefExpr, model: Model) -> int:
+    """|referent of ``<Q x.φ>``| in ``model`` (0 = referential failure), without enumerating it."""
+    return referent_count(ref.quantifier, len(candidates(ref, model)))

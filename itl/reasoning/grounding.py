@@ -116,7 +116,8 @@ class GroundProgram:
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
         except RecursionError:
-            raise ProgramError("ProbLog: the program is nested too deeply to ground") from None
+            raise ProgramError("ProbLog: the program is nested too deeply to parse or ground "
+                               "(a term or rule body of thousands of parts?)") from None
         self.queries: list[tuple[str, int | None]] = [(str(n), k) for n, k in self.lf.queries()]
         self.evidence: list[tuple[str, int | None]] = [(str(n), k) for n, k in self.lf.evidence()]
         #: the value of each evidence, in the order of ``evidence`` (a negated key loses it for a constant)

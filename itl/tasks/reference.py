@@ -17,7 +17,7 @@ from itl.language.lexicon import Lexicon
 from itl.language.messages import ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.quantifiers import Quantifier
-from itl.logic.semantics import candidates, referents
+from itl.logic.semantics import candidates, count_referents
 from itl.world import World
 
 
@@ -55,7 +55,7 @@ def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: floa
         if q is None:
             q = Quantifier("the", len(candidates(probe, model)))
         ref = describe(q, chosen, lexicon=lexicon).to_refexpr()
-        if referents(ref, model):
+        if count_referents(ref, model):
             return ref
     raise ValueError(f"scene {world.scene_id}: no referring expression found in {max_tries} tries")
 

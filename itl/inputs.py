@@ -1,0 +1,104 @@
+"""Reading user input within limits: size, encoding and nesting depth, each refused with one clear line.
+
+Every command reads files through :func:`read_text` (never more than :data:`MAX_INPUT_BYTES`, so
+``--scene /dev/zero`` stops at once) and parses JSON through :func:`load_json`.  Parsers check
+nesting with :func:`check_nesting` before they recurse, so deep input is an error naming the column,
+not a RecursionError.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any
+
+from itl.errors import ItlError, ParseError
+
+MAX_INPUT_BYTES = 64 * 1024 * 1024  # any one input file (scene, program, memory, rules)
+MAX_NESTING = 100  # brackets and negations inside one LF / English expression / JSON document
+MAX_EXPRESSION_CHARS = 100_000  # one LF or English expression
+
+
+class InputError(ItlError, ValueError):
+    """An input file that is too large, not UTF-8 text, or nested too deeply."""
+
+
+def read_bytes(path: str | os.PathLike[str], what: str = "input", limit: int = MAX_INPUT_BYTES) -> bytes:
+    """At most ``limit`` bytes of ``path``; larger (or endless, like /dev/zero) input is refused."""
+    with open(path, "rb") as fh:
+        data = fh.read(limit + 1)
+    if len(data) > limit:
+        raise InputError(f"{what} {os.fspath(path)}: larger than the input limit of {limit // (1024 * 1024)} MiB")
+    return data
+
+
+def decode(data: bytes, where: str) -> str:
+    """UTF-8 text of ``data``; otherwise an error naming the first bad byte's line and column."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise InputError(f"{where}: not UTF-8 text (byte 0x{data[exc.start]:02x} at line {line}, column {col})") from None
+
+
+def read_text(path: str | os.PathLike[str], what: str = "input", limit: int = MAX_INPUT_BYTES) -> str:
+    """UTF-8 text of a file, within the size limit."""
+    return decode(read_bytes(path, what, limit), f"{what} {os.fspath(path)}")
+
+
+def _json_depth_column(text: str, limit: int) -> int | None:
+    """1-based column (offset) where JSON nesting first exceeds ``limit``, ignoring brackets in strings."""
+    depth, in_str, esc = 0, False, False
+    for i, ch in enumerate(text):
+        if in_str:
+            if esc:
+                esc = False
+            elif ch == "\\":
+                esc = True
+            elif ch == '"':
+                in_str = False
+        elif ch == '"':
+            in_str = True
+        elif ch in "[{":
+            depth += 1
+            if depth > limit:
+                return i + 1
+        elif ch in "]}":
+            depth -= 1
+    return None
+
+
+def load_json(text: str, where: str, limit: int = MAX_NESTING, **kwargs: Any) -> Any:
+    """``json.loads`` with a nesting limit (checked first: the decoder recurses per level)."""
+    if text.count("[") + text.count("{") > limit:
+        pos = _json_depth_column(text, limit)
+        if pos is not None:
+            line = text.count("\n", 0, pos - 1) + 1
+            col = pos - (text.rfind("\n", 0, pos - 1) + 1)
+            raise InputError(f"{where}: JSON nested more than {limit} levels deep at line {line}, column {col}")
+    try:
+        return json.loads(text, **kwargs)
+    except RecursionError:
+        raise InputError(f"{where}: JSON nested too deeply") from None
+
+
+def check_nesting(text: str, opening: str = "(", closing: str = ")", prefix: str = "~¬",
+                  limit: int = MAX_NESTING) -> None:
+    """Refuse an expression longer than :data:`MAX_EXPRESSION_CHARS` or nested more than ``limit``
+    deep (open brackets plus stacked prefix operators such as ``~``), naming the column."""
+    if len(text) > MAX_EXPRESSION_CHARS:
+        raise ParseError(f"expression longer than {MAX_EXPRESSION_CHARS} characters", text, MAX_EXPRESSION_CHARS + 1)
+    depth = 0
+    run = 0  # consecutive prefix operators (each is one level of the parser's recursion)
+    for i, ch in enumerate(text):
+        if ch in opening:
+            depth += 1
+        elif ch in closing:
+            depth = max(0, depth - 1)
+        if ch in prefix:
+            run += 1
+        elif not ch.isspace():
+            run = 0 if ch not in opening else run
+        if depth + run > limit:
+            raise ParseError(f"expression nested more than {limit} levels deep", text, i + 1)
