@@ -6,6 +6,12 @@ import os
 import tempfile
 from pathlib import Path
 
+from itl.errors import ItlError
+
+
+class NotRegularFile(ItlError, ValueError):
+    """A write target that exists and is not a regular file."""
+
 
 def _umask() -> int:
     mask = os.umask(0)
@@ -18,9 +24,16 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
 
     Written to a temporary file in the same folder, fsynced, renamed over the target, and the folder
     fsynced so the rename is durable.  The file gets the usual permissions (0666 less the umask),
-    not the private mode of a temporary file.
+    not the private mode of a temporary file.  A symlink is written through (its target is replaced,
+    the link stays); a target that exists but is not a regular file (a device node, a FIFO, a folder) is
+    refused rather than replaced.
     """
     target = Path(path)
+    if target.is_symlink():
+        target = Path(os.path.realpath(target))
+    if target.exists() and not target.is_file():
+        kind = "a folder" if target.is_dir() else "not a regular file (a device, FIFO or socket)"
+        raise NotRegularFile(f"cannot write {path}: it is {kind}")
     directory = target.parent if str(target.parent) else Path(".")
     directory.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)

@@ -161,6 +161,36 @@ def read_document(path: str | os.PathLike[str]) -> dict[str, Any]:
     return doc
 
 
+def _list(doc: dict, key: str) -> list:
+    value = doc[key]
+    if not isinstance(value, list):
+        raise ValueError(f"{key!r} must be a list, not {type(value).__name__}")
+    return value
+
+
+def _item(entry: Any, key: str, where: str) -> Any:
+    if not isinstance(entry, dict):
+        raise ValueError(f"{where} must be an object, not {type(entry).__name__}")
+    if key not in entry:
+        raise ValueError(f"{where} has no {key!r}")
+    return entry[key]
+
+
+def _string(value: Any, where: str) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{where} must be a string, not {type(value).__name__}")
+    return value
+
+
+def _text(entry: Any, key: str, where: str) -> str:
+    return _string(_item(entry, key, where), f"{where}.{key}")
+
+
+def _source(entry: Any, i: int) -> str | None:
+    src = _item(entry, "source", f"delta[{i}]")
+    return None if src is None else _string(src, f"delta[{i}].source")
+
+
 def _reject_constant(name: str) -> Any:
     raise ValueError(f"invalid number {name} (NaN/Infinity are not allowed)")
 
@@ -195,12 +225,16 @@ def load_belief(path: str | os.PathLike[str], objects: Sequence[str] | None = No
         raise MemoryFileError(path, "holds no scene; pass objects and embeddings to continue in a new scene")
     try:
         sc = doc["scene"]
-        if list(sc["objects"]) != list(memory.scene_objects):
+        if not isinstance(sc, dict):
+            raise ValueError("'scene' must be an object")
+        if list(_list(sc, "objects")) != list(memory.scene_objects):
             raise ValueError("scene objects do not match the memory's current entries")
-        saved_rules = [RuleSource(r["text"], r["origin"]) for r in sc["rules"]]
-        delta = [(formula_from_json(d["formula"]), d["source"]) for d in sc["delta"]]
-        rels = list(sc["relations"])
-    except (KeyError, TypeError, ValueError) as exc:
+        saved_rules = [RuleSource(_text(r, "text", f"rules[{i}]"), _text(r, "origin", f"rules[{i}]"))
+                       for i, r in enumerate(_list(sc, "rules"))]
+        delta = [(formula_from_json(_item(d, "formula", f"delta[{i}]")), _source(d, i))
+                 for i, d in enumerate(_list(sc, "delta"))]
+        rels = [_string(r, f"relations[{i}]") for i, r in enumerate(_list(sc, "relations"))]
+    except (KeyError, TypeError, ValueError, AttributeError, RecursionError) as exc:
         what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
         raise MemoryFileError(path, f"malformed scene: {what}") from None
     return _restore_scene(memory, cfg, rels, saved_rules + [RuleSource.load(r) for r in rules], delta, path)

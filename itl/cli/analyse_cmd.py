@@ -50,7 +50,9 @@ def run(args: argparse.Namespace) -> int:
         raise ItlError(f"--referent names {len(designated)} object(s), which {ref.quantifier.symbol} cannot designate")
     formula = xi(ref, designated, model.objects, semantic=not args.base)
     text = to_string(formula, ascii=args.ascii)
-    if args.problog:
+    if args.problog is not None:
+        if not args.problog.strip():
+            raise ItlError("--problog is empty: name the ProbLog head to define, e.g. --problog r1")
         try:
             from itl.reasoning.render import formula_to_problog
         except ImportError:

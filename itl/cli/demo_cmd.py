@@ -26,6 +26,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.tasks < 1:
         raise ItlError(f"--tasks must be positive, got {args.tasks}")
+    if not args.out.strip():
+        raise ItlError("--out is empty: name an output folder")
     config = ResolutionConfig(runs=1, tasks=args.tasks, seed=args.seed, scenes=args.scenes)
     print(f"itl demo: {args.tasks} 'Show me …' tasks, {config.tasks_per_scene} per scene, "
           f"{config.objects[0]}-{config.objects[1]} objects, seed {args.seed}; the learner knows no content word.")

@@ -21,7 +21,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--domain", choices=("blocks", "fruit"), default="blocks")
     p.add_argument("--objects", type=int, default=None, metavar="N", help="number of blocks / apples, 4-10 (default: from the seed)")
     p.add_argument("--seed", type=int, required=True, metavar="S")
-    p.add_argument("--out", type=Path, required=True, metavar="DIR")
+    p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--view", choices=("top", "side", "bird"), default="top", help="camera of scene.png (default top)")
     p.add_argument("--pick-place", action="store_true", help="execute one arm pick-and-place; write before.png and after.png")
     p.set_defaults(func=run)
@@ -37,7 +37,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.seed < 0:
         raise SceneError(f"--seed must be a non-negative integer, got {args.seed}")
-    out: Path = args.out
+    if not args.out.strip():
+        raise SceneError("--out is empty: name an output folder")
+    out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise SceneError(f"--out {out} exists and is not a directory")
     env = TabletopEnv(args.domain, n_objects=args.objects, mode="executed" if args.pick_place else "kinematic")

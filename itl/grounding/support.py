@@ -34,7 +34,11 @@ def check_embeddings(x: Any, *, names: Sequence[str] | None = None, dim: int | N
     Cosine similarity is undefined for a zero vector and NaN poisons every prototype it touches, so
     both are rejected here, at the boundary, with the offending object named.
     """
-    arr = np.array(x, dtype=np.float64, copy=True)
+    try:
+        arr = np.array(x, dtype=np.float64, copy=True)
+    except (ValueError, TypeError) as exc:  # ragged rows, strings, objects
+        why = "rows of different lengths" if "inhomogeneous" in str(exc) else str(exc)
+        raise EmbeddingError(f"embeddings must be a numeric 2-D array (objects x features): {why}") from None
     if arr.ndim == 1 and names is not None and len(names) == 1:
         arr = arr[None, :]
     if arr.ndim != 2:

@@ -23,13 +23,22 @@ NETWORK_NAME = "grounder"
 
 
 def _cosine(x: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-    """(n, d) x (V, d) -> (n, V) cosines; 0 where a prototype is the zero vector."""
+    """(n, d) x (V, d) -> (n, V) cosines; 0 where a prototype is the zero vector.
+
+    Cosines do not depend on scale, so every row is first divided by its largest magnitude: huge finite
+    embeddings (1e200) would otherwise overflow the norms to inf and the cosines to NaN."""
+    x, z = _rescaled(x), _rescaled(z)
     zn = torch.linalg.vector_norm(z, dim=1)
     xn = torch.linalg.vector_norm(x, dim=1)
     dots = x @ z.T
     denom = xn[:, None] * zn[None, :]
     return torch.where(denom > 0, dots / torch.where(denom > 0, denom, torch.ones_like(denom)),
                        torch.zeros_like(dots))
+
+
+def _rescaled(v: torch.Tensor) -> torch.Tensor:
+    peak = v.abs().amax(dim=1, keepdim=True)
+    return v / torch.where(peak > 0, peak, torch.ones_like(peak))
 
 
 class PrototypeGrounder(torch.nn.Module):

@@ -120,10 +120,43 @@ def _require_name(value: Any, where: str, what: str) -> str:
     return value
 
 
+def _from_records(data: dict) -> dict:
+    """The ``itl scene`` format (``{"domain", "seed", "objects": [{"id", "labels", "bbox", ...}]}``) as the
+    logical one: labels from the records, spatial relations from the top-down boxes (as the experiments do)."""
+    from sims.relations import holds
+
+    unknown = sorted(set(data) - {"domain", "seed", "objects"})
+    if unknown:
+        raise SceneError(f"unknown scene key {unknown[0]!r} (an itl scene file has domain, seed, objects)")
+    ids, labels, boxes = [], {}, {}
+    for i, rec in enumerate(data["objects"]):
+        if not isinstance(rec, dict) or "id" not in rec:
+            raise SceneError(f"objects[{i}] must be an object id or an itl scene record with an 'id'")
+        ids.append(rec["id"])
+        labels[rec["id"]] = rec.get("labels", [])
+        box = rec.get("bbox")
+        if not (isinstance(box, list) and len(box) == 4 and all(isinstance(v, int | float) for v in box)):
+            raise SceneError(f"objects[{i}].bbox must be four numbers [x0, y0, x1, y1]")
+        boxes[rec["id"]] = box
+    if any(not isinstance(o, str) for o in ids):
+        raise SceneError("objects[].id must be strings")
+    relations = {}
+    for rel in SPATIAL_RELATIONS + (("inside",) if data.get("domain") == "fruit" else ()):
+        pairs = [[a, b] for a in ids for b in ids if a != b and holds(rel, boxes[a], boxes[b])]
+        if pairs:
+            relations[rel] = pairs
+    return {"objects": ids, "labels": labels, "relations": relations}
+
+
 def model_from_scene(data: Any) -> Model:
-    """Validate a parsed SCENE.json object and build its model (see module docstring)."""
+    """Validate a parsed SCENE.json object and build its model (see module docstring).
+
+    Also reads the file ``itl scene`` writes (object records with boxes): one scene format for all commands.
+    """
     if not isinstance(data, dict):
         raise SceneError(f"scene must be a JSON object, not {type(data).__name__}")
+    if isinstance(data.get("objects"), list) and any(isinstance(o, dict) for o in data["objects"]):
+        data = _from_records(data)
     unknown = sorted(set(data) - {"objects", "labels", "relations"})
     if unknown:
         raise SceneError(f"unknown scene key {unknown[0]!r} (expected objects, labels, relations)")

@@ -234,17 +234,9 @@ class Compiler:
         elif isinstance(f, Not):
             out = mgr.negate(self.formula(f.arg, cache))
         elif isinstance(f, AndF):
-            out = mgr.true()
-            for part in self._sorted(f.args, cache):
-                out = mgr.conjoin(out, part)
-                if out.is_false():
-                    break
+            out = _balanced(self._sorted(f.args, cache), mgr.conjoin, mgr.true(), SddNode.is_false)
         elif isinstance(f, Or):
-            out = mgr.false()
-            for part in self._sorted(f.args, cache):
-                out = mgr.disjoin(out, part)
-                if out.is_true():
-                    break
+            out = _balanced(self._sorted(f.args, cache), mgr.disjoin, mgr.false(), SddNode.is_true)
         elif isinstance(f, Implies):
             out = mgr.disjoin(mgr.negate(self.formula(f.left, cache)), self.formula(f.right, cache))
         elif isinstance(f, Iff):
@@ -272,6 +264,28 @@ class Compiler:
     def maybe_collect(self) -> None:
         if self.mgr.dead_count() > GC_DEAD_NODES:
             self.mgr.garbage_collect()
+
+
+def _balanced(parts: list[SddNode], op, unit: SddNode, absorbed) -> SddNode:
+    """``op`` over ``parts`` (in vtree order) as a balanced tree, stopping at an absorbing result.
+
+    Folding left to right costs one root-to-leaf path of the growing circuit per part, quadratic in
+    the number of parts on a deep vtree (``itl analyse --marginals`` over thousands of objects);
+    pairing neighbours keeps each apply small: O(n log n)."""
+    if not parts:
+        return unit
+    level = parts
+    while len(level) > 1:
+        nxt = []
+        for i in range(0, len(level) - 1, 2):
+            node = op(level[i], level[i + 1])
+            if absorbed(node):
+                return node
+            nxt.append(node)
+        if len(level) % 2:
+            nxt.append(level[-1])
+        level = nxt
+    return level[0]
 
 
 class _Cycle(Exception):
