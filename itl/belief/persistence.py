@@ -26,7 +26,6 @@ from __future__ import annotations
 import json
 import os
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from itl.belief.config import BeliefConfig
@@ -136,18 +135,26 @@ def save_belief(belief: Any, path: str | os.PathLike[str], *, scene: bool = True
 
 def read_document(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Parse and check the envelope of a memory file; MemoryFileError names what is wrong."""
+    from itl.inputs import MAX_NESTING, InputError, read_bytes
+
     try:
-        raw = Path(path).read_bytes()
+        raw = read_bytes(path, "memory")
+    except InputError as exc:
+        raise MemoryFileError(path, str(exc).split(": ", 1)[-1]) from None
     except FileNotFoundError:
         raise MemoryFileError(path, "no such file") from None
     except IsADirectoryError:
         raise MemoryFileError(path, "is a directory, not a memory file") from None
     try:
-        doc = json.loads(raw.decode("utf-8"), parse_constant=_reject_constant)
+        from itl.inputs import load_json
+
+        doc = load_json(raw.decode("utf-8"), "memory", MAX_NESTING + 16, parse_constant=_reject_constant)
     except UnicodeDecodeError as exc:
         raise MemoryFileError(path, f"not UTF-8 text (byte {exc.start}); not an itl memory file") from None
     except json.JSONDecodeError as exc:
         raise MemoryFileError(path, f"corrupted or not JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+    except InputError as exc:
+        raise MemoryFileError(path, str(exc).split(": ", 1)[-1]) from None
     except ValueError as exc:
         raise MemoryFileError(path, str(exc)) from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
@@ -159,6 +166,42 @@ def read_document(path: str | os.PathLike[str]) -> dict[str, Any]:
         if key not in doc:
             raise MemoryFileError(path, f"missing key {key!r}")
     return doc
+
+
+def _list(doc: dict, key: str) -> list:
+    value = doc[key]
+    if not isinstance(value, list):
+        raise ValueError(f"{key!r} must be a list, not {type(value).__name__}")
+    return value
+
+
+def _item(entry: Any, key: str, where: str) -> Any:
+    if not isinstance(entry, dict):
+        raise ValueError(f"{where} must be an object, not {type(entry).__name__}")
+    if key not in entry:
+        raise ValueError(f"{where} has no {key!r}")
+    return entry[key]
+
+
+def _string(value: Any, where: str) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{where} must be a string, not {type(value).__name__}")
+    return value
+
+
+def _text(entry: Any, key: str, where: str) -> str:
+    return _string(_item(entry, key, where), f"{where}.{key}")
+
+
+def _name(entry: Any, where: str) -> str | None:
+    """A rule block's optional name (files from before named blocks have none)."""
+    name = entry.get("name") if isinstance(entry, dict) else None
+    return None if name is None else _string(name, f"{where}.name")
+
+
+def _source(entry: Any, i: int) -> str | None:
+    src = _item(entry, "source", f"delta[{i}]")
+    return None if src is None else _string(src, f"delta[{i}].source")
 
 
 def _reject_constant(name: str) -> Any:
@@ -204,12 +247,17 @@ def read_belief(path: str | os.PathLike[str]) -> SavedBelief:
         return SavedBelief(cfg, memory, None)
     try:
         sc = doc["scene"]
-        if list(sc["objects"]) != list(memory.scene_objects):
+        if not isinstance(sc, dict):
+            raise ValueError("'scene' must be an object")
+        if list(_list(sc, "objects")) != list(memory.scene_objects):
             raise ValueError("scene objects do not match the memory's current entries")
-        scene = SavedScene(list(sc["objects"]), list(sc["relations"]),
-                           [RuleSource(r["text"], r["origin"], r.get("name")) for r in sc["rules"]],
-                           [(formula_from_json(d["formula"]), d["source"]) for d in sc["delta"]])
-    except (KeyError, TypeError, ValueError) as exc:
+        saved_rules = [RuleSource(_text(r, "text", f"rules[{i}]"), _text(r, "origin", f"rules[{i}]"),
+                                  _name(r, f"rules[{i}]")) for i, r in enumerate(_list(sc, "rules"))]
+        delta = [(formula_from_json(_item(d, "formula", f"delta[{i}]")), _source(d, i))
+                 for i, d in enumerate(_list(sc, "delta"))]
+        rels = [_string(r, f"relations[{i}]") for i, r in enumerate(_list(sc, "relations"))]
+        scene = SavedScene(list(sc["objects"]), rels, saved_rules, delta)
+    except (KeyError, TypeError, ValueError, AttributeError, RecursionError) as exc:
         what = f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
         raise MemoryFileError(path, f"malformed scene: {what}") from None
     return SavedBelief(cfg, memory, scene)

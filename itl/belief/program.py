@@ -58,11 +58,9 @@ class RuleSource:
                 raise ItlError(f"rules file {str(source)!r} not found")
         if isinstance(source, os.PathLike):
             p = Path(source)
-            try:
-                text = p.read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as exc:
-                raise ItlError(f"rules file {str(p)!r} cannot be read: {exc}") from None
-            return cls(text, str(p), name if name is not None else str(p))
+            from itl.inputs import read_text
+
+            return cls(read_text(p, "rules"), str(p), name if name is not None else str(p))
         if not isinstance(source, str):
             raise TypeError(f"rules must be ProbLog text (str) or a path, not {type(source).__name__}")
         return cls(source, "<user rules>", name)
@@ -93,6 +91,9 @@ def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
             where = f" line {line}, column {col}" if line is not None else ""
             raise ParseError(f"{src.label}{where}: {getattr(exc, 'base_message', None) or exc}", src.text,
                              None, None) from None
+        except RecursionError:
+            raise ParseError(f"{src.label}: nested too deeply to parse (a rule body of thousands of parts?)",
+                             src.text) from None
         for c in clauses:
             if isinstance(c, AnnotatedDisjunction):
                 targets = list(c.heads)

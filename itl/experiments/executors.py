@@ -21,6 +21,8 @@ from typing import Any, Protocol
 
 import pandas as pd
 
+from itl.experiments.shutdown import workers_stopped_on_error
+
 
 @dataclass(frozen=True)
 class Job:
@@ -113,7 +115,8 @@ class LocalProcessExecutor:
         if not jobs:
             return failures
         ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=min(self.workers, len(jobs)), mp_context=ctx) as pool:
+        with (ProcessPoolExecutor(max_workers=min(self.workers, len(jobs)), mp_context=ctx) as pool,
+              workers_stopped_on_error(pool)):  # Ctrl-C / SIGTERM / an error end the workers too
             futures = {pool.submit(execute, job): job for job in jobs}
             for fut in as_completed(futures):
                 job = futures[fut]

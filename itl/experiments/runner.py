@@ -10,7 +10,6 @@ depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.exec
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Sequence
 from itertools import combinations
@@ -25,27 +24,12 @@ from itl.experiments.executors import Executor, Job, RunOutput, make_executor
 from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.plots import learning_curves
 from itl.experiments.protocols import Protocol, protocol_of
+from itl.experiments.resume import check_config, run_finished
 from itl.experiments.statistics import comparison_table
 
 
 def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
     return out / "runs" / f"run_{run:03d}.csv", out / "runs" / f"run_{run:03d}.txt"
-
-
-def _check_config(out: Path, proto: Protocol, config: Any) -> None:
-    """Resuming is only safe into a folder made by the same protocol with the same settings."""
-    path = out / "config.json"
-    if path.exists():
-        try:  # through the dataclass, so that settings added since keep their defaults
-            old = proto.make_config(json.loads(path.read_text())).to_dict()
-        except (OSError, ValueError, TypeError, KeyError, ItlError) as exc:
-            raise ItlError(f"{path}: unreadable experiment config ({exc}); use a new --out") from exc
-        if old != config.to_dict():
-            changed = sorted(k for k in set(old) | set(config.to_dict()) if old.get(k) != config.to_dict().get(k))
-            raise ItlError(f"{out} holds an experiment with other settings ({', '.join(changed)}); "
-                           "use a new --out to start afresh")
-    else:
-        atomic_write_json(path, config.to_dict())
 
 
 def write_run(out: Path, run: int, output: RunOutput) -> None:
@@ -66,8 +50,10 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     if proto.preflight is not None:
         proto.preflight(config)
     out.mkdir(parents=True, exist_ok=True)
-    _check_config(out, proto, config)
-    todo = [r for r in range(config.runs) if not _run_paths(out, r)[0].exists()]
+    trusted = check_config(out, config, atomic_write_json)  # a damaged config.json: every run is redone
+    rows = proto.units(config)  # one result row per agent × task
+    todo = [r for r in range(config.runs)
+            if not (trusted and run_finished(*_run_paths(out, r), r, rows, list(proto.columns)))]
     executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
     per_run = proto.units(config)

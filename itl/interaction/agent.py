@@ -37,7 +37,7 @@ from itl.interaction.tasks import check_a_referent
 from itl.language.messages import Correct, Message, PointAnswer, ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
-from itl.logic.semantics import candidates, referents
+from itl.logic.semantics import candidates, count_referents, referents
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
@@ -186,14 +186,15 @@ class Agent:
         model = b.map_model("grounded", given=phi_t)  # the belief's MAP, with its tie rule
         if ref.quantifier.kind == "a" and self.a_referent == "set":
             return candidates(ref, model)  # R̂ = {{o} : o satisfies φ in M̂}: point at all of them
-        sets = referents(ref, model)
-        if not sets:
+        count = count_referents(ref, model)  # never enumerate: the sets are not needed beyond one
+        if count == 0:
             return frozenset()
-        if len(sets) == 1:
-            return next(iter(sets))
+        if count == 1:
+            return next(iter(referents(ref, model)))
         # `a` under "member" (or another quantifier admitting several sets): point at the member of the
-        # predicted referent with the highest posterior of φ; ties to the first object
-        members = sorted(set().union(*sets), key=objects.index)
+        # predicted referent with the highest posterior of φ; ties to the first object.  With two sets
+        # or more, every candidate is in one of them.
+        members = sorted(candidates(ref, model), key=objects.index)
         theory = b.theory if phi_t is None else b.theory.conjoin(phi_t, source="instruction")
         weights = b.weights("grounded")
         post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}

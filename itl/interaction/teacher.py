@@ -49,7 +49,7 @@ from itl.language.messages import (
 from itl.logic.formula import RefExpr
 from itl.logic.model import Model
 from itl.logic.quantifiers import Quantifier
-from itl.logic.semantics import candidates, referents
+from itl.logic.semantics import candidates, first_referent_set, is_referent_set, referents
 
 
 @runtime_checkable
@@ -84,10 +84,10 @@ class Oracle:
 
         For `the n` / `every` that is the whole (unique) referent; for `a` the first true satisfier.
         """
-        sets = self.referent(ref)
-        if not sets:
+        first = first_referent_set(ref.quantifier, self.satisfiers(ref), self.model.objects)
+        if first is None:
             raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
-        return min(sets, key=lambda s: (len(s), sorted(self._order[o] for o in s)))
+        return first
 
     def shown(self, ref: RefExpr, a_referent: str = "set") -> frozenset[str]:
         """What the answer to "Show me r." designates: for `a` under ``"set"`` every true satisfier
@@ -109,7 +109,7 @@ class Oracle:
         if ref.quantifier.kind == "a" and a_referent == "set":
             sat = self.satisfiers(ref)
             return bool(sat) and p == sat
-        return p in self.referent(ref)
+        return is_referent_set(ref.quantifier, self.satisfiers(ref), p)
 
     def ordered(self, objects: Iterable[str]) -> tuple[str, ...]:
         return tuple(sorted(objects, key=self._order.__getitem__))
