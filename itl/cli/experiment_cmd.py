@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from itl.belief import DEFAULT_TAU
-from itl.errors import ItlError
+from itl.cli.executor_options import add_executor_arguments, executor_from_args
 
 
 def _range(text: str) -> tuple[int, int]:
@@ -60,7 +60,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
                    help="sensitivity analysis over one setting: tasks-per-scene, objects, quantifier-prob, "
                         "or any config field with its values, e.g. tau=0.5,0.65,0.8")
@@ -68,6 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="agent pairs to test (default: every pair of --agents), e.g. sem-base,sem-mix1")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder (a rerun with the same folder resumes)")
+    add_executor_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -76,20 +76,19 @@ def run(args: argparse.Namespace) -> int:
     from itl.experiments.runner import run_experiment
     from itl.experiments.sweeps import run_sweep
 
-    if args.workers < 1:
-        raise ItlError(f"--workers must be at least 1, got {args.workers}")
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
                               scenes=args.scenes, tau=args.tau, seed=args.seed, priors=dict(args.prior))
-    if args.sweep:
-        table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
-                          pairs=args.compare)
-        print(table.to_string(index=False))
-        print(f"wrote {args.out}/sweep.csv and {args.out}/differences.png")
-        return 0
-    results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
-                             pairs=args.compare)
+    with executor_from_args(args) as executor:
+        if args.sweep:
+            table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
+                              pairs=args.compare, executor=executor)
+            print(table.to_string(index=False))
+            print(f"wrote {args.out}/sweep.csv and {args.out}/differences.png")
+            return 0
+        results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
+                                 pairs=args.compare, executor=executor)
     last = results[results["task"] == results["task"].max()]
     summary = last.groupby("agent")[["cum_reward", "mean_f1"]].agg(["mean", "std"])
     print(summary.to_string())

@@ -6,7 +6,7 @@ a pure top-level function of it, so a job can be shipped to another process or m
 calling process*: the driver, not the worker, writes files.  A job that raises an ``Exception`` is
 returned as a :class:`Failure` (the other jobs still run); ``KeyboardInterrupt`` stops everything.
 
-To add an executor (e.g. Ray), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
+To add an executor (as :mod:`~itl.experiments.ray_executor` does), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
 calling :func:`execute` remotely; results must be the same bytes as :class:`SerialExecutor`'s.
 """
 
@@ -128,6 +128,16 @@ class LocalProcessExecutor:
         return failures
 
 
-def make_executor(workers: int = 1) -> Executor:
-    """Serial for one worker, local processes otherwise."""
+EXECUTORS = ("local", "ray")
+
+
+def make_executor(workers: int = 1, kind: str = "local", address: str | None = None) -> Executor:
+    """``local``: serial for one worker, local processes otherwise; ``ray``: Ray tasks on a local
+    instance of ``workers`` CPUs, or on the cluster at ``address`` (see :mod:`itl.experiments.ray_executor`)."""
+    if kind == "ray":
+        from itl.experiments.ray_executor import RayExecutor
+
+        return RayExecutor(workers, address)
+    if kind != "local":
+        raise ValueError(f"unknown executor {kind!r}; expected one of {', '.join(EXECUTORS)}")
     return SerialExecutor() if workers <= 1 else LocalProcessExecutor(workers)
