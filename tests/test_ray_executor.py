@@ -197,6 +197,11 @@ def test_ray_options_and_their_errors(tmp_path, capsys, monkeypatch):
     assert EXECUTOR_CHOICES == EXECUTORS
     assert main([*CLI_CFG, "--ray-address", "auto", "--out", str(tmp_path / "a")]) == 1
     assert capsys.readouterr().err.strip() == "itl experiment: error: --ray-address needs --executor ray"
+    for address, message in [("127.0.0.1:1", "cannot reach the Ray cluster at 127.0.0.1:1: Connection refused"),
+                             ("head", "--ray-address 'head': expected auto or HOST:PORT")]:
+        assert main([*CLI_CFG, "--executor", "ray", "--ray-address", address, "--out", str(tmp_path / "c")]) == 1
+        assert capsys.readouterr().err.strip() == f"itl experiment: error: {message}"
+        assert not (tmp_path / "c").exists()  # refused before the output folder is made
     monkeypatch.setitem(sys.modules, "ray", None)  # as if the extra were not installed
     assert main([*CLI_CFG, "--executor", "ray", "--out", str(tmp_path / "b")]) == 1
     err = capsys.readouterr().err.strip()

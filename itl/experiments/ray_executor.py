@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 import signal
+import socket
 import threading
 import traceback
 from collections.abc import Sequence
@@ -80,6 +81,19 @@ def _failure(job: Job, exc: BaseException) -> Failure:
     return Failure(job, f"{message} (after {1 + RETRIES} attempts)", details)
 
 
+def _probe(address: str, timeout: float = 10.0) -> None:
+    """Fail fast on a ``HOST:PORT`` nobody listens on (``ray.init`` would retry for ever)."""
+    host, sep, port = address.rpartition(":")
+    if not sep or not port.isdigit():
+        if address == "auto" or address.startswith(("ray://", "local")):
+            return
+        raise ItlError(f"--ray-address {address!r}: expected auto or HOST:PORT")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise ItlError(f"cannot reach the Ray cluster at {address}: {exc.strerror or exc}") from None
+
+
 class _Terminated(SystemExit):
     """SIGTERM as an exception, so that ``finally`` clauses shut Ray down before the process ends."""
 
@@ -93,6 +107,8 @@ class RayExecutor:
         self.workers = workers
         self.address = address or None
         self._ray = import_ray(loopback=self.address is None)  # fail now, before any output is touched
+        if self.address is not None:
+            _probe(self.address)
         self._started = False  # whether this executor initialised the Ray session (and so ends it)
         self._previous_sigterm: Any = None
         self._sigterm: int | None = None  # the signal received, if any (Ray rewrites the exception)
