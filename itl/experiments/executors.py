@@ -6,7 +6,7 @@ a pure top-level function of it, so a job can be shipped to another process or m
 calling process*: the driver, not the worker, writes files.  A job that raises an ``Exception`` is
 returned as a :class:`Failure` (the other jobs still run); ``KeyboardInterrupt`` stops everything.
 
-To add an executor (as :mod:`~itl.experiments.ray_executor` does), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
+To add an executor (e.g. Ray), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
 calling :func:`execute` remotely; results must be the same bytes as :class:`SerialExecutor`'s.
 """
 
