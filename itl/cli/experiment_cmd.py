@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 
 
@@ -71,7 +72,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
                         "default) or only conjoined to select the MAP referent")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
                    help="sensitivity analysis over one setting: tasks-per-scene, objects, quantifier-prob, "
                         "or any config field with its values, e.g. tau=0.5,0.65,0.8")
@@ -79,14 +79,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="agent pairs to test (default: every pair of --agents), e.g. sem-base,sem-mix1")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder (a rerun with the same folder resumes)")
+    add_executor_arguments(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from itl.experiments.shutdown import signals_interrupt
 
-    if args.workers < 1:
-        raise ItlError(f"--workers must be at least 1, got {args.workers}")
     if not args.out.strip():
         raise ItlError("--out is empty: name an output folder")
     with signals_interrupt():  # SIGTERM/SIGHUP stop the workers too, as Ctrl-C does
@@ -105,14 +104,15 @@ def _run(args: argparse.Namespace) -> int:
                               scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed,
                               priors=dict(args.prior), a_referent=args.a_referent, task_theory=args.task_theory,
                               support_fallback=args.support_fallback, feature_noise=args.feature_noise)
-    if args.sweep:
-        table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
-                          pairs=args.compare)
-        print(table.to_string(index=False))
-        print(f"wrote {args.out}/sweep.csv and {args.out}/differences.png")
-        return 0
-    results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
-                             pairs=args.compare)
+    with executor_from_args(args) as executor:
+        if args.sweep:
+            table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
+                              pairs=args.compare, executor=executor)
+            print(table.to_string(index=False))
+            print(f"wrote {args.out}/sweep.csv and {args.out}/differences.png")
+            return 0
+        results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
+                                 pairs=args.compare, executor=executor)
     last = results[results["task"] == results["task"].max()]
     summary = last.groupby("agent")[["cum_reward", "mean_f1"]].agg(["mean", "std"])
     print(summary.to_string())

@@ -20,7 +20,8 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from itl.errors import ItlError
-from itl.experiments.executors import Executor, Job, RunOutput, make_executor
+from itl.experiments.executor_factory import make_executor
+from itl.experiments.executors import Executor, Job, RunOutput
 from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.plots import learning_curves
 from itl.experiments.protocols import Protocol, protocol_of
