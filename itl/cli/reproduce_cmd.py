@@ -23,7 +23,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
     g.add_argument("--readings", default="all",
                    help="comma-separated reading names of the plan (see --plan), or 'all'")
-    g.add_argument("--sweep-reading", default="thesis", help="the reading the three sweeps run under")
+    g.add_argument("--sweep-readings", default="thesis,previous",
+                   help="comma-separated readings the three sweeps run under (default: thesis,previous)")
     g.add_argument("--sweep-holds", choices=("tasks", "scenes"), default="tasks",
                    help="tasks-per-scene sweep: hold N = --tasks fixed (default) or the number of scenes")
     g.add_argument("--no-sweeps", action="store_true", help="only the default protocol under each reading")
@@ -33,7 +34,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
     g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
     g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--workers", type=int, default=1)
+    g.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     g.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=run)
 
@@ -52,41 +53,41 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _names(text: str, by_name: dict) -> list[str]:
+    names = list(by_name) if text == "all" else [n.strip() for n in text.split(",") if n.strip()]
+    unknown = [n for n in names if n not in by_name]
+    if unknown:
+        raise ItlError(f"unknown reading {', '.join(unknown)}; the plan has {', '.join(by_name)}")
+    return names
+
+
 def _chapter_4(args: argparse.Namespace) -> int:
-    import dataclasses
+    import time
 
     from itl.experiments import chapter4 as c4
+    from itl.experiments.executors import make_executor
     from itl.experiments.resolution import ResolutionConfig
 
     by_name = {r.name: r for r in c4.READINGS}
-    names = list(by_name) if args.readings == "all" else [n.strip() for n in args.readings.split(",") if n.strip()]
-    unknown = [n for n in [*names, args.sweep_reading] if n not in by_name]
-    if unknown or not names:
-        raise ItlError(f"unknown reading {', '.join(unknown) or '(none)'}; the plan has {', '.join(by_name)}")
+    names, sweep_names = _names(args.readings, by_name), _names(args.sweep_readings, by_name)
+    if not names:
+        raise ItlError("--readings names no reading; the plan has " + ", ".join(by_name))
     if args.workers < 1:
         raise ItlError(f"--workers must be at least 1, got {args.workers}")
     base = ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, feature_noise=args.feature_noise,
                             seed=args.seed)
     runs = c4.plan([by_name[n] for n in names], () if args.no_sweeps else tuple(c4.SWEEP_VALUES),
-                   by_name[args.sweep_reading], args.sweep_holds, base)
+                   [by_name[n] for n in sweep_names], args.sweep_holds, base)
     if args.plan:
         print(c4.plan_text(runs))
         return 0
     if not args.out:
         raise ItlError("chapter-4 needs --out DIR")
-    # every reading is written by the plan: the base config carries the protocol, not a reading
-    base = dataclasses.replace(base, support_fallback="random")
-    skipped: list[str] = []
-
-    def on_skip(run: c4.PlannedRun, why: str) -> None:
-        skipped.append(run.folder)
-        print(f"itl reproduce: skipped {why}", file=sys.stderr)
-
-    status = c4.execute(runs, base, args.out, workers=args.workers, progress=not args.no_progress, on_skip=on_skip)
-    tables = c4.assemble(runs, args.out, status)
+    started = time.perf_counter()
+    executor = make_executor(args.workers)
+    folders = c4.execute(runs, base, args.out, executor=executor, progress=not args.no_progress)
+    tables = c4.assemble(runs, args.out)
     print(tables["readings"].to_string(index=False))
+    print(f"{len(folders)} result folders; {time.perf_counter() - started:.0f} s")
     print(f"wrote {args.out}/table_4_3.csv, table_4_4.csv, readings.csv, plan.json and the plots")
-    if skipped:
-        raise ItlError(f"{len(skipped)} of {len(status)} runs were not run (options not yet available); "
-                       "their rows say 'not run'")
     return 0

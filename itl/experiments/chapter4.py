@@ -4,15 +4,10 @@ result folders.
 
 The plan: the default protocol under the thesis reading (DESIGN §9.1 defaults: ``a-referent set``,
 ``task-theory stored``, ``support-fallback random``), under the previous reading (``member``,
-``hypothetical``, ``first`` — what itl did before issue 10), and under the previous reading with each
-thesis choice switched on alone (the way issue 10 measured "store Φ(t)"); then the three sweeps of
-Table 4.4 under one reading (the thesis's by default).  A sweep setting equal to the default protocol
-reuses the default run's folder.
-
-Options the experiment code does not implement yet are part of the plan but refused, with a clear
-"not yet available" error, when their run is reached: :func:`to_config` passes a reading option only if
-:class:`ResolutionConfig` has a field for it, and otherwise accepts only the value today's code hard-wires.
-So nothing claims results for an option that does not exist, and the plan needs no edit once it does.
+``hypothetical``, ``first`` — what itl did before issue 10), under the previous reading with each
+thesis choice switched on alone (the way issue 10 measured "store Φ(t)"), and under the thesis reading
+with each previous choice switched back alone; then the three sweeps of Table 4.4 under the thesis and
+the previous reading.  A sweep setting equal to the default protocol reuses the reading's default folder.
 """
 
 from __future__ import annotations
@@ -29,13 +24,12 @@ import pandas as pd
 
 from itl.errors import ItlError
 from itl.experiments import thesis
-from itl.experiments.resolution import ResolutionConfig
+from itl.experiments.executors import Executor
+from itl.experiments.resolution import PREVIOUS_READING, READING_FIELDS, ResolutionConfig
 
-OPTIONS = ("a_referent", "task_theory", "support_fallback")
-THESIS_OPTIONS = {"a_referent": "set", "task_theory": "stored", "support_fallback": "random"}
-PREVIOUS_OPTIONS = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
-# what the experiment code does for an option it has no ResolutionConfig field for (yet)
-HARD_WIRED = {"a_referent": "member", "task_theory": "hypothetical"}
+OPTIONS = READING_FIELDS
+THESIS_OPTIONS = {k: getattr(ResolutionConfig(), k) for k in OPTIONS}  # the config's defaults are the thesis
+PREVIOUS_OPTIONS = dict(PREVIOUS_READING)
 
 SWEEP_VALUES: dict[str, tuple[str, tuple[Any, ...]]] = {
     "tasks-per-scene": ("tasks_per_scene", (1, 2, 3)),
@@ -44,10 +38,6 @@ SWEEP_VALUES: dict[str, tuple[str, tuple[Any, ...]]] = {
 }
 SWEEP_HOLDS = ("tasks", "scenes")
 HELD_TASKS, HELD_SCENES = 60, 30  # N = 60 tasks (DESIGN §9.1) or the 30 scenes of the default protocol
-
-
-class OptionNotAvailable(ItlError):
-    """A planned run needs a protocol option the experiment code does not implement yet."""
 
 
 @dataclass(frozen=True)
@@ -63,8 +53,16 @@ class Reading:
 
 THESIS = Reading("thesis", THESIS_OPTIONS)
 PREVIOUS = Reading("previous", PREVIOUS_OPTIONS)
-READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS) + tuple(
-    Reading(f"previous+{k.replace('_', '-')}={v}", {**PREVIOUS_OPTIONS, k: v}) for k, v in THESIS_OPTIONS.items())
+
+
+def _one_changed(start: Reading, to: Mapping[str, str]) -> tuple[Reading, ...]:
+    """``start`` with each option set alone to its value in ``to``: ``previous+task-theory=stored``."""
+    return tuple(Reading(f"{start.name}+{k.replace('_', '-')}={v}", {**start.options, k: v}) for k, v in to.items())
+
+
+READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS) + _one_changed(PREVIOUS, THESIS_OPTIONS) \
+    + _one_changed(THESIS, PREVIOUS_OPTIONS)
+SWEEP_READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS)
 
 
 @dataclass(frozen=True)
@@ -101,70 +99,53 @@ def sweep_overrides(sweep: str, value: Any, holds: str = "tasks", tasks: int = H
 
 
 def plan(readings: Sequence[Reading] = READINGS, sweeps: Sequence[str] = tuple(SWEEP_VALUES),
-         sweep_reading: Reading = THESIS, holds: str = "tasks", base: ResolutionConfig | None = None
-         ) -> list[PlannedRun]:
-    """Every run of the chapter, default protocol first; sweep settings equal to the default protocol
-    point at the default run's folder (listed once)."""
+         sweep_readings: Sequence[Reading] = SWEEP_READINGS, holds: str = "tasks",
+         base: ResolutionConfig | None = None) -> list[PlannedRun]:
+    """Every run of the chapter, default protocol first, then each sweep reading's sweeps; a sweep setting
+    equal to the default protocol points at that reading's default folder (which is planned once even if
+    the reading is not among ``readings``)."""
     base = base or ResolutionConfig()
     held = {"tasks": base.tasks, "scenes": math.ceil(base.tasks / base.tasks_per_scene)}
     runs = [PlannedRun(f"readings/{r.name}", r, {}, thesis.MAIN) for r in readings]
-    for sweep in sweeps:
-        field_name, values = SWEEP_VALUES[sweep]
-        for value in values:
-            overrides = sweep_overrides(sweep, value, holds, **held)
-            label = setting_label(field_name, value)
-            if all(getattr(base, k) == v for k, v in overrides.items()):
-                folder = f"readings/{sweep_reading.name}"
-            else:
-                folder = f"sweeps/{sweep_reading.name}/{sweep}/{label.replace('=', '_')}"
-            runs.append(PlannedRun(folder, sweep_reading, overrides, label, sweep))
+    for reading in sweep_readings:
+        for sweep in sweeps:
+            field_name, values = SWEEP_VALUES[sweep]
+            for value in values:
+                overrides = sweep_overrides(sweep, value, holds, **held)
+                label = setting_label(field_name, value)
+                if all(getattr(base, k) == v for k, v in overrides.items()):
+                    folder = f"readings/{reading.name}"
+                else:
+                    folder = f"sweeps/{reading.name}/{sweep}/{label.replace('=', '_')}"
+                runs.append(PlannedRun(folder, reading, overrides, label, sweep))
     return runs
 
 
 def to_config(run: PlannedRun, base: ResolutionConfig) -> ResolutionConfig:
-    """The runner's config for a planned run; OptionNotAvailable if the reading needs an option the
-    experiment code lacks."""
-    fields = {f.name for f in dataclasses.fields(ResolutionConfig)}
-    kw: dict[str, Any] = {}
-    for opt, value in run.reading.options.items():
-        if opt in fields:
-            kw[opt] = value
-        elif HARD_WIRED.get(opt) != value:
-            raise OptionNotAvailable(f"{run.folder}: --{opt.replace('_', '-')} {value} is not yet available "
-                                     f"(the experiment code only does {opt.replace('_', '-')} {HARD_WIRED.get(opt)})")
-    return dataclasses.replace(base, **kw, **dict(run.overrides))
+    """The runner's config for a planned run: ``base`` with the reading's options and the run's overrides."""
+    return dataclasses.replace(base, **dict(run.reading.options), **dict(run.overrides))
 
 
-Runner = Callable[[ResolutionConfig, Path, int, bool], pd.DataFrame]
+Runner = Callable[[ResolutionConfig, Path, Executor | None, bool], pd.DataFrame]
 
 
-def run_with_today_runner(config: ResolutionConfig, folder: Path, workers: int, progress: bool) -> pd.DataFrame:
-    """THE adapter onto the experiment runner: re-point this one function at a new runner."""
+def run_one(config: ResolutionConfig, folder: Path, executor: Executor | None, progress: bool) -> pd.DataFrame:
+    """The one adapter onto the experiment runner (resumes a folder's finished runs)."""
     from itl.experiments.runner import run_experiment
 
-    return run_experiment(config, folder, workers=workers, progress=progress)
+    return run_experiment(config, folder, progress=progress, executor=executor)
 
 
-def execute(runs: Sequence[PlannedRun], base: ResolutionConfig, out: str | Path, workers: int = 1,
-            progress: bool = True, runner: Runner = run_with_today_runner,
-            on_skip: Callable[[PlannedRun, str], None] | None = None) -> dict[str, str]:
-    """Run every planned run not yet finished (each folder once); returns folder -> status
-    (``ok`` or the reason it was not run).  A run the code cannot do yet is skipped, not faked."""
+def execute(runs: Sequence[PlannedRun], base: ResolutionConfig, out: str | Path, executor: Executor | None = None,
+            progress: bool = True, runner: Runner = run_one) -> list[str]:
+    """Run (or resume) every planned folder once, in plan order; returns the folders run."""
     out = Path(out)
-    status: dict[str, str] = {}
+    done: list[str] = []
     for run in runs:
-        if run.folder in status:
-            continue
-        try:
-            config = to_config(run, base)
-        except OptionNotAvailable as exc:
-            status[run.folder] = f"not yet available: {exc}"
-            if on_skip:
-                on_skip(run, str(exc))
-            continue
-        runner(config, out / run.folder, workers, progress)
-        status[run.folder] = "ok"
-    return status
+        if run.folder not in done:
+            runner(to_config(run, base), out / run.folder, executor, progress)
+            done.append(run.folder)
+    return done
 
 
 def load_results(folder: Path) -> pd.DataFrame | None:
@@ -173,9 +154,15 @@ def load_results(folder: Path) -> pd.DataFrame | None:
     return pd.read_csv(path, keep_default_na=False) if path.is_file() else None
 
 
-def assemble(runs: Sequence[PlannedRun], out: str | Path, status: Mapping[str, str] | None = None
-             ) -> dict[str, pd.DataFrame]:
-    """Write table_4_3.csv, table_4_4.csv, readings.csv, plan.json and the plots from finished folders."""
+def _suffix(reading: str) -> str:
+    """Plot names: the thesis reading's are plain (``curves.png``), another's carry its name."""
+    return "" if reading == THESIS.name else f"_{reading}"
+
+
+def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFrame]:
+    """Write table_4_3.csv, table_4_4.csv (one block per sweep reading), readings.csv, plan.json and the
+    plots (learning curves of the thesis and each sweep reading, difference curves per sweep) from
+    the finished folders; a folder without results gives rows marked "not run"."""
     from itl.experiments.io import atomic_write_csv, atomic_write_json
     from itl.experiments.plots import difference_curves, learning_curves
 
@@ -187,27 +174,32 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path, status: Mapping[str, s
     t43 = pd.concat([thesis.table_4_3(by_reading[r.reading.name], r.reading.name) for r in mains],
                     ignore_index=True)
     sweep_runs = [r for r in runs if r.sweep is not None]
-    sweep_reading = sweep_runs[0].reading.name if sweep_runs else THESIS.name
-    by_setting = {r.setting: loaded[r.folder] for r in sweep_runs if loaded[r.folder] is not None}
-    t44 = thesis.table_4_4(by_setting, sweep_reading)
+    sweep_readings = list(dict.fromkeys(r.reading.name for r in sweep_runs))
+    t44_blocks = []
+    for name in sweep_readings:
+        mine = [r for r in sweep_runs if r.reading.name == name]
+        t44_blocks.append(thesis.table_4_4({r.setting: loaded[r.folder] for r in mine
+                                            if loaded[r.folder] is not None}, name))
+        for sweep in dict.fromkeys(r.sweep for r in mine):
+            settings = {r.setting: loaded[r.folder] for r in mine if r.sweep == sweep and loaded[r.folder] is not None}
+            if settings:
+                difference_curves(settings, out / f"differences_{sweep}{_suffix(name)}.png",
+                                  title=f"π_sem − π_base, sweep over {sweep} ({name} reading)")
+    t44 = (pd.concat(t44_blocks, ignore_index=True) if t44_blocks
+           else pd.DataFrame(columns=thesis.TABLE_COLUMNS))
+    for name in dict.fromkeys([THESIS.name, *sweep_readings]):
+        default = loaded.get(f"readings/{name}")
+        if default is not None:
+            learning_curves(default, out / f"curves{_suffix(name)}.png", title=f"reference resolution, {name} reading")
     readings = thesis.readings_table(by_reading, {r.reading.name: r.reading.options for r in mains})
     atomic_write_csv(out / "table_4_3.csv", t43)
     atomic_write_csv(out / "table_4_4.csv", t44)
     atomic_write_csv(out / "readings.csv", readings)
-    for r in mains:
-        if by_reading[r.reading.name] is not None and r.reading.name == THESIS.name:
-            learning_curves(by_reading[r.reading.name], out / "curves.png", title="reference resolution, thesis reading")
-    for sweep in dict.fromkeys(r.sweep for r in sweep_runs):
-        settings = {r.setting: loaded[r.folder] for r in sweep_runs if r.sweep == sweep and loaded[r.folder] is not None}
-        if settings:
-            difference_curves(settings, out / f"differences_{sweep}.png",
-                              title=f"π_sem − π_base, sweep over {sweep} ({sweep_reading} reading)")
-    status = dict(status or {})
     atomic_write_json(out / "plan.json", [
         {"folder": r.folder, "reading": r.reading.name, "options": dict(r.reading.options),
          "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in r.overrides.items()},
          "setting": r.setting, "sweep": r.sweep,
-         "status": "ok" if loaded[r.folder] is not None else status.get(r.folder, "not run")} for r in runs])
+         "status": "ok" if loaded[r.folder] is not None else "not run"} for r in runs])
     return {"table_4_3": t43, "table_4_4": t44, "readings": readings}
 
 
