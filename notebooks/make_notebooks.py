@@ -351,6 +351,40 @@ if FULL:  # the thesis finding: π_sem above π_base on both curves, p < 0.05
     assert (curves["mean_difference"] > 0).all() and (curves["p_value"] < 0.05).all(), curves
 """),
     md("""
+## Table 4.3 side by side: the thesis's p-values beside ours
+
+`itl.experiments.thesis` holds the thesis's findings as data; `table_4_3` sets a results frame beside
+them: our curve test (`p_value`, pairs = run × task) and final-value test (`p_value_final`, pairs = runs),
+whether ours is significant, and whether the thesis's finding (direction and significance) is matched.
+On this CI-sized run the p-values mean little; the full tables below are the committed output of
+`itl reproduce chapter-4 --out docs/results/chapter4`.
+"""),
+    code("""
+from itl.experiments import thesis
+from itl.experiments.resolution import reading_text
+
+pd.options.display.float_format = "{:.3g}".format
+pd.options.display.max_colwidth = 60
+SIDE = ["reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value", "p_value_final",
+        "significant", "finding_matched"]
+ours = thesis.table_4_3(results, "thesis")
+assert len(ours) == len(thesis.TABLE_4_3) and (ours["status"] == "ok").all()
+print("this run's reading:", reading_text(config))
+ours[SIDE]
+"""),
+    code("""
+import itl
+committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chapter4"
+if (committed / "table_4_3.csv").is_file():
+    t43 = pd.read_csv(committed / "table_4_3.csv")
+    t44 = pd.read_csv(committed / "table_4_4.csv")
+    display(t43[t43["reading"].isin(["thesis", "previous"])][SIDE + ["final_mean"]])
+    display(t44[t44["finding_matched"].notna()][SIDE + ["ours"]])  # the cells the thesis states a finding for
+    display(pd.read_csv(committed / "readings.csv"))
+else:
+    print(f"no committed tables under {committed} (not a source checkout)")
+"""),
+    md("""
 A conversation from the first run (π_sem); `traces.txt` in the output folder holds all of them.
 """),
     code("""

@@ -1,4 +1,4 @@
-"""``itl reproduce chapter-4``: the plan as data, the option gate, the sweep-holds rule, assembly."""
+"""``itl reproduce chapter-4``: the plan as data, readings reaching the config, the sweep-holds rule, assembly."""
 
 from __future__ import annotations
 
@@ -36,36 +36,43 @@ def test_sweep_holds_maps_to_tasks_and_scenes() -> None:
 def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
     runs = c4.plan()
     mains = [r for r in runs if r.sweep is None]
-    assert [r.reading.name for r in mains] == ["thesis", "previous", "previous+a-referent=set",
-                                               "previous+task-theory=stored", "previous+support-fallback=random"]
-    for r in mains[2:]:  # each differs from the previous reading in exactly one option
-        diff = {k for k in c4.OPTIONS if r.reading.options[k] != c4.PREVIOUS_OPTIONS[k]}
-        assert len(diff) == 1 and all(r.reading.options[k] == c4.THESIS_OPTIONS[k] for k in diff)
+    assert [r.reading.name for r in mains] == [
+        "thesis", "previous", "previous+a-referent=set", "previous+task-theory=stored",
+        "previous+support-fallback=random", "thesis+a-referent=member", "thesis+task-theory=hypothetical",
+        "thesis+support-fallback=first", "thesis+feature-noise=0.1"]
+    assert c4.THESIS.options == {"a_referent": "set", "task_theory": "stored", "support_fallback": "random"}
+    assert c4.PREVIOUS.options == {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
+    for r, start, to in [(r, c4.PREVIOUS_OPTIONS, c4.THESIS_OPTIONS) for r in mains[2:5]] + [
+            (r, c4.THESIS_OPTIONS, c4.PREVIOUS_OPTIONS) for r in mains[5:8]]:  # exactly one option changed
+        diff = {k for k in c4.OPTIONS if r.reading.options[k] != start[k]}
+        assert len(diff) == 1 and all(r.reading.options[k] == to[k] for k in diff)
+    assert dict(mains[8].reading.options) == {**c4.THESIS_OPTIONS, "feature_noise": c4.NOISE}
+    assert len({r.reading.name for r in mains}) == len(mains) == 9
     sweeps = [r for r in runs if r.sweep]
-    assert len(sweeps) == 9 and {r.reading.name for r in sweeps} == {"thesis"}
-    shared = [r for r in sweeps if r.folder == "readings/thesis"]
-    assert [r.setting for r in shared] == ["tasks_per_scene=2", "objects=6-8", "quantifier_prob=0.7"]
-    assert len({r.folder for r in runs}) == 5 + 6
+    noisy = "thesis+feature-noise=0.1"
+    assert len(sweeps) == 3 * 9 and [r.reading.name for r in sweeps] == ["thesis"] * 9 + ["previous"] * 9 + [noisy] * 9
+    for name in ("thesis", "previous", noisy):
+        shared = [r for r in sweeps if r.folder == f"readings/{name}"]
+        assert [r.setting for r in shared] == ["tasks_per_scene=2", "objects=6-8", "quantifier_prob=0.7"]
+        assert all(r.reading.name == name for r in shared)
+    assert len({r.folder for r in runs}) == 9 + 3 * 6
     short = c4.plan(sweeps=("tasks-per-scene",), holds="scenes", base=ResolutionConfig(tasks=8, tasks_per_scene=2))
-    assert [dict(r.overrides)["tasks"] for r in short if r.sweep] == [4, 8, 12]  # 4 scenes held
+    assert [dict(r.overrides)["tasks"] for r in short if r.sweep] == [4, 8, 12] * 3  # 4 scenes held
 
 
-def test_options_the_code_lacks_are_refused_when_run_and_used_once_they_exist(monkeypatch) -> None:
-    base = ResolutionConfig()
-    thesis_run, previous_run, fallback_run = c4.plan(sweeps=())[:2] + [c4.plan(sweeps=())[4]]
-    with pytest.raises(c4.OptionNotAvailable, match="a-referent set is not yet available"):
-        c4.to_config(thesis_run, base)
-    assert c4.to_config(previous_run, base).support_fallback == "first"
-    assert c4.to_config(fallback_run, base).support_fallback == "random"
-
-    @dataclasses.dataclass(frozen=True)
-    class Future(ResolutionConfig):  # what the new runner's config will carry
-        a_referent: str = "set"
-        task_theory: str = "stored"
-
-    monkeypatch.setattr(c4, "ResolutionConfig", Future)
-    cfg = c4.to_config(thesis_run, Future())
-    assert (cfg.a_referent, cfg.task_theory, cfg.support_fallback) == ("set", "stored", "random")
+def test_each_runs_reading_and_overrides_reach_its_config() -> None:
+    base = ResolutionConfig(runs=3, tasks=12, seed=4, feature_noise=0.1)
+    for run in c4.plan(base=base):
+        cfg = c4.to_config(run, base)
+        assert all(getattr(cfg, k) == v for k, v in {**run.reading.options, **run.overrides}.items())
+        assert set(c4.OPTIONS) <= set(run.reading.options)
+        untouched = {"runs", "seed", "scenes"} | ({"tasks", "feature_noise"} - set(run.overrides)
+                                                  - set(run.reading.options))
+        assert all(getattr(cfg, k) == getattr(base, k) for k in untouched)
+    # a reading's options override whatever reading the base config carries
+    previous = next(r for r in c4.plan(sweeps=()) if r.reading.name == "previous")
+    cfg = c4.to_config(previous, dataclasses.replace(base, a_referent="set", support_fallback="random"))
+    assert (cfg.a_referent, cfg.task_theory, cfg.support_fallback) == ("member", "hypothetical", "first")
 
 
 def _fake_results(config: ResolutionConfig) -> pd.DataFrame:
@@ -83,33 +90,61 @@ def _fake_results(config: ResolutionConfig) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=RESULT_COLUMNS)
 
 
-def test_execute_skips_unavailable_runs_and_assembles_the_rest(tmp_path) -> None:
-    seen: list[tuple[str, ResolutionConfig]] = []
+def test_execute_runs_every_folder_once_and_assembles(tmp_path) -> None:
+    seen: list[tuple[str, ResolutionConfig, object]] = []
+    executor = object()  # passed through untouched to the runner
 
-    def fake_runner(config, folder, workers, progress):
-        seen.append((str(folder.relative_to(tmp_path)), config))
-        folder.mkdir(parents=True)
+    def fake_runner(config, folder, ex, progress):
+        seen.append((str(folder.relative_to(tmp_path)), config, ex))
+        folder.mkdir(parents=True, exist_ok=True)
         _fake_results(config).to_csv(folder / "results.csv", index=False)
 
-    runs = c4.plan(sweep_reading=c4.READINGS[4], base=ResolutionConfig(runs=3, tasks=12))
-    skipped = []
-    status = c4.execute(runs, ResolutionConfig(runs=3, tasks=12), tmp_path, runner=fake_runner,
-                        on_skip=lambda r, why: skipped.append(r.folder))
-    assert skipped == ["readings/thesis", "readings/previous+a-referent=set", "readings/previous+task-theory=stored"]
-    assert len(seen) == len({f for f, _ in seen}) == 2 + 6  # each folder run once
-    tables = c4.assemble(runs, tmp_path, status)
+    base = ResolutionConfig(runs=3, tasks=12)
+    runs = c4.plan(base=base)
+    done = c4.execute(runs, base, tmp_path, executor=executor, progress=False, runner=fake_runner)
+    folders = list(dict.fromkeys(r.folder for r in runs))
+    assert done == folders and [f for f, _, _ in seen] == folders  # plan order, each folder once
+    assert all(ex is executor for _, _, ex in seen)
+    by_folder = {r.folder: r for r in runs}
+    for folder, config, _ in seen:
+        assert config == c4.to_config(by_folder[folder], base)
+
+    (tmp_path / "sweeps/previous/objects/objects_4-6/results.csv").unlink()  # one folder unfinished
+    tables = c4.assemble(runs, tmp_path)
     t43 = pd.read_csv(tmp_path / "table_4_3.csv", keep_default_na=False)
-    assert set(t43.reading) == {r.reading.name for r in runs if r.sweep is None}
-    assert (t43[t43.reading == "thesis"].status == "not run: main").all()
-    assert (t43[t43.reading == "previous"].status == "ok").all()
+    assert list(dict.fromkeys(t43.reading)) == [r.name for r in c4.READINGS]
+    assert (t43.status == "ok").all() and len(t43) == 4 * len(c4.READINGS)
+    assert {"thesis_p", "p_value", "p_value_final", "significant", "finding_matched"} <= set(t43.columns)
     t44 = tables["table_4_4"]
-    assert (t44.status == "ok").all() and set(t44.reading) == {"previous+support-fallback=random"}
+    assert list(dict.fromkeys(t44.reading)) == ["thesis", "previous", "thesis+feature-noise=0.1"]
+    assert (t44[t44.reading == "thesis"].status == "ok").all()
+    missing = t44[t44.status != "ok"]
+    assert set(missing.reading) == {"previous"} and set(missing.status) == {"not run: objects=4-6"}
+    assert len(missing) == 2  # its cR and mF1 cells
     plan = json.loads((tmp_path / "plan.json").read_text())
-    thesis_entry = next(p for p in plan if p["folder"] == "readings/thesis")
-    assert thesis_entry["status"].startswith("not yet available")
-    assert (tmp_path / "differences_objects.png").is_file() and not (tmp_path / "curves.png").exists()
+    assert [p["status"] for p in plan if p["status"] != "ok"] == ["not run"]
+    for name in ("curves", "differences_objects", "differences_tasks-per-scene", "differences_quantifier-prob"):
+        for suffix in ("", "_previous", "_thesis_feature-noise0.1"):
+            assert (tmp_path / f"{name}{suffix}.png").is_file()
     readings = pd.read_csv(tmp_path / "readings.csv", keep_default_na=False)
-    assert readings.set_index(["reading", "metric"]).loc[("previous", "mF1"), "status"] == "ok"
+    assert len(readings) == 2 * len(c4.READINGS) and (readings.status == "ok").all()
+    row = readings.set_index(["reading", "metric"]).loc[("thesis+task-theory=hypothetical", "mF1")]
+    assert (row.a_referent, row.task_theory, row.support_fallback) == ("set", "hypothetical", "random")
+    noisy = readings.set_index(["reading", "metric"]).loc[("thesis+feature-noise=0.1", "cR")]
+    assert (noisy.task_theory, float(noisy.feature_noise)) == ("stored", c4.NOISE)
+
+
+def test_execute_with_the_real_runner(tmp_path) -> None:
+    from itl.experiments.executors import SerialExecutor
+
+    base = ResolutionConfig(runs=1, tasks=2, objects=(4, 4), scenes="synthetic")
+    runs = c4.plan([c4.PREVIOUS], sweeps=(), sweep_readings=())
+    assert c4.execute(runs, base, tmp_path, executor=SerialExecutor(), progress=False) == ["readings/previous"]
+    config = json.loads((tmp_path / "readings/previous/config.json").read_text())
+    assert {k: config[k] for k in c4.OPTIONS} == c4.PREVIOUS_OPTIONS
+    tables = c4.assemble(runs, tmp_path)
+    assert tables["table_4_3"].status.eq("ok").all()
+    assert tables["readings"].feature_noise.tolist() == [0.0, 0.0]  # from the folder's config.json
 
 
 def test_cli_errors_are_one_line(tmp_path, capsys) -> None:
@@ -117,6 +152,10 @@ def test_cli_errors_are_one_line(tmp_path, capsys) -> None:
     assert "needs --out" in capsys.readouterr().err
     assert main(["reproduce", "chapter-4", "--out", str(tmp_path), "--readings", "mine"]) == 1
     assert "unknown reading mine" in capsys.readouterr().err
+    assert main(["reproduce", "chapter-4", "--out", str(tmp_path), "--sweep-readings", "thesis,mine"]) == 1
+    assert "unknown reading mine" in capsys.readouterr().err
+    assert main(["reproduce", "chapter-4", "--out", str(tmp_path), "--workers", "0"]) == 1
+    assert "--workers" in capsys.readouterr().err
     assert main(["reproduce", "chapter-4", "--plan", "--no-sweeps"]) == 0
     assert "readings/previous+support-fallback=random" in capsys.readouterr().out
 

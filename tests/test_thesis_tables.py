@@ -62,6 +62,9 @@ def test_table_4_3_against_scipy_and_the_findings() -> None:
     assert sem_final > 0 > base_final
     assert table.final_mean.tolist()[2:] == pytest.approx([sem_final, base_final], abs=1e-12)
     assert table.finding_matched.tolist()[2:] == [False, True]  # π_sem's cR rises: the thesis's fall is not matched
+    assert table.ours.tolist()[2:] == [f"π_sem ends at cR {sem_final:.3g}", f"π_base ends at cR {base_final:.3g}"]
+    p, p_final = scipy_curve_p(res, "cum_reward")
+    assert table.ours[0].endswith(f"(p {p:.2g}); final gap {sem_final - base_final:+.3g} (p {p_final:.2g})")
 
 
 def test_table_4_3_without_results_says_not_run() -> None:
@@ -100,6 +103,9 @@ def test_table_4_4_grid_claims_and_trends() -> None:
     del by_setting["objects=8-10"]
     again = thesis.table_4_4(by_setting, "thesis").set_index(["setting", "metric"])
     assert again.loc[(" < ".join(thesis.TPS), "mF1"), "finding_matched"] is False
+    diffs = [thesis.comparison_stats(by_setting[s], "sem", "base", "mean_f1")["mean_difference"] for s in thesis.TPS]
+    assert again.loc[(" < ".join(thesis.TPS), "mF1"), "ours"].startswith(
+        "curve gap " + " → ".join(f"{d:.3g}" for d in diffs) + "; curve p ")
     assert again.loc[("objects=8-10", "mF1"), "status"] == "not run: objects=8-10"
     assert again.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"] == ""
 

@@ -23,8 +23,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
     g.add_argument("--readings", default="all",
                    help="comma-separated reading names of the plan (see --plan), or 'all'")
-    g.add_argument("--sweep-readings", default="thesis,previous",
-                   help="comma-separated readings the three sweeps run under (default: thesis,previous)")
+    g.add_argument("--sweep-readings", default="thesis,previous,thesis+feature-noise=0.1",
+                   help="comma-separated readings the three sweeps run under, or 'all' "
+                   "(default: thesis,previous,thesis+feature-noise=0.1)")
     g.add_argument("--sweep-holds", choices=("tasks", "scenes"), default="tasks",
                    help="tasks-per-scene sweep: hold N = --tasks fixed (default) or the number of scenes")
     g.add_argument("--no-sweeps", action="store_true", help="only the default protocol under each reading")

@@ -3,11 +3,13 @@ and the assembly of ``table_4_3.csv``, ``table_4_4.csv``, ``readings.csv`` and t
 result folders.
 
 The plan: the default protocol under the thesis reading (DESIGN §9.1 defaults: ``a-referent set``,
-``task-theory stored``, ``support-fallback random``), under the previous reading (``member``,
-``hypothetical``, ``first`` — what itl did before issue 10), under the previous reading with each
-thesis choice switched on alone (the way issue 10 measured "store Φ(t)"), and under the thesis reading
-with each previous choice switched back alone; then the three sweeps of Table 4.4 under the thesis and
-the previous reading.  A sweep setting equal to the default protocol reuses the reading's default folder.
+``task-theory stored``, ``support-fallback random``); under the previous reading (``member``,
+``hypothetical``, ``first`` — what itl did before issue 10); under the previous reading with each thesis
+choice switched on alone (the way issue 10 measured "store Φ(t)"); under the thesis reading with each
+previous choice switched back alone; and under the thesis reading with harder perception
+(``--feature-noise 0.1``: not a reading of DESIGN §9.1, but the remaining candidate for the thesis's
+falling cR curves).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
+thesis reading.  A sweep setting equal to the default protocol reuses that reading's default folder.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ class Reading:
     """A named choice of the protocol's readings (DESIGN §9.1)."""
 
     name: str
-    options: Mapping[str, str] = field(default_factory=dict)
+    options: Mapping[str, Any] = field(default_factory=dict)  # ResolutionConfig fields
 
     def flags(self) -> str:
         return " ".join(f"--{k.replace('_', '-')} {v}" for k, v in self.options.items())
@@ -55,14 +57,16 @@ THESIS = Reading("thesis", THESIS_OPTIONS)
 PREVIOUS = Reading("previous", PREVIOUS_OPTIONS)
 
 
-def _one_changed(start: Reading, to: Mapping[str, str]) -> tuple[Reading, ...]:
+def _one_changed(start: Reading, to: Mapping[str, Any]) -> tuple[Reading, ...]:
     """``start`` with each option set alone to its value in ``to``: ``previous+task-theory=stored``."""
     return tuple(Reading(f"{start.name}+{k.replace('_', '-')}={v}", {**start.options, k: v}) for k, v in to.items())
 
 
+NOISE = 0.1  # σ at which the default featurizer's colour accuracy falls to ≈ 0.86 (README, itl bench separability)
 READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS) + _one_changed(PREVIOUS, THESIS_OPTIONS) \
-    + _one_changed(THESIS, PREVIOUS_OPTIONS)
-SWEEP_READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS)
+    + _one_changed(THESIS, PREVIOUS_OPTIONS) + _one_changed(THESIS, {"feature_noise": NOISE})
+NOISY = READINGS[-1]
+SWEEP_READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS, NOISY)
 
 
 @dataclass(frozen=True)
@@ -133,7 +137,8 @@ def run_one(config: ResolutionConfig, folder: Path, executor: Executor | None, p
     """The one adapter onto the experiment runner (resumes a folder's finished runs)."""
     from itl.experiments.runner import run_experiment
 
-    return run_experiment(config, folder, progress=progress, executor=executor)
+    workers = getattr(executor, "workers", 1)  # only recorded in timing.json: the executor does the work
+    return run_experiment(config, folder, workers=workers, progress=progress, executor=executor)
 
 
 def execute(runs: Sequence[PlannedRun], base: ResolutionConfig, out: str | Path, executor: Executor | None = None,
@@ -156,7 +161,14 @@ def load_results(folder: Path) -> pd.DataFrame | None:
 
 def _suffix(reading: str) -> str:
     """Plot names: the thesis reading's are plain (``curves.png``), another's carry its name."""
-    return "" if reading == THESIS.name else f"_{reading}"
+    return "" if reading == THESIS.name else "_" + reading.replace("+", "_").replace("=", "")
+
+
+def _used_options(folder: Path, run: PlannedRun) -> dict[str, Any]:
+    """The readings and feature noise a folder was run with (its config.json), else the planned ones."""
+    path = folder / "config.json"
+    used = json.loads(path.read_text()) if path.is_file() else dict(run.reading.options)
+    return {k: used[k] for k in (*OPTIONS, "feature_noise") if k in used}
 
 
 def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFrame]:
@@ -191,7 +203,7 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
         default = loaded.get(f"readings/{name}")
         if default is not None:
             learning_curves(default, out / f"curves{_suffix(name)}.png", title=f"reference resolution, {name} reading")
-    readings = thesis.readings_table(by_reading, {r.reading.name: r.reading.options for r in mains})
+    readings = thesis.readings_table(by_reading, {r.reading.name: _used_options(out / r.folder, r) for r in mains})
     atomic_write_csv(out / "table_4_3.csv", t43)
     atomic_write_csv(out / "table_4_4.csv", t44)
     atomic_write_csv(out / "readings.csv", readings)

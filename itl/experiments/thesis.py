@@ -187,7 +187,22 @@ def _stats(results: pd.DataFrame, comparison: str, metric: str) -> dict[str, flo
 
 TABLE_COLUMNS = ["table", "reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value",
                  "mean_difference", "p_value_final", "final_difference", "final_mean", "significant",
-                 "finding_matched", "status"]
+                 "finding_matched", "ours", "status"]
+
+
+def _ours(comparison: str, metric: str, settings: Sequence[str], stats: Mapping[str, Mapping[str, float]]) -> str:
+    """Our side in words: the gap and both p-values, an agent's final value, or a trend along settings."""
+    if any(s not in stats for s in settings):
+        return ""
+    if len(settings) > 1:
+        diffs = " → ".join(f"{stats[s]['mean_difference']:.3g}" for s in settings)
+        ps = " → ".join(f"{stats[s]['p_value']:.2g}" for s in settings)
+        return f"curve gap {diffs}; curve p {ps}"
+    one = stats[settings[0]]
+    if "-" not in comparison:
+        return f"π_{comparison} ends at {METRIC_NAMES[metric]} {one['final_mean']:.3g}"
+    return (f"curve gap {one['mean_difference']:+.3g} (p {one['p_value']:.2g}); "
+            f"final gap {one['final_difference']:+.3g} (p {one['p_value_final']:.2g})")
 
 
 def _row(finding: Finding | None, table: str, reading: str, setting: str, metric: str, comparison: str,
@@ -208,6 +223,7 @@ def _row(finding: Finding | None, table: str, reading: str, setting: str, metric
             "final_mean": one.get("final_mean", nan),
             "significant": "" if math.isnan(p) else bool(p < ALPHA),
             "finding_matched": "" if matched is None else matched,
+            "ours": _ours(comparison, metric, settings, stats),
             "status": "not run: " + ", ".join(missing) if missing else "ok"}
 
 
@@ -242,7 +258,8 @@ def table_4_4(by_setting: Mapping[str, pd.DataFrame], reading: str) -> pd.DataFr
     return findings_table(TABLE_4_4, by_setting, reading, grid=TABLE_4_4_SETTINGS)
 
 
-READINGS_COLUMNS = ["reading", "a_referent", "task_theory", "support_fallback", "metric", "final_difference",
+READINGS_COLUMNS = ["reading", "a_referent", "task_theory", "support_fallback", "feature_noise", "metric",
+                    "final_difference",
                     "p_value_final", "mean_difference", "p_value", "significant", "status"]
 
 
@@ -256,7 +273,7 @@ def readings_table(by_reading: Mapping[str, pd.DataFrame | None], options: Mappi
         for metric in METRICS:
             s = comparison_stats(results, "sem", "base", metric) if results is not None else {}
             p = s.get("p_value", nan)
-            rows.append({"reading": name, **{k: opts.get(k, "") for k in READINGS_COLUMNS[1:4]},
+            rows.append({"reading": name, **{k: opts.get(k, "") for k in READINGS_COLUMNS[1:5]},
                          "metric": METRIC_NAMES[metric], "final_difference": s.get("final_difference", nan),
                          "p_value_final": s.get("p_value_final", nan), "mean_difference": s.get("mean_difference", nan),
                          "p_value": p, "significant": "" if math.isnan(p) else bool(p < ALPHA),
