@@ -103,6 +103,15 @@ def test_ray_writes_the_same_bytes_as_local(tmp_path, session, clean):
     assert session.is_initialized()  # the command used the running session and left it to its owner
 
 
+def test_reproduce_chapter_4_on_ray_writes_the_same_tables_as_local(tmp_path, session):
+    args = ["reproduce", "chapter-4", "--readings", "thesis", "--sweep-readings", "thesis", "--no-sweeps",
+            "--runs", "2", "--tasks", "4", "--scenes", "synthetic", "--no-progress"]
+    assert main([*args, "--out", str(tmp_path / "local")]) == 0
+    assert main([*args, "--executor", "ray", "--workers", "2", "--out", str(tmp_path / "ray")]) == 0
+    for name in ("table_4_3.csv", "readings.csv", "readings/thesis/results.csv"):
+        assert (tmp_path / "ray" / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name
+
+
 def test_progress_is_reported_per_finished_run(session):
     jobs = [Job("resolution", CFG.to_dict(), r) for r in range(2)]
     done, ticks = [], []

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 
 TABLES = ("table-4.1", "table-4.2", "chapter-4")
@@ -35,8 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
     g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
     g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--workers", type=int, default=1, help="parallel processes (one run each)")
     g.add_argument("--no-progress", action="store_true")
+    add_executor_arguments(p)  # --workers, --executor local|ray, --ray-address
     p.set_defaults(func=run)
 
 
@@ -66,15 +67,13 @@ def _chapter_4(args: argparse.Namespace) -> int:
     import time
 
     from itl.experiments import chapter4 as c4
-    from itl.experiments.executors import make_executor
     from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.shutdown import signals_interrupt
 
     by_name = {r.name: r for r in c4.READINGS}
     names, sweep_names = _names(args.readings, by_name), _names(args.sweep_readings, by_name)
     if not names:
         raise ItlError("--readings names no reading; the plan has " + ", ".join(by_name))
-    if args.workers < 1:
-        raise ItlError(f"--workers must be at least 1, got {args.workers}")
     base = ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, feature_noise=args.feature_noise,
                             seed=args.seed)
     runs = c4.plan([by_name[n] for n in names], () if args.no_sweeps else tuple(c4.SWEEP_VALUES),
@@ -85,8 +84,8 @@ def _chapter_4(args: argparse.Namespace) -> int:
     if not args.out:
         raise ItlError("chapter-4 needs --out DIR")
     started = time.perf_counter()
-    executor = make_executor(args.workers)
-    folders = c4.execute(runs, base, args.out, executor=executor, progress=not args.no_progress)
+    with signals_interrupt(), executor_from_args(args) as executor:  # SIGTERM/SIGHUP stop the workers too
+        folders = c4.execute(runs, base, args.out, executor=executor, progress=not args.no_progress)
     tables = c4.assemble(runs, args.out)
     print(tables["readings"].to_string(index=False))
     print(f"{len(folders)} result folders; {time.perf_counter() - started:.0f} s")
