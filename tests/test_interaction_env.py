@@ -32,6 +32,7 @@ from itl.language.messages import (
     HereItIs,
     PointAnswer,
     ShowMe,
+    Shown,
     TaskCorrect,
     ThisIs,
 )
@@ -79,7 +80,7 @@ def test_questions_cost_and_do_not_terminate():
     n_sym = len({a.pred for a in task.ref.rstr.atoms() if a.pred != "object"})
     assert reward == pytest.approx(-(0.1 * 1 + 0.1 * n_sym))
     reply, reward, terminated, _, _ = env.step(ExplorationQuestion(parse_refexpr("every object")))
-    assert isinstance(reply, HereItIs) and reply.pointing == world.objects and not terminated
+    assert isinstance(reply, Shown) and reply.pointing == world.objects and not terminated
     assert reward == pytest.approx(-0.1 * len(world.objects))
 
 

@@ -34,7 +34,15 @@ from itl.errors import ItlError
 from itl.grounding.fallback import SupportFallback
 from itl.interaction.scoring import content_symbols
 from itl.interaction.tasks import check_a_referent
-from itl.language.messages import Correct, Message, PointAnswer, ShowMe, render
+from itl.language.messages import (
+    ClarificationQuestion,
+    Correct,
+    ExplorationQuestion,
+    Message,
+    PointAnswer,
+    ShowMe,
+    render,
+)
 from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates, count_referents, referents
@@ -106,6 +114,7 @@ class Agent:
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
     fallback: SupportFallback = field(default_factory=SupportFallback)
+    dialogue: Any = None  # an itl.dialogue.learner.DialogueLearner: asks questions before acting (§9.2)
     _stored: RefExpr | None = field(default=None, repr=False)  # the r whose Φ(t) is in this scene's Δ
 
     def __post_init__(self) -> None:
@@ -150,6 +159,8 @@ class Agent:
         self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
             self.store_task(instruction.ref, source=render(instruction))
+        if self.dialogue is not None:
+            self.dialogue.begin_task()
 
     def store_task(self, ref: RefExpr, source: str | None = None) -> None:
         """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
@@ -162,6 +173,8 @@ class Agent:
         """The learner's next message for the current task."""
         match self.instruction:
             case ShowMe():
+                if self.dialogue is not None:  # the dialogue policy picks the act or a question
+                    return self.dialogue.act(self)
                 return self.answer(self.instruction.ref)
         raise ItlError(f"agent {self.name}: cannot act on {type(self.instruction).__name__}")
 
@@ -174,6 +187,8 @@ class Agent:
         match self.instruction, said:
             case ShowMe(), PointAnswer():
                 self.observe_reference(self.instruction.ref, said.pointing, reply, source=source)
+            case _, ExplorationQuestion() | ClarificationQuestion():
+                self.observe_answer(said, reply, source=source)
 
     # ---- reference resolution -----------------------------------------------------------------------
     def predict(self, ref: RefExpr) -> frozenset[str]:
@@ -215,4 +230,15 @@ class Agent:
         b = self._require()
         designated = list(pointed) if isinstance(feedback, Correct) else list(feedback.pointing)
         b.update(xi(ref, designated, b.objects, semantic=self.spec.semantic), source=source)
+        self.updates += 1
+
+    def observe_answer(self, question: Message, reply: Message | None, source: str | None = None) -> None:
+        """Update with the teacher's answer to a question (DESIGN §9.2): ξ(r_exp, D) after "Here it is.",
+        p(o) / ¬p(o) after "Yes." / "No." — analysed as the agent's grounding switch says."""
+        if not self.spec.stores_answers or reply is None:
+            return
+        from itl.dialogue.answers import stored_answer
+
+        b = self._require()
+        b.update(stored_answer(question, reply, b.objects, semantic=self.spec.semantic), source=source)
         self.updates += 1

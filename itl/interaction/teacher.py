@@ -19,8 +19,8 @@ truthfully:
   else the correction pointing at the landmark; after "I have finished the task." "You have executed
   the task correctly." or a correction pointing at a direct object still to be moved.  r_corr is `a` +
   the object's full true description.
-The exploration answer is the language layer's :class:`HereItIs` (which renders as "No. Here it is.";
-the language layer has no separate "Here it is." message yet).
+The exploration answer is the language layer's :class:`Shown` ("Here it is.", pointing); "No. Here it
+is." (:class:`HereItIs`) is only the correction of a wrong answer.
 """
 
 from __future__ import annotations
@@ -43,6 +43,7 @@ from itl.language.messages import (
     HereItIs,
     Message,
     PointAnswer,
+    Shown,
     TaskCorrect,
     ThisIs,
 )
@@ -151,7 +152,7 @@ class SimulatedTeacher:
             case PointAnswer() if isinstance(task, ReferenceTask):
                 return oracle.feedback(task.ref, message.pointing, task.a_referent)
             case ExplorationQuestion():
-                return HereItIs(pointing=self._exploration_answer(message.ref))
+                return Shown(pointing=self._exploration_answer(message.ref))
             case ClarificationQuestion():
                 (obj,) = message.pointing
                 return Answer(yes=obj in oracle.satisfiers(message.ref))

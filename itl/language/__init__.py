@@ -20,6 +20,7 @@ from itl.language.messages import (
     PointAnswer,
     Put,
     ShowMe,
+    Shown,
     TaskCorrect,
     ThisIs,
     parse_message,
@@ -29,7 +30,7 @@ from itl.language.parser import parse_description, parse_refexpr
 
 __all__ = [
     "Answer", "ClarificationQuestion", "Correct", "Description", "ExplorationQuestion", "Finished",
-    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe",
+    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe", "Shown",
     "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "order_labels", "parse_description",
     "parse_message", "parse_refexpr", "render",
 ]

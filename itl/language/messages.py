@@ -102,6 +102,14 @@ class HereItIs(Message):
 
 
 @dataclass(frozen=True)
+class Shown(Message):
+    """Teacher's answer to an exploration question, pointing at r_exp's referent: "Here it is."
+    (no "No.": nothing was wrong)."""
+
+    needs_pointing: ClassVar[bool] = True
+
+
+@dataclass(frozen=True)
 class ThisIs(Message):
     """Teacher's correction during execution, pointing: "No. This is R."."""
 
@@ -167,6 +175,8 @@ def render(message: Message, lexicon: Lexicon | None = None) -> str:
             text = f"Before that, is this {ref(message.ref)}?"
         case HereItIs():
             text = "No. Here it is."
+        case Shown():
+            text = "Here it is."
         case ThisIs():
             text = f"No. This is {ref(message.ref)}."
         case Correct():
@@ -221,6 +231,7 @@ _FRAMES: list[tuple[re.Pattern[str], Builder]] = [
     (_frame("before that, show me {r}."), lambda r, m, p: ExplorationQuestion(r["r"], pointing=p)),
     (_frame("before that, is this {r}?"), lambda r, m, p: ClarificationQuestion(r["r"], pointing=p)),
     (_frame("no. here it is."), lambda r, m, p: HereItIs(pointing=p)),
+    (_frame("here it is."), lambda r, m, p: Shown(pointing=p)),
     (_frame("no. this is {r}."), lambda r, m, p: ThisIs(r["r"], pointing=p)),
     (_frame("correct."), lambda r, m, p: Correct(pointing=p)),
     (_frame("yes."), lambda r, m, p: Answer(True, pointing=p)),

@@ -1,0 +1,36 @@
+"""Dialogue strategies under unawareness (DESIGN §9.2, §10; thesis ch. 5).
+
+Before acting on "Show me r." the learner may ask questions; a linear Q over the expected information
+gain and the expected reward of each candidate action picks what to say:
+
+- :mod:`~itl.dialogue.actions` — what the learner can do: :class:`Act` or a question;
+- :mod:`~itl.dialogue.questions` — the candidate questions of a task (§9.2), never one already asked;
+- :mod:`~itl.dialogue.costs` — the expected cost C̃(q) used in decisions (C(q) is in interaction.scoring);
+- :mod:`~itl.dialogue.referents` — the candidate referents of an expression with non-zero probability,
+  enumerated object by object on the circuit (never all 2^|O| subsets);
+- :mod:`~itl.dialogue.answers` — the possible answers of an action, analysed as the agent decides;
+- :mod:`~itl.dialogue.quantities` — H[b] and the act's expected reward E[R];
+- :mod:`~itl.dialogue.eig` — the expected information gain I[b, a] (exact or Monte Carlo);
+- :mod:`~itl.dialogue.policy` — Q(b, a) = θ·h(b, a) and the greedy / ε-greedy choice;
+- :mod:`~itl.dialogue.sarsa` — episodic semi-gradient SARSA (Algorithm 2);
+- :mod:`~itl.dialogue.learner` — the agent's side of a dialogue task (asks, stores answers);
+- :mod:`~itl.dialogue.episode` — one task played (and optionally learned from) through a ConversationEnv.
+"""
+
+from itl.dialogue.actions import Act, Action, is_question
+from itl.dialogue.answers import PossibleAnswer
+from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy
+from itl.dialogue.questions import candidate_questions
+
+__all__ = [
+    "THESIS_THETA",
+    "Act",
+    "Action",
+    "CandidateScore",
+    "Decision",
+    "DecisionSettings",
+    "Policy",
+    "PossibleAnswer",
+    "candidate_questions",
+    "is_question",
+]

@@ -1,0 +1,55 @@
+"""Expected information gain I[b, a] = H[b] − Σ_φ P(φ)·H[Update(b, φ)] (Eq. 5.5–5.6).
+
+Each H[Update(b, φ)] is a *hypothetical* Update through Algorithm 1 (:meth:`Belief.hypothetical`:
+relabel the support, refresh the prototypes, re-ground) — the belief itself never changes.  A
+:class:`HypotheticalEntropies` memo is shared by every candidate action of one decision, so an answer
+two actions have in common (the act on "the one red cube" and the question "show me the one red cube")
+is updated once; ``updates`` counts the hypothetical beliefs built.
+
+Exact by default.  With ``samples = K`` the expectation is estimated from K answers drawn i.i.d. from
+P(φ) with the decision's seeded RNG (the answers are enumerated — CON queries only — but only the
+sampled ones are updated): an unbiased Monte Carlo estimate of the same quantity.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from itl.belief.state import Belief
+from itl.dialogue.answers import PossibleAnswer
+from itl.dialogue.quantities import belief_entropy
+from itl.logic.formula import Formula
+
+
+@dataclass
+class HypotheticalEntropies:
+    """H[Update(b, φ)] per formula φ for one belief (one decision), and how many updates that took."""
+
+    belief: Belief
+    entropy: str = "marginals"
+    values: dict[Formula, float] = field(default_factory=dict)
+    updates: int = 0
+
+    def __call__(self, formula: Formula) -> float:
+        if formula not in self.values:
+            hypothetical = self.belief.hypothetical(formula, source="hypothetical answer")
+            self.values[formula] = belief_entropy(hypothetical, self.entropy)
+            self.updates += 1
+        return self.values[formula]
+
+
+def expected_information_gain(h_now: float, answers: Sequence[PossibleAnswer], entropies: HypotheticalEntropies,
+                              samples: int = 0, rng: np.random.Generator | None = None) -> float:
+    """I[b, a] from the answers of a (probabilities normalised); ``samples`` > 0: Monte Carlo."""
+    if not answers:
+        return 0.0
+    if samples > 0:
+        if rng is None:
+            raise ValueError("a Monte Carlo estimate needs a seeded RNG")
+        p = np.array([a.probability for a in answers], dtype=np.float64)
+        picks = rng.choice(len(answers), size=samples, p=p / p.sum())
+        return float(h_now - np.mean([entropies(answers[i].formula) for i in picks]))
+    return float(h_now - sum(a.probability * entropies(a.formula) for a in answers))

@@ -1,0 +1,163 @@
+"""The dialogue policy (DESIGN §10): Q(b, a) = θ1·I[b, a] + θ2·E_b[R(a)], π(b) = argmax_a Q(b, a).
+
+The policy is protocol-neutral: :meth:`Policy.decide` takes the belief and the candidate actions —
+questions and one :class:`~itl.dialogue.actions.Act` — and, when the act is not "Show me r."'s answer,
+the protocol's own ``act_value(belief)`` (E[R] of acting) and ``act_answers(belief)`` (its possible
+outcomes as :class:`~itl.dialogue.answers.PossibleAnswer`).  For an Act with ``ref`` both default to
+reference resolution's: E[R] per the ``act-value`` reading, one answer per candidate referent of r.
+
+    policy = Policy(theta=(0.2, 1.5), settings=DecisionSettings(analysis="sem"), seed=0)
+    decision = policy.decide(belief, [Act(PointAnswer(pointing=r_hat), ref), *questions])
+    decision.action, decision.chosen.q, [c.info_gain for c in decision.candidates]
+
+Ties go to the earliest candidate (put the act first).  ``epsilon`` > 0 picks a uniformly random
+candidate with that probability (SARSA's exploration), using the policy's seeded RNG.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from itl.belief.state import Belief
+from itl.dialogue.actions import Act, Action, action_text, is_question
+from itl.dialogue.answers import PossibleAnswer, act_answers, question_answers
+from itl.dialogue.costs import expected_cost
+from itl.dialogue.eig import HypotheticalEntropies, expected_information_gain
+from itl.dialogue.quantities import ACT_VALUES, ENTROPIES, belief_entropy, check_choice
+from itl.dialogue.quantities import act_value as reference_act_value
+from itl.errors import ItlError
+from itl.interaction.scoring import DEFAULT_COSTS, Costs
+from itl.interaction.tasks import check_a_referent
+
+THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2, 1.0)}  # thesis §5.4
+THETA0: tuple[float, float] = (1.0, 1.0)  # DESIGN §10: not in the thesis
+
+ActValue = Callable[[Belief], float]
+ActAnswers = Callable[[Belief], Sequence[PossibleAnswer]]
+
+
+@dataclass(frozen=True)
+class DecisionSettings:
+    """How the quantities are computed: the agent's decision ``analysis`` (sem | base), the readings
+    ``entropy`` (marginals | weights) and ``act_value`` (referent | model), ``eig_samples`` (0: exact),
+    the costs (c_point, c_ref) and what "Show me a φ." asks for (``a_referent``)."""
+
+    analysis: str = "sem"
+    entropy: str = "marginals"
+    act_value: str = "referent"
+    eig_samples: int = 0
+    costs: Costs = DEFAULT_COSTS
+    a_referent: str = "set"
+
+    def __post_init__(self) -> None:
+        if self.analysis not in ("sem", "base"):
+            raise ItlError(f"decision analysis must be sem or base, not {self.analysis!r}")
+        check_choice("entropy", self.entropy, ENTROPIES)
+        check_choice("act-value", self.act_value, ACT_VALUES)
+        check_a_referent(self.a_referent)
+        if not isinstance(self.eig_samples, int) or self.eig_samples < 0:
+            raise ItlError(f"eig-samples must be a non-negative integer, not {self.eig_samples!r}")
+
+
+@dataclass(frozen=True)
+class CandidateScore:
+    """One candidate action laid open: I[b, a], E[R(a)], Q(b, a), C̃ (0 for the act), its answers."""
+
+    action: Action
+    info_gain: float
+    expected_reward: float
+    q: float
+    expected_cost: float
+    answers: int
+
+    @property
+    def features(self) -> np.ndarray:
+        """h(b, a) = [I, E[R]]."""
+        return np.array([self.info_gain, self.expected_reward], dtype=np.float64)
+
+    @property
+    def text(self) -> str:
+        return action_text(self.action)
+
+
+@dataclass(frozen=True)
+class Decision:
+    """The chosen candidate, every candidate's scores, H[b] and the number of hypothetical updates."""
+
+    chosen: CandidateScore
+    candidates: tuple[CandidateScore, ...]
+    entropy: float
+    updates: int
+    explored: bool = False
+
+    @property
+    def action(self) -> Action:
+        return self.chosen.action
+
+
+@dataclass
+class Policy:
+    """θ, the decision settings and a seeded RNG (ε-greedy choices, Monte Carlo EIG)."""
+
+    theta: np.ndarray | Sequence[float] = THETA0
+    settings: DecisionSettings = field(default_factory=DecisionSettings)
+    seed: int = 0
+    rng: np.random.Generator = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.theta = np.array(self.theta, dtype=np.float64)
+        if self.theta.shape != (2,) or not np.all(np.isfinite(self.theta)):
+            raise ItlError(f"θ must be two finite numbers, got {self.theta!r}")
+        self.rng = np.random.default_rng(self.seed)
+
+    def q(self, features: np.ndarray) -> float:
+        return float(self.theta @ features)
+
+    def score(self, belief: Belief, actions: Sequence[Action], *, act_value: ActValue | None = None,
+              act_answers: ActAnswers | None = None) -> tuple[list[CandidateScore], float, int]:
+        """Every candidate's I, E[R] and Q on ``belief``; returns (scores, H[b], hypothetical updates)."""
+        if not actions:
+            raise ItlError("a decision needs at least one candidate action")
+        s = self.settings
+        h_now = belief_entropy(belief, s.entropy)
+        memo = HypotheticalEntropies(belief, s.entropy)
+        out = []
+        for action in actions:
+            if is_question(action):
+                answers = question_answers(belief, action, s.analysis)
+                cost = expected_cost(action, len(belief.objects), s.costs)
+                reward = -cost
+            elif isinstance(action, Act):
+                answers, reward = self._act(belief, action, act_value, act_answers)
+                cost = 0.0
+            else:
+                raise TypeError(f"not a candidate action: {action!r}")
+            gain = expected_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
+            h = np.array([gain, reward])
+            out.append(CandidateScore(action, gain, reward, self.q(h), cost, len(answers)))
+        return out, h_now, memo.updates
+
+    def _act(self, belief: Belief, act: Act, value: ActValue | None, answers: ActAnswers | None
+             ) -> tuple[list[PossibleAnswer], float]:
+        s = self.settings
+        if act.ref is None and (value is None or answers is None):
+            raise ItlError("an act without a referential expression needs the protocol's act_value and act_answers")
+        got = list(answers(belief)) if answers is not None else act_answers(belief, act.ref, s.analysis, s.a_referent)
+        r = value(belief) if value is not None else reference_act_value(belief, act.ref, act.message.pointing,
+                                                                         s.act_value, s.a_referent)
+        return got, float(r)
+
+    def decide(self, belief: Belief, actions: Sequence[Action], *, act_value: ActValue | None = None,
+               act_answers: ActAnswers | None = None, epsilon: float = 0.0) -> Decision:
+        """π(b): the candidate with the largest Q (ties: the earliest); with probability ``epsilon`` a
+        uniformly random candidate instead."""
+        scores, h_now, updates = self.score(belief, actions, act_value=act_value, act_answers=act_answers)
+        explored = epsilon > 0.0 and self.rng.random() < epsilon
+        if explored:
+            chosen = scores[int(self.rng.integers(len(scores)))]
+        else:
+            chosen = max(scores, key=lambda c: c.q)  # max keeps the first of equal maxima
+        return Decision(chosen, tuple(scores), h_now, updates, explored)

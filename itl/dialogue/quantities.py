@@ -1,0 +1,61 @@
+"""Decision quantities of DESIGN §10: the belief's entropy H[b] and the act's expected reward E[R].
+
+- H[b] = Σ_A H_B(CON_{w_g}(A | b)) over the grounded atoms, nats (the authors' code, default
+  ``"marginals"``) | ``"weights"``: Σ_A H_B(w_g(A)) (thesis Eq. 5.3).
+- E[R(act)] = 2·CON_{w_g}(R̂ is r's referent | b) − 1 (the code, default ``"referent"``: ξ_sem(r, R̂),
+  with `a` under the ``set`` reading asking that R̂ be *all* satisfiers) | ``"model"``:
+  2·CON_{w_g}(Ψ(MAP_{w_g}(b)) | b) − 1, the probability of the whole MAP model (thesis Eq. 5.4).
+- E[R(q)] = −C̃(q) for a question (:mod:`itl.dialogue.costs`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from itl.belief.state import Belief
+from itl.dialogue.answers import referent_formula
+from itl.errors import ItlError
+from itl.logic.formula import Atom
+from itl.logic.simplify import mk_and, mk_not
+from itl.reasoning.entropy import binary_entropy
+
+ENTROPIES = ("marginals", "weights")
+ACT_VALUES = ("referent", "model")
+
+
+def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
+    if value not in choices:
+        raise ItlError(f"{name} must be one of {', '.join(choices)}, not {value!r}")
+    return value
+
+
+def belief_entropy(belief: Belief, entropy: str = "marginals") -> float:
+    """H[b] in nats (see the module docstring for the two readings)."""
+    if entropy == "marginals":
+        return belief.entropy("grounded")
+    check_choice("entropy", entropy, ENTROPIES)
+    w = belief.weights("grounded")
+    return float(binary_entropy(np.array([w[a] for a in belief.atoms()], dtype=np.float64)).sum())
+
+
+def referent_value(belief: Belief, ref, predicted: Sequence[str], a_referent: str = "set") -> float:
+    """2·CON_{w_g}(R̂ is r's referent | b) − 1 (−1 when R̂ cannot be a referent, e.g. empty)."""
+    f = referent_formula(ref, predicted, belief.objects, a_referent)
+    return -1.0 if f is None else 2.0 * belief.con(f) - 1.0
+
+
+def model_value(belief: Belief) -> float:
+    """2·CON_{w_g}(Ψ(MAP_{w_g}(b)) | b) − 1: the probability of the whole MAP assignment."""
+    world = mk_and(*(Atom.from_key(a) if v else mk_not(Atom.from_key(a))
+                     for a, v in belief.map_assignment("grounded").items()))
+    return 2.0 * belief.con(world) - 1.0
+
+
+def act_value(belief: Belief, ref, predicted: Sequence[str], how: str = "referent", a_referent: str = "set") -> float:
+    """E[R(act)] under the ``act-value`` reading ``how``."""
+    if how == "referent":
+        return referent_value(belief, ref, predicted, a_referent)
+    check_choice("act-value", how, ACT_VALUES)
+    return model_value(belief)
