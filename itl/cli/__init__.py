@@ -21,6 +21,7 @@ COMMANDS = {
     "reproduce": "reproduce_cmd",
     "scene": "scene_cmd",
     "experiment": "experiment_cmd",
+    "train": "train_cmd",
     "demo": "demo_cmd",
 }
 

@@ -44,14 +44,15 @@ def _pairs(text: str) -> list[tuple[str, str]]:
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("experiment", help="run an experiment protocol and write CSV, plots and traces")
-    p.add_argument("protocol", choices=["resolution"], help="which experiment (the registered protocols)")
+    p.add_argument("protocol", choices=["resolution", "dialogue"], help="which experiment (the registered protocols)")
     p.add_argument("--runs", type=int, default=5)
     p.add_argument("--tasks", type=int, default=60)
     p.add_argument("--tasks-per-scene", type=int, default=2)
     p.add_argument("--objects", type=_range, default=(6, 8), help="objects per scene, e.g. 6-8")
     p.add_argument("--quantifier-prob", type=float, default=0.7,
                    help="probability of a consequence-bearing quantifier (every / the n)")
-    p.add_argument("--agents", type=_agents, default=("sem", "base"))
+    p.add_argument("--agents", type=_agents, default=None,
+                   help="default: sem,base (resolution); sem,base,mix1,mix2 (dialogue)")
     p.add_argument("--featurizer", default="default", help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
     p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
     p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim",
@@ -79,6 +80,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="agent pairs to test (default: every pair of --agents), e.g. sem-base,sem-mix1")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder (a rerun with the same folder resumes)")
+    p.add_argument("--theta", default="train", metavar="train|thesis|FILE",
+                   help="dialogue: θ of each agent — learned by SARSA in each run's train phase (default), the "
+                        "thesis's θ_sem/θ_base, or a JSON file (agent -> [θ1, θ2], e.g. itl train's theta.json)")
+    p.add_argument("--train-tasks", type=int, default=300, help="dialogue: SARSA training tasks per agent and run")
+    from itl.cli.dialogue_options import add_dialogue_arguments
+
+    add_dialogue_arguments(p)
     add_executor_arguments(p)
     p.set_defaults(func=run)
 
@@ -92,14 +100,48 @@ def run(args: argparse.Namespace) -> int:
         return _run(args)
 
 
+def _dialogue(args: argparse.Namespace) -> int:
+    from itl.belief import DEFAULT_TAU
+    from itl.cli.dialogue_options import dialogue_fields, read_theta_file
+    from itl.experiments.dialogue import DialogueConfig, reading_text
+    from itl.experiments.runner import run_experiment
+
+    if args.sweep:
+        raise ItlError("--sweep is not available for the dialogue protocol")
+    theta, values = (args.theta, {}) if args.theta in ("train", "thesis") else ("file", read_theta_file(args.theta))
+    config = DialogueConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
+                            objects=args.objects, quantifier_prob=args.quantifier_prob,
+                            agents=args.agents or ("sem", "base", "mix1", "mix2"), featurizer=args.featurizer,
+                            featurizer_dir=args.featurizer_dir, scenes=args.scenes,
+                            tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed, priors=dict(args.prior),
+                            support_fallback=args.support_fallback, feature_noise=args.feature_noise,
+                            a_referent=args.a_referent, theta=theta, theta_values=values,
+                            train_tasks=args.train_tasks, **dialogue_fields(args))
+    with executor_from_args(args) as executor:
+        results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
+                                 pairs=args.compare, executor=executor)
+    import pandas as pd
+
+    last = results[results["task"] == results["task"].max()]
+    print(last.groupby("agent")[["cum_reward", "mean_f1"]].agg(["mean", "std"]).to_string())
+    theta_table = pd.read_csv(f"{args.out}/theta.csv")
+    print(theta_table.groupby("agent")[["theta_info", "theta_reward"]].agg(["mean", "std"]).to_string())
+    print(f"{config.runs} runs × {config.tasks} tasks; reading: {reading_text(config)}")
+    print(f"wrote {args.out}/results.csv, turns.csv, stats.csv (Table 5.1), curves.png, traces.txt, table_5_2.txt")
+    return 0
+
+
 def _run(args: argparse.Namespace) -> int:
+    if args.protocol == "dialogue":
+        return _dialogue(args)
     from itl.belief import DEFAULT_TAU
     from itl.experiments.resolution import ResolutionConfig, reading_text
     from itl.experiments.runner import run_experiment
     from itl.experiments.sweeps import run_sweep
 
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
-                              objects=args.objects, quantifier_prob=args.quantifier_prob, agents=args.agents,
+                              objects=args.objects, quantifier_prob=args.quantifier_prob,
+                              agents=args.agents or ("sem", "base"),
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
                               scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed,
                               priors=dict(args.prior), a_referent=args.a_referent, task_theory=args.task_theory,

@@ -35,10 +35,12 @@ class Job:
 
 @dataclass(frozen=True)
 class RunOutput:
-    """What a job produces: the run's result rows and its conversation trace."""
+    """What a job produces: the run's result rows, its conversation trace and the protocol's extra
+    tables (name -> frame, e.g. the dialogue protocol's one row per turn)."""
 
     frame: pd.DataFrame
     trace: str
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -61,8 +63,8 @@ def execute(job: Job, on_task: Callable[[], None] | None = None) -> RunOutput:
     proto = get_protocol(job.protocol)
     config = proto.make_config(job.config)
     trained = proto.train(config, job.run) if proto.train is not None else None
-    frame, trace = proto.run(config, job.run, trained, on_task)
-    return RunOutput(frame, trace)
+    frame, trace, *extra = proto.run(config, job.run, trained, on_task)
+    return RunOutput(frame, trace, dict(extra[0]) if extra else {})
 
 
 def units(job: Job) -> int:

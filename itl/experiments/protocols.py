@@ -2,7 +2,9 @@
 
 A protocol declares its config dataclass (validating itself in ``__post_init__``, with ``to_dict`` /
 ``from_dict`` and at least ``runs``, ``seed`` and ``agents``), its result columns (one tidy row per
-run × agent × task, with ``run``, ``agent``, ``task``, ``cum_reward`` and ``mean_f1``), an optional
+run × agent × task, with ``run``, ``agent``, ``task``, ``cum_reward`` and ``mean_f1``), optional extra
+per-run tables (``tables``: ``run`` then returns (rows, trace, {name: frame})) and a ``report`` hook
+writing protocol-specific outputs after the merge, an optional
 train phase run once per run before evaluation, and ``run``, which plays every agent through run
 ``run`` and returns (rows, trace text).  ``run`` and ``train`` must be importable top-level functions
 so that a job can be executed in another process or on another machine.
@@ -25,7 +27,8 @@ import pandas as pd
 
 from itl.errors import ItlError
 
-BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution"}
+BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution", "dialogue": "itl.experiments.dialogue",
+                           "dialogue-train": "itl.experiments.dialogue"}
 
 RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
 TrainFn = Callable[[Any, int], Any]
@@ -44,6 +47,8 @@ class Protocol:
     preflight: Callable[[Any], None] | None = None  # checks that need no output folder (e.g. featurizer)
     title: Callable[[Any], str] = lambda c: ""
     reading: Callable[[Any], dict[str, str]] = lambda c: {}  # the config's named readings (DESIGN §9.1)
+    tables: tuple[str, ...] = ()  # extra per-run tables ``run`` returns third; merged into out/<name>.csv
+    report: Callable[[Any, Any, pd.DataFrame], None] | None = None  # (out, config, results): extra outputs
 
     def make_config(self, data: dict[str, Any]) -> Any:
         return self.config.from_dict(data)

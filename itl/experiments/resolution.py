@@ -14,7 +14,7 @@ the learner; ``task_theory`` (``stored``: Update(b, Φ(t)) at the start of each 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -121,22 +121,26 @@ def reading_text(config: ResolutionConfig) -> str:
     return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
 
 
-def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None) -> Stream:
-    """Scenes and tasks of run ``run``, determined by (config.seed, run) alone."""
+def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None, *,
+                symbols: Collection[str] | None = None, salt: tuple[int, ...] = (), tasks: int | None = None) -> Stream:
+    """Scenes and tasks of run ``run``, determined by (config.seed, run) alone (any config with the
+    stream's fields will do).  ``symbols`` restricts the task vocabulary, ``salt`` makes another stream
+    of the same run (the dialogue protocol's training stream), ``tasks`` overrides config.tasks."""
     factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir,
                                        feature_noise=config.feature_noise)
-    rng = np.random.default_rng([config.seed, run])
+    rng = np.random.default_rng([config.seed, run, *salt])
+    n_tasks = config.tasks if tasks is None else tasks
     lo, hi = config.objects
     worlds: dict[int, World] = {}
     tasks: list[ReferenceTask] = []
-    for scene_id in range(math.ceil(config.tasks / config.tasks_per_scene)):
+    for scene_id in range(math.ceil(n_tasks / config.tasks_per_scene)):
         n = int(rng.integers(lo, hi + 1))
         world = factory(scene_id, int(rng.integers(2**31 - 1)), n)
         worlds[scene_id] = world
         for _ in range(config.tasks_per_scene):
-            if len(tasks) < config.tasks:
+            if len(tasks) < n_tasks:
                 tasks.append(sample_task(world, len(tasks), rng, config.quantifier_prob,
-                                         a_referent=config.a_referent))
+                                         a_referent=config.a_referent, symbols=symbols))
     return Stream(worlds, tasks)
 
 

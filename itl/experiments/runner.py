@@ -33,9 +33,15 @@ def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
     return out / "runs" / f"run_{run:03d}.csv", out / "runs" / f"run_{run:03d}.txt"
 
 
+def _table_path(out: Path, run: int, name: str) -> Path:
+    return out / "runs" / f"run_{run:03d}.{name}.csv"
+
+
 def write_run(out: Path, run: int, output: RunOutput) -> None:
-    """The run's trace, then its CSV (last: its presence marks the run as finished)."""
+    """The run's extra tables and trace, then its CSV (last: its presence marks the run as finished)."""
     csv, txt = _run_paths(out, run)
+    for name, frame in output.tables.items():
+        atomic_write_csv(_table_path(out, run, name), frame)
     atomic_write_text(txt, output.trace + "\n")
     atomic_write_csv(csv, output.frame)
 
@@ -54,7 +60,8 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     trusted = check_config(out, config, atomic_write_json)  # a damaged config.json: every run is redone
     rows = proto.units(config)  # one result row per agent × task
     todo = [r for r in range(config.runs)
-            if not (trusted and run_finished(*_run_paths(out, r), r, rows, list(proto.columns)))]
+            if not (trusted and run_finished(*_run_paths(out, r), r, rows, list(proto.columns))
+                    and all(_table_path(out, r, name).is_file() for name in proto.tables))]
     executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
     per_run = proto.units(config)
@@ -111,4 +118,9 @@ def summarise(out: Path, config: Any, pairs: Sequence[tuple[str, str]] | None = 
         atomic_write_csv(out / "stats.csv", with_reading(comparison_table(results, comparisons), proto, config))
     learning_curves(results, out / "curves.png", title=proto.title(config))
     atomic_write_text(out / "traces.txt", "\n".join(traces))
+    for name in proto.tables:
+        parts = [pd.read_csv(_table_path(out, run, name), keep_default_na=False) for run in range(config.runs)]
+        atomic_write_csv(out / f"{name}.csv", pd.concat(parts, ignore_index=True))
+    if proto.report is not None:
+        proto.report(out, config, results)
     return results

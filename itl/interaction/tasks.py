@@ -19,7 +19,7 @@ satisfiers; ``"member"`` accepts any one satisfier.  Other quantifiers read the 
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -82,12 +82,14 @@ class ReferenceTask:
 
 
 def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: float,
-                   lexicon: Lexicon | None = None, max_tries: int = 100) -> RefExpr:
-    """A referential expression that refers successfully in ``world``'s ground truth."""
+                   lexicon: Lexicon | None = None, max_tries: int = 100,
+                   symbols: Collection[str] | None = None) -> RefExpr:
+    """A referential expression that refers successfully in ``world``'s ground truth (using only
+    ``symbols``, when given: e.g. the dialogue protocol's training vocabulary)."""
     model = world.model
     for _ in range(max_tries):
         target = model.objects[int(rng.integers(len(model.objects)))]
-        labels = sorted(p for p, ext in model.unary.items() if target in ext)
+        labels = sorted(p for p, ext in model.unary.items() if target in ext and (symbols is None or p in symbols))
         if not labels:
             continue
         k = int(rng.integers(1, len(labels) + 1))
@@ -106,9 +108,10 @@ def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: floa
 
 
 def sample_task(world: World, index: int, rng: np.random.Generator, quantifier_prob: float,
-                lexicon: Lexicon | None = None, a_referent: str = "set") -> ReferenceTask:
+                lexicon: Lexicon | None = None, a_referent: str = "set",
+                symbols: Collection[str] | None = None) -> ReferenceTask:
     """A "Show me r." task; the reading does not touch ``rng``, so every reading sees the same stream."""
-    ref = sample_refexpr(world, rng, quantifier_prob, lexicon)
+    ref = sample_refexpr(world, rng, quantifier_prob, lexicon, symbols=symbols)
     return ReferenceTask(index, world.scene_id, ref, render(ShowMe(ref), lexicon),
                          candidates(ref, world.model), a_referent)
 

@@ -1,0 +1,79 @@
+"""``itl train dialogue``: learn θ of the dialogue policy by SARSA (thesis Algorithm 2) on V_train."""
+
+from __future__ import annotations
+
+import argparse
+
+from itl.cli.dialogue_options import add_dialogue_arguments, dialogue_fields
+from itl.cli.executor_options import add_executor_arguments, executor_from_args
+from itl.errors import ItlError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("train", help="learn the dialogue policy's θ (SARSA) and write theta.json")
+    p.add_argument("what", choices=["dialogue"])
+    p.add_argument("--agent", default="sem", help="sem, base, mix1 or mix2 (or several, comma-separated)")
+    p.add_argument("--tasks", type=int, default=300, help="training tasks over V_train (default 300)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--objects", default="6-8", help="objects per scene, e.g. 6-8")
+    p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim")
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--out", required=True, help="output folder: theta.json, trajectory.csv, trajectory.png")
+    add_dialogue_arguments(p)
+    add_executor_arguments(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from itl.experiments.shutdown import signals_interrupt
+
+    with signals_interrupt():
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    import pandas as pd
+    from tqdm.auto import tqdm
+
+    from itl.cli.experiment_cmd import _range
+    from itl.dialogue.plots import theta_trajectory_plot
+    from itl.experiments.dialogue import V_TRAIN, DialogueConfig, TrainConfig
+    from itl.experiments.executors import Job
+    from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
+
+    if not args.out.strip():
+        raise ItlError("--out is empty: name an output folder")
+    agents = tuple(a.strip() for a in args.agent.split(",") if a.strip())
+    try:
+        objects = _range(args.objects)
+    except argparse.ArgumentTypeError as exc:
+        raise ItlError(f"--objects: {exc}") from None
+    config = DialogueConfig(runs=1, agents=agents, train_tasks=args.tasks, seed=args.seed, objects=objects,
+                            scenes=args.scenes, **dialogue_fields(args))
+    job_config = TrainConfig(config.to_dict(), agents)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    jobs = [Job("dialogue-train", job_config.to_dict(), i) for i in range(len(agents))]
+    done: dict[int, tuple[pd.DataFrame, str]] = {}
+    bar = tqdm(total=len(agents) * args.tasks, unit="task", desc=f"train → {out.name}", disable=args.no_progress)
+    with executor_from_args(args) as executor:
+        try:
+            failures = executor.run(jobs, lambda job, o: done.__setitem__(job.run, (o.frame, o.trace)), bar.update)
+        finally:
+            bar.close()
+    if failures:
+        raise ItlError(f"training {agents[failures[0].job.run]} failed: {failures[0].message}")
+    trajectory = pd.concat([done[i][0] for i in range(len(agents))], ignore_index=True)
+    theta = {a: [float(g["theta_info"].iloc[-1]), float(g["theta_reward"].iloc[-1])]
+             for a, g in ((a, trajectory[trajectory["agent"] == a]) for a in agents)}
+    atomic_write_csv(out / "trajectory.csv", trajectory)
+    theta_trajectory_plot(trajectory, out / "trajectory.png")
+    atomic_write_text(out / "trace.txt", "\n".join(done[i][1] for i in range(len(agents))) + "\n")
+    atomic_write_json(out / "theta.json", {"theta": theta, "vocabulary": list(V_TRAIN), "config": config.to_dict()})
+    for a, t in theta.items():
+        print(f"π_{a}: θ = [{t[0]:.4f}, {t[1]:.4f}]  (θ1 weighs I[b,a], θ2 E[R(a)]; thesis θ_sem = [0.2, 1.5], "
+              f"θ_base = [0.2, 1.0])")
+    print(f"wrote {out}/theta.json, trajectory.csv, trajectory.png")
+    return 0

@@ -1,0 +1,50 @@
+"""Pictures of the dialogue policy: θ over training, and one decision laid open."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+
+def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path) -> Path:
+    """θ1 (information gain) and θ2 (expected reward) after every training task, one line per run × agent."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, col, label in zip(axes, ("theta_info", "theta_reward"), ("θ1 (weight of I)", "θ2 (weight of E[R])"),
+                              strict=True):
+        for (run, agent), g in trajectory.groupby(["run", "agent"], sort=True):
+            ax.plot(g["task"] + 1, g[col], label=f"π_{agent} run {run}", lw=1)
+        ax.set_xlabel("training task")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[1].legend(fontsize=7)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def decision_bars(decision: Any, ax: Any = None, max_label: int = 48) -> Any:
+    """Bar chart of I, E[R] and Q for every candidate action of one :class:`~itl.dialogue.policy.Decision`."""
+    cands = decision.candidates
+    if ax is None:
+        _, ax = plt.subplots(figsize=(10, 0.3 * len(cands) + 1.5))
+    y = np.arange(len(cands))
+    width = 0.27
+    for k, (attr, label) in enumerate((("info_gain", "I[b,a]"), ("expected_reward", "E[R(a)]"), ("q", "Q(b,a)"))):
+        ax.barh(y + (k - 1) * width, [getattr(c, attr) for c in cands], height=width, label=label)
+    labels = [c.text if len(c.text) <= max_label else c.text[: max_label - 1] + "…" for c in cands]
+    labels = [("▶ " if c is decision.chosen else "") + t for c, t in zip(cands, labels, strict=True)]
+    ax.set_yticks(y, labels, fontsize=7)
+    ax.invert_yaxis()
+    ax.axvline(0, color="black", lw=0.8)
+    ax.legend()
+    ax.grid(alpha=0.3, axis="x")
+    return ax

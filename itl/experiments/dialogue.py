@@ -1,0 +1,423 @@
+"""The dialogue protocol (thesis ch. 5, DESIGN §9.2, §10, §11): four agents that may ask before acting.
+
+One run: (train phase, with ``theta="train"``) every agent learns θ by SARSA on its own copy of a
+training stream restricted to V_train = {plain, cube, red, green, blue}; then every agent, starting
+unaware again, plays the evaluation stream (all 13 symbols) with its θ, greedily.  Streams come from
+(seed, run) alone, so every agent faces the identical tasks and the same seed gives the same CSVs.
+
+Outputs beyond the generic runner's: ``turns.csv`` (one row per turn: the action in English, its Q, I,
+E[R], C̃, the answer), ``theta.csv`` (θ per run × agent), ``theta_trajectory.csv`` (θ after every
+training task), ``stats.csv`` laid out like Table 5.1 with the thesis's p-values beside ours, and
+``table_5_2.txt`` (the four agents' conversations on one task, like Table 5.2).
+
+θ sources: ``train`` (above), ``thesis`` (θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]; the thesis gives none
+for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ_base — our choice), or
+``file`` (``theta_values``: agent → θ, e.g. a ``theta.json`` of ``itl train dialogue``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from itl.belief import DEFAULT_TAU
+from itl.dialogue.actions import action_kind, action_text
+from itl.dialogue.episode import Turn, play_task
+from itl.dialogue.learner import DialogueLearner
+from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy
+from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
+from itl.dialogue.questions import QUESTION_SETS
+from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
+from itl.errors import ItlError
+from itl.experiments.io import atomic_write_csv, atomic_write_text
+from itl.experiments.protocols import Protocol, register
+from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
+from itl.interaction.agent import PRESETS, Agent
+from itl.interaction.env import ConversationEnv
+from itl.interaction.scenes import world_factory
+from itl.interaction.scoring import Costs, cumulative_reward, running_mean
+from itl.interaction.tasks import A_REFERENTS, Stream
+from itl.interaction.teacher import SimulatedTeacher
+from itl.language.messages import PointAnswer, render
+from sims.concepts import COLOURS, SHAPES, TEXTURES
+
+V_TRAIN = ("plain", "cube", "red", "green", "blue")  # DESIGN §10: the training vocabulary
+THETA_SOURCES = ("train", "thesis", "file")
+THESIS_FOR = {"sem": "sem", "base": "base", "mix1": "sem", "mix2": "base"}  # by decision analysis (our choice)
+READING_FIELDS = ("questions", "entropy", "act_value", "eig_samples", "theta")
+TRAIN_SALT = (1,)  # the training stream of run k: rng([seed, k, 1])
+
+RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", "predicted", "truth", "correct",
+                  "act_reward", "questions", "question_cost", "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
+TURN_COLUMNS = ["run", "agent", "task", "turn", "kind", "action", "q", "info_gain", "expected_reward",
+                "expected_cost", "answers", "candidates", "updates", "entropy", "explored", "reply", "reward"]
+THETA_COLUMNS = ["run", "agent", "source", "theta_info", "theta_reward"]
+TRAJECTORY_COLUMNS = ["run", "agent", "task", "turns", "theta_info", "theta_reward"]
+
+
+@dataclass(frozen=True)
+class DialogueConfig:
+    """The protocol's parameters (DESIGN §9.2, §10, §11 defaults)."""
+
+    runs: int = 5
+    tasks: int = 60
+    tasks_per_scene: int = 2
+    objects: tuple[int, int] = (6, 8)
+    quantifier_prob: float = 0.7
+    agents: tuple[str, ...] = ("sem", "base", "mix1", "mix2")
+    featurizer: str = "default"
+    featurizer_dir: str | None = None
+    scenes: str = "sim"
+    tau: float = DEFAULT_TAU
+    seed: int = 0
+    priors: dict[str, float] = field(default_factory=dict)
+    support_fallback: str = "random"
+    feature_noise: float = 0.0
+    a_referent: str = "set"
+    theta: str = "train"
+    theta_values: dict[str, list[float]] = field(default_factory=dict)
+    train_tasks: int = 300
+    questions: str = "code"
+    entropy: str = "marginals"
+    act_value: str = "referent"
+    eig_samples: int = 0
+    c_point: float = 0.1
+    c_ref: float = 0.1
+    alpha: float = 0.1
+    gamma: float = 0.99
+    epsilon: float = 0.1
+
+    def __post_init__(self) -> None:
+        problems = []
+        lo, hi = self.objects
+        for name, value, choices in (("questions", self.questions, QUESTION_SETS), ("entropy", self.entropy, ENTROPIES),
+                                     ("act-value", self.act_value, ACT_VALUES), ("theta", self.theta, THETA_SOURCES),
+                                     ("a-referent", self.a_referent, A_REFERENTS),
+                                     ("support fallback", self.support_fallback, FALLBACK_RULES)):
+            if value not in choices:
+                problems.append(f"{name} {value!r} is not one of {', '.join(choices)}")
+        if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1 or self.train_tasks < 1:
+            problems.append("runs, tasks, tasks per scene and training tasks must be positive")
+        if not 1 <= lo <= hi:
+            problems.append(f"objects range {lo}-{hi} is empty or not positive")
+        if not 0.0 <= self.quantifier_prob <= 1.0:
+            problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
+        unknown = [a for a in self.agents if a not in PRESETS or a == "corr"]
+        if unknown or not self.agents or len(set(self.agents)) != len(self.agents):
+            problems.append(f"agents must be distinct, some of sem, base, mix1, mix2; got {list(self.agents)}")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            problems.append(f"seed must be a non-negative integer, got {self.seed}")
+        if not isinstance(self.eig_samples, int) or self.eig_samples < 0:
+            problems.append(f"eig-samples must be a non-negative integer (0: exact), got {self.eig_samples}")
+        for name, v in (("c-point", self.c_point), ("c-ref", self.c_ref), ("feature noise", self.feature_noise)):
+            if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
+                problems.append(f"{name} {v!r} must be a non-negative number")
+        if self.theta == "file":
+            missing = [a for a in self.agents if a not in self.theta_values]
+            if missing:
+                problems.append(f"the θ file gives no θ for {', '.join(missing)}")
+            for a, t in self.theta_values.items():
+                if not (isinstance(t, list | tuple) and len(t) == 2
+                        and all(isinstance(x, int | float) and math.isfinite(x) for x in t)):
+                    problems.append(f"θ of {a} must be two finite numbers, got {t!r}")
+        unused = sorted(set(self.priors) - set(COLOURS + SHAPES + TEXTURES))
+        if unused:
+            problems.append(f"priors for {', '.join(unused)}: no task of this protocol uses them")
+        try:
+            SarsaParams(self.alpha, self.gamma, self.epsilon)
+        except ItlError as exc:
+            problems.append(str(exc))
+        if problems:
+            raise ItlError("; ".join(problems))
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["objects"] = list(self.objects)
+        d["agents"] = list(self.agents)
+        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> DialogueConfig:
+        d = dict(d)
+        d["objects"] = tuple(d["objects"])
+        d["agents"] = tuple(d["agents"])
+        return cls(**d)
+
+    def reading(self) -> dict[str, str]:
+        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+
+    def settings(self, agent: str) -> DecisionSettings:
+        decision = PRESETS[agent].decision
+        assert decision is not None
+        return DecisionSettings(decision, self.entropy, self.act_value, self.eig_samples,
+                                Costs(self.c_point, self.c_ref), self.a_referent)
+
+
+def reading_text(config: DialogueConfig) -> str:
+    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
+
+
+def teacher_seed(config: DialogueConfig, run: int, task: int, salt: tuple[int, ...] = ()) -> int:
+    """The teacher's RNG seed for one task (which true satisfier "show me a φ" points at)."""
+    return int(np.random.SeedSequence([config.seed, run, *salt, task]).generate_state(1)[0])
+
+
+def make_agent(config: DialogueConfig, run: int, name: str, theta, epsilon: float = 0.0, salt: int = 0) -> Agent:
+    """A fresh, unaware agent of preset ``name`` with a dialogue policy of θ."""
+    fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))
+    agent = Agent.make(name, tau=config.tau, priors=config.priors, task_theory="stored",
+                       a_referent=config.a_referent, fallback=fallback)
+    policy = Policy(theta, config.settings(name), seed=derive_seed(config.seed, run * 100 + salt))
+    agent.dialogue = DialogueLearner(policy, config.questions, epsilon)
+    return agent
+
+
+def _env(config: DialogueConfig, stream: Stream) -> ConversationEnv:
+    return ConversationEnv(stream, SimulatedTeacher(), costs=Costs(config.c_point, config.c_ref))
+
+
+# ---- training --------------------------------------------------------------------------------------
+
+def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | None = None,
+                on_task: Callable[[], None] | None = None) -> tuple[list[float], pd.DataFrame]:
+    """SARSA (Algorithm 2) for one agent on run ``run``'s training stream: (θ, trajectory rows)."""
+    from itl.experiments.resolution import make_stream
+
+    stream = stream or make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
+    agent = make_agent(config, run, name, THETA0, config.epsilon, salt=1)
+    trainer = SarsaTrainer(agent.dialogue.policy, SarsaParams(config.alpha, config.gamma, config.epsilon))
+    env = _env(config, stream)
+    rows = []
+    for task in stream.tasks:
+        turns, _ = play_task(agent, env, seed=teacher_seed(config, run, task.index, TRAIN_SALT), trainer=trainer)
+        t = trainer.policy.theta
+        rows.append({"run": run, "agent": name, "task": task.index, "turns": len(turns),
+                     "theta_info": float(t[0]), "theta_reward": float(t[1])})
+        if on_task:
+            on_task()
+    return [float(x) for x in trainer.policy.theta], pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS)
+
+
+def _train(config: DialogueConfig, run: int) -> dict | None:
+    if config.theta != "train":
+        return None
+    from itl.experiments.resolution import make_stream
+
+    stream = make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
+    out = {}
+    for name in config.agents:
+        theta, trajectory = train_agent(config, run, name, stream)
+        out[name] = {"theta": theta, "trajectory": trajectory}
+    return out
+
+
+def theta_for(config: DialogueConfig, name: str, trained: dict | None) -> list[float]:
+    if config.theta == "train":
+        if trained is None:
+            raise ItlError("theta=train but the train phase produced nothing")
+        return list(trained[name]["theta"])
+    if config.theta == "thesis":
+        return list(THESIS_THETA[THESIS_FOR[name]])
+    return list(config.theta_values[name])
+
+
+# ---- evaluation ------------------------------------------------------------------------------------
+
+def _ids(objects: tuple[str, ...], items) -> str:
+    return " ".join(sorted(items, key=objects.index))
+
+
+def turn_rows(run: int, agent: str, task: int, turns: list[Turn]) -> list[dict]:
+    rows = []
+    for t in turns:
+        c = t.decision.chosen
+        rows.append({"run": run, "agent": agent, "task": task, "turn": t.index, "kind": action_kind(c.action),
+                     "action": action_text(c.action), "q": c.q, "info_gain": c.info_gain,
+                     "expected_reward": c.expected_reward, "expected_cost": c.expected_cost, "answers": c.answers,
+                     "candidates": len(t.decision.candidates), "updates": t.decision.updates,
+                     "entropy": t.decision.entropy, "explored": int(t.decision.explored),
+                     "reply": render(t.reply) if t.reply is not None else "", "reward": t.reward})
+    return rows
+
+
+def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
+              on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[dict], list[str]]:
+    """One agent on the evaluation stream: result rows, turn rows, trace lines."""
+    from itl.experiments.resolution import describe_labels
+
+    agent = make_agent(config, run, name, theta)
+    env = _env(config, stream)
+    rows, turn_table = [], []
+    trace = [f"=== run {run} · agent π_{name} · θ = [{theta[0]:.3f}, {theta[1]:.3f}] · {reading_text(config)}"]
+    for task in stream.tasks:
+        world = stream.worlds[task.scene_id]
+        if task.index == 0 or stream.tasks[task.index - 1].scene_id != task.scene_id:
+            trace.append(f"--- scene {task.scene_id}: " + "; ".join(
+                f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
+        turns, step = play_task(agent, env, seed=teacher_seed(config, run, task.index))
+        trace.append(f"Teacher: {task.text}")
+        for t in turns:
+            c = t.decision.chosen
+            trace.append(f"Learner: {render(t.said)}   [Q {c.q:.3f} · I {c.info_gain:.3f} · E[R] "
+                         f"{c.expected_reward:.3f}{' · explored' if t.decision.explored else ''}]")
+            trace.append(f"Teacher: {render(t.reply) if t.reply is not None else '(silence)'}")
+        last = turns[-1]
+        asked = [t for t in turns if not isinstance(t.said, PointAnswer)]
+        act_reward = last.reward if isinstance(last.said, PointAnswer) else 0.0
+        pointed = last.said.pointing if isinstance(last.said, PointAnswer) else ()
+        rows.append({"run": run, "agent": name, "task": task.index, "scene": task.scene_id,
+                     "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
+                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, task.satisfiers),
+                     "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
+                     "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
+                     "reward": sum(t.reward for t in turns), "f1": float(step.get("f1", 0.0)),
+                     "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
+        turn_table += turn_rows(run, name, task.index, turns)
+        if on_task:
+            on_task()
+    for r, c, m in zip(rows, cumulative_reward([r["reward"] for r in rows]), running_mean([r["f1"] for r in rows]),
+                       strict=True):
+        r["cum_reward"], r["mean_f1"] = float(c), float(m)
+    return rows, turn_table, trace
+
+
+def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
+             on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str, dict[str, pd.DataFrame]]:
+    from itl.experiments.resolution import make_stream
+
+    stream = make_stream(config, run)
+    rows, turns, trace, thetas = [], [], [], []
+    for name in config.agents:
+        theta = theta_for(config, name, trained)
+        r, t, tr = run_agent(config, run, name, theta, stream, on_task)
+        rows += r
+        turns += t
+        trace += tr + [""]
+        thetas.append({"run": run, "agent": name, "source": config.theta, "theta_info": theta[0],
+                       "theta_reward": theta[1]})
+    trajectory = (pd.concat([trained[a]["trajectory"] for a in config.agents], ignore_index=True)
+                  if trained else pd.DataFrame(columns=TRAJECTORY_COLUMNS))
+    tables = {"turns": pd.DataFrame(turns, columns=TURN_COLUMNS), "theta": pd.DataFrame(thetas, columns=THETA_COLUMNS),
+              "theta_trajectory": trajectory}
+    return pd.DataFrame(rows, columns=RESULT_COLUMNS), "\n".join(trace), tables
+
+
+def _run(config: DialogueConfig, run: int, trained: object, on_task: Callable[[], None] | None):
+    return run_once(config, run, trained, on_task)  # type: ignore[arg-type]
+
+
+# ---- reports ----------------------------------------------------------------------------------------
+
+def table_5_1(results: pd.DataFrame, config: DialogueConfig) -> pd.DataFrame:
+    """Table 5.1's comparisons (and Fig. 5.2's cR > 0 claims) among the agents that ran, thesis p beside ours."""
+    from itl.experiments.thesis import MAIN, TABLE_5_1, findings_table
+
+    ran = set(config.agents)
+    findings = [f for f in TABLE_5_1 if set(f.comparison.split("-")) <= ran]
+    return findings_table(findings, {MAIN: results}, reading_text(config), table="5.1")
+
+
+def conversation_task(turns: pd.DataFrame, results: pd.DataFrame) -> tuple[int, int]:
+    """(run, task) of the Table 5.2 example: the first `the n` task (n ≥ 2) of the first run on which the
+    agents' outcomes differ, else the first such task, else task 0."""
+    first = results[results["run"] == results["run"].min()]
+    plural = first[first["quantifier"].str.match(r"_the_([2-9]|\d\d)_q")]
+    for candidates in (plural, first):
+        for task, g in candidates.groupby("task", sort=True):
+            if g["correct"].nunique() > 1 or g["questions"].nunique() > 1:
+                return int(first["run"].iloc[0]), int(task)
+    pick = plural if len(plural) else first
+    return int(pick["run"].iloc[0]), int(pick["task"].min())
+
+
+def conversations_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, task: int) -> str:
+    """The agents' conversations on one task, like thesis Table 5.2."""
+    rows = results[(results["run"] == run) & (results["task"] == task)]
+    lines = [f"Table 5.2 (ours): run {run}, task {task}, scene {rows['scene'].iloc[0]}: "
+             f"\"{rows['instruction'].iloc[0]}\" (true referent: {rows['truth'].iloc[0]})", ""]
+    for _, r in rows.iterrows():
+        lines.append(f"π_{r['agent']}  (reward {r['reward']:+.2f}, F1 {r['f1']:.2f}, {r['questions']} questions)")
+        lines.append(f"  T: {r['instruction']}")
+        for _, t in turns[(turns["run"] == run) & (turns["agent"] == r["agent"]) & (turns["task"] == task)].iterrows():
+            lines.append(f"  L: {t['action']}")
+            lines.append(f"  T: {t['reply']}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _report(out: Path, config: DialogueConfig, results: pd.DataFrame) -> None:
+    atomic_write_csv(out / "stats.csv", table_5_1(results, config))
+    turns = pd.read_csv(out / "turns.csv", keep_default_na=False)
+    run, task = conversation_task(turns, results)
+    atomic_write_text(out / "table_5_2.txt", conversations_text(turns, results, run, task))
+    trajectory = pd.read_csv(out / "theta_trajectory.csv", keep_default_na=False)
+    if len(trajectory):
+        from itl.dialogue.plots import theta_trajectory_plot
+
+        theta_trajectory_plot(trajectory, out / "theta_trajectory.png")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """``itl train dialogue``: one job per agent (job ``run`` = index into ``agents``), each the run-0
+    training of ``dialogue`` (a :class:`DialogueConfig` as a dict) — the same θ the experiment's run 0
+    learns with that seed."""
+
+    dialogue: dict
+    agents: tuple[str, ...]
+
+    @property
+    def runs(self) -> int:
+        return len(self.agents)
+
+    @property
+    def seed(self) -> int:
+        return int(self.dialogue["seed"])
+
+    def to_dict(self) -> dict:
+        return {"dialogue": dict(self.dialogue), "agents": list(self.agents)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> TrainConfig:
+        return cls(dict(d["dialogue"]), tuple(d["agents"]))
+
+
+def _train_job(config: TrainConfig, run: int, trained: object, on_task: Callable[[], None] | None):
+    cfg = DialogueConfig.from_dict(config.dialogue)
+    name = config.agents[run]
+    theta, trajectory = train_agent(cfg, 0, name, on_task=on_task)
+    return trajectory, f"π_{name}: θ = [{theta[0]:.6f}, {theta[1]:.6f}] after {cfg.train_tasks} training tasks"
+
+
+def _preflight(config: DialogueConfig) -> None:
+    world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+
+
+PROTOCOL = register(Protocol(
+    name="dialogue",
+    config=DialogueConfig,
+    columns=tuple(RESULT_COLUMNS),
+    run=_run,
+    units=lambda c: c.tasks * len(c.agents),
+    train=_train,
+    preflight=_preflight,
+    title=lambda c: f"dialogue: {c.runs} runs × {c.tasks} tasks (θ: {c.theta}; {reading_text(c)})",
+    reading=DialogueConfig.reading,
+    tables=("turns", "theta", "theta_trajectory"),
+    report=_report,
+))
+
+TRAIN_PROTOCOL = register(Protocol(
+    name="dialogue-train",
+    config=TrainConfig,
+    columns=tuple(TRAJECTORY_COLUMNS),
+    run=_train_job,
+    units=lambda c: int(c.dialogue["train_tasks"]),
+    title=lambda c: "dialogue training",
+))
