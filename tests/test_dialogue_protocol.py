@@ -1,0 +1,72 @@
+"""The dialogue protocol end to end on synthetic scenes: byte-identical CSVs for a seed, resume, CLI."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from itl.cli import main
+from itl.experiments.dialogue import V_TRAIN, DialogueConfig, make_agent, train_agent
+from itl.experiments.resolution import make_stream
+from itl.experiments.runner import run_experiment
+from itl.interaction.scoring import content_symbols
+
+FILES = ("results.csv", "turns.csv", "theta.csv", "theta_trajectory.csv", "stats.csv", "traces.txt", "table_5_2.txt")
+
+
+def config(**kw) -> DialogueConfig:
+    base = dict(runs=2, tasks=2, train_tasks=2, scenes="synthetic", agents=("sem", "base"), objects=(4, 5))
+    return DialogueConfig(**{**base, **kw})
+
+
+def test_same_seed_same_bytes_and_resume(tmp_path) -> None:
+    cfg = config()
+    a = run_experiment(cfg, tmp_path / "a", progress=False)
+    run_experiment(cfg, tmp_path / "b", progress=False)
+    for name in FILES:
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+    # interrupted: run 1's turns table and result CSV never written -> only run 1 is redone, same bytes
+    runs = tmp_path / "a" / "runs"
+    kept = (runs / "run_000.csv").stat().st_mtime_ns
+    (runs / "run_001.turns.csv").unlink()
+    (runs / "run_001.csv").unlink()
+    (tmp_path / "a" / "turns.csv").unlink()
+    again = run_experiment(cfg, tmp_path / "a", progress=False)
+    assert (runs / "run_000.csv").stat().st_mtime_ns == kept
+    pd.testing.assert_frame_equal(a, again)
+    for name in FILES:
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+    results = pd.read_csv(tmp_path / "a" / "results.csv")
+    turns = pd.read_csv(tmp_path / "a" / "turns.csv")
+    assert len(results) == 2 * 2 * 2
+    # the task reward is the act's ±1 minus the realised question costs, and turns add up to it
+    per_task = turns.groupby(["run", "agent", "task"])["reward"].sum()
+    for _, r in results.iterrows():
+        assert per_task[(r["run"], r["agent"], r["task"])] == pytest.approx(r["reward"], abs=1e-12)
+        assert r["reward"] == pytest.approx(r["act_reward"] - r["question_cost"], abs=1e-12)
+    stats = pd.read_csv(tmp_path / "a" / "stats.csv")
+    assert set(stats["comparison"]) == {"sem-base", "sem"} and stats["thesis_p"].notna().any()
+
+
+def test_training_uses_v_train_and_matches_itl_train(tmp_path) -> None:
+    cfg = config(train_tasks=3)
+    stream = make_stream(cfg, 0, symbols=V_TRAIN, salt=(1,), tasks=3)
+    assert all(set(content_symbols(t.ref)) <= set(V_TRAIN) for t in stream.tasks)
+    theta, trajectory = train_agent(cfg, 0, "sem")
+    assert len(trajectory) == 3 and list(trajectory[["theta_info", "theta_reward"]].iloc[-1]) == theta
+    out = tmp_path / "train"
+    assert main(["train", "dialogue", "--agent", "sem", "--tasks", "3", "--scenes", "synthetic", "--objects", "4-5",
+                 "--no-progress", "--out", str(out)]) == 0
+    import json
+
+    assert json.loads((out / "theta.json").read_text())["theta"]["sem"] == pytest.approx(theta, abs=0)
+    assert (out / "trajectory.png").is_file()
+    agent = make_agent(cfg, 0, "mix1", theta)
+    assert agent.spec.decision == "sem" and agent.dialogue.policy.settings.analysis == "sem"
+
+
+def test_cli_bad_theta_file_is_one_line(tmp_path, capsys) -> None:
+    code = main(["experiment", "dialogue", "--theta", str(tmp_path / "missing.json"), "--scenes", "synthetic",
+                 "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err
+    assert code == 1 and err.count("\n") == 1 and "missing.json" in err
