@@ -1,4 +1,4 @@
-"""Writes the notebooks 01_exploring_inferences, 02_writing_rules, 03_reference_resolution (python notebooks/make_notebooks.py).
+"""Writes the notebooks 01_exploring_inferences, 02_writing_rules, 03_reference_resolution, 04_dialogue_strategies (python notebooks/make_notebooks.py).
 
 The notebooks are generated so that their code stays reviewable as plain Python; every cell that
 shows a number also asserts it, and tests/test_notebooks.py executes them (figures must come out as
@@ -358,10 +358,99 @@ print("\\n".join((out / "traces.txt").read_text().splitlines()[:14]))
 """),
 ]
 
+NB4 = [
+    md("""
+# Dialogue strategies under unawareness (thesis ch. 5: Fig. 5.2, Tables 5.1 and 5.2)
+
+Before pointing at the referent of "Show me r.", the learner may ask: "Before that, show me r_exp."
+(r, `a` + r's restrictor, `every` + r's restrictor) or, pointing at an object, "Before that, is this a
+p?".  Each candidate action a gets Q(b, a) = θ1·I[b, a] + θ2·E[R(a)]: the exact expected information
+gain over its possible answers (each a hypothetical Update of the belief) and its expected reward
+(−C̃(q) for a question, 2·P(R̂ is the referent) − 1 for the act).  The learner takes the largest.
+
+By default this notebook runs a CI-sized configuration on synthetic scenes with the thesis's θ.  Set
+`FULL = True` for the whole protocol (MuJoCo scenes, SARSA training of the four agents, 5 runs × 60
+tasks; tens of minutes with 2 workers).
+"""),
+    code("""
+import os
+os.environ.setdefault("MUJOCO_GL", "egl")
+import tempfile
+from pathlib import Path
+import matplotlib.pyplot as plt
+import pandas as pd
+from IPython.display import Image, display
+from itl.analysis.task import task_theory
+from itl.belief import Belief
+from itl.dialogue import Act, DecisionSettings, Policy, candidate_questions
+from itl.dialogue.plots import decision_bars
+from itl.experiments.dialogue import DialogueConfig
+from itl.experiments.runner import run_experiment
+from itl.language import parse_refexpr
+from itl.language.messages import PointAnswer
+import numpy as np
+
+FULL = False
+"""),
+    md("""
+## One decision laid open
+
+Six objects, the learner knows nothing yet; the teacher says "Show me the two red cubes." and the
+learner stores Φ(t).
+"""),
+    code("""
+objects = [f"o{i}" for i in range(1, 7)]
+b = Belief(objects, np.random.default_rng(0).normal(size=(6, 8)))
+r = parse_refexpr("the two red cubes")
+b.update(task_theory(r, objects), source="Show me the two red cubes.")
+r_hat = tuple(sorted(b.predict_referent(r), key=objects.index))
+policy = Policy((0.2, 1.5), DecisionSettings("sem"))
+decision = policy.decide(b, [Act(PointAnswer(pointing=r_hat), r), *candidate_questions(r, objects)])
+table = pd.DataFrame([{"action": c.text, "I": c.info_gain, "E[R]": c.expected_reward, "Q": c.q,
+                       "answers": c.answers} for c in decision.candidates])
+fig, ax = plt.subplots(figsize=(10, 6))
+decision_bars(decision, ax)
+ax.set_title(f"H[b] = {decision.entropy:.2f} nats; {decision.updates} hypothetical updates")
+fig.tight_layout()
+picture = Path(tempfile.mkdtemp(prefix="itl-decision-")) / "decision.png"
+fig.savefig(picture, dpi=100)
+plt.close(fig)
+display(Image(filename=str(picture)))
+assert decision.chosen.q == table["Q"].max()
+table
+"""),
+    md("## The protocol: four agents"),
+    code("""
+config = (DialogueConfig() if FULL else
+          DialogueConfig(runs=2, tasks=6, scenes="synthetic", theta="thesis", objects=(5, 6)))
+out = Path(tempfile.mkdtemp(prefix="itl-dialogue-"))
+results = run_experiment(config, out, workers=2 if FULL else 1, progress=False)
+assert len(results) == config.runs * config.tasks * len(config.agents)
+results.groupby("agent")[["reward", "f1", "questions", "question_cost"]].mean()
+"""),
+    md("## Fig. 5.2: cumulative reward and running mean F1, mean and 95% CI over runs"),
+    code("""
+display(Image(filename=str(out / "curves.png")))
+"""),
+    md("## Table 5.1: pairwise comparisons, the thesis's p-values beside ours"),
+    code("""
+stats = pd.read_csv(out / "stats.csv")
+turns = pd.read_csv(out / "turns.csv", keep_default_na=False)
+per_task = turns.groupby(["run", "agent", "task"])["reward"].sum()
+assert np.allclose(per_task.sort_index().to_numpy(),
+                   results.set_index(["run", "agent", "task"]).sort_index()["reward"].to_numpy())
+stats[["comparison", "metric", "thesis_p", "p_value", "mean_difference", "significant", "finding_matched"]]
+"""),
+    md("## Table 5.2: the four agents' conversations on one task"),
+    code("""
+print((out / "table_5_2.txt").read_text())
+"""),
+]
+
 
 def main() -> None:
     for name, cells in (("01_exploring_inferences.ipynb", NB1), ("02_writing_rules.ipynb", NB2),
-                        ("03_reference_resolution.ipynb", NB3)):
+                        ("03_reference_resolution.ipynb", NB3), ("04_dialogue_strategies.ipynb", NB4)):
         nb = nbf.v4.new_notebook()
         nb.cells = cells
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}

@@ -20,12 +20,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark the inference engine against ProbLog")
     p.add_argument(
         "what",
-        choices=["engine", "infer", "memory", "map", "scene", "separability"],
+        choices=["engine", "infer", "memory", "map", "scene", "separability", "decision"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
         "as whole processes; memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
         "rule) at --objects (first value) x --predicates; scene: simulation + featurizer time per "
         "scene and an executed pick-and-place; separability: nearest-prototype accuracy of the featurizer on "
-        "rendered blocks, at each --feature-noise",
+        "rendered blocks, at each --feature-noise; decision: one dialogue decision (exact EIG over every candidate "
+        "action) at --objects (default here 6,8,10) x 13 symbols, with a sample of answer probabilities by ProbLog",
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")
@@ -87,7 +88,26 @@ def _separability(args: argparse.Namespace) -> int:
     return 0
 
 
+def _decision(args: argparse.Namespace) -> int:
+    from itl.benchmarking.decision import bench_decision
+
+    sizes = [6, 8, 10] if args.objects == "4,6,8,10,16" else [int(v) for v in args.objects.split(",") if v.strip()]
+    rows = [bench_decision(n, seed=args.seed, problog=not args.no_problog, cap=args.cap) for n in sizes]
+    if args.format == "json":
+        print(json.dumps(rows, indent=2))
+        return 0
+    print("objects  symbols  candidates  answers  hyp.updates  median s  min s  ProbLog check (answers: ProbLog s / itl s = ratio, max |diff|)")
+    for r in rows:
+        check = (f"{r['answers_checked']}: {r['problog_s']:.2f} / {r['itl_con_s']:.4f} = {r['ratio']:.0f}x, "
+                 f"{r['max_abs_diff']:.1e}" if r.get("problog_status") == "ok" else r.get("problog_status", "-"))
+        print(f"{r['objects']:>7}  {r['symbols']:>7}  {r['candidates']:>10}  {r['answers']:>7}  "
+              f"{r['hypothetical_updates']:>11}  {r['median_s']:>8.3f}  {r['min_s']:>5.3f}  {check}")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.what == "decision":
+        return _decision(args)
     if args.what == "scene":
         return _scene(args)
     if args.what == "separability":
