@@ -3,7 +3,8 @@
 
 The belief knows all 13 block symbols and holds Φ(t) of "Show me the two red cubes." plus one earlier
 answer; the candidates are the act and every question of DESIGN §9.2 (3 explorations, 2 × |O|
-clarifications).  A decision's time includes MAP_{w_g} for R̂ and every hypothetical update.
+clarifications).  A decision's time includes MAP_{w_g} for R̂ and every hypothetical update; the
+process CPU time is reported beside the wall time (on a shared machine the wall time is mostly waiting).
 """
 
 from __future__ import annotations
@@ -55,16 +56,18 @@ def one_decision(b: Belief, ref, theta=(0.2, 1.5)):
 def bench_decision(n_objects: int, repeats: int = 5, seed: int = 0, sample: int = 8, problog: bool = True,
                    cap: float = 120.0) -> dict:
     b, ref = decision_belief(n_objects, seed)
-    times, decision = [], None
+    times, cpu, decision = [], [], None
     for _ in range(repeats):
         fb = _fresh(b)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         decision = one_decision(fb, ref)
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     assert decision is not None
     out = {"objects": n_objects, "symbols": len(b.vocabulary), "candidates": len(decision.candidates),
            "answers": sum(c.answers for c in decision.candidates), "hypothetical_updates": decision.updates,
-           "median_s": statistics.median(times), "min_s": min(times), "chosen": decision.chosen.text}
+           "median_s": statistics.median(times), "min_s": min(times),
+           "median_cpu_s": statistics.median(cpu), "chosen": decision.chosen.text}
     if problog:
         out.update(problog_check(b, ref, decision, sample, cap))
     return out

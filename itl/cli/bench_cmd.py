@@ -96,12 +96,14 @@ def _decision(args: argparse.Namespace) -> int:
     if args.format == "json":
         print(json.dumps(rows, indent=2))
         return 0
-    print("objects  symbols  candidates  answers  hyp.updates  median s  min s  ProbLog check (answers: ProbLog s / itl s = ratio, max |diff|)")
+    print("objects  symbols  candidates  answers  hyp.updates  median s  min s  median CPU s  "
+          "ProbLog check (answers: ProbLog s / itl s = ratio, max |diff|)")
     for r in rows:
         check = (f"{r['answers_checked']}: {r['problog_s']:.2f} / {r['itl_con_s']:.4f} = {r['ratio']:.0f}x, "
                  f"{r['max_abs_diff']:.1e}" if r.get("problog_status") == "ok" else r.get("problog_status", "-"))
         print(f"{r['objects']:>7}  {r['symbols']:>7}  {r['candidates']:>10}  {r['answers']:>7}  "
-              f"{r['hypothetical_updates']:>11}  {r['median_s']:>8.3f}  {r['min_s']:>5.3f}  {check}")
+              f"{r['hypothetical_updates']:>11}  {r['median_s']:>8.3f}  {r['min_s']:>5.3f}  "
+              f"{r['median_cpu_s']:>12.3f}  {check}")
     return 0
 
 
