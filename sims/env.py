@@ -283,6 +283,13 @@ class TabletopEnv:
             return
         self._restore(len(self._history) - 1)
 
+    def rewind(self) -> None:
+        """Back to the state before the first move still on record, exactly (no arm motion)."""
+        self._require()
+        if self._history:
+            self._restore(0)
+        self._n_moves = 0  # placements are sampled as on a freshly loaded scene
+
     def _restore(self, depth: int) -> None:
         snap = self._history[depth]
         self.data.qpos[:], self.data.qvel[:], self.data.ctrl[:] = snap.qpos, snap.qvel, snap.ctrl

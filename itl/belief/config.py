@@ -37,5 +37,11 @@ class BeliefConfig:
     def fallback(self) -> SupportFallback:
         return SupportFallback(self.support_fallback, self.fallback_seed)
 
-    def prior(self, symbol: str) -> float:
+    def prior(self, symbol: str, obj: str | None = None) -> float:
+        """w_b of ``symbol`` — of the atom ``symbol(obj)`` when a per-atom prior (key ``"p(o)"``, e.g. a
+        detector's score for this scene's objects) is set, else the symbol's, else the default."""
+        if obj is not None:
+            w = self.priors.get(f"{symbol}({obj})")
+            if w is not None:
+                return float(w)
         return float(self.priors.get(symbol, self.default_prior))

@@ -261,6 +261,18 @@ class Belief:
         self._s = _relabel(replace(self._s, config=cfg, cache={}), recompile=False)
         return self
 
+    def set_atom_priors(self, priors: Mapping[str, float]) -> Belief:
+        """Per-atom base weights for this scene (``{"granny_smith(o3)": 0.62}``, e.g. a detector's scores),
+        replacing any earlier per-atom ones; per-symbol priors stay.  Relabels the scene; returns self."""
+        for key in priors:
+            atom = Atom.from_key(key)
+            if len(atom.args) != 1 or str(atom.args[0]) not in self._s.scene.index:
+                raise ItlError(f"per-atom prior {key!r}: expected p(o) for an object o of the scene")
+        kept = {k: v for k, v in self._s.config.priors.items() if "(" not in k}
+        cfg = replace(self._s.config, priors={**kept, **{Atom.from_key(k).key: float(v) for k, v in priors.items()}})
+        self._s = _relabel(replace(self._s, config=cfg, cache={}), recompile=False)
+        return self
+
     def add_rules(self, source: str | os.PathLike[str], name: str | None = None) -> Belief:
         """Add ProbLog rules that take part in every query from now on; returns self.
 
@@ -582,7 +594,7 @@ def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
 
 def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None) -> _Snapshot:
     """Steps 2–4 of Algorithm 1 on a snapshot whose Δ (and possibly V) has just changed."""
-    base = {atom_key(p, o): s.config.prior(p) for o in s.scene.objects for p in s.vocabulary}
+    base = {atom_key(p, o): s.config.prior(p, o) for o in s.scene.objects for p in s.vocabulary}
     if recompile or s.theory is None:
         theory = _make_theory(s.scene, s.vocabulary, s.rules, base, s.derived)
         for f, src in s.delta:

@@ -25,7 +25,8 @@ import pandas as pd
 
 from itl.errors import ItlError
 
-BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution"}
+BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution",
+                           "rearrangement": "itl.experiments.rearrangement", "fruit": "itl.experiments.fruit"}
 
 RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
 TrainFn = Callable[[Any, int], Any]

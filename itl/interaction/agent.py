@@ -17,6 +17,9 @@ select.  Two readings of the protocol (DESIGN §9.1) shape this for every agent 
   select M̂ (:meth:`Belief.map_model` with ``given``) and stores nothing;
 - ``a_referent`` (told by the environment with the task): under ``"set"`` the answer to "Show me a φ."
   points at every satisfier of φ in M̂; under ``"member"`` at the one with the highest posterior of φ.
+"Move r1 <rel> r2." and "Put r inside the basket." are played by a
+:class:`~itl.interaction.rearrangement.RearrangementSession` (questions through the pluggable
+``question_policy``, the plan from M̂, ζ after corrections).
 A truthful teacher never makes Δ inconsistent: every stored Φ(t) and answer is true in the ground truth.
 """
 
@@ -32,9 +35,10 @@ from itl.belief import DEFAULT_TAU
 from itl.belief.state import Belief
 from itl.errors import ItlError
 from itl.grounding.fallback import SupportFallback
+from itl.interaction.rearrangement import QuestionPolicy, RearrangementSession, never_ask
 from itl.interaction.scoring import content_symbols
 from itl.interaction.tasks import check_a_referent
-from itl.language.messages import Correct, Message, PointAnswer, ShowMe, render
+from itl.language.messages import Correct, Message, Move, PointAnswer, Put, ShowMe, render
 from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates, count_referents, referents
@@ -106,6 +110,9 @@ class Agent:
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
     fallback: SupportFallback = field(default_factory=SupportFallback)
+    question_policy: QuestionPolicy = never_ask  # rearrangement: "Before that, show me r." or act (None)
+    session: RearrangementSession | None = None  # the current rearrangement task, if any
+    instruction_text: str | None = None
     _stored: RefExpr | None = field(default=None, repr=False)  # the r whose Φ(t) is in this scene's Δ
 
     def __post_init__(self) -> None:
@@ -114,9 +121,10 @@ class Agent:
 
     @classmethod
     def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None,
-             task_theory: str = "stored", a_referent: str = "set", fallback: SupportFallback | None = None) -> Agent:
+             task_theory: str = "stored", a_referent: str = "set", fallback: SupportFallback | None = None,
+             question_policy: QuestionPolicy = never_ask) -> Agent:
         return cls(agent_spec(name), tau, dict(priors or {}), task_theory=task_theory, a_referent=a_referent,
-                   fallback=fallback or SupportFallback())
+                   fallback=fallback or SupportFallback(), question_policy=question_policy)
 
     @property
     def name(self) -> str:
@@ -133,6 +141,9 @@ class Agent:
                                  fallback_seed=self.fallback.seed)
         else:
             self.belief.new_scene(percept.objects, percept.embeddings, relations=relations)
+        priors = dict(getattr(percept, "priors", None) or {})  # a detector's per-atom scores (fruit)
+        if priors or any("(" in k for k in self.belief.config.priors):  # this scene's, not the last one's
+            self.belief.set_atom_priors(priors)
         self._stored = None
 
     def _require(self) -> Belief:
@@ -146,10 +157,17 @@ class Agent:
         remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs."""
         if info.get("new_scene", self.belief is None):
             self.start_scene(info["percept"])
+        elif "percept" in info:
+            self._sync_relations(info["percept"])
         self.instruction = instruction
         self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
+        self.session = None
+        self.instruction_text = info["task"].text if "task" in info else render(instruction)
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
             self.store_task(instruction.ref, source=render(instruction))
+        elif isinstance(instruction, Move | Put):  # Φ(t) is stored (or not) by the session
+            self.session = RearrangementSession(self, instruction, self.question_policy)
+            self.session.observe(instruction, None, info)
 
     def store_task(self, ref: RefExpr, source: str | None = None) -> None:
         """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
@@ -163,17 +181,24 @@ class Agent:
         match self.instruction:
             case ShowMe():
                 return self.answer(self.instruction.ref)
+            case Move() | Put() if self.session is not None:
+                return self.session.act()
         raise ItlError(f"agent {self.name}: cannot act on {type(self.instruction).__name__}")
 
     def observe(self, said: Message, reply: Message | None, info: Mapping[str, Any], source: str | None = None) -> None:
         """Update the belief with the teacher's reply to what the learner said (and with the relations
         now observed, if a move changed them)."""
-        percept = info.get("percept")
-        if self.belief is not None and percept is not None and frozenset(percept.relations) != self.belief.relations:
-            self.belief.set_relations(percept.relations)
+        if "percept" in info:
+            self._sync_relations(info["percept"])
         match self.instruction, said:
             case ShowMe(), PointAnswer():
                 self.observe_reference(self.instruction.ref, said.pointing, reply, source=source)
+            case Move() | Put(), _ if self.session is not None:
+                self.session.observe(said, reply, info, source=source)
+
+    def _sync_relations(self, percept: Any) -> None:
+        if self.belief is not None and frozenset(percept.relations) != self.belief.relations:
+            self.belief.set_relations(percept.relations)
 
     # ---- reference resolution -----------------------------------------------------------------------
     def predict(self, ref: RefExpr) -> frozenset[str]:

@@ -20,7 +20,7 @@ undoes the move after a correction.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -31,6 +31,7 @@ from itl.interaction.tasks import ReferenceTask, Stream, Task
 from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import ClarificationQuestion, ExplorationQuestion, Message, PointAnswer, TaskCorrect, ThisIs
+from sims.errors import PlacementError
 
 
 @dataclass(frozen=True)
@@ -42,22 +43,26 @@ class Percept:
     embeddings: np.ndarray
     relations: tuple[str, ...]
     image: np.ndarray | None = None
+    boxes: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)  # segmentation, pixels
+    priors: dict[str, float] = field(default_factory=dict)  # a detector's scores per atom key (fruit)
 
     @classmethod
     def of(cls, world: World) -> Percept:
-        return cls(world.scene_id, world.objects, world.embeddings, tuple(world.relation_atoms()), world.image)
+        return cls(world.scene_id, world.objects, world.embeddings, tuple(world.relation_atoms()), world.image,
+                   world.bboxes, dict(world.detector))
 
 
 class ConversationEnv:
     """Episodes of teacher–learner conversation over a task stream; see the module docstring."""
 
     def __init__(self, stream: Stream, teacher: Teacher | None = None, *, costs: Costs = DEFAULT_COSTS,
-                 max_attempts: int = 5, max_turns: int = 200):
+                 max_attempts: int = 5, max_turns: int = 200, restore: bool = True):
         if not isinstance(teacher or SimulatedTeacher(), Teacher):
             raise TypeError(f"{teacher!r} does not implement the Teacher protocol (begin, respond)")
         self.stream = stream
         self.teacher: Teacher = teacher if teacher is not None else SimulatedTeacher()
         self.costs, self.max_attempts, self.max_turns = costs, max_attempts, max_turns
+        self.restore = restore  # put a rearranged world back when its episode ends (every agent starts alike)
         self._next = 0
         self._scene: int | None = None
         self.task: Task | None = None
@@ -93,7 +98,14 @@ class ConversationEnv:
         if isinstance(message, Pick):
             world.pick(message.object)
         elif isinstance(message, Place):
-            world.place(message.relation, message.landmark)
+            try:
+                world.place(message.relation, message.landmark)
+            except PlacementError as exc:  # no collision-free pose: the object goes back, nothing to judge
+                world.undo()
+                self.turns += 1
+                self.done = self.turns >= self.max_turns
+                return None, 0.0, False, self.done, {"task": task, "percept": Percept.of(world),
+                                                      "attempts": self.attempts, "placement_failed": str(exc)}
         reply = self.teacher.respond(message)
         r = reward(message, reply, self.costs)
         info: dict[str, Any] = {"task": task}
@@ -111,11 +123,12 @@ class ConversationEnv:
             if isinstance(message, Pick):
                 world.undo()
             elif isinstance(message, Place):
-                world.undo()
-                world.undo()
+                world.undo_move()
         self.turns += 1
         truncated = not terminated and (self.attempts >= self.max_attempts or self.turns >= self.max_turns)
         self.done = terminated or truncated
         info["percept"] = Percept.of(world)
         info["attempts"] = self.attempts
+        if self.done and self.restore:
+            world.restore()
         return reply, r, terminated, truncated, info

@@ -19,8 +19,7 @@ truthfully:
   else the correction pointing at the landmark; after "I have finished the task." "You have executed
   the task correctly." or a correction pointing at a direct object still to be moved.  r_corr is `a` +
   the object's full true description.
-The exploration answer is the language layer's :class:`HereItIs` (which renders as "No. Here it is.";
-the language layer has no separate "Here it is." message yet).
+The exploration answer is :class:`HereItIsShown` ("Here it is.", a :class:`HereItIs` without the "No.").
 """
 
 from __future__ import annotations
@@ -38,11 +37,14 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     Correct,
+    Execute,
     ExplorationQuestion,
     Finished,
     HereItIs,
+    HereItIsShown,
     Message,
     PointAnswer,
+    Sorry,
     TaskCorrect,
     ThisIs,
 )
@@ -151,7 +153,7 @@ class SimulatedTeacher:
             case PointAnswer() if isinstance(task, ReferenceTask):
                 return oracle.feedback(task.ref, message.pointing, task.a_referent)
             case ExplorationQuestion():
-                return HereItIs(pointing=self._exploration_answer(message.ref))
+                return HereItIsShown(pointing=self._exploration_answer(message.ref))
             case ClarificationQuestion():
                 (obj,) = message.pointing
                 return Answer(yes=obj in oracle.satisfiers(message.ref))
@@ -161,6 +163,8 @@ class SimulatedTeacher:
             case Place() if isinstance(task, RearrangementTask):
                 ok = message.landmark in oracle.satisfiers(task.landmark)
                 return None if ok else self._correction(message.landmark)
+            case Execute() | Sorry():
+                return None  # the learner announcing what it does next: nothing to judge
             case Finished() if isinstance(task, RearrangementTask):
                 left = still_to_move(task, oracle)
                 return TaskCorrect() if left is None else self._correction(left)

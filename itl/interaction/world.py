@@ -24,12 +24,14 @@ from itl.logic.model import SPATIAL_RELATIONS, Model
 Box = tuple[float, float, float, float]
 
 
-def relations_from_boxes(objects: tuple[str, ...], boxes: Mapping[str, Box]) -> dict[str, frozenset[tuple[str, str]]]:
-    """DESIGN §8 on the top-down image, with the simulator's box convention (see sims.relations)."""
+def relations_from_boxes(objects: tuple[str, ...], boxes: Mapping[str, Box],
+                         names: tuple[str, ...] = SPATIAL_RELATIONS) -> dict[str, frozenset[tuple[str, str]]]:
+    """DESIGN §8 on the top-down image, with the simulator's box convention (see sims.relations);
+    ``names`` adds e.g. ``inside`` for the fruit domain's basket."""
     from sims.relations import holds
 
     out = {r: frozenset((a, b) for a in objects for b in objects if a != b and holds(r, boxes[a], boxes[b]))
-           for r in SPATIAL_RELATIONS}
+           for r in names}
     return {r: v for r, v in out.items() if v}
 
 
@@ -50,13 +52,16 @@ class World:
     """
 
     def __init__(self, scene_id: int, model: Model, embeddings: Any, image: np.ndarray | None = None,
-                 bboxes: Mapping[str, Box] | None = None, *, env: Any = None, spec: Any = None):
+                 bboxes: Mapping[str, Box] | None = None, *, env: Any = None, spec: Any = None,
+                 relation_names: tuple[str, ...] = SPATIAL_RELATIONS, detector: Mapping[str, float] | None = None):
         x = np.asarray(embeddings, dtype=np.float64)
         if x.ndim != 2 or x.shape[0] != len(model.objects):
             raise SceneError(f"scene {scene_id}: {x.shape} embeddings for {len(model.objects)} objects")
         x.setflags(write=False)
         self.scene_id = scene_id
         self.embeddings = x
+        self.relation_names = tuple(relation_names)
+        self.detector = dict(detector or {})  # atom key -> a (simulated) detector's score: the learner's priors
         self._env, self._spec = env, spec
         self._state = _State(model, dict(bboxes or {}), image, None)
         self._history: list[_State] = []
@@ -108,8 +113,8 @@ class World:
         if held is None:
             raise SceneError(f"scene {self.scene_id}: nothing is held; pick an object first")
         self._check(landmark)
-        if relation not in SPATIAL_RELATIONS:
-            raise SceneError(f"unknown relation {relation!r}; expected one of {', '.join(SPATIAL_RELATIONS)}")
+        if relation not in self.relation_names:
+            raise SceneError(f"unknown relation {relation!r}; expected one of {', '.join(self.relation_names)}")
         if landmark == held:
             raise SceneError(f"scene {self.scene_id}: {held} cannot be placed relative to itself")
         if self._live():
@@ -120,7 +125,7 @@ class World:
             boxes = dict(self._state.bboxes)
             boxes[held] = _beside(boxes[held], boxes[landmark], relation)
             image = self._state.image
-        model = Model(self.objects, self.model.unary, relations_from_boxes(self.objects, boxes))
+        model = Model(self.objects, self.model.unary, relations_from_boxes(self.objects, boxes, self.relation_names))
         self._push(_State(model, boxes, image, None))
 
     def move(self, obj: str, relation: str, landmark: str) -> None:
@@ -143,6 +148,42 @@ class World:
                 self._env.pick(previous.holding)
             self._spec = self._env.scene
         self._state = self._history.pop()
+
+    def undo_move(self) -> None:
+        """Revert the last place *and* the pick before it (one undo of the simulator: in executed mode
+        the arm carries the object back once, rather than back, up again and back)."""
+        if len(self._history) < 2 or self._history[-1].holding is None or self._state.holding is not None:
+            raise SceneError(f"scene {self.scene_id}: the last step is not the place of a pick-and-place")
+        if self._live():
+            self._env.undo()
+            self._spec = self._env.scene
+        self._history.pop()
+        self._state = self._history.pop()
+
+    def restore(self) -> None:
+        """Undo every move: the scene as it was built (exactly)."""
+        if not self._history:
+            return
+        if self._live():
+            self._env.rewind()
+            self._spec = self._env.scene
+        self._state = self._history[0]
+        self._history.clear()
+
+    def can_place(self, obj: str, relation: str, landmark: str) -> bool:
+        """Whether a collision-free pose for ``obj`` in ``relation`` to ``landmark`` exists now (as the
+        simulator samples it; always True without a simulator, which places without a collision check)."""
+        self._check(obj)
+        self._check(landmark)
+        if not self._live():
+            return True
+        from sims.errors import PlacementError
+
+        try:
+            self._env.sample_target(obj, relation, landmark)
+        except PlacementError:
+            return False
+        return True
 
     # ---- internals --------------------------------------------------------------------------------
     def _check(self, obj: str) -> None:

@@ -12,14 +12,17 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     Correct,
+    Execute,
     ExplorationQuestion,
     Finished,
     HereItIs,
+    HereItIsShown,
     Message,
     Move,
     PointAnswer,
     Put,
     ShowMe,
+    Sorry,
     TaskCorrect,
     ThisIs,
     parse_message,
@@ -28,8 +31,8 @@ from itl.language.messages import (
 from itl.language.parser import parse_description, parse_refexpr
 
 __all__ = [
-    "Answer", "ClarificationQuestion", "Correct", "Description", "ExplorationQuestion", "Finished",
-    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe",
+    "Answer", "ClarificationQuestion", "Correct", "Description", "Execute", "ExplorationQuestion", "Finished",
+    "GenerationError", "HereItIs", "HereItIsShown", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe", "Sorry",
     "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "order_labels", "parse_description",
     "parse_message", "parse_refexpr", "render",
 ]

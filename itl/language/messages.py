@@ -102,6 +102,11 @@ class HereItIs(Message):
 
 
 @dataclass(frozen=True)
+class HereItIsShown(HereItIs):
+    """Teacher's answer to "Before that, show me R.", pointing at R's referent: "Here it is."."""
+
+
+@dataclass(frozen=True)
 class ThisIs(Message):
     """Teacher's correction during execution, pointing: "No. This is R."."""
 
@@ -124,6 +129,20 @@ class Answer(Message):
 @dataclass(frozen=True)
 class Finished(Message):
     """Learner: "I have finished the task."."""
+
+    speaker: ClassVar[str] = "learner"
+
+
+@dataclass(frozen=True)
+class Execute(Message):
+    """Learner, deciding to act on a rearrangement task: "Okay. Let's try to execute the task."."""
+
+    speaker: ClassVar[str] = "learner"
+
+
+@dataclass(frozen=True)
+class Sorry(Message):
+    """Learner, after a correction during execution: "Sorry. Let's try again."."""
 
     speaker: ClassVar[str] = "learner"
 
@@ -165,6 +184,8 @@ def render(message: Message, lexicon: Lexicon | None = None) -> str:
             text = f"Before that, show me {ref(message.ref)}."
         case ClarificationQuestion():
             text = f"Before that, is this {ref(message.ref)}?"
+        case HereItIsShown():
+            text = "Here it is."
         case HereItIs():
             text = "No. Here it is."
         case ThisIs():
@@ -175,6 +196,10 @@ def render(message: Message, lexicon: Lexicon | None = None) -> str:
             text = "Yes." if message.yes else "No."
         case Finished():
             text = "I have finished the task."
+        case Execute():
+            text = "Okay. Let's try to execute the task."
+        case Sorry():
+            text = "Sorry. Let's try again."
         case TaskCorrect():
             text = "You have executed the task correctly."
         case PointAnswer():
@@ -221,11 +246,14 @@ _FRAMES: list[tuple[re.Pattern[str], Builder]] = [
     (_frame("before that, show me {r}."), lambda r, m, p: ExplorationQuestion(r["r"], pointing=p)),
     (_frame("before that, is this {r}?"), lambda r, m, p: ClarificationQuestion(r["r"], pointing=p)),
     (_frame("no. here it is."), lambda r, m, p: HereItIs(pointing=p)),
+    (_frame("here it is."), lambda r, m, p: HereItIsShown(pointing=p)),
     (_frame("no. this is {r}."), lambda r, m, p: ThisIs(r["r"], pointing=p)),
     (_frame("correct."), lambda r, m, p: Correct(pointing=p)),
     (_frame("yes."), lambda r, m, p: Answer(True, pointing=p)),
     (_frame("no."), lambda r, m, p: Answer(False, pointing=p)),
     (_frame("i have finished the task."), lambda r, m, p: Finished(pointing=p)),
+    (_frame("okay. let's try to execute the task."), lambda r, m, p: Execute(pointing=p)),
+    (_frame("sorry. let's try again."), lambda r, m, p: Sorry(pointing=p)),
     (_frame("you have executed the task correctly."), lambda r, m, p: TaskCorrect(pointing=p)),
     (_frame("i think you are asking for this."), lambda r, m, p: PointAnswer(pointing=p)),
 ]

@@ -1,0 +1,323 @@
+"""The rearrangement protocol (thesis ch. 6, DESIGN §9.3): "Move r1 <rel> r2." with corrections.
+
+One run = one stream of move tasks, one task per scene, sampled from (seed, run) alone and played by
+every agent from the same initial scene (the environment puts a world back after each episode).  A
+task ends with "You have executed the task correctly." or after ``max_attempts`` corrections.  Rows are
+tidy, one per run × agent × task; the trace prints every turn with its reward (``[r=...]``), from which
+``turns.csv`` is derived (:func:`turns_from_trace`).
+
+Readings recorded with every result: ``priors`` (texture base weights: default 0.5, optimistic 0.7,
+pessimistic 0.3, for all agents), ``questions`` (``none``: no agent asks — the EIG policy of §10 is not
+wired in yet; ``fixed``: a fixed non-EIG policy asks r_direct and r_indirect under their own
+quantifiers once per task, :func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory``
+and ``support_fallback`` as in chapter 4.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pandas as pd
+
+from itl.belief import DEFAULT_TAU
+from itl.errors import ItlError
+from itl.experiments.protocols import Protocol, register
+from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
+from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
+from itl.interaction.env import ConversationEnv
+from itl.interaction.move_tasks import sample_move_task, true_sets
+from itl.interaction.rearrangement import QuestionPolicy, ask_own_referents, never_ask
+from itl.interaction.scenes import WorldFactory, world_factory
+from itl.interaction.scoring import Costs, cumulative_reward, rearrangement_f1, running_mean
+from itl.interaction.tasks import RearrangementTask, Stream
+from itl.interaction.teacher import SimulatedTeacher
+from itl.interaction.world import World
+from itl.language.lexicon import Lexicon
+from itl.language.messages import render
+from sims.concepts import TEXTURES
+
+PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}
+QUESTION_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
+READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
+
+RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "relation", "predicted_direct",
+                  "predicted_landmarks", "truth_direct", "truth_landmarks", "attempts", "questions", "plans",
+                  "correct", "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
+TURN_COLUMNS = ["run", "agent", "task", "turn", "speaker", "utterance", "reward"]
+
+
+def texture_priors(setting: str) -> dict[str, float]:
+    """Base weights of the three textures for a prior setting (DESIGN §11 robustness)."""
+    if setting not in PRIOR_SETTINGS:
+        raise ItlError(f"priors must be one of {', '.join(PRIOR_SETTINGS)}, not {setting!r}")
+    return dict.fromkeys(TEXTURES, PRIOR_SETTINGS[setting])
+
+
+def check_common(config: object, problems: list[str]) -> None:
+    """Checks shared by the rearrangement and fruit configs."""
+    c = config
+    if c.priors not in PRIOR_SETTINGS:
+        problems.append(f"priors {c.priors!r} is not one of {', '.join(PRIOR_SETTINGS)}")
+    if c.questions not in QUESTION_POLICIES:
+        problems.append(f"questions {c.questions!r} is not one of {', '.join(QUESTION_POLICIES)}")
+    if c.task_theory not in TASK_THEORIES:
+        problems.append(f"task-theory {c.task_theory!r} is not one of {', '.join(TASK_THEORIES)}")
+    if c.support_fallback not in FALLBACK_RULES:
+        problems.append(f"support fallback {c.support_fallback!r} is not one of {', '.join(FALLBACK_RULES)}")
+    if c.runs < 1 or c.max_attempts < 1:
+        problems.append("runs and attempts must be positive")
+    unknown = [a for a in c.agents if a not in PRESETS]
+    if unknown or not c.agents:
+        problems.append(f"unknown agents {unknown}; expected some of {', '.join(PRESETS)}")
+    if len(set(c.agents)) != len(c.agents):
+        problems.append("an agent is named more than once")
+    if not isinstance(c.seed, int) or c.seed < 0:
+        problems.append(f"seed must be a non-negative integer, got {c.seed}")
+
+
+@dataclass(frozen=True)
+class RearrangementConfig:
+    """The protocol's parameters (DESIGN §9.3/§11 defaults)."""
+
+    runs: int = 5
+    tasks: int = 60
+    objects: tuple[int, int] = (6, 8)
+    quantifier_prob: float = 0.7
+    agents: tuple[str, ...] = ("sem", "base", "corr")
+    featurizer: str = "default"
+    featurizer_dir: str | None = None
+    scenes: str = "sim"
+    tau: float = DEFAULT_TAU
+    seed: int = 0
+    priors: str = "default"
+    questions: str = "none"
+    task_theory: str = "stored"
+    support_fallback: str = "random"
+    max_attempts: int = 5
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        check_common(self, problems)
+        lo, hi = self.objects
+        if self.tasks < 1:
+            problems.append("tasks must be positive")
+        if not 2 <= lo <= hi:
+            problems.append(f"objects range {lo}-{hi} is empty or below 2")
+        if not 0.0 <= self.quantifier_prob <= 1.0:
+            problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
+        if problems:
+            raise ItlError("; ".join(problems))
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["objects"], d["agents"] = list(self.objects), list(self.agents)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> RearrangementConfig:
+        d = dict(d)
+        d["objects"], d["agents"] = tuple(d["objects"]), tuple(d["agents"])
+        return cls(**d)
+
+    def reading(self) -> dict[str, str]:
+        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+
+
+def reading_text(config: object) -> str:
+    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
+
+
+def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | None = None) -> Stream:
+    """One scene per task; a scene with no valid task is replaced by the next draw (from the same RNG)."""
+    factory = factory or world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+    rng = np.random.default_rng([config.seed, run, 6])
+    lo, hi = config.objects
+    worlds: dict[int, World] = {}
+    tasks: list[RearrangementTask] = []
+    draws = 0
+    while len(tasks) < config.tasks:
+        draws += 1
+        if draws > 10 * config.tasks + 10:
+            raise ItlError(f"run {run}: could not sample {config.tasks} feasible move tasks")
+        scene_id = len(tasks)
+        world = factory(scene_id, int(rng.integers(2**31 - 1)), int(rng.integers(lo, hi + 1)))
+        task = sample_move_task(world, len(tasks), rng, config.quantifier_prob)
+        if task is None:
+            continue
+        worlds[scene_id] = world
+        tasks.append(task)
+    return Stream(worlds, tasks)
+
+
+def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
+    return " ".join(sorted(items, key=objects.index))
+
+
+def describe_world(world: World) -> str:
+    from itl.experiments.resolution import describe_labels
+
+    return "; ".join(f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects)
+
+
+def play(agent: Agent, env: ConversationEnv, lexicon: Lexicon | None = None,
+         on_turn: Callable[[str, str, float, dict], None] | None = None) -> tuple[dict, list[str], list[tuple]]:
+    """One episode: ``env.reset()`` to its next task, then turns until the teacher ends it.  ``on_turn``
+    (speaker, text, reward, info) sees every utterance as it happens (the episode recorder draws frames).
+    Returns (the task's scores, trace lines, turns as (speaker, text, reward))."""
+    instruction, info = env.reset()
+    task, world = info["task"], env.world
+    agent.begin(instruction, info)
+    text = render(instruction, lexicon)
+    lines = [f"Teacher: {text}"]
+    turns: list[tuple] = [("teacher", text, 0.0)]
+    if on_turn:
+        on_turn("teacher", text, 0.0, info)
+    total = 0.0
+    terminated = truncated = False
+    step: dict = {}
+    while not (terminated or truncated):
+        said = agent.act()
+        reply, reward, terminated, truncated, step = env.step(said)
+        total += reward
+        said_text = _say(said, lexicon)
+        reply_text = "" if reply is None else render(reply, lexicon)
+        if "placement_failed" in step:
+            said_text += "  (no collision-free place: put back)"
+        lines.append(f"Learner: {said_text}" + (f"  [r={reward:g}]" if reply is None and reward else ""))
+        turns.append(("learner", said_text, 0.0 if reply is not None else reward))
+        if on_turn:
+            on_turn("learner", said_text, 0.0, step)
+        if reply is not None:
+            lines.append(f"Teacher: {reply_text}  [r={reward:g}]")
+            turns.append(("teacher", reply_text, reward))
+            if on_turn:
+                on_turn("teacher", reply_text, reward, step)
+        agent.observe(said, reply, step, source=task.text)
+    session = agent.session
+    plan = session.plan if session is not None else None
+    predicted = (plan.direct, plan.landmarks) if plan is not None else (frozenset(), frozenset())
+    truth = true_sets(task, world, predicted)
+    scores = {"predicted": predicted, "truth": truth, "reward": total,
+              "correct": int(bool(step.get("correct", False))), "f1": rearrangement_f1(predicted, truth),
+              "attempts": session.attempts if session else 0, "questions": len(session.asked) if session else 0,
+              "plans": session.plans if session else 0}
+    return scores, lines, turns
+
+
+def _say(said: object, lexicon: Lexicon | None) -> str:
+    from itl.interaction.actions import Pick, Place
+    from itl.language.vocabulary import RELATION_PHRASES
+
+    if isinstance(said, Pick):
+        return f"(picks up {said.object})"
+    if isinstance(said, Place):
+        where = "inside" if said.relation == "inside" else " ".join(RELATION_PHRASES[said.relation])
+        return f"(puts it down {where} {said.landmark})"
+    return render(said, lexicon)
+
+
+class AgentRunner:
+    """One agent playing a stream task by task (its belief, its environment, its rows and trace)."""
+
+    def __init__(self, config: object, run: int, agent_name: str, stream: Stream, costs: Costs,
+                 lexicon: Lexicon | None = None, priors: dict[str, float] | None = None):
+        fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))  # same for every agent
+        self.agent = Agent.make(agent_name, tau=config.tau,
+                                priors=texture_priors(config.priors) if priors is None else priors,
+                                task_theory=config.task_theory, fallback=fallback,
+                                question_policy=QUESTION_POLICIES[config.questions])
+        self.env = ConversationEnv(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
+        self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
+        self.rows: list[dict] = []
+        self.trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
+
+    def play_next(self) -> None:
+        task = self.stream.tasks[len(self.rows)]
+        world = self.stream.worlds[task.scene_id]
+        self.trace.append(f"--- task {task.index} · scene {task.scene_id}: {describe_world(world)}")
+        scores, lines, _ = play(self.agent, self.env, self.lexicon)
+        self.trace += lines
+        objs = world.objects
+        self.rows.append({
+            "run": self.run, "agent": self.name, "task": task.index, "scene": task.scene_id,
+            "instruction": task.text, "relation": task.relation,
+            "predicted_direct": _ids(objs, scores["predicted"][0]),
+            "predicted_landmarks": _ids(objs, scores["predicted"][1]),
+            "truth_direct": _ids(objs, scores["truth"][0]), "truth_landmarks": _ids(objs, scores["truth"][1]),
+            "attempts": scores["attempts"], "questions": scores["questions"], "plans": scores["plans"],
+            "correct": scores["correct"], "reward": round(scores["reward"], 10), "f1": scores["f1"],
+            "vocabulary": len(self.agent.belief.vocabulary) if self.agent.belief else 0})
+
+    def finish(self) -> list[dict]:
+        rows = self.rows
+        for r, c, m in zip(rows, cumulative_reward([r["reward"] for r in rows]),
+                           running_mean([r["f1"] for r in rows]), strict=True):
+            r["cum_reward"], r["mean_f1"] = round(float(c), 10), float(m)
+        return rows
+
+
+def play_stream(config: object, run: int, stream: Stream, costs: Costs, on_task: Callable[[], None] | None = None,
+                lexicon: Lexicon | None = None, priors: dict[str, float] | None = None) -> tuple[list[dict], str]:
+    """Every agent through the stream, task-major (each scene is loaded into the simulator once per task,
+    not once per agent); rows and trace agent by agent."""
+    runners = [AgentRunner(config, run, name, stream, costs, lexicon, priors) for name in config.agents]
+    for _ in stream.tasks:
+        for r in runners:
+            r.play_next()
+            if on_task:
+                on_task()
+    rows = [row for r in runners for row in r.finish()]
+    return rows, "\n".join(line for r in runners for line in [*r.trace, ""])
+
+
+def run_once(config: RearrangementConfig, run: int, factory: WorldFactory | None = None,
+             on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str]:
+    stream = make_stream(config, run, factory)
+    rows, trace = play_stream(config, run, stream, Costs(), on_task)
+    return pd.DataFrame(rows, columns=RESULT_COLUMNS), trace
+
+
+_HEADER = re.compile(r"^=== run (\d+) · agent π_(\w+)")
+_TASK = re.compile(r"^--- task (\d+)")
+_TURN = re.compile(r"^(Teacher|Learner): (.*?)(?:  \[r=([-+0-9.e]+)\])?$")
+
+
+def turns_from_trace(text: str) -> pd.DataFrame:
+    """One row per turn (run, agent, task, turn, speaker, utterance, reward) from a protocol trace."""
+    rows = []
+    run = agent = task = None
+    turn = 0
+    for line in text.splitlines():
+        if m := _HEADER.match(line):
+            run, agent = int(m[1]), m[2]
+        elif m := _TASK.match(line):
+            task, turn = int(m[1]), 0
+        elif (m := _TURN.match(line)) and task is not None:
+            rows.append({"run": run, "agent": agent, "task": task, "turn": turn, "speaker": m[1].lower(),
+                         "utterance": m[2], "reward": float(m[3]) if m[3] else 0.0})
+            turn += 1
+    return pd.DataFrame(rows, columns=TURN_COLUMNS)
+
+
+def _run(config: RearrangementConfig, run: int, trained: object, on_task: Callable[[], None] | None
+         ) -> tuple[pd.DataFrame, str]:
+    return run_once(config, run, on_task=on_task)
+
+
+def _preflight(config: RearrangementConfig) -> None:
+    world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+
+
+PROTOCOL = register(Protocol(
+    name="rearrangement",
+    config=RearrangementConfig,
+    columns=tuple(RESULT_COLUMNS),
+    run=_run,
+    units=lambda c: c.tasks * len(c.agents),
+    preflight=_preflight,
+    title=lambda c: f"rearrangement: {c.runs} runs × {c.tasks} tasks ({reading_text(c)})",
+    reading=RearrangementConfig.reading,
+))
