@@ -44,14 +44,25 @@ def _pairs(text: str) -> list[tuple[str, str]]:
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("experiment", help="run an experiment protocol and write CSV, plots and traces")
-    p.add_argument("protocol", choices=["resolution"], help="which experiment (the registered protocols)")
-    p.add_argument("--runs", type=int, default=5)
+    p.add_argument("protocol", choices=["resolution", "rearrangement", "fruit"],
+                   help="which experiment (the registered protocols)")
+    p.add_argument("--runs", type=int, default=None, help="runs (default 5; fruit: one per ordering, 24)")
     p.add_argument("--tasks", type=int, default=60)
     p.add_argument("--tasks-per-scene", type=int, default=2)
     p.add_argument("--objects", type=_range, default=(6, 8), help="objects per scene, e.g. 6-8")
     p.add_argument("--quantifier-prob", type=float, default=0.7,
                    help="probability of a consequence-bearing quantifier (every / the n)")
-    p.add_argument("--agents", type=_agents, default=("sem", "base"))
+    p.add_argument("--agents", type=_agents, default=None,
+                   help="agents (default sem,base; rearrangement and fruit: sem,base,corr)")
+    p.add_argument("--priors", default="default,optimistic,pessimistic", metavar="SETTING,...",
+                   help="rearrangement: texture base weights, one experiment per setting (default 0.5, optimistic "
+                        "0.7, pessimistic 0.3); fruit: one setting")
+    p.add_argument("--questions", choices=["none", "fixed"], default="none",
+                   help="rearrangement/fruit: no questions (default; the EIG policy is not wired in yet) or a "
+                        "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
+    p.add_argument("--orderings", choices=["all", "6"], default="all",
+                   help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
+    p.add_argument("--max-attempts", type=int, default=5, help="rearrangement/fruit: corrections per task")
     p.add_argument("--featurizer", default="default", help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
     p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
     p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim",
@@ -93,6 +104,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.protocol in ("rearrangement", "fruit"):
+        return _run_chapter6(args)
+    args.runs = 5 if args.runs is None else args.runs
+    args.agents = ("sem", "base") if args.agents is None else args.agents
     from itl.belief import DEFAULT_TAU
     from itl.experiments.resolution import ResolutionConfig, reading_text
     from itl.experiments.runner import run_experiment
@@ -118,4 +133,44 @@ def _run(args: argparse.Namespace) -> int:
     print(summary.to_string())
     print(f"{config.runs} runs × {config.tasks} tasks; reading: {reading_text(config)}")
     print(f"wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt")
+    return 0
+
+
+def _run_chapter6(args: argparse.Namespace) -> int:
+    from itl.belief import DEFAULT_TAU
+    from itl.experiments.chapter6 import run_fruit, run_rearrangement
+    from itl.experiments.fruit import FruitConfig
+    from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+
+    settings = [s.strip() for s in args.priors.split(",") if s.strip()]
+    bad = [s for s in settings if s not in PRIOR_SETTINGS]
+    if bad or not settings:
+        raise ItlError(f"--priors: {', '.join(bad) or 'nothing'} is not among {', '.join(PRIOR_SETTINGS)}")
+    common = {"agents": args.agents or ("sem", "base", "corr"), "featurizer": args.featurizer,
+              "tau": DEFAULT_TAU if args.tau is None else args.tau, "seed": args.seed, "questions": args.questions,
+              "task_theory": args.task_theory, "support_fallback": args.support_fallback,
+              "max_attempts": args.max_attempts}
+    with executor_from_args(args) as executor:
+        if args.protocol == "fruit":
+            if len(settings) > 1 and args.priors != "default,optimistic,pessimistic":
+                raise ItlError("--priors: the fruit experiment takes one setting")
+            from itl.experiments.fruit import orderings
+
+            config = FruitConfig(runs=args.runs or len(orderings(args.orderings)), orderings=args.orderings,
+                                 priors=settings[0] if len(settings) == 1 else "default", **common)
+            table = run_fruit(config, args.out, workers=args.workers, progress=not args.no_progress, executor=executor)
+            print(table.to_string(index=False))
+            print(f"wrote {args.out}/results.csv, turns.csv, stats.csv, curves.png, traces.txt, table_6_4.csv")
+            return 0
+        config = RearrangementConfig(runs=args.runs or 5, tasks=args.tasks, objects=args.objects,
+                                     quantifier_prob=args.quantifier_prob, featurizer_dir=args.featurizer_dir,
+                                     scenes=args.scenes, **common)
+        table = run_rearrangement(config, settings, args.out, workers=args.workers, progress=not args.no_progress,
+                                  executor=executor)
+    cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    print(table[cols].to_string(index=False))
+    print(f"questions={args.questions}: " + ("no agent asks (the EIG policy is not wired in yet)"
+                                              if args.questions == "none" else "a fixed non-EIG question policy"))
+    print(f"wrote {args.out}/table_6_2.csv, table_6_3.txt, results.csv, turns.csv, stats.csv, curves_*.png, "
+          "differences_*.png, traces.txt")
     return 0

@@ -96,3 +96,39 @@ def world_factory(kind: str, featurizer: str = "default", featurizer_dir: str | 
             return synthetic_world
         return lambda scene_id, seed, n: _noisy(synthetic_world(scene_id, seed, n), seed, feature_noise)
     raise ValueError(f"unknown scene source {kind!r}; expected 'sim' or 'synthetic'")
+
+
+BASKET_DETECTOR = (0.95, 0.05)  # simulated detector's base weight of `basket` for the basket / for an apple
+
+
+def fruit_world(scene_id: int, seed: int, varieties: tuple[str, ...], featurizer: str = "default",
+                mode: str = "kinematic", env: object = None) -> World:
+    """A fixed fruit environment: the basket and apples of ``varieties`` (seeded layout), rendered and
+    featurized.  The basket is an object of the scene like the apples (its patch featurized too); the
+    learner's per-atom base weights (``world.detector``) are the simulated detector's: ``granny_smith``
+    per apple its score in [0.4, 0.7] (the basket 0.4), ``basket`` 0.95 for the basket, 0.05 for apples."""
+    from itl.grounding.featurizers import get_featurizer
+    from sims.env import TabletopEnv
+    from sims.fruit import sample_fruit_scene
+    from sims.perception import object_patches
+    from sims.relations import RELATIONS
+
+    env = env or TabletopEnv("fruit", mode=mode)
+    obs, _ = env.reset(options={"scene": sample_fruit_scene(seed, varieties=list(varieties))})
+    records = obs["objects"]
+    objects = tuple(r["id"] for r in records)
+    unary: dict[str, set[str]] = {}
+    detector: dict[str, float] = {}
+    on, off = BASKET_DETECTOR
+    for r in records:
+        for label in r["labels"]:
+            unary.setdefault(label, set()).add(r["id"])
+        is_basket = r["kind"] == "basket"
+        detector[f"granny_smith({r['id']})"] = 0.4 if is_basket else float(r["scores"]["granny_smith"])
+        detector[f"basket({r['id']})"] = on if is_basket else off
+    boxes = {r["id"]: tuple(r["bbox"]) for r in records}
+    model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes, RELATIONS))
+    x = np.asarray(get_featurizer(featurizer)(object_patches(obs["image"], records, kinds=("apple", "basket"))),
+                   dtype=np.float64)
+    return World(scene_id, model, x, image=obs["image"], bboxes=boxes, env=env, spec=env.scene,
+                 relation_names=RELATIONS, detector=detector)

@@ -1,0 +1,154 @@
+"""The fruit protocol (thesis §6.4, Table 6.4): "Put the two granny smiths inside the basket."
+
+Four fixed environments (:data:`ENVIRONMENTS`: seeded layouts, exactly two granny smiths each among
+golden delicious, russet, red delicious and bramley apples) are played in every order: one run = one
+ordering of the four environments (4! = 24 orderings; ``orderings=6`` keeps the six that start with the
+first environment, one reading of the thesis's "6").  The learner's ``granny_smith`` base weight per
+apple is the simulated detector score (sims/fruit.py, in [0.4, 0.7]; in E3 and E4 a bramley outscores a
+granny smith), questions cost c_point = 0.2, c_ref = 0.6, and a task allows 5 attempts.  ``table_6_4.csv``
+gives cR and mF1 (%) as mean ± 95% CI over the runs' final values, beside the thesis's.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import pandas as pd
+
+from itl.belief import DEFAULT_TAU
+from itl.errors import ItlError
+from itl.experiments.protocols import Protocol, register
+from itl.experiments.rearrangement import RESULT_COLUMNS, check_common, play_stream, reading_text
+from itl.experiments.statistics import mean_ci
+from itl.experiments.thesis import METRIC_NAMES, TABLE_6_4
+from itl.interaction.move_tasks import PutTask
+from itl.interaction.scoring import Costs
+from itl.interaction.tasks import Stream
+from itl.language.generator import describe
+from itl.language.lexicon import Lexicon
+from itl.logic.quantifiers import Quantifier
+
+ENVIRONMENTS: tuple[tuple[int, tuple[str, ...]], ...] = (  # (layout seed, varieties); the basket is added
+    (101, ("granny_smith", "granny_smith", "golden_delicious", "russet", "red_delicious")),
+    (102, ("granny_smith", "bramley", "granny_smith", "golden_delicious", "red_delicious")),
+    (106, ("bramley", "granny_smith", "russet", "golden_delicious", "granny_smith", "red_delicious")),
+    (105, ("granny_smith", "bramley", "bramley", "russet", "granny_smith")),
+)
+FRUIT_COSTS = Costs(point=0.2, ref=0.6)
+ORDERINGS = ("all", "6")
+READING_FIELDS = ("orderings", "questions", "task_theory", "support_fallback")
+
+
+def orderings(which: str) -> list[tuple[int, ...]]:
+    """Environment orders: all 24 permutations, or the 6 that start with environment 0."""
+    perms = list(itertools.permutations(range(len(ENVIRONMENTS))))
+    return perms if which == "all" else [p for p in perms if p[0] == 0]
+
+
+@dataclass(frozen=True)
+class FruitConfig:
+    runs: int = 24  # one per ordering
+    agents: tuple[str, ...] = ("sem", "base", "corr")
+    featurizer: str = "default"
+    tau: float = DEFAULT_TAU
+    seed: int = 0
+    orderings: str = "all"
+    priors: str = "default"
+    questions: str = "none"
+    task_theory: str = "stored"
+    support_fallback: str = "random"
+    max_attempts: int = 5
+
+    @property
+    def tasks(self) -> int:
+        return len(ENVIRONMENTS)
+
+    def __post_init__(self) -> None:
+        problems: list[str] = []
+        check_common(self, problems)
+        if self.orderings not in ORDERINGS:
+            problems.append(f"orderings {self.orderings!r} is not one of {', '.join(ORDERINGS)}")
+        elif self.runs > len(orderings(self.orderings)):
+            problems.append(f"{self.runs} runs but only {len(orderings(self.orderings))} orderings")
+        if problems:
+            raise ItlError("; ".join(problems))
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["agents"] = list(self.agents)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> FruitConfig:
+        d = dict(d)
+        d["agents"] = tuple(d["agents"])
+        return cls(**d)
+
+    def reading(self) -> dict[str, str]:
+        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+
+
+def put_granny_smiths() -> object:
+    return describe(Quantifier("the", 2), ["granny_smith"], lexicon=Lexicon.default("fruit")).to_refexpr()
+
+
+def make_stream(config: FruitConfig, run: int) -> Stream:
+    """Run ``run``'s ordering of the four environments, one "Put ..." task each."""
+    from itl.interaction.scenes import fruit_world
+    from sims.env import TabletopEnv
+
+    lexicon = Lexicon.default("fruit")
+    env = TabletopEnv("fruit")
+    order = orderings(config.orderings)[run]
+    worlds, tasks = {}, []
+    for i, e in enumerate(order):
+        seed, varieties = ENVIRONMENTS[e]
+        worlds[i] = fruit_world(i, seed, varieties, config.featurizer, env=env)
+        tasks.append(PutTask.put(i, i, put_granny_smiths(), lexicon))
+    return Stream(worlds, tasks)
+
+
+def run_once(config: FruitConfig, run: int, on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str]:
+    stream = make_stream(config, run)
+    order = " ".join(f"E{e + 1}" for e in orderings(config.orderings)[run])
+    rows, trace = play_stream(config, run, stream, FRUIT_COSTS, on_task, lexicon=Lexicon.default("fruit"), priors={})
+    return pd.DataFrame(rows, columns=RESULT_COLUMNS), f"# ordering {order}\n{trace}"
+
+
+def _run(config: FruitConfig, run: int, trained: object, on_task: Callable[[], None] | None) -> tuple[pd.DataFrame, str]:
+    return run_once(config, run, on_task)
+
+
+PROTOCOL = register(Protocol(
+    name="fruit",
+    config=FruitConfig,
+    columns=tuple(RESULT_COLUMNS),
+    run=_run,
+    units=lambda c: c.tasks * len(c.agents),
+    title=lambda c: f"fruit: {c.runs} orderings × {c.tasks} environments ({reading_text(c)})",
+    reading=FruitConfig.reading,
+))
+
+TABLE_6_4_COLUMNS = ["agent", "metric", "mean", "ci95", "runs", "thesis_mean", "thesis_ci95", "thesis_marked",
+                     "questions"]
+
+
+def table_6_4(results: pd.DataFrame, questions: str) -> pd.DataFrame:
+    """cR and mF1 (%) at the last task, mean ± 95% CI over runs, per agent, beside the thesis's values."""
+    last = results[results["task"] == results["task"].max()]
+    rows = []
+    thesis = {(v.agent, v.metric): v for v in TABLE_6_4}
+    for agent in sorted(last["agent"].unique(), key=["corr", "base", "sem"].index if set(
+            last["agent"]) <= {"corr", "base", "sem"} else str):
+        sub = last[last["agent"] == agent]
+        for metric in ("cum_reward", "mean_f1"):
+            scale = 100.0 if metric == "mean_f1" else 1.0
+            mean, half = mean_ci(sub[metric].to_numpy(dtype=float) * scale)
+            t = thesis.get((agent, metric))
+            rows.append({"agent": agent, "metric": METRIC_NAMES[metric], "mean": float(mean), "ci95": float(half),
+                         "runs": len(sub), "thesis_mean": t.mean if t else float("nan"),
+                         "thesis_ci95": t.ci if t else float("nan"), "thesis_marked": bool(t.marked) if t else "",
+                         "questions": questions})
+    return pd.DataFrame(rows, columns=TABLE_6_4_COLUMNS)
