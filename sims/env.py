@@ -80,6 +80,7 @@ class TabletopEnv:
         self._history: list[_Snapshot] = []
         self._n_moves = 0
         self.last_move: MoveResult | None = None
+        self.step_hook = None  # executed mode: called with the simulated time after every physics step (frames)
 
     # ---- Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
@@ -205,6 +206,7 @@ class TabletopEnv:
         start = obj.pose
         if self.mode == "executed":
             ctrl = ArmController(self.built.model, self.data)
+            ctrl.on_step = self.step_hook
             neighbours = [o for o in self.scene.objects if o.id != obj_id and o.kind != "basket"]
             self._grasp_angle = execute_pick(ctrl, obj, start, neighbours)
             check_grasped(self.built.model, self.data, obj_id, start.z)
@@ -232,6 +234,7 @@ class TabletopEnv:
         sim_time = self._pick_time
         if self.mode == "executed":
             ctrl = ArmController(self.built.model, self.data)
+            ctrl.on_step = self.step_hook
             execute_place(ctrl, obj, start, self._grasp_angle, target)
             sim_time += ctrl.trace.sim_time
         else:

@@ -10,6 +10,7 @@ pads.  Both are deterministic (MuJoCo is deterministic for a fixed model and ini
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -54,6 +55,7 @@ class ArmController:
         kp = model.actuator_gainprm[self.act_arm, 0]
         self.lead = model.dof_damping[self.ik.dadr] / kp  # seconds of lead per unit joint velocity
         self.trace = Trace()
+        self.on_step: Callable[[float], None] | None = None  # called with the simulated time after each physics step
         self.finger = float(data.ctrl[self.act_fingers[0]])  # keep holding what a previous pick grasped
 
     def q(self) -> np.ndarray:
@@ -75,14 +77,20 @@ class ArmController:
             self.data.ctrl[self.act_fingers] = self.finger
             mujoco.mj_step(self.model, self.data)
             steps += 1
+            self._tick()
         self.data.ctrl[self.act_arm] = q_to
         for i in range(int((settle + 1.0) / dt)):
             mujoco.mj_step(self.model, self.data)
             steps += 1
+            self._tick()
             if i * dt >= settle and np.max(np.abs(self.data.qpos[self.qadr] - q_to)) < 2e-3:
                 break
         self.trace.steps += steps
         self.trace.sim_time += steps * dt
+
+    def _tick(self) -> None:
+        if self.on_step is not None:
+            self.on_step(float(self.data.time))
 
     def move_joints(self, q_to: np.ndarray, speed: float = 1.0) -> None:
         """Joint-space move with duration from the largest joint displacement (rad/s)."""
@@ -106,6 +114,7 @@ class ArmController:
         for _ in range(int(duration / dt)):
             self.data.ctrl[self.act_fingers] = width
             mujoco.mj_step(self.model, self.data)
+            self._tick()
         self.trace.steps += int(duration / dt)
         self.trace.sim_time += int(duration / dt) * dt
         del q

@@ -95,17 +95,15 @@ class ConversationEnv:
         if self.done or self.task is None or self.world is None:
             raise RuntimeError("ConversationEnv.step: the episode is over; call reset()")
         world, task = self.world, self.task
+        failed = None
         if isinstance(message, Pick):
             world.pick(message.object)
         elif isinstance(message, Place):
             try:
                 world.place(message.relation, message.landmark)
-            except PlacementError as exc:  # no collision-free pose: the object goes back, nothing to judge
-                world.undo()
-                self.turns += 1
-                self.done = self.turns >= self.max_turns
-                return None, 0.0, False, self.done, {"task": task, "percept": Percept.of(world),
-                                                      "attempts": self.attempts, "placement_failed": str(exc)}
+            except PlacementError as exc:  # no collision-free pose: the object goes back; the teacher
+                world.undo()                # still judges the landmark the learner tried to use
+                failed = str(exc)
         reply = self.teacher.respond(message)
         r = reward(message, reply, self.costs)
         info: dict[str, Any] = {"task": task}
@@ -122,13 +120,15 @@ class ConversationEnv:
             self.attempts += 1
             if isinstance(message, Pick):
                 world.undo()
-            elif isinstance(message, Place):
+            elif isinstance(message, Place) and failed is None:
                 world.undo_move()
         self.turns += 1
         truncated = not terminated and (self.attempts >= self.max_attempts or self.turns >= self.max_turns)
         self.done = terminated or truncated
         info["percept"] = Percept.of(world)
         info["attempts"] = self.attempts
+        if failed is not None:
+            info["placement_failed"] = failed
         if self.done and self.restore:
             world.restore()
         return reply, r, terminated, truncated, info

@@ -47,12 +47,13 @@ def _noisy(world: World, seed: int, sigma: float) -> World:
     return World(world.scene_id, world.model, feature_noise(world.embeddings, sigma, keys), world.image, world.bboxes)
 
 
-def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0,
+def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0, mode: str = "kinematic",
                             **featurizer_args: object) -> WorldFactory:
     """Worlds from the MuJoCo blocks scene, rendered top-down and featurized (imports mujoco lazily).
 
     ``feature_noise`` σ > 0 adds seeded Gaussian noise to each embedding (keyed by the scene's seed and
-    the object's index, see :func:`itl.grounding.featurizers.feature_noise`)."""
+    the object's index, see :func:`itl.grounding.featurizers.feature_noise`); ``mode="executed"`` makes
+    the Panda carry out every move by IK under physics (:class:`sims.env.TabletopEnv`)."""
     from itl.grounding.featurizers import NoisyFeaturizer, get_featurizer
 
     feat = get_featurizer(featurizer, **featurizer_args)
@@ -66,7 +67,7 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
         from sims.perception import object_patches
 
         if env is None:  # one GL context per process, reused across scenes
-            env = TabletopEnv("blocks")
+            env = TabletopEnv("blocks", mode=mode)
         obs, _ = env.reset(seed=seed, options={"n_objects": n_objects})
         records = [r for r in obs["objects"] if r.get("kind", "block") == "block"]
         objects = tuple(r["id"] for r in records)

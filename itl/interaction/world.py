@@ -89,6 +89,11 @@ class World:
         return self.model.objects
 
     @property
+    def simulator(self) -> Any:
+        """The :class:`sims.env.TabletopEnv` this world lives in (None for a synthetic world)."""
+        return self._env
+
+    @property
     def moves(self) -> int:
         """How many pick / place steps can be undone."""
         return len(self._history)

@@ -1,0 +1,35 @@
+"""``itl episode``: one rearrangement conversation with the Panda really moving, as frames and a GIF."""
+
+from __future__ import annotations
+
+import argparse
+
+from itl.errors import ItlError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("episode", help="play one rearrangement task and record it (frames, captioned GIF)")
+    p.add_argument("--domain", choices=["blocks", "fruit"], default="blocks")
+    p.add_argument("--seed", type=int, default=0, help="blocks: scene and task; fruit: environment (seed mod 4)")
+    p.add_argument("--executed", action="store_true",
+                   help="the Panda carries out every pick and place by IK under physics (else kinematic moves)")
+    p.add_argument("--agent", choices=["sem", "base", "corr"], default="sem")
+    p.add_argument("--questions", choices=["none", "fixed"], default="none")
+    p.add_argument("--view", choices=["bird", "side", "top"], default="bird")
+    p.add_argument("--out", required=True, help="output folder: frames/, episode.gif, conversation.txt")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from itl.experiments.episode import run_episode
+
+    if args.seed < 0:
+        raise ItlError(f"--seed must be a non-negative integer, got {args.seed}")
+    if not args.out.strip():
+        raise ItlError("--out is empty: name an output folder")
+    s = run_episode(args.domain, args.seed, args.out, executed=args.executed, agent_name=args.agent,
+                    view=args.view, questions=args.questions)
+    print(f"{s['task']}  →  reward {s['reward']:g}, {'done' if s['correct'] else 'not done'} after "
+          f"{s['attempts']} correction(s)")
+    print(f"wrote {args.out}/episode.gif ({s['frames']} frames, {s['bytes'] / 1e6:.2f} MB), frames/, conversation.txt")
+    return 0
