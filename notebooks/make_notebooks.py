@@ -358,10 +358,89 @@ print("\\n".join((out / "traces.txt").read_text().splitlines()[:14]))
 """),
 ]
 
+NB5 = [
+    md("""
+# Rearrangement under unawareness with corrections (thesis chapter 6)
+
+The teacher says "Move r1 to the left of r2." (or right of / in front of / behind); the learner, who has
+never heard the content words, plans from its MAP model M̂ of Δ: it picks each object it believes r1
+denotes and puts it down in the relation to what it believes r2 denotes.  The teacher watches every pick
+and place: silence if the move is consistent with the task, else "No. This is a dotted red cube." pointing
+at the object.  The move is undone, the learner says "Sorry. Let's try again." and updates with the
+correction's analysis ζ: what the teacher said about the object, and (the *coherence* conjunct) that the
+picked object was not one to move, or the landmark not the landmark.
+
+**Questions are disabled here** (`questions="none"`): the expected-information-gain policy of
+chapter 5 is not wired into this protocol yet, so π_sem, π_base and π_corr all act at once and learn from
+corrections only; with `r_corr` under `a`, ξ_sem and ξ_base of a correction coincide, so π_sem and π_base
+behave identically.  `questions="fixed"` is a fixed, non-EIG policy that asks "Before that, show me r."
+for r1 and r2 under their own quantifiers once per task — the one place where ξ_sem and ξ_base differ.
+
+By default the notebook runs a CI-sized configuration with the default priors.  Set `FULL = True` for the
+protocol of Table 6.2 (three prior settings × 3 agents × 5 runs × 60 tasks, about 20–30 minutes on 2 cores).
+"""),
+    code("""
+import os
+os.environ.setdefault("MUJOCO_GL", "egl")
+import tempfile
+from pathlib import Path
+import pandas as pd
+from IPython.display import Image, display
+from itl.experiments.chapter6 import run_fruit, run_rearrangement
+from itl.experiments.fruit import FruitConfig
+from itl.experiments.rearrangement import RearrangementConfig
+
+FULL = False
+QUESTIONS = "fixed"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
+config = RearrangementConfig(questions=QUESTIONS) if FULL else RearrangementConfig(runs=2, tasks=5, questions=QUESTIONS)
+settings = ["default", "optimistic", "pessimistic"] if FULL else ["default"]
+out = Path(tempfile.mkdtemp(prefix="itl-rearrangement-"))
+table = run_rearrangement(config, settings, out, workers=2 if FULL else 1, progress=False)
+results = pd.read_csv(out / "results.csv")
+assert len(results) == len(settings) * config.runs * config.tasks * len(config.agents)
+results[["priors", "run", "agent", "task", "instruction", "attempts", "reward", "f1"]].head(9)
+"""),
+    md("## Figs 6.2–6.4: learning curves per prior setting (mean and 95% CI over runs)"),
+    code("""
+display(Image(filename=str(out / f"curves_{settings[0]}.png")))
+display(Image(filename=str(out / "differences_sem-corr.png")))
+"""),
+    md("## Table 6.2: paired t-tests on the curves, with the thesis's p-values beside ours"),
+    code("""
+cols = ["setting", "metric", "comparison", "questions", "thesis_p", "p_value", "mean_difference", "finding_matched", "status"]
+table[cols]
+"""),
+    code("""
+# the per-task rows add up to the curves, and every episode ends correct or after at most 5 corrections
+for (_, _, agent), g in results.groupby(["priors", "run", "agent"]):
+    g = g.sort_values("task")
+    assert abs(g["cum_reward"].iloc[-1] - g["reward"].sum()) < 1e-9
+assert results["attempts"].max() <= config.max_attempts
+assert ((results["correct"] == 1) | (results["attempts"] == config.max_attempts)).all()
+"""),
+    md("## Table 6.3: one task as each agent played it"),
+    code("""
+print((out / "table_6_3.txt").read_text())
+"""),
+    md("""
+## Table 6.4: "Put the two granny smiths inside the basket."
+
+Four fixed apple environments, exactly two granny smiths each; the learner's base weight of
+`granny_smith` per apple is a simulated detector score in [0.4, 0.7] (in two environments a bramley
+outscores a granny smith).  A run is one order of the four environments (24 orders in the full run).
+"""),
+    code("""
+fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=2, questions=QUESTIONS)
+fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
+assert set(fruit_table["agent"]) == set(fruit.agents)
+fruit_table
+"""),
+]
+
 
 def main() -> None:
     for name, cells in (("01_exploring_inferences.ipynb", NB1), ("02_writing_rules.ipynb", NB2),
-                        ("03_reference_resolution.ipynb", NB3)):
+                        ("03_reference_resolution.ipynb", NB3), ("05_rearrangement.ipynb", NB5)):
         nb = nbf.v4.new_notebook()
         nb.cells = cells
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}

@@ -12,7 +12,8 @@ NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 
 
 # figures each notebook must show as image outputs (inline backend; works headless)
-FIGURES = {"01_exploring_inferences.ipynb": 2, "02_writing_rules.ipynb": 0, "03_reference_resolution.ipynb": 1}
+FIGURES = {"01_exploring_inferences.ipynb": 2, "02_writing_rules.ipynb": 0, "03_reference_resolution.ipynb": 1,
+           "05_rearrangement.ipynb": 2}
 
 
 @pytest.mark.slow

@@ -20,7 +20,7 @@ from itl.errors import ItlError
 from itl.interaction.tasks import Stream
 
 CAPTION_LINES = 4
-WIDTH = 360
+WIDTH = 320
 
 
 @dataclass
@@ -56,7 +56,7 @@ class Recorder:
     def _caption(self, image: np.ndarray) -> np.ndarray:
         wrapped: list[str] = []
         for line in self.lines:
-            wrapped += textwrap.wrap(line, 58) or [""]
+            wrapped += textwrap.wrap(line, 52) or [""]
         wrapped = wrapped[-CAPTION_LINES:]
         band = np.full((14 * CAPTION_LINES + 8, image.shape[1], 3), 255, dtype=np.uint8)
         for i, line in enumerate(wrapped):

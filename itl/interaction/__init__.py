@@ -3,10 +3,13 @@
 - :mod:`~itl.interaction.world` — a scene as ground truth + embeddings (+ the simulator), with moves;
 - :mod:`~itl.interaction.scenes` — world factories (MuJoCo or synthetic);
 - :mod:`~itl.interaction.tasks` — tasks and task streams;
+- :mod:`~itl.interaction.move_tasks` — rearrangement tasks ("Move r1 <rel> r2.", "Put r inside the basket.");
 - :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol and the simulated oracle;
 - :mod:`~itl.interaction.actions` — the learner's pick / place actions;
 - :mod:`~itl.interaction.env` — ``ConversationEnv``, the one episode loop (Gymnasium style);
 - :mod:`~itl.interaction.agent` — agents as switch sets (π_sem, π_base, π_mix1, π_mix2, π_corr);
+- :mod:`~itl.interaction.rearrangement` — the learner's side of a rearrangement task (pluggable question
+  policy, the act value, ζ after corrections); :mod:`~itl.interaction.planner` — pick / place from M̂;
 - :mod:`~itl.interaction.scoring` — rewards, F1, learning curves.
 """
 
