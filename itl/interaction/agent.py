@@ -197,8 +197,9 @@ class Agent:
                 self.session.observe(said, reply, info, source=source)
 
     def _sync_relations(self, percept: Any) -> None:
-        if self.belief is not None and frozenset(percept.relations) != self.belief.relations:
-            self.belief.set_relations(percept.relations)
+        relations = percept.relations if hasattr(percept, "relations") else percept.relation_atoms()
+        if self.belief is not None and frozenset(relations) != self.belief.relations:
+            self.belief.set_relations(relations)
 
     # ---- reference resolution -----------------------------------------------------------------------
     def predict(self, ref: RefExpr) -> frozenset[str]:
