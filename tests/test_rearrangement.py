@@ -301,3 +301,54 @@ def test_short_run_is_deterministic_and_resumable(tmp_path):
     per_task = first.groupby(["run", "agent", "task"])["reward"].sum()
     from_turns = turns.groupby(["run", "agent", "task"])["reward"].sum()
     assert np.allclose(per_task.sort_index().to_numpy(), from_turns.sort_index().to_numpy())
+
+
+def test_table_6_2_shape_and_turns(tmp_path):
+    from itl.experiments.chapter6 import run_rearrangement
+
+    table = run_rearrangement(CFG, ["default"], tmp_path, progress=False)
+    assert len(table) == 3 * 3 * 2  # prior settings × comparisons × metrics
+    assert set(table["setting"]) == {"priors=default", "priors=optimistic", "priors=pessimistic"}
+    ran = table[table["setting"] == "priors=default"]
+    assert (ran["status"] == "ok").all() and ran["p_value"].notna().all()
+    assert table[table["setting"] != "priors=default"]["status"].str.startswith("not run").all()
+    assert ran["thesis_p"].notna().all()  # DESIGN §11 gives every default-priors p-value
+    for name in ("results.csv", "turns.csv", "stats.csv", "traces.txt", "table_6_3.txt", "curves_default.png",
+                 "differences_sem-base.png"):
+        assert (tmp_path / name).exists(), name
+
+
+def test_fruit_orderings_detector_priors_and_put_task():
+    from itl.experiments.fruit import ENVIRONMENTS, FruitConfig, make_stream, orderings
+    from itl.interaction.move_tasks import PutTask
+
+    assert len(orderings("all")) == 24 and len(set(orderings("all"))) == 24
+    assert len(orderings("6")) == 6 and all(p[0] == 0 for p in orderings("6"))
+    assert all(v.count("granny_smith") == 2 for _, v in ENVIRONMENTS)
+    stream = make_stream(FruitConfig(runs=1), 0)
+    task = stream.tasks[0]
+    assert isinstance(task, PutTask) and task.text == "Put the two granny smiths inside the basket."
+    world = stream.worlds[0]
+    agent = Agent.make("sem", priors={})
+    env = ConversationEnv(stream, SimulatedTeacher())
+    instruction, info = env.reset()
+    agent.begin(instruction, info)
+    w_b = agent.belief.base_weights
+    for o in world.objects:
+        if o != "basket":
+            assert 0.4 <= w_b[atom_key("granny_smith", o)] <= 0.7
+            assert w_b[atom_key("granny_smith", o)] == world.detector[atom_key("granny_smith", o)]
+    plan = agent.session.make_plan()
+    assert plan.landmarks == {"basket"} and plan.relation == "inside"
+
+
+def test_episode_writes_captioned_gif(tmp_path):
+    import imageio.v3 as iio
+
+    from itl.experiments.episode import run_episode
+
+    summary = run_episode("fruit", 0, tmp_path, executed=False)
+    gif = iio.imread(tmp_path / "episode.gif", index=None)
+    assert gif.shape[0] == summary["frames"] == len(list((tmp_path / "frames").glob("*.png")))
+    lines = (tmp_path / "conversation.txt").read_text().splitlines()
+    assert lines[0] == "Teacher: Put the two granny smiths inside the basket."

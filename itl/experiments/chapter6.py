@@ -24,7 +24,7 @@ from itl.experiments.plots import difference_curves
 from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
 from itl.experiments.runner import agent_pairs, run_experiment
 from itl.experiments.statistics import comparison_table
-from itl.experiments.thesis import TABLE_6_2, findings_table
+from itl.experiments.thesis import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
 
 
 def write_turns(out: Path) -> pd.DataFrame:
@@ -56,6 +56,20 @@ def table_6_3(traces: str, agents: Sequence[str]) -> str:
     return "\n".join(out)
 
 
+def table_6_2(by_setting: dict[str, pd.DataFrame], reading: str, pairs: Sequence[tuple[str, str]]) -> pd.DataFrame:
+    """Table 6.2's shape: prior setting × comparison × metric (cR, mF1), the thesis's p-value and claim
+    where DESIGN §11 gives one; settings not run are marked "not run"."""
+    findings = {(f.settings, f.comparison, f.metric): f for f in TABLE_6_2}
+    rows = []
+    for setting in PRIOR_SETTINGS:
+        label = f"priors={setting}"
+        for a, b in pairs:
+            for metric in METRICS:
+                finding = findings.get(((label,), f"{a}-{b}", metric))
+                rows.append(_row(finding, "6.2", reading, label, metric, f"{a}-{b}", by_setting))
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
+
+
 def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out: str | Path, workers: int = 1,
                       progress: bool = True, executor: Executor | None = None) -> pd.DataFrame:
     out = Path(out)
@@ -78,7 +92,7 @@ def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out:
     if stats:
         atomic_write_csv(out / "stats.csv", pd.concat(stats, ignore_index=True))
     reading = f"questions={config.questions}, task-theory={config.task_theory}"
-    table = findings_table(TABLE_6_2, by_setting, reading, grid=[f"priors={s}" for s in PRIOR_SETTINGS])
+    table = table_6_2(by_setting, reading, pairs)
     table.insert(3, "questions", config.questions)
     atomic_write_csv(out / "table_6_2.csv", table)
     for a, b in pairs:
