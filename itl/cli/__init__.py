@@ -23,6 +23,7 @@ COMMANDS = {
     "experiment": "experiment_cmd",
     "train": "train_cmd",
     "demo": "demo_cmd",
+    "episode": "episode_cmd",
 }
 
 

@@ -28,7 +28,8 @@ import pandas as pd
 from itl.errors import ItlError
 
 BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution", "dialogue": "itl.experiments.dialogue",
-                           "dialogue-train": "itl.experiments.dialogue"}
+                           "dialogue-train": "itl.experiments.dialogue",
+                           "rearrangement": "itl.experiments.rearrangement", "fruit": "itl.experiments.fruit"}
 
 RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
 TrainFn = Callable[[Any, int], Any]

@@ -47,12 +47,13 @@ def _noisy(world: World, seed: int, sigma: float) -> World:
     return World(world.scene_id, world.model, feature_noise(world.embeddings, sigma, keys), world.image, world.bboxes)
 
 
-def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0,
+def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0, mode: str = "kinematic",
                             **featurizer_args: object) -> WorldFactory:
     """Worlds from the MuJoCo blocks scene, rendered top-down and featurized (imports mujoco lazily).
 
     ``feature_noise`` σ > 0 adds seeded Gaussian noise to each embedding (keyed by the scene's seed and
-    the object's index, see :func:`itl.grounding.featurizers.feature_noise`)."""
+    the object's index, see :func:`itl.grounding.featurizers.feature_noise`); ``mode="executed"`` makes
+    the Panda carry out every move by IK under physics (:class:`sims.env.TabletopEnv`)."""
     from itl.grounding.featurizers import NoisyFeaturizer, get_featurizer
 
     feat = get_featurizer(featurizer, **featurizer_args)
@@ -66,7 +67,7 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
         from sims.perception import object_patches
 
         if env is None:  # one GL context per process, reused across scenes
-            env = TabletopEnv("blocks")
+            env = TabletopEnv("blocks", mode=mode)
         obs, _ = env.reset(seed=seed, options={"n_objects": n_objects})
         records = [r for r in obs["objects"] if r.get("kind", "block") == "block"]
         objects = tuple(r["id"] for r in records)
@@ -96,3 +97,39 @@ def world_factory(kind: str, featurizer: str = "default", featurizer_dir: str | 
             return synthetic_world
         return lambda scene_id, seed, n: _noisy(synthetic_world(scene_id, seed, n), seed, feature_noise)
     raise ValueError(f"unknown scene source {kind!r}; expected 'sim' or 'synthetic'")
+
+
+BASKET_DETECTOR = (0.95, 0.05)  # simulated detector's base weight of `basket` for the basket / for an apple
+
+
+def fruit_world(scene_id: int, seed: int, varieties: tuple[str, ...], featurizer: str = "default",
+                mode: str = "kinematic", env: object = None) -> World:
+    """A fixed fruit environment: the basket and apples of ``varieties`` (seeded layout), rendered and
+    featurized.  The basket is an object of the scene like the apples (its patch featurized too); the
+    learner's per-atom base weights (``world.detector``) are the simulated detector's: ``granny_smith``
+    per apple its score in [0.4, 0.7] (the basket 0.4), ``basket`` 0.95 for the basket, 0.05 for apples."""
+    from itl.grounding.featurizers import get_featurizer
+    from sims.env import TabletopEnv
+    from sims.fruit import sample_fruit_scene
+    from sims.perception import object_patches
+    from sims.relations import RELATIONS
+
+    env = env or TabletopEnv("fruit", mode=mode)
+    obs, _ = env.reset(options={"scene": sample_fruit_scene(seed, varieties=list(varieties))})
+    records = obs["objects"]
+    objects = tuple(r["id"] for r in records)
+    unary: dict[str, set[str]] = {}
+    detector: dict[str, float] = {}
+    on, off = BASKET_DETECTOR
+    for r in records:
+        for label in r["labels"]:
+            unary.setdefault(label, set()).add(r["id"])
+        is_basket = r["kind"] == "basket"
+        detector[f"granny_smith({r['id']})"] = 0.4 if is_basket else float(r["scores"]["granny_smith"])
+        detector[f"basket({r['id']})"] = on if is_basket else off
+    boxes = {r["id"]: tuple(r["bbox"]) for r in records}
+    model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes, RELATIONS))
+    x = np.asarray(get_featurizer(featurizer)(object_patches(obs["image"], records, kinds=("apple", "basket"))),
+                   dtype=np.float64)
+    return World(scene_id, model, x, image=obs["image"], bboxes=boxes, env=env, spec=env.scene,
+                 relation_names=RELATIONS, detector=detector)

@@ -38,12 +38,14 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     Correct,
+    Execute,
     ExplorationQuestion,
     Finished,
     HereItIs,
     Message,
     PointAnswer,
     Shown,
+    Sorry,
     TaskCorrect,
     ThisIs,
 )
@@ -162,6 +164,8 @@ class SimulatedTeacher:
             case Place() if isinstance(task, RearrangementTask):
                 ok = message.landmark in oracle.satisfiers(task.landmark)
                 return None if ok else self._correction(message.landmark)
+            case Execute() | Sorry():
+                return None  # the learner announcing what it does next: nothing to judge
             case Finished() if isinstance(task, RearrangementTask):
                 left = still_to_move(task, oracle)
                 return TaskCorrect() if left is None else self._correction(left)

@@ -12,6 +12,7 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     Correct,
+    Execute,
     ExplorationQuestion,
     Finished,
     HereItIs,
@@ -21,6 +22,7 @@ from itl.language.messages import (
     Put,
     ShowMe,
     Shown,
+    Sorry,
     TaskCorrect,
     ThisIs,
     parse_message,
@@ -29,8 +31,8 @@ from itl.language.messages import (
 from itl.language.parser import parse_description, parse_refexpr
 
 __all__ = [
-    "Answer", "ClarificationQuestion", "Correct", "Description", "ExplorationQuestion", "Finished",
-    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe", "Shown",
+    "Answer", "ClarificationQuestion", "Correct", "Description", "Execute", "ExplorationQuestion", "Finished",
+    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe", "Shown", "Sorry",
     "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "order_labels", "parse_description",
     "parse_message", "parse_refexpr", "render",
 ]

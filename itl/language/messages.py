@@ -137,6 +137,20 @@ class Finished(Message):
 
 
 @dataclass(frozen=True)
+class Execute(Message):
+    """Learner, deciding to act on a rearrangement task: "Okay. Let's try to execute the task."."""
+
+    speaker: ClassVar[str] = "learner"
+
+
+@dataclass(frozen=True)
+class Sorry(Message):
+    """Learner, after a correction during execution: "Sorry. Let's try again."."""
+
+    speaker: ClassVar[str] = "learner"
+
+
+@dataclass(frozen=True)
 class TaskCorrect(Message):
     """Teacher: "You have executed the task correctly."."""
 
@@ -185,6 +199,10 @@ def render(message: Message, lexicon: Lexicon | None = None) -> str:
             text = "Yes." if message.yes else "No."
         case Finished():
             text = "I have finished the task."
+        case Execute():
+            text = "Okay. Let's try to execute the task."
+        case Sorry():
+            text = "Sorry. Let's try again."
         case TaskCorrect():
             text = "You have executed the task correctly."
         case PointAnswer():
@@ -237,6 +255,8 @@ _FRAMES: list[tuple[re.Pattern[str], Builder]] = [
     (_frame("yes."), lambda r, m, p: Answer(True, pointing=p)),
     (_frame("no."), lambda r, m, p: Answer(False, pointing=p)),
     (_frame("i have finished the task."), lambda r, m, p: Finished(pointing=p)),
+    (_frame("okay. let's try to execute the task."), lambda r, m, p: Execute(pointing=p)),
+    (_frame("sorry. let's try again."), lambda r, m, p: Sorry(pointing=p)),
     (_frame("you have executed the task correctly."), lambda r, m, p: TaskCorrect(pointing=p)),
     (_frame("i think you are asking for this."), lambda r, m, p: PointAnswer(pointing=p)),
 ]
