@@ -22,6 +22,7 @@ COMMANDS = {
     "scene": "scene_cmd",
     "experiment": "experiment_cmd",
     "demo": "demo_cmd",
+    "chat": "chat_cmd",
 }
 
 

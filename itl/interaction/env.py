@@ -12,6 +12,8 @@ see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` say
 
 The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol and scores with
 :mod:`itl.interaction.scoring`, so a human teacher replaces the simulated one without touching it.
+A task that carries no ground truth (:class:`itl.chat.HumanTask`: the person's own words) is judged by
+the teacher's reply alone: ``info["correct"]`` is the person's "Correct.", ``truth`` and ``f1`` are None.
 An episode ends (``terminated``) after the learner's answer to "Show me r." or after "You have
 executed the task correctly."; it is ``truncated`` after ``max_attempts`` corrections or ``max_turns``
 steps.  During rearrangement the environment performs the learner's pick / place in the world, and
@@ -102,6 +104,9 @@ class ConversationEnv:
             truth = Oracle(world.model).satisfiers(task.ref)
             info.update(truth=truth, correct=r > 0,
                         f1=reference_f1(task.ref, message.pointing, truth, task.a_referent))
+            terminated = True
+        elif isinstance(message, PointAnswer):  # a task without ground truth (a person teaches): they judge
+            info.update(truth=None, correct=r > 0, f1=None)
             terminated = True
         elif isinstance(reply, TaskCorrect):
             info["correct"] = True

@@ -1,0 +1,124 @@
+"""A person behind the Teacher protocol: the human (or a script of their words) replaces the oracle.
+
+:class:`HumanTeacher` implements :class:`itl.interaction.teacher.Teacher`, so
+:class:`~itl.interaction.env.ConversationEnv` runs unchanged with a person teaching.  The conversation
+is driven from the keyboard, so the teacher does not block for input: the chat session hands it the
+person's next words (:meth:`HumanTeacher.hear`, already parsed by the same English fragment and
+message parser the simulated teacher's words go through) and then steps the environment, whose call
+to :meth:`respond` returns them.  Given a list of replies up front it is a scripted teacher.
+
+A person has no ground-truth model the environment could score against: a :class:`HumanTask`
+carries no truth, so the environment reports no F1 and takes the person's "Correct." as the
+judgement (reward +1, ``info["correct"]``).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+from itl.errors import ItlError
+from itl.interaction.actions import Pick, Place
+from itl.interaction.world import World
+from itl.language.messages import (
+    Answer,
+    ClarificationQuestion,
+    Correct,
+    ExplorationQuestion,
+    Finished,
+    HereItIs,
+    Message,
+    PointAnswer,
+    ShowMe,
+    TaskCorrect,
+    ThisIs,
+)
+from itl.logic.formula import RefExpr
+
+
+class ReplyError(ItlError):
+    """The person's words are not a reply to what the learner last said (one line, nothing updated)."""
+
+
+@dataclass(frozen=True)
+class HumanTask:
+    """A task the person gave: its instruction and text, and no ground truth (the person judges)."""
+
+    index: int
+    scene_id: int
+    message: Message
+    text: str
+
+    @property
+    def instruction(self) -> Message:
+        return self.message
+
+    @property
+    def ref(self) -> RefExpr | None:
+        """r of a "Show me r." task."""
+        return self.message.ref if isinstance(self.message, ShowMe) else None
+
+
+# what the learner said -> the replies that answer it, with how to say them (for the hint)
+_REPLIES: list[tuple[type, tuple[type, ...], str]] = [
+    (PointAnswer, (Correct, HereItIs, ThisIs), "'Correct.', 'No. Here it is. o2 o5' or 'No. This is R. o4'"),
+    (ExplorationQuestion, (HereItIs,), "'Here it is. o3 o5'"),
+    (ClarificationQuestion, (Answer,), "'Yes.' or 'No.'"),
+    (Finished, (TaskCorrect, ThisIs), "'You have executed the task correctly.' or 'No. This is R. o4'"),
+]
+
+
+def expected_replies(said: Message | Pick | Place) -> str:
+    """How the person may answer ``said`` (for one-line hints)."""
+    if isinstance(said, Pick | Place):
+        return "nothing (silence) or 'No. This is R. o4'"
+    for kind, _, text in _REPLIES:
+        if isinstance(said, kind):
+            return text
+    return "nothing"
+
+
+def check_reply(said: Message | Pick | Place, reply: Message | None) -> None:
+    """ReplyError unless ``reply`` is a reply the protocol allows to ``said`` (None: silence)."""
+    if isinstance(said, Pick | Place):
+        if reply is None or isinstance(reply, ThisIs):
+            return
+    else:
+        for kind, allowed, _ in _REPLIES:
+            if isinstance(said, kind) and isinstance(reply, allowed):
+                return
+    raise ReplyError(f"that does not answer the learner's last message; answer with {expected_replies(said)}")
+
+
+class HumanTeacher:
+    """The Teacher protocol for a person: :meth:`hear` their next words, then the env asks :meth:`respond`.
+
+    ``replies`` (optional) queues a script of replies up front.  ``begin`` returns the task's
+    instruction, which the person gave (the task is made from their words)."""
+
+    def __init__(self, replies: Iterable[Message | None] = ()):
+        self._queue: deque[Message | None] = deque(replies)
+        self.world: World | None = None
+        self.task: object | None = None
+
+    def hear(self, reply: Message | None) -> None:
+        """The person's next reply (None: they stay silent)."""
+        self._queue.append(reply)
+
+    @property
+    def waiting(self) -> int:
+        """Replies heard and not yet given."""
+        return len(self._queue)
+
+    def begin(self, world: World, task: object, *, seed: int | None = None) -> Message:
+        self.world, self.task = world, task
+        return task.instruction  # type: ignore[attr-defined]
+
+    def respond(self, message: Message | Pick | Place) -> Message | None:
+        if not self._queue:
+            raise RuntimeError("HumanTeacher: the person has not replied yet (hear() their words first)")
+        reply = self._queue[0]
+        check_reply(message, reply)
+        self._queue.popleft()
+        return reply

@@ -1,0 +1,121 @@
+"""The terminal front end of :class:`itl.chat.Session`: an interactive loop or a script of lines.
+
+Interactive: line editing and history from the standard library's ``readline`` (Tab completes the
+``:commands`` and object ids); Ctrl-D, Ctrl-C, SIGTERM and SIGHUP leave cleanly, saving the memory
+when a memory file was given (the save itself is not interruptible by a second Ctrl-C, and it is
+atomic).  ``--script FILE``: the person's lines from a file, echoed after the prompt so the output
+reads as the conversation; blank lines and ``#`` comments are skipped; a refused line is reported
+with its line number and makes the exit status 1 (the rest of the script still runs).
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TextIO
+
+from itl.chat.session import Session
+
+PROMPT = "you> "
+COMMANDS = (":belief", ":why", ":program", ":scene", ":picture", ":save", ":quit", ":help")
+
+
+def _print(lines: list[str], out: TextIO) -> None:
+    for line in lines:
+        print(line, file=out)
+    out.flush()
+
+
+@contextmanager
+def _leave_on_signals() -> Iterator[None]:
+    """SIGTERM / SIGHUP end the loop as Ctrl-C does."""
+    def stop(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _close(session: Session, out: TextIO) -> None:
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the save short
+    try:
+        _print(session.close(), out)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _readline(session: Session) -> None:
+    try:
+        import readline
+    except ImportError:  # not on every platform; input() still works
+        return
+
+    def complete(text: str, state: int) -> str | None:
+        words = list(COMMANDS) + list(session.objects)
+        matches = [w for w in words if w.startswith(text)]
+        return matches[state] if state < len(matches) else None
+
+    readline.set_completer_delims(" \t\n")
+    readline.set_completer(complete)
+    readline.parse_and_bind("tab: complete")
+
+
+def interactive(session: Session, out: TextIO = sys.stdout) -> int:
+    """Read–eval loop on the terminal until :quit, Ctrl-D or Ctrl-C."""
+    _print(session.opening.lines + ["type :help for what you can say; Ctrl-D or :quit leaves"], out)
+    _readline(session)
+    try:
+        with _leave_on_signals():
+            while True:
+                try:
+                    line = input(PROMPT)
+                except EOFError:
+                    print(file=out)
+                    break
+                reply = session.say(line)
+                _print([f"! {reply.text}"] if not reply.accepted else reply.lines, out)
+                if reply.quit:
+                    break
+    except KeyboardInterrupt:
+        print(file=out)
+    _close(session, out)
+    return 0
+
+
+def scripted(session: Session, path: str | Path, out: TextIO = sys.stdout) -> int:
+    """Play the person's lines from ``path``; 1 if any line was refused."""
+    from itl.inputs import read_text
+
+    lines = read_text(Path(path), "script").splitlines()
+    _print(session.opening.lines, out)
+    refused: list[int] = []
+    try:
+        with _leave_on_signals():
+            for number, line in enumerate(lines, start=1):
+                if not line.strip() or line.lstrip().startswith("#"):
+                    continue
+                print(f"{PROMPT}{line.strip()}", file=out)
+                reply = session.say(line)
+                if not reply.accepted:
+                    refused.append(number)
+                    _print([f"! {path}:{number}: {reply.text}"], out)
+                else:
+                    _print(reply.lines, out)
+                if reply.quit:
+                    break
+    except KeyboardInterrupt:
+        print(file=out)
+    _close(session, out)
+    if refused:
+        where = ", ".join(map(str, refused))
+        print(f"itl chat: {len(refused)} line{'s' if len(refused) > 1 else ''} of {path} refused "
+              f"(line{'s' if len(refused) > 1 else ''} {where})", file=sys.stderr)
+        return 1
+    return 0

@@ -1,0 +1,51 @@
+"""``itl chat``: teach the learner yourself — English at the keyboard, pointing by object ids.
+
+Renders a scene (the top-down view with the object ids drawn on it, written to a PNG whose path is
+printed), then reads your lines: tasks ("Show me the two dotted cubes."), answers to the learner's
+questions ("Yes." / "No." / "Here it is. o3 o5"), feedback ("Correct." / "No. Here it is. o2" /
+"No. This is a red cube. o4") and commands (:belief, :why o3 red, :program, :scene, :save, :quit,
+:help).  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved
+to it when you leave (Ctrl-D, Ctrl-C or :quit; atomic write).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("chat", help="teach the learner yourself in English (terminal; --script for a file)",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--domain", choices=("blocks", "fruit"), default="blocks")
+    p.add_argument("--objects", type=int, default=None, metavar="N", help="objects per scene, 4-10 (default: from the seed)")
+    p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the first scene; :scene draws S+1, S+2, ... (default 0)")
+    p.add_argument("--scene", default=None, metavar="SCENE.json",
+                   help="start from a scene file (the one `itl scene` writes, or the logical form)")
+    p.add_argument("--memory", default=None, metavar="FILE", help="lifelong memory: loaded if it exists, saved when you leave")
+    p.add_argument("--agent", default="sem", metavar="NAME", help="learner preset: sem, base, mix1, mix2, corr (default sem)")
+    p.add_argument("--a-referent", choices=("set", "member"), default="set",
+                   help="'Show me a φ.': point at every satisfier (set, the thesis) or at one (member)")
+    p.add_argument("--view", choices=("top", "bird"), default="top", help="bird also writes each scene's bird's-eye view")
+    p.add_argument("--out", default="itl-chat", metavar="DIR", help="folder of the pictures (default itl-chat)")
+    p.add_argument("--script", default=None, metavar="FILE", help="read your lines from FILE instead of the keyboard")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from itl.chat.session import Session
+    from itl.chat.terminal import interactive, scripted
+    from itl.errors import ItlError
+
+    if not args.out.strip():
+        raise ItlError("--out is empty: name a folder for the pictures")
+    if args.objects is not None and not 4 <= args.objects <= 10:
+        raise ItlError(f"--objects must be between 4 and 10, got {args.objects}")
+    if args.script is not None:
+        from itl.inputs import read_text
+
+        read_text(args.script, "script")  # an unreadable script fails before the scene is drawn
+    session = Session(domain=args.domain, objects=args.objects, seed=args.seed, scene=args.scene, memory=args.memory,
+                      agent=args.agent, view=args.view, out=args.out, a_referent=args.a_referent, display=False)
+    if args.script is not None:
+        return scripted(session, args.script)
+    return interactive(session)
