@@ -26,12 +26,14 @@ from itl.language.messages import (
     parse_message,
 )
 
-FORMS = ("'Show me the two dotted cubes.' · 'Yes.' / 'No.' · 'Here it is. o3 o5' · 'Correct.' · "
-         "'No. Here it is. o2' · 'No. This is a red cube. o4' · ':help'")
+FORMS = "'Show me the two dotted cubes.' (:help lists everything you can say)"
 
 _ID_LIKE = re.compile(r"^[A-Za-z]+[0-9]+$")  # o3, a12: an object id even if the scene has no such object
 _HERE = re.compile(r"^\s*here\s+it\s+is\s*[.!]?\s*$", re.IGNORECASE)
 _TOKEN = re.compile(r"[^\s,]+")
+# a person's punctuation between the sentences of a reply: "No, here it is: o3" reads as "No. Here it is. o3"
+_LOOSE = [(re.compile(r"^\s*(no|yes|correct)\s*[,!;:]\s*", re.IGNORECASE), r"\1. "),
+          (re.compile(r"(here\s+it\s+is|this\s+is\s+[^,:;]+?)\s*[:;,]\s*$", re.IGNORECASE), r"\1.")]
 
 
 class ChatInputError(ItlError):
@@ -58,9 +60,12 @@ def split_pointing(text: str, objects: Sequence[str]) -> tuple[str, tuple[str, .
     return body, tuple(reversed(ids))
 
 
-def read_message(text: str, objects: Sequence[str], lexicon: Lexicon | None = None) -> Message:
-    """The teacher message ``text`` says, its pointing checked against the scene's ``objects``."""
+def read_message(text: str, objects: Sequence[str], lexicon: Lexicon | None = None, hint: str = FORMS) -> Message:
+    """The teacher message ``text`` says, its pointing checked against the scene's ``objects``;
+    ``hint`` is the accepted forms named when the line cannot be read."""
     body, pointing = split_pointing(text, objects)
+    for pattern, repl in _LOOSE:
+        body = pattern.sub(repl, body)
     unknown = [o for o in pointing if o not in objects]
     if unknown:
         raise ChatInputError(f"unknown object {unknown[0]!r}: the scene has {', '.join(objects)}")
@@ -76,12 +81,12 @@ def read_message(text: str, objects: Sequence[str], lexicon: Lexicon | None = No
         if "needs pointing" in reason:
             raise ChatInputError(f"that needs pointing: write the object ids after it, e.g. '{_example(body)}'") from None
         where = f" (column {exc.column})" if exc.column and "unrecognised" not in reason else ""
-        raise ChatInputError(f"cannot read {text.strip()!r}{where}: {_short(reason)}; say e.g. {FORMS}") from None
+        raise ChatInputError(f"cannot read {text.strip()!r}{where}: {_short(reason)}; say e.g. {hint}") from None
     for o in message.pointing:  # "(points to o9)" suffix
         if o not in objects:
             raise ChatInputError(f"unknown object {o!r}: the scene has {', '.join(objects)}")
     if isinstance(message, PointAnswer | ExplorationQuestion | ClarificationQuestion | Finished):
-        raise ChatInputError("that is the learner's line, not the teacher's; say e.g. " + FORMS)
+        raise ChatInputError("that is the learner's line, not the teacher's; say e.g. " + hint)
     return message
 
 

@@ -33,7 +33,7 @@ from itl.belief.state import Belief
 from itl.chat.feedback import feedback_formula
 from itl.chat.pictures import scene_picture, write_png
 from itl.chat.policy import QuestionPolicy, answer_formula, default_policy, observe_answer
-from itl.chat.reading import ChatInputError, read_message
+from itl.chat.reading import FORMS, ChatInputError, read_message
 from itl.chat.scenes import SimScenes, check_same_scene, logical_world, read_scene_file
 from itl.chat.teacher import HumanTask, HumanTeacher, ReplyError, check_reply, expected_replies
 from itl.errors import InconsistentEvidence, ItlError
@@ -187,7 +187,8 @@ class Session:
         return reply
 
     def _message(self, line: str) -> Reply:
-        message = read_message(line, self.objects, self.lexicon)
+        hint = FORMS if self.pending is None else f"{expected_replies(self.pending)}, or a new task"
+        message = read_message(line, self.objects, self.lexicon, hint)
         if isinstance(message, ShowMe | Move | Put):
             return self._task(message)
         if self.pending is None:
@@ -214,7 +215,7 @@ class Session:
         task = HumanTask(len(self._tasks), self.world.scene_id, message, render(message, self.lexicon))  # type: ignore[union-attr]
         self._tasks.append(task)
         instruction, info = self.env.reset(options={"task": task.index})
-        self.agent.begin(instruction, {**info, "new_scene": False})  # the session starts scenes itself
+        self.agent.begin(instruction, {**info, "new_scene": False}, source=task.text)  # the session starts scenes
         self.task, self.pending, self.asked = task, None, []
         reply = self._learner_turn()
         reply.lines[:0] = lines

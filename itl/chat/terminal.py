@@ -31,16 +31,32 @@ def _print(lines: list[str], out: TextIO) -> None:
 
 @contextmanager
 def _leave_on_signals() -> Iterator[None]:
-    """SIGTERM / SIGHUP end the loop as Ctrl-C does."""
+    """SIGTERM / SIGHUP end the loop as Ctrl-C does; Ctrl-C works even when the chat was started with
+    SIGINT ignored (a non-interactive shell does that to background jobs)."""
     def stop(signum: int, frame: object) -> None:
         raise KeyboardInterrupt
 
     old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         yield
     finally:
         for s, h in old.items():
             signal.signal(s, h)
+
+
+@contextmanager
+def main_thread_signals() -> Iterator[None]:
+    """Hold Ctrl-C, SIGTERM and SIGHUP back while the chat computes, and deliver them when it waits for
+    input again.  Every thread started meanwhile (Mesa's llvmpipe workers, torch's pool) inherits the
+    block, so these signals can only ever reach the main thread — the one waiting in ``input()``: a
+    signal delivered to a worker would leave the prompt hanging.  A turn is never cut in half."""
+    signals = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, signals)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 def _close(session: Session, out: TextIO) -> None:
@@ -51,10 +67,19 @@ def _close(session: Session, out: TextIO) -> None:
         signal.signal(signal.SIGINT, previous)
 
 
+def prepare_line_editing() -> None:
+    """Load GNU readline before the renderer starts: Mesa's llvmpipe brings libLLVM, which links
+    libedit, and a readline loaded after it loses its key bindings (Tab completion)."""
+    try:
+        import readline  # noqa: F401
+    except ImportError:  # not on every platform; input() still works
+        pass
+
+
 def _readline(session: Session) -> None:
     try:
         import readline
-    except ImportError:  # not on every platform; input() still works
+    except ImportError:
         return
 
     def complete(text: str, state: int) -> str | None:
@@ -67,8 +92,9 @@ def _readline(session: Session) -> None:
     readline.parse_and_bind("tab: complete")
 
 
-def interactive(session: Session, out: TextIO = sys.stdout) -> int:
+def interactive(session: Session, out: TextIO | None = None) -> int:
     """Read–eval loop on the terminal until :quit, Ctrl-D or Ctrl-C."""
+    out = out or sys.stdout
     _print(session.opening.lines + ["type :help for what you can say; Ctrl-D or :quit leaves"], out)
     _readline(session)
     try:
@@ -79,8 +105,9 @@ def interactive(session: Session, out: TextIO = sys.stdout) -> int:
                 except EOFError:
                     print(file=out)
                     break
-                reply = session.say(line)
-                _print([f"! {reply.text}"] if not reply.accepted else reply.lines, out)
+                with main_thread_signals():
+                    reply = session.say(line)
+                    _print([f"! {reply.text}"] if not reply.accepted else reply.lines, out)
                 if reply.quit:
                     break
     except KeyboardInterrupt:
@@ -89,8 +116,9 @@ def interactive(session: Session, out: TextIO = sys.stdout) -> int:
     return 0
 
 
-def scripted(session: Session, path: str | Path, out: TextIO = sys.stdout) -> int:
+def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> int:
     """Play the person's lines from ``path``; 1 if any line was refused."""
+    out = out or sys.stdout
     from itl.inputs import read_text
 
     lines = read_text(Path(path), "script").splitlines()

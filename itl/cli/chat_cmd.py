@@ -32,8 +32,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from itl.chat.terminal import interactive, main_thread_signals, prepare_line_editing, scripted
+
+    if args.script is None:
+        prepare_line_editing()
     from itl.chat.session import Session
-    from itl.chat.terminal import interactive, scripted
     from itl.errors import ItlError
 
     if not args.out.strip():
@@ -44,8 +47,10 @@ def run(args: argparse.Namespace) -> int:
         from itl.inputs import read_text
 
         read_text(args.script, "script")  # an unreadable script fails before the scene is drawn
-    session = Session(domain=args.domain, objects=args.objects, seed=args.seed, scene=args.scene, memory=args.memory,
-                      agent=args.agent, view=args.view, out=args.out, a_referent=args.a_referent, display=False)
+    with main_thread_signals():  # the renderer's threads must not take Ctrl-C (see main_thread_signals)
+        session = Session(domain=args.domain, objects=args.objects, seed=args.seed, scene=args.scene,
+                          memory=args.memory, agent=args.agent, view=args.view, out=args.out,
+                          a_referent=args.a_referent, display=False)
     if args.script is not None:
         return scripted(session, args.script)
     return interactive(session)

@@ -141,15 +141,16 @@ class Agent:
         return self.belief
 
     # ---- playing through a ConversationEnv ---------------------------------------------------------
-    def begin(self, instruction: Message, info: Mapping[str, Any]) -> None:
+    def begin(self, instruction: Message, info: Mapping[str, Any], source: str | None = None) -> None:
         """A task starts: a new scene resets Δ; the instruction (and the task's reading of `a`) is
-        remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs."""
+        remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs (``source``: the instruction's
+        text in Δ, default its rendering without a domain lexicon)."""
         if info.get("new_scene", self.belief is None):
             self.start_scene(info["percept"])
         self.instruction = instruction
         self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
-            self.store_task(instruction.ref, source=render(instruction))
+            self.store_task(instruction.ref, source=source if source is not None else render(instruction))
 
     def store_task(self, ref: RefExpr, source: str | None = None) -> None:
         """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
