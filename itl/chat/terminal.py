@@ -10,6 +10,7 @@ with its line number and makes the exit status 1 (the rest of the script still r
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Iterator
@@ -17,7 +18,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TextIO
 
-from itl.chat.session import Session
+from itl.chat.session import Reply, Session
 
 PROMPT = "you> "
 COMMANDS = (":belief", ":why", ":program", ":scene", ":picture", ":save", ":quit", ":help")
@@ -57,6 +58,19 @@ def main_thread_signals() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _say(session: Session, line: str) -> Reply:
+    """The session's reply; an unexpected failure is one line and the chat goes on (the belief is
+    never half-updated: updates swap in complete snapshots).  ITL_DEBUG=1 shows the traceback."""
+    try:
+        return session.say(line)
+    except Exception as exc:  # noqa: BLE001 - a person at the keyboard gets one line, never a traceback
+        if os.environ.get("ITL_DEBUG", "") not in ("", "0"):
+            raise
+        first = (str(exc).strip().splitlines() or [""])[0]
+        return Reply([f"internal error: {type(exc).__name__}: {first} (ITL_DEBUG=1 shows the traceback)"],
+                     accepted=False)
 
 
 def _close(session: Session, out: TextIO) -> None:
@@ -106,7 +120,7 @@ def interactive(session: Session, out: TextIO | None = None) -> int:
                     print(file=out)
                     break
                 with main_thread_signals():
-                    reply = session.say(line)
+                    reply = _say(session, line)
                     _print([f"! {reply.text}"] if not reply.accepted else reply.lines, out)
                 if reply.quit:
                     break
@@ -130,7 +144,7 @@ def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> i
                 if not line.strip() or line.lstrip().startswith("#"):
                     continue
                 print(f"{PROMPT}{line.strip()}", file=out)
-                reply = session.say(line)
+                reply = _say(session, line)
                 if not reply.accepted:
                     refused.append(number)
                     _print([f"! {path}:{number}: {reply.text}"], out)
