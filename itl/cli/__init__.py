@@ -24,6 +24,7 @@ COMMANDS = {
     "train": "train_cmd",
     "demo": "demo_cmd",
     "episode": "episode_cmd",
+    "chat": "chat_cmd",
 }
 
 

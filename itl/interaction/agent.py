@@ -163,9 +163,10 @@ class Agent:
         return self.belief
 
     # ---- playing through a ConversationEnv ---------------------------------------------------------
-    def begin(self, instruction: Message, info: Mapping[str, Any]) -> None:
+    def begin(self, instruction: Message, info: Mapping[str, Any], source: str | None = None) -> None:
         """A task starts: a new scene resets Δ; the instruction (and the task's reading of `a`) is
-        remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs."""
+        remembered; under ``task_theory="stored"`` Update(b, Φ(t)) runs (``source``: the instruction's
+        text in Δ, default its rendering without a domain lexicon)."""
         if info.get("new_scene", self.belief is None):
             self.start_scene(info["percept"])
         elif "percept" in info:
@@ -173,9 +174,9 @@ class Agent:
         self.instruction = instruction
         self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
         self.session = None
-        self.instruction_text = info["task"].text if "task" in info else render(instruction)
+        self.instruction_text = (getattr(info["task"], "text", None) if "task" in info else None) or source or render(instruction)
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
-            self.store_task(instruction.ref, source=render(instruction))
+            self.store_task(instruction.ref, source=source if source is not None else render(instruction))
         if self.dialogue is not None:
             self.dialogue.begin_task()
         if isinstance(instruction, Move | Put):  # Φ(t) is stored (or not) by the session

@@ -1,0 +1,163 @@
+"""The terminal front end of :class:`itl.chat.Session`: an interactive loop or a script of lines.
+
+Interactive: line editing and history from the standard library's ``readline`` (Tab completes the
+``:commands`` and object ids); Ctrl-D, Ctrl-C, SIGTERM and SIGHUP leave cleanly, saving the memory
+when a memory file was given (the save itself is not interruptible by a second Ctrl-C, and it is
+atomic).  ``--script FILE``: the person's lines from a file, echoed after the prompt so the output
+reads as the conversation; blank lines and ``#`` comments are skipped; a refused line is reported
+with its line number and makes the exit status 1 (the rest of the script still runs).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TextIO
+
+from itl.chat.session import Reply, Session
+
+PROMPT = "you> "
+COMMANDS = (":belief", ":why", ":program", ":scene", ":picture", ":save", ":quit", ":help")
+
+
+def _print(lines: list[str], out: TextIO) -> None:
+    for line in lines:
+        print(line, file=out)
+    out.flush()
+
+
+@contextmanager
+def _leave_on_signals() -> Iterator[None]:
+    """SIGTERM / SIGHUP end the loop as Ctrl-C does; Ctrl-C works even when the chat was started with
+    SIGINT ignored (a non-interactive shell does that to background jobs)."""
+    def stop(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    old = {s: signal.signal(s, stop) for s in (signal.SIGTERM, signal.SIGHUP)}
+    old[signal.SIGINT] = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+@contextmanager
+def main_thread_signals() -> Iterator[None]:
+    """Hold Ctrl-C, SIGTERM and SIGHUP back while the chat computes, and deliver them when it waits for
+    input again.  Every thread started meanwhile (Mesa's llvmpipe workers, torch's pool) inherits the
+    block, so these signals can only ever reach the main thread — the one waiting in ``input()``: a
+    signal delivered to a worker would leave the prompt hanging.  A turn is never cut in half."""
+    signals = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, signals)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _say(session: Session, line: str) -> Reply:
+    """The session's reply; an unexpected failure is one line and the chat goes on (the belief is
+    never half-updated: updates swap in complete snapshots).  ITL_DEBUG=1 shows the traceback."""
+    try:
+        return session.say(line)
+    except Exception as exc:  # noqa: BLE001 - a person at the keyboard gets one line, never a traceback
+        if os.environ.get("ITL_DEBUG", "") not in ("", "0"):
+            raise
+        first = (str(exc).strip().splitlines() or [""])[0]
+        return Reply([f"internal error: {type(exc).__name__}: {first} (ITL_DEBUG=1 shows the traceback)"],
+                     accepted=False)
+
+
+def _close(session: Session, out: TextIO) -> None:
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the save short
+    try:
+        _print(session.close(), out)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def prepare_line_editing() -> None:
+    """Load GNU readline before the renderer starts: Mesa's llvmpipe brings libLLVM, which links
+    libedit, and a readline loaded after it loses its key bindings (Tab completion)."""
+    try:
+        import readline  # noqa: F401
+    except ImportError:  # not on every platform; input() still works
+        pass
+
+
+def _readline(session: Session) -> None:
+    try:
+        import readline
+    except ImportError:
+        return
+
+    def complete(text: str, state: int) -> str | None:
+        words = list(COMMANDS) + list(session.objects)
+        matches = [w for w in words if w.startswith(text)]
+        return matches[state] if state < len(matches) else None
+
+    readline.set_completer_delims(" \t\n")
+    readline.set_completer(complete)
+    readline.parse_and_bind("tab: complete")
+
+
+def interactive(session: Session, out: TextIO | None = None) -> int:
+    """Read–eval loop on the terminal until :quit, Ctrl-D or Ctrl-C."""
+    out = out or sys.stdout
+    _print(session.opening.lines + ["type :help for what you can say; Ctrl-D or :quit leaves"], out)
+    _readline(session)
+    try:
+        with _leave_on_signals():
+            while True:
+                try:
+                    line = input(PROMPT)
+                except EOFError:
+                    print(file=out)
+                    break
+                with main_thread_signals():
+                    reply = _say(session, line)
+                    _print([f"! {reply.text}"] if not reply.accepted else reply.lines, out)
+                if reply.quit:
+                    break
+    except KeyboardInterrupt:
+        print(file=out)
+    _close(session, out)
+    return 0
+
+
+def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> int:
+    """Play the person's lines from ``path``; 1 if any line was refused."""
+    out = out or sys.stdout
+    from itl.inputs import read_text
+
+    lines = read_text(Path(path), "script").splitlines()
+    _print(session.opening.lines, out)
+    refused: list[int] = []
+    try:
+        with _leave_on_signals():
+            for number, line in enumerate(lines, start=1):
+                if not line.strip() or line.lstrip().startswith("#"):
+                    continue
+                print(f"{PROMPT}{line.strip()}", file=out)
+                reply = _say(session, line)
+                if not reply.accepted:
+                    refused.append(number)
+                    _print([f"! {path}:{number}: {reply.text}"], out)
+                else:
+                    _print(reply.lines, out)
+                if reply.quit:
+                    break
+    except KeyboardInterrupt:
+        print(file=out)
+    _close(session, out)
+    if refused:
+        where = ", ".join(map(str, refused))
+        print(f"itl chat: {len(refused)} line{'s' if len(refused) > 1 else ''} of {path} refused "
+              f"(line{'s' if len(refused) > 1 else ''} {where})", file=sys.stderr)
+        return 1
+    return 0
