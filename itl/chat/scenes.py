@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from itl.errors import SceneError
-from itl.interaction.world import World, relations_from_boxes
+from itl.interaction.scenes import model_from_records
+from itl.interaction.world import World
 from itl.logic.model import Model, model_from_scene
 
 MOVABLE = ("block", "apple")
@@ -50,13 +51,7 @@ class SimScenes:
         options = {"n_objects": n_objects} if n_objects is not None else {}
         obs, _ = env.reset(seed=seed, options=options)
         records = [r for r in obs["objects"] if r["kind"] in MOVABLE]
-        objects = tuple(r["id"] for r in records)
-        unary: dict[str, set[str]] = {}
-        for r in records:
-            for label in r["labels"]:
-                unary.setdefault(label, set()).add(r["id"])
-        boxes = {r["id"]: tuple(r["bbox"]) for r in records}
-        model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes))
+        model, boxes = model_from_records(records)
         x = np.asarray(self._featurizer(object_patches(obs["image"], records)), dtype=np.float64)
         return World(scene_id, model, x, image=obs["image"], bboxes=boxes, env=env, spec=env.scene)
 

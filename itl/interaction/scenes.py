@@ -47,6 +47,18 @@ def _noisy(world: World, seed: int, sigma: float) -> World:
     return World(world.scene_id, world.model, feature_noise(world.embeddings, sigma, keys), world.image, world.bboxes)
 
 
+def model_from_records(records: list[dict]) -> tuple[Model, dict[str, tuple]]:
+    """The ground-truth model (labels, relations from the top-down boxes) and the boxes of the
+    simulator's object records."""
+    objects = tuple(r["id"] for r in records)
+    unary: dict[str, set[str]] = {}
+    for r in records:
+        for label in r["labels"]:
+            unary.setdefault(label, set()).add(r["id"])
+    boxes = {r["id"]: tuple(r["bbox"]) for r in records}
+    return Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes)), boxes
+
+
 def simulated_world_factory(featurizer: str = "default", feature_noise: float = 0.0, mode: str = "kinematic",
                             **featurizer_args: object) -> WorldFactory:
     """Worlds from the MuJoCo blocks scene, rendered top-down and featurized (imports mujoco lazily).
@@ -70,13 +82,7 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
             env = TabletopEnv("blocks", mode=mode)
         obs, _ = env.reset(seed=seed, options={"n_objects": n_objects})
         records = [r for r in obs["objects"] if r.get("kind", "block") == "block"]
-        objects = tuple(r["id"] for r in records)
-        unary: dict[str, set[str]] = {}
-        for r in records:
-            for label in r["labels"]:
-                unary.setdefault(label, set()).add(r["id"])
-        boxes = {r["id"]: tuple(r["bbox"]) for r in records}
-        model = Model(objects, {p: frozenset(v) for p, v in unary.items()}, relations_from_boxes(objects, boxes))
+        model, boxes = model_from_records(records)
         patches = object_patches(obs["image"], records)
         x = noisy(patches, keys=[(seed, i) for i in range(len(patches))]) if noisy else feat(patches)
         x = np.asarray(x, dtype=np.float64)
