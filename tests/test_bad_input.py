@@ -340,3 +340,17 @@ def test_save_writes_through_symlinks_and_refuses_devices(tmp_path) -> None:
     with pytest.raises(ItlError, match="not a regular file"):
         b.save("/dev/null")
     assert Path("/dev/null").is_char_device()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["bench", "decision", "--objects", "abc"], "--objects: expected comma-separated positive whole numbers, got 'abc'"),
+    (["bench", "map", "--objects", "0"], "--objects: expected comma-separated positive whole numbers, got '0'"),
+    (["experiment", "fruit", "--runs", "0"], "runs and attempts must be positive"),
+    (["experiment", "rearrangement", "--runs", "0"], "runs and attempts must be positive"),
+])
+def test_zero_or_malformed_counts_are_refused_before_any_work(tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    extra = ["--out", str(out)] if argv[0] == "experiment" else []
+    code, _, err = run(capsys, *argv, *extra)
+    assert code == 1 and err.strip().endswith(message) and len(err.strip().splitlines()) == 1
+    assert not out.exists()

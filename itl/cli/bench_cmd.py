@@ -46,6 +46,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _counts(text: str) -> list[int]:
+    """``--objects`` as positive whole numbers (comma-separated)."""
+    try:
+        values = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        values = []
+    if not values or min(values) < 1:
+        from itl.errors import ItlError
+
+        raise ItlError(f"--objects: expected comma-separated positive whole numbers, got {text!r}")
+    return values
+
+
 def _scene(args: argparse.Namespace) -> int:
     from itl.benchmarking.scene import bench_pick_place, bench_scenes
 
@@ -91,7 +104,7 @@ def _separability(args: argparse.Namespace) -> int:
 def _decision(args: argparse.Namespace) -> int:
     from itl.benchmarking.decision import bench_decision
 
-    sizes = [6, 8, 10] if args.objects == "4,6,8,10,16" else [int(v) for v in args.objects.split(",") if v.strip()]
+    sizes = [6, 8, 10] if args.objects == "4,6,8,10,16" else _counts(args.objects)
     rows = [bench_decision(n, seed=args.seed, problog=not args.no_problog, cap=args.cap) for n in sizes]
     if args.format == "json":
         print(json.dumps(rows, indent=2))
@@ -120,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     mem = args.mem_cap or None
     if args.what == "memory":
         res = bench.bench_memory(
-            args.updates, int(args.objects.split(",")[0]) if "," not in args.objects else 8, args.seed
+            args.updates, _counts(args.objects)[0] if "," not in args.objects else 8, args.seed
         )
         if args.format == "json":
             print(json.dumps(res, indent=2))
@@ -129,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
                 print(f"{k}: {v:.3f}" if isinstance(v, float) else f"{k}: {v}")
         return 0
     if args.what == "map":
-        n = int(args.objects.split(",")[0]) if "," not in args.objects else 8
+        n = _counts(args.objects)[0] if "," not in args.objects else 8
         res = bench.bench_map(n, args.predicates, args.constraints, args.seed)
         if args.format == "json":
             print(json.dumps(res, indent=2))
@@ -159,7 +172,7 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
         return 0
     rows = []
-    for i, n in enumerate(int(x) for x in args.objects.split(",") if x.strip()):
+    for i, n in enumerate(_counts(args.objects)):
         rows.append(
             bench.bench_one(
                 n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog, mem_gib=mem

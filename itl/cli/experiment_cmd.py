@@ -198,13 +198,13 @@ def _run_chapter6(args: argparse.Namespace) -> int:
                 raise ItlError("--priors: the fruit experiment takes one setting")
             from itl.experiments.fruit import orderings
 
-            config = FruitConfig(runs=args.runs or len(orderings(args.orderings)), orderings=args.orderings,
+            config = FruitConfig(runs=len(orderings(args.orderings)) if args.runs is None else args.runs, orderings=args.orderings,
                                  priors=settings[0] if len(settings) == 1 else "default", **common)
             table = run_fruit(config, args.out, workers=args.workers, progress=not args.no_progress, executor=executor)
             print(table.to_string(index=False))
             print(f"wrote {args.out}/results.csv, turns.csv, stats.csv, curves.png, traces.txt, table_6_4.csv")
             return 0
-        config = RearrangementConfig(runs=args.runs or 5, tasks=args.tasks, objects=args.objects,
+        config = RearrangementConfig(runs=5 if args.runs is None else args.runs, tasks=args.tasks, objects=args.objects,
                                      quantifier_prob=args.quantifier_prob, featurizer_dir=args.featurizer_dir,
                                      scenes=args.scenes, **common)
         table = run_rearrangement(config, settings, args.out, workers=args.workers, progress=not args.no_progress,
