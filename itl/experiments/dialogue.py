@@ -35,11 +35,10 @@ from itl.dialogue.questions import QUESTION_SETS
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
 from itl.errors import ItlError
 from itl.experiments.io import atomic_write_csv, atomic_write_text
-from itl.experiments.protocols import Protocol, register
+from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
-from itl.interaction.scenes import world_factory
 from itl.interaction.scoring import Costs, cumulative_reward, running_mean
 from itl.interaction.tasks import A_REFERENTS, Stream
 from itl.interaction.teacher import SimulatedTeacher
@@ -395,18 +394,15 @@ def _train_job(config: TrainConfig, run: int, trained: object, on_task: Callable
     return trajectory, f"π_{name}: θ = [{theta[0]:.6f}, {theta[1]:.6f}] after {cfg.train_tasks} training tasks"
 
 
-def _preflight(config: DialogueConfig) -> None:
-    world_factory(config.scenes, config.featurizer, config.featurizer_dir)
-
 
 PROTOCOL = register(Protocol(
     name="dialogue",
     config=DialogueConfig,
     columns=tuple(RESULT_COLUMNS),
     run=_run,
-    units=lambda c: c.tasks * len(c.agents),
+    units=agent_tasks,
     train=_train,
-    preflight=_preflight,
+    preflight=check_scene_source,
     title=lambda c: f"dialogue: {c.runs} runs × {c.tasks} tasks (θ: {c.theta}; {reading_text(c)})",
     reading=DialogueConfig.reading,
     tables=("turns", "theta", "theta_trajectory"),

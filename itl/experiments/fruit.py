@@ -19,7 +19,7 @@ import pandas as pd
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
-from itl.experiments.protocols import Protocol, register
+from itl.experiments.protocols import Protocol, agent_tasks, register
 from itl.experiments.rearrangement import RESULT_COLUMNS, check_common, play_stream, reading_text
 from itl.experiments.statistics import mean_ci
 from itl.experiments.thesis import METRIC_NAMES, TABLE_6_4
@@ -126,7 +126,7 @@ PROTOCOL = register(Protocol(
     config=FruitConfig,
     columns=tuple(RESULT_COLUMNS),
     run=_run,
-    units=lambda c: c.tasks * len(c.agents),
+    units=agent_tasks,
     title=lambda c: f"fruit: {c.runs} orderings × {c.tasks} environments ({reading_text(c)})",
     reading=FruitConfig.reading,
 ))

@@ -58,6 +58,18 @@ class Protocol:
         return [f.name for f in dataclasses.fields(self.config)]
 
 
+def agent_tasks(config: Any) -> int:
+    """Progress units of a run, one per agent × task: the ``units`` of the built-in protocols."""
+    return config.tasks * len(config.agents)
+
+
+def check_scene_source(config: Any) -> None:
+    """Preflight of the scene-based protocols: a bad scene source or featurizer fails before anything is written."""
+    from itl.interaction.scenes import world_factory
+
+    world_factory(config.scenes, config.featurizer, config.featurizer_dir)
+
+
 _REGISTRY: dict[str, Protocol] = {}
 
 

@@ -24,7 +24,7 @@ import pandas as pd
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
-from itl.experiments.protocols import Protocol, register
+from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
 from itl.interaction.env import ConversationEnv
@@ -307,17 +307,14 @@ def _run(config: RearrangementConfig, run: int, trained: object, on_task: Callab
     return run_once(config, run, on_task=on_task)
 
 
-def _preflight(config: RearrangementConfig) -> None:
-    world_factory(config.scenes, config.featurizer, config.featurizer_dir)
-
 
 PROTOCOL = register(Protocol(
     name="rearrangement",
     config=RearrangementConfig,
     columns=tuple(RESULT_COLUMNS),
     run=_run,
-    units=lambda c: c.tasks * len(c.agents),
-    preflight=_preflight,
+    units=agent_tasks,
+    preflight=check_scene_source,
     title=lambda c: f"rearrangement: {c.runs} runs × {c.tasks} tasks ({reading_text(c)})",
     reading=RearrangementConfig.reading,
 ))

@@ -22,7 +22,7 @@ import pandas as pd
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
-from itl.experiments.protocols import Protocol, register
+from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
 from itl.interaction.env import ConversationEnv
@@ -210,17 +210,14 @@ def _run(config: ResolutionConfig, run: int, trained: object, on_task: Callable[
     return run_once(config, run, on_task=on_task)
 
 
-def _preflight(config: ResolutionConfig) -> None:
-    world_factory(config.scenes, config.featurizer, config.featurizer_dir)  # bad featurizer: fail before writing
-
 
 PROTOCOL = register(Protocol(
     name="resolution",
     config=ResolutionConfig,
     columns=tuple(RESULT_COLUMNS),
     run=_run,
-    units=lambda c: c.tasks * len(c.agents),
-    preflight=_preflight,
+    units=agent_tasks,
+    preflight=check_scene_source,
     title=lambda c: f"reference resolution: {c.runs} runs × {c.tasks} tasks ({reading_text(c)})",
     reading=ResolutionConfig.reading,
 ))
