@@ -335,3 +335,42 @@ def test_relations_are_observed_closed_world() -> None:
     assert b.labels()["red(o1)"] == 1.0
     with pytest.raises(InconsistentEvidence):
         b.update(left, source="o2 is left of o1")
+
+
+@pytest.mark.parametrize("seed", range(15))
+def test_refinement_equals_con_and_brute_force(seed: int) -> None:
+    """belief.refinement().conjoin(φ1)…conjoin(φk).probability = CON_w(φ1 ∧ … ∧ φk | b), for every prefix,
+    under both weight kinds; exactly equal to Belief.con and to enumeration within TOL."""
+    rng = random.Random(seed)
+    nrng = np.random.default_rng(seed)
+    objects = [f"o{i}" for i in range(1, rng.randint(2, 3) + 1)]
+    x = nrng.normal(size=(len(objects), 2))
+    b = Belief(objects, x, tau=0.7)
+    ref = Reference(objects, x, 0.7, {})
+    for _ in range(2):
+        f = random_formula(rng, objects, ["red", "cube"])
+        try:
+            b.update(f, source="random")
+        except InconsistentEvidence:
+            continue
+        ref.update(f)
+    if not b.vocabulary:
+        b.update(red(objects[0]) | ~red(objects[0]))
+        ref.update(red(objects[0]) | ~red(objects[0]))
+    atoms = [f"{p}({o})" for o in objects for p in ref.vocab]
+    for kind, w in (("grounded", ref.wg), ("base", ref.wb)):
+        chain = b.refinement(kind)
+        assert chain.probability == 1.0
+        conjuncts: list[Formula] = []
+        for _ in range(rng.randint(1, 4)):
+            g = random_formula(rng, objects, list(ref.vocab), depth=1)
+            conjuncts.append(g)
+            chain = chain.conjoin(g)
+            whole = conjuncts[0]
+            for h in conjuncts[1:]:
+                whole = whole & h
+            assert chain.probability == b.con(whole, kind)
+            ms = models(ref.delta, atoms, w)
+            z = sum(p for _, p in ms)
+            expected = sum(p for bits, p in ms if holds(whole, dict(zip(atoms, bits, strict=True)))) / z
+            assert chain.probability == pytest.approx(expected, abs=TOL)

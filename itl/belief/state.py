@@ -321,6 +321,12 @@ class Belief:
             return 0.0
         return float(self._s.theory.probability(f, weights=self.weights(kind)))
 
+    def refinement(self, kind: WeightKind = "grounded") -> Refinement:
+        """CON_w of a growing conjunction: ``belief.refinement().conjoin(φ1).conjoin(φ2).probability`` =
+        ``belief.con(φ1 ∧ φ2)``, each step one apply on the previous step's circuit instead of compiling
+        the whole conjunction again (what a depth-first search over partial assignments needs)."""
+        return Refinement(self, self._s.theory.refinement(weights=self.weights(kind)), ())
+
     def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
               kind: WeightKind = "grounded") -> Any:
         """A ProbLog query on the belief: a ground goal (``"cuboid(o1)"``, ``"\\+ red(o1), cube(o2)"``,
@@ -492,6 +498,29 @@ class Belief:
                 f"|Δ|={len(self.delta)}, |S|={len(self.memory)}, tau={self.tau})")
 
 
+class Refinement:
+    """CON_w(φ1 ∧ … ∧ φk | b) built one conjunct at a time (see :meth:`Belief.refinement`); the formulas
+    are validated and their observed atoms substituted as :meth:`Belief.con` does."""
+
+    __slots__ = ("_belief", "_chain", "formulas")
+
+    def __init__(self, belief: Belief, chain: Any, formulas: tuple[Formula, ...]):
+        self._belief, self._chain, self.formulas = belief, chain, formulas
+
+    @property
+    def probability(self) -> float:
+        return 0.0 if self._chain is None else float(self._chain.probability)
+
+    def conjoin(self, formula: Formula) -> Refinement:
+        formulas = (*self.formulas, formula)
+        if self._chain is None:
+            return Refinement(self._belief, None, formulas)
+        f = self._belief._prepare(formula)
+        if isinstance(f, Bottom):
+            return Refinement(self._belief, None, formulas)
+        return Refinement(self._belief, self._chain if isinstance(f, Top) else self._chain.conjoin(f), formulas)
+
+
 # ---- pure transition functions ---------------------------------------------------------------------
 
 def _check_symbol(symbol: str, derived: frozenset[tuple[str, int]]) -> None:
@@ -589,12 +618,16 @@ def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
     # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a
     # later move must not change what an earlier message meant)
     return _relabel(replace(s, delta=s.delta + ((f, source),), cache={}), recompile=recompile,
-                    conjoin=None if recompile else f)
+                    conjoin=None if recompile else f, base=None if recompile else s.base_weights)
 
 
-def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None) -> _Snapshot:
-    """Steps 2–4 of Algorithm 1 on a snapshot whose Δ (and possibly V) has just changed."""
-    base = {atom_key(p, o): s.config.prior(p, o) for o in s.scene.objects for p in s.vocabulary}
+def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
+             base: dict[str, float] | None = None) -> _Snapshot:
+    """Steps 2–4 of Algorithm 1 on a snapshot whose Δ (and possibly V) has just changed.  ``base``: the
+    base weights when the caller knows they are unchanged (same scene, V and priors; an update that
+    adds no symbol), so that a hypothetical update does not rebuild them."""
+    if base is None:
+        base = {atom_key(p, o): s.config.prior(p, o) for o in s.scene.objects for p in s.vocabulary}
     if recompile or s.theory is None:
         theory = _make_theory(s.scene, s.vocabulary, s.rules, base, s.derived)
         for f, src in s.delta:

@@ -6,7 +6,8 @@ decided object by object — φ[x/o] true or false — and a branch is cut as so
 its partial assignment probability zero (exactly: the conjoined SDD is false) or the quantifier's
 size bounds rule it out.  The leaves are exactly the designations D with CON_{w}(ξ_sem(r, D) | b) > 0
 (for `every` / `the n`: D is the set of satisfiers; for `a` read as a set: likewise), each with
-that probability.  The search costs two CON queries per visited node, i.e. O(|leaves|·|O|).
+that probability.  The search costs two applies and WMC passes per visited node (each child conjoins one literal
+onto its parent's circuit, :meth:`Belief.refinement`), i.e. O(|leaves|·|O|).
 
 For an expression answered by one object (exploration with `a`, `a` under the ``member`` reading)
 the candidates are the objects o with CON(φ[x/o] | b) > 0.
@@ -16,12 +17,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from itl.belief.state import Belief, WeightKind
+from itl.belief.state import Belief, Refinement, WeightKind
 from itl.errors import ItlError
-from itl.logic.formula import Formula, RefExpr
+from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.quantifiers import Quantifier
-from itl.logic.simplify import mk_and, mk_not
+from itl.logic.simplify import mk_not
 
 EXACT_KINDS = ("every", "the", "both")  # quantifiers whose referent is the whole satisfier set
 
@@ -55,20 +56,18 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
     phis = [instantiate_ref(ref, o, objects) for o in objects]
     out: list[CandidateReferent] = []
 
-    def search(i: int, chosen: tuple[str, ...], literals: tuple[Formula, ...], p: float) -> None:
+    def search(i: int, chosen: tuple[str, ...], prefix: Refinement) -> None:
         if len(chosen) > hi or len(chosen) + (len(objects) - i) < lo:
             return
         if i == len(objects):
-            out.append(CandidateReferent(chosen, p))
+            out.append(CandidateReferent(chosen, prefix.probability))
             return
         for truth in (True, False):
-            lit = phis[i] if truth else mk_not(phis[i])
-            nxt = (*literals, lit)
-            q_ = belief.con(mk_and(*nxt), kind)
-            if q_ > 0.0:
-                search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt, q_)
+            nxt = prefix.conjoin(phis[i] if truth else mk_not(phis[i]))
+            if nxt.probability > 0.0:
+                search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt)
 
-    search(0, (), (), 1.0)
+    search(0, (), belief.refinement(kind))
     return out
 
 

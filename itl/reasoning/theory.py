@@ -37,6 +37,7 @@ class _Core:
         self.order_key = order_key
         self.compiler = Compiler(program, order_key)
         self.cache: dict[Formula, SddNode] = {}
+        self._plan: tuple[Compiler, list[tuple[int, str, int | None, bool]]] | None = None
 
     def current(self) -> Compiler:
         """The compiler for the program as grounded so far (rebuilt if grounding added atoms)."""
@@ -53,19 +54,38 @@ class _Core:
             self.cache = {}
         return comp, comp.formula(f, self.cache)
 
+    def marginal_plan(self, comp: Compiler) -> list[tuple[int, str, int | None, bool]]:
+        """(variable, atom name, LogicFormula key, whether the key is the fact itself) per probabilistic
+        atom of ``comp``, computed once per compiler: :meth:`Theory.marginals` runs for every hypothetical
+        belief of a decision."""
+        if self._plan is None or self._plan[0] is not comp:
+            program = self.program
+            rows = []
+            for v, at in enumerate(comp.atomics, start=1):
+                if at.probability is None:
+                    continue
+                key = program.atom_node(at.name)
+                rows.append((v, at.name, key, key is None or _is_atom_node(program, key, at)))
+            self._plan = (comp, rows)
+        return self._plan[1]
+
 
 class Theory:
     """See module docstring.  Build with :meth:`from_problog`."""
 
-    __slots__ = ("_core", "_comp", "_delta", "_formulas", "_overrides", "_lw", "_wmc", "_qwmc", "_flat",
-                 "__weakref__")
+    __slots__ = ("_core", "_comp", "_delta", "_formulas", "_overrides", "_lw", "_lw_last", "_wmc", "_wmc_lw",
+                 "_qwmc", "_flat", "__weakref__")
 
     def __init__(self, core: _Core, comp: Compiler, delta: SddNode, formulas: tuple, overrides: Mapping[str, float]):
         self._core, self._comp, self._delta = core, comp, delta
         self._formulas: tuple[tuple[str, Formula, str | None], ...] = formulas
         self._overrides = dict(overrides)
         self._lw: tuple[list[float], list[float]] | None = None
+        # the last weights given and their log weights: a belief queries one theory many times under
+        # the same grounded weights, and recomputing them costs more than the WMC pass
+        self._lw_last: tuple[dict[str, float], tuple[list[float], list[float]]] | None = None
         self._wmc: Wmc | None = None
+        self._wmc_lw: tuple[list[float], list[float]] | None = None  # the log weights _wmc holds
         self._qwmc: dict[str, Wmc] = {}
         self._flat: FlatSdd | None = None
 
@@ -118,6 +138,8 @@ class Theory:
             raise InconsistentEvidence(f"inconsistent with what is known: {culprit}", culprit=culprit)
         name = f"{FORMULA_PREFIX}{len(self._formulas) + 1}"
         out = Theory(self._core, comp, new, (*self._formulas, (name, formula, source)), self._overrides)
+        if comp is self._comp:  # log weights depend on the compiler, overrides and weights only
+            out._lw, out._lw_last = self._lw, self._lw_last
         comp.maybe_collect()
         return out
 
@@ -189,7 +211,12 @@ class Theory:
     # -- weights and WMC ------------------------------------------------------------------------
     def _log_weights(self, weights: Mapping[str, float] | None) -> tuple[list[float], list[float]]:
         if weights:
-            return self._comp.log_weights({**self._overrides, **weights})
+            last = self._lw_last
+            if last is not None and last[0] == weights:
+                return last[1]
+            lw = self._comp.log_weights({**self._overrides, **weights})
+            self._lw_last = (dict(weights), lw)
+            return lw
         if self._lw is None:
             self._lw = self._comp.log_weights(self._overrides)
         return self._lw
@@ -197,8 +224,9 @@ class Theory:
     def _root_wmc(self, lw: tuple[list[float], list[float]]) -> Wmc:
         if self._wmc is None:
             self._wmc = Wmc(self._delta, *lw)
-        else:
+        elif lw is not self._wmc_lw:
             self._wmc.load(*lw)
+        self._wmc_lw = lw
         if self._wmc.log_z == -math.inf:
             raise self._zero_error(lw)
         return self._wmc
@@ -222,23 +250,19 @@ class Theory:
         """P(A | Δ, evidence) for every probabilistic atom and every query, in one WMC pass
         (derived queries: one extra pass each).  ``weights`` override the theory's for this call."""
         comp = self._comp
-        program = self._core.program
-        keys = {at.name: program.atom_node(at.name) for at in comp.atomics if at.probability is not None}
+        plan = self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
         if self._core.current() is not comp:  # grounding an atom's other clauses grew the program
             comp, delta = self._migrate()
             return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights)
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
         out = {}
-        for v, at in enumerate(comp.atomics, start=1):
-            if at.probability is None:
-                continue
-            key = keys[at.name]
-            if key is None or _is_atom_node(program, key, at):
-                out[at.name] = _clip(wmc.marginal(v))
+        for v, name, key, simple in plan:
+            if simple:
+                out[name] = _clip(wmc.marginal(v))
             else:  # the atom has other clauses too: its probability is not its fact's
-                out[at.name] = self._query(at.name, key, lw, wmc)
-        for name, key in program.queries:
+                out[name] = self._query(name, key, lw, wmc)
+        for name, key in self._core.program.queries:
             if name not in out:
                 out[name] = self._query(name, key, lw, wmc)
         return out
@@ -287,6 +311,19 @@ class Theory:
             return 1.0
         jz = Wmc(joint, *lw).log_z
         return _clip(math.exp(jz - z)) if jz > -math.inf else 0.0
+
+    def refinement(self, weights: Mapping[str, float] | None = None) -> Refinement:
+        """Δ as the start of a chain Δ ∧ φ1 ∧ … ∧ φk extended one conjunct at a time, each step one apply
+        and one WMC pass (a depth-first search over partial assignments, e.g. the candidate referents of
+        an expression, needs the probability of every prefix).  Each step's probability equals
+        :meth:`probability` of the conjunction (the SDD is canonical for the fixed vtree)."""
+        comp, delta = self._migrate()
+        lw = self._log_weights(weights) if comp is self._comp else comp.log_weights({**self._overrides,
+                                                                                     **(weights or {})})
+        z = self._root_wmc(lw).log_z if comp is self._comp else Wmc(delta, *lw).log_z
+        if z == -math.inf:
+            raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
+        return Refinement(self, weights, comp, delta, delta, lw, z, (), 1.0)
 
     def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
               weights: Mapping[str, float] | None = None) -> object:
@@ -399,6 +436,40 @@ def _is_atom_node(program: GroundProgram, key: int, at: object) -> bool:
         return False
     node = program.lf.get_node(key)
     return type(node).__name__ == "atom" and node.identifier == at.identifier
+
+
+class Refinement:
+    """Δ ∧ φ1 ∧ … ∧ φk of one theory under fixed weights (see :meth:`Theory.refinement`)."""
+
+    __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "probability")
+
+    def __init__(self, theory: Theory, weights: Mapping[str, float] | None, comp: Compiler, delta: SddNode,
+                 node: SddNode, lw: tuple[list[float], list[float]], log_z: float,
+                 formulas: tuple[Formula, ...], probability: float):
+        self._theory, self._weights, self._comp, self._delta, self.node = theory, weights, comp, delta, node
+        self._lw, self._log_z, self.formulas, self.probability = lw, log_z, formulas, probability
+
+    def conjoin(self, formula: Formula) -> Refinement:
+        """This conjunction ∧ ``formula`` (a ground formula; atoms the program never defines are false)."""
+        formulas = (*self.formulas, formula)
+        if self.probability == 0.0:
+            return Refinement(self._theory, self._weights, self._comp, self._delta, self.node, self._lw,
+                              self._log_z, formulas, 0.0)
+        comp, fnode = self._theory._core.compile(formula)
+        if comp is not self._comp:  # grounding the formula grew the program: redo the chain on the new circuit
+            again = self._theory.refinement(self._weights)
+            for f in formulas:
+                again = again.conjoin(f)
+            return again
+        joint = comp.mgr.conjoin(self.node, fnode)
+        if joint.is_false():
+            p = 0.0
+        elif joint == self._delta:
+            p = 1.0
+        else:
+            jz = Wmc(joint, *self._lw).log_z
+            p = _clip(math.exp(jz - self._log_z)) if jz > -math.inf else 0.0
+        return Refinement(self._theory, self._weights, comp, self._delta, joint, self._lw, self._log_z, formulas, p)
 
 
 def _clip(p: float) -> float:
