@@ -203,7 +203,7 @@ def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | No
     return [float(x) for x in trainer.policy.theta], pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS)
 
 
-def _train(config: DialogueConfig, run: int) -> dict | None:
+def _train(config: DialogueConfig, run: int, on_task: Callable[[], None] | None = None) -> dict | None:
     if config.theta != "train":
         return None
     from itl.experiments.resolution import make_stream
@@ -211,7 +211,7 @@ def _train(config: DialogueConfig, run: int) -> dict | None:
     stream = make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
     out = {}
     for name in config.agents:
-        theta, trajectory = train_agent(config, run, name, stream)
+        theta, trajectory = train_agent(config, run, name, stream, on_task=on_task)
         out[name] = {"theta": theta, "trajectory": trajectory}
     return out
 
@@ -401,6 +401,7 @@ PROTOCOL = register(Protocol(
     columns=tuple(RESULT_COLUMNS),
     run=_run,
     units=agent_tasks,
+    train_units=lambda c: c.train_tasks * len(c.agents) if c.theta == "train" else 0,
     train=_train,
     preflight=check_scene_source,
     title=lambda c: f"dialogue: {c.runs} runs × {c.tasks} tasks (θ: {c.theta}; {reading_text(c)})",

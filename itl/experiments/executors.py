@@ -62,17 +62,18 @@ def execute(job: Job, on_task: Callable[[], None] | None = None) -> RunOutput:
 
     proto = get_protocol(job.protocol)
     config = proto.make_config(job.config)
-    trained = proto.train(config, job.run) if proto.train is not None else None
+    trained = proto.train(config, job.run, on_task) if proto.train is not None else None
     frame, trace, *extra = proto.run(config, job.run, trained, on_task)
     return RunOutput(frame, trace, dict(extra[0]) if extra else {})
 
 
 def units(job: Job) -> int:
-    """Progress units (agent-tasks) of a job."""
+    """Progress units (agent-tasks, training tasks included) of a job."""
     from itl.experiments.protocols import get_protocol
 
     proto = get_protocol(job.protocol)
-    return proto.units(proto.make_config(job.config))
+    config = proto.make_config(job.config)
+    return proto.units(config) + proto.train_units(config)
 
 
 class Executor(Protocol):

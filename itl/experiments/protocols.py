@@ -32,7 +32,7 @@ BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution", "dialogue
                            "rearrangement": "itl.experiments.rearrangement", "fruit": "itl.experiments.fruit"}
 
 RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
-TrainFn = Callable[[Any, int], Any]
+TrainFn = Callable[[Any, int, Callable[[], None] | None], Any]
 
 
 @dataclass(frozen=True)
@@ -43,8 +43,9 @@ class Protocol:
     config: type
     columns: tuple[str, ...]
     run: RunFn  # (config, run index, trained state or None, on_task callback) -> (rows, trace)
-    units: Callable[[Any], int]  # progress units (agent-tasks) per run
-    train: TrainFn | None = None  # (config, run index) -> trained state, passed to ``run``
+    units: Callable[[Any], int]  # result rows (agent-tasks) per run: progress units and the completeness check
+    train: TrainFn | None = None  # (config, run index, on_task) -> trained state, passed to ``run``
+    train_units: Callable[[Any], int] = lambda c: 0  # progress units of the train phase per run (``on_task`` calls)
     preflight: Callable[[Any], None] | None = None  # checks that need no output folder (e.g. featurizer)
     title: Callable[[Any], str] = lambda c: ""
     reading: Callable[[Any], dict[str, str]] = lambda c: {}  # the config's named readings (DESIGN §9.1)

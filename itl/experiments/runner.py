@@ -64,7 +64,7 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
                     and all(_table_path(out, r, name).is_file() for name in proto.tables))]
     executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
-    per_run = proto.units(config)
+    per_run = rows + proto.train_units(config)  # the bar counts training tasks too
     bar = tqdm(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
                desc=f"{proto.name} → {out.name}", disable=not progress)
     jobs = [Job(proto.name, config.to_dict(), run) for run in todo]
