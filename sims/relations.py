@@ -3,6 +3,13 @@
 Boxes are pixel boxes [x0, y0, x1, y1] with image y pointing down, i.e. towards the viewer:
 left(a,b) iff a.xmax < b.xmin; right(a,b) iff a.xmin > b.xmax; behind(a,b) iff a.ymax < b.ymin;
 front(a,b) iff a.ymin > b.ymax; inside(a,b) iff a's box lies within b's (used for the basket).
+
+above / below are image-plane relations, with the same strict-inequality convention:
+above(a,b) iff a.ymax < b.ymin (a lies wholly higher in the picture than b); below(a,b) iff
+a.ymin > b.ymax (wholly lower).  The camera looks straight down with the picture's top away from
+the viewer, so on this image above has exactly the extension of behind and below that of front
+(and placing an object above a landmark samples the region behind it).  They are separate symbols
+because the English fragment has both words (the NAACL 2022 expressions use above / below).
 """
 
 from __future__ import annotations
@@ -14,10 +21,18 @@ import numpy as np
 from sims.errors import PlacementError
 from sims.scene import GAP, WORKSPACE, ObjectSpec, Pose, boxes_overlap, pixel_bbox
 
-DIRECTIONS: tuple[str, ...] = ("left", "right", "front", "behind")
+DIRECTIONS: tuple[str, ...] = ("left", "right", "front", "behind", "above", "below")
 """The directional relations; the same names as ``itl.logic.model.SPATIAL_RELATIONS`` (a test checks)."""
 RELATIONS: tuple[str, ...] = (*DIRECTIONS, "inside")  # inside: the fruit domain's basket
 _ALIASES = {"left_of": "left", "right_of": "right", "in_front_of": "front", "inside_of": "inside"}
+_IMAGE_PLANE = {"above": "behind", "below": "front"}  # same box test and placement region on the top-down image
+
+
+def geometry(relation: str) -> str:
+    """The relation whose box test and placement region ``relation`` uses (above -> behind, below -> front;
+    every other relation is its own)."""
+    rel = normalise_relation(relation)
+    return _IMAGE_PLANE.get(rel, rel)
 
 
 def normalise_relation(relation: str) -> str:
@@ -29,7 +44,7 @@ def normalise_relation(relation: str) -> str:
 
 def holds(relation: str, a: Sequence[float], b: Sequence[float]) -> bool:
     """Whether ``relation(a, b)`` holds for pixel boxes a and b."""
-    rel = normalise_relation(relation)
+    rel = geometry(relation)
     if rel == "left":
         return a[2] < b[0]
     if rel == "right":
@@ -56,6 +71,7 @@ def _region(rel: str | None, landmark: ObjectSpec | None, hx: float, hy: float) 
     if rel is None:
         return (x0, x1, y0, y1)
     assert landmark is not None
+    rel = _IMAGE_PLANE.get(rel, rel)
     lx0, ly0, lx1, ly1 = landmark.footprint()
     if rel == "left":
         x1 = min(x1, lx0 - hx - GAP)

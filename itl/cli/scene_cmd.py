@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 from itl.errors import SceneError
-from itl.logic.model import SPATIAL_RELATIONS
+from itl.logic.model import MOVE_RELATIONS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         if args.domain == "fruit":
             relation, landmark = "inside", "basket"
         else:
-            relation = str(rng.choice(list(SPATIAL_RELATIONS)))
+            relation = str(rng.choice(list(MOVE_RELATIONS)))
             landmark = str(rng.choice([i for i in movable if i != obj]))
         save("before.png", env.render(args.view))
         res = env.move(obj, relation, landmark)

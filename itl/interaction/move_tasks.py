@@ -24,7 +24,7 @@ from itl.interaction.world import Box, World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import THE_BASKET, Move, Put, render
 from itl.logic.formula import RefExpr
-from itl.logic.model import SPATIAL_RELATIONS
+from itl.logic.model import MOVE_RELATIONS
 from itl.logic.semantics import candidates, first_referent_set, is_referent_set
 
 
@@ -46,6 +46,9 @@ def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes:
     landmark (left: least x0; right: greatest x1; behind: least y0; front: greatest y1; ties: first id)."""
     if not landmarks:
         raise ValueError("no landmark")
+    from sims.relations import geometry
+
+    relation = geometry(relation)
     key = {"left": lambda o: boxes[o][0], "right": lambda o: -boxes[o][2],
            "behind": lambda o: boxes[o][1], "front": lambda o: -boxes[o][3]}.get(relation, lambda o: 0.0)
     return min(sorted(landmarks), key=key)
@@ -83,7 +86,7 @@ def sample_move_task(world: World, index: int, rng: np.random.Generator, quantif
     for _ in range(max_tries):
         target = sample_refexpr(world, rng, quantifier_prob, lexicon)
         landmark = sample_refexpr(world, rng, quantifier_prob, lexicon)
-        relation = SPATIAL_RELATIONS[int(rng.integers(len(SPATIAL_RELATIONS)))]
+        relation = MOVE_RELATIONS[int(rng.integers(len(MOVE_RELATIONS)))]
         if candidates(target, model) & candidates(landmark, model):
             continue
         task = RearrangementTask(index, world.scene_id, target, relation, landmark, "")

@@ -215,6 +215,9 @@ class World:
 
 def _beside(box: Box, landmark: Box, relation: str, gap: float = 4.0) -> Box:
     """``box`` moved next to ``landmark`` so that ``relation(box, landmark)`` holds (pixel boxes)."""
+    from sims.relations import geometry
+
+    relation = geometry(relation)
     w, h = box[2] - box[0], box[3] - box[1]
     x0, y0 = landmark[0], landmark[1]
     if relation == "left":

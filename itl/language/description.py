@@ -1,12 +1,17 @@
 """Descriptions: the surface structure of a referential expression and its logical form.
 
-A :class:`Description` is what ``Det Mod* Head [PP]`` says: a quantifier, the unary symbols in
-surface order (head last) and optionally a spatial relation to a landmark description.  It maps
-one-to-one onto the LF shape of DESIGN §2::
+A :class:`Description` is what ``[not] Det Mod* Head [PP]`` says: whether it is negated, a
+quantifier, the unary symbols in surface order (head last) and optionally a spatial relation to a
+landmark description (itself a description, so it may be negated too).  It maps one-to-one onto
+the LF shape of DESIGN §2/§3::
 
     <Q x. φ(x)>                                       without a PP
     <Q x. Q' x1.(φ'(x1), φ(x) ∧ rel(x, x1))>          with a PP to the landmark <Q' x1. φ'(x1)>
+    <Q x. neg(ψ)>                                     "not" before the expression <Q x. ψ>
 
+Negation keeps the quantifier and negates the whole restrictor, as in the thesis's Appendix A:
+"not a block above a sphere" = <_a_q x. neg(_a_q x1.(sphere(x1), block(x) ∧ above(x, x1)))>, the
+objects that are not a block above a sphere.  A negated landmark negates the landmark's restrictor.
 Variables are ``x`` for the referent and ``x1``, ``x2``, ... for landmarks by depth.
 """
 
@@ -15,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from itl.language.vocabulary import RELATIONS
-from itl.logic.formula import And, Atom, Formula, Quantified, RefExpr, Var, conj
+from itl.logic.formula import And, Atom, Formula, Not, Quantified, RefExpr, Var, conj
 from itl.logic.quantifiers import Quantifier
 
 
@@ -23,8 +28,9 @@ from itl.logic.quantifiers import Quantifier
 class Description:
     quantifier: Quantifier
     symbols: tuple[str, ...]  # unary predicates of the referent, surface order, head last
-    relation: str | None = None  # left, right, front or behind
+    relation: str | None = None  # left, right, front, behind, above or below
     landmark: Description | None = None
+    negated: bool = False  # "not" before the expression: the restrictor is negated
 
     def __post_init__(self) -> None:
         if (self.relation is None) != (self.landmark is None):
@@ -41,11 +47,13 @@ class Description:
         var = variable(depth)
         atoms = [Atom(s, (var,)) for s in self.symbols]
         if self.landmark is None:
-            return var, conj(*atoms)
-        assert self.relation is not None
-        lvar, lrstr = self.landmark._restrictor(depth + 1)
-        body = conj(*atoms, Atom(self.relation, (var, lvar)))
-        return var, Quantified(self.landmark.quantifier, lvar, lrstr, body)
+            rstr = conj(*atoms)
+        else:
+            assert self.relation is not None
+            lvar, lrstr = self.landmark._restrictor(depth + 1)
+            body = conj(*atoms, Atom(self.relation, (var, lvar)))
+            rstr = Quantified(self.landmark.quantifier, lvar, lrstr, body)
+        return var, Not(rstr) if self.negated else rstr
 
     @classmethod
     def from_refexpr(cls, expr: RefExpr) -> Description:
@@ -58,6 +66,12 @@ def variable(depth: int) -> Var:
 
 
 def _describe(quantifier: Quantifier, var: Var, rstr: Formula) -> Description:
+    if isinstance(rstr, Not):
+        if isinstance(rstr.arg, Not):
+            raise ValueError("not a referential expression of the English fragment: a double negation "
+                             "(the fragment has 'not' once before an expression)")
+        inner = _describe(quantifier, var, rstr.arg)
+        return Description(inner.quantifier, inner.symbols, inner.relation, inner.landmark, negated=True)
     if isinstance(rstr, Quantified):
         landmark = _describe(rstr.quantifier, rstr.var, rstr.rstr)
         parts = rstr.body.args if isinstance(rstr.body, And) else (rstr.body,)

@@ -3,7 +3,8 @@
 Two entry points:
 
 * :func:`generate` realises a :class:`~itl.logic.formula.RefExpr` (or a :class:`Description`)
-  *literally*: symbols in the order of the LF, the last unary atom as the head noun.  This is the
+  *literally*: symbols in the order of the LF, the last unary atom as the head noun, "not" before a
+  negated restrictor (``<Q x. neg(φ)>`` -> "not Q φ").  This is the
   exact inverse of the parser: ``parse_refexpr(generate(r)) == r`` for every LF the parser makes.
 * :func:`describe` / :func:`generate_labels` start from a quantifier and a *set* of symbols and put
   them in canonical order: textures, unknown symbols (alphabetical), colours, other nouns, head.
@@ -24,7 +25,7 @@ from itl.language.description import Description
 from itl.language.lexicon import Lexicon
 from itl.language.morphology import article, plural, singular
 from itl.language.parser import parse_description
-from itl.language.vocabulary import RELATION_PHRASES, is_content_word, number_word
+from itl.language.vocabulary import NEGATION, RELATION_PHRASES, is_content_word, number_word
 from itl.logic.formula import OBJECT, RefExpr
 from itl.logic.quantifiers import Quantifier
 
@@ -56,15 +57,17 @@ def generate(expr: RefExpr | Description, lexicon: Lexicon | None = None) -> str
 
 
 def describe(quantifier: Quantifier | str, symbols: Iterable[str], relation: str | None = None,
-             landmark: Description | None = None, lexicon: Lexicon | None = None) -> Description:
-    """A description in canonical modifier order from a set of labels (see module docstring)."""
+             landmark: Description | None = None, lexicon: Lexicon | None = None,
+             negated: bool = False) -> Description:
+    """A description in canonical modifier order from a set of labels (see module docstring);
+    ``negated`` puts "not" before it."""
     lexicon = Lexicon.default() if lexicon is None else lexicon
     if isinstance(quantifier, str):
         quantifier = Quantifier.from_symbol(quantifier)
     ordered = order_labels(symbols, lexicon)
     if not ordered or not lexicon.is_noun(ordered[-1]):
         ordered = (*ordered, OBJECT)
-    return Description(quantifier, ordered, relation, landmark)
+    return Description(quantifier, ordered, relation, landmark, negated)
 
 
 def order_labels(symbols: Iterable[str], lexicon: Lexicon | None = None) -> tuple[str, ...]:
@@ -78,9 +81,10 @@ def order_labels(symbols: Iterable[str], lexicon: Lexicon | None = None) -> tupl
 
 
 def generate_labels(quantifier: Quantifier | str, symbols: Iterable[str], relation: str | None = None,
-                    landmark: Description | None = None, lexicon: Lexicon | None = None) -> str:
+                    landmark: Description | None = None, lexicon: Lexicon | None = None,
+                    negated: bool = False) -> str:
     """English for ``quantifier`` + labels, e.g. (_the_2_q, {cube, red, dotted}) -> "the two dotted red cubes"."""
-    return generate(describe(quantifier, symbols, relation, landmark, lexicon), lexicon)
+    return generate(describe(quantifier, symbols, relation, landmark, lexicon, negated), lexicon)
 
 
 def is_plural(quantifier: Quantifier) -> bool:
@@ -108,7 +112,7 @@ def _realise(description: Description, lexicon: Lexicon) -> list[str]:
     det = determiner(description.quantifier)
     if det == "a":
         det = article(" ".join(words))
-    out = [det, *words]
+    out = [NEGATION, det, *words] if description.negated else [det, *words]
     if description.relation is not None:
         assert description.landmark is not None
         out += [*RELATION_PHRASES[description.relation], *_realise(description.landmark, lexicon)]

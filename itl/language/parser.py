@@ -1,4 +1,9 @@
-"""English -> logical form for referential expressions ``Det Mod* Head [PP]`` (DESIGN §3).
+"""English -> logical form for referential expressions ``[not] Det Mod* Head [PP]`` (DESIGN §3).
+
+``PP`` is a spatial preposition followed by a referential expression, which may itself start with
+``not``.  ``not`` negates the expression it starts (see :mod:`itl.language.description`); it is
+allowed once there and nowhere else ("not not ...", "a not red cube", "a cube not behind a cone"
+are errors naming the column of the offending ``not``).
 
 A hand-written recursive-descent parser over :mod:`itl.language.tokens`; every error is a
 :class:`~itl.errors.ParseError` naming the 1-based column of the offending word (one past the end
@@ -24,7 +29,7 @@ from itl.language.description import Description
 from itl.language.lexicon import Lexicon
 from itl.language.morphology import singular
 from itl.language.tokens import Token, tokenize
-from itl.language.vocabulary import NUMBER_WORDS, NUMERAL, RELATION_PHRASES, is_content_word
+from itl.language.vocabulary import NEGATION, NUMBER_WORDS, NUMERAL, RELATION_PHRASES, is_content_word
 from itl.logic.formula import RefExpr
 from itl.logic.quantifiers import Quantifier
 
@@ -50,6 +55,8 @@ def parse_span(text: str, start: int, end: int, lexicon: Lexicon | None = None) 
     description = parser.refexpr()
     if not parser.at_end():
         token = parser.peek()
+        if token.word == NEGATION:
+            raise parser.misplaced_not(token)
         raise ParseError(f"unexpected {token.word!r} after the referential expression", text, token.column)
     return description
 
@@ -85,20 +92,32 @@ class _Parser:
             raise self.error(f"expected {word!r} {context}, {got}", token)
         return token
 
+    def misplaced_not(self, token: Token) -> ParseError:
+        return self.error(f"misplaced {NEGATION!r}: it negates a whole referential expression and goes before "
+                          f"its determiner ('not a red cube', 'a cube behind not a cone')", token)
+
     # ---- grammar ---------------------------------------------------------------------------
     def refexpr(self) -> Description:
-        """``Det Mod* Head [PP]``."""
+        """``[not] Det Mod* Head [PP]``."""
+        negated = self.peek().word == NEGATION
+        if negated:
+            not_token = self.next()
+            if self.peek().word == NEGATION:
+                raise self.error(f"double negation {NEGATION + ' ' + NEGATION!r}: the English fragment has "
+                                 f"{NEGATION!r} once before a referential expression", self.peek())
+            if self.at_end():
+                raise self.error(f"dangling {NEGATION!r}: expected a referential expression after it", not_token)
         start = self.pos
         quantifier, singular_only = self.determiner()
         det = " ".join(t.word for t in self.tokens[start:self.pos])
         symbols = self.noun_phrase(singular_only, det)
         relation = self.relation()
         if relation is None:
-            return Description(quantifier, symbols)
+            return Description(quantifier, symbols, negated=negated)
         if self.at_end():
             raise self.error(f"dangling preposition {' '.join(RELATION_PHRASES[relation[0]])!r}: expected a "
                              f"referential expression after it", relation[1])
-        return Description(quantifier, symbols, relation[0], self.refexpr())
+        return Description(quantifier, symbols, relation[0], self.refexpr(), negated=negated)
 
     def determiner(self) -> tuple[Quantifier, bool]:
         """The quantifier and whether it takes a singular noun."""
@@ -171,6 +190,8 @@ class _Parser:
         while not self.at_end() and is_content_word(self.peek().word):
             self.pos += 1
         words = [t.word for t in self.tokens[start:self.pos]]
+        if not self.at_end() and self.peek().word == NEGATION:
+            raise self.misplaced_not(self.peek())
         if not words:
             token = self.peek()
             got = f"got {token.word!r}" if token.word else "the expression ends"

@@ -1,6 +1,6 @@
 """Closed-class words of the English fragment (DESIGN §3).
 
-Everything here is grammar: determiners, number words and spatial prepositions.  Any other word
+Everything here is grammar: determiners, number words, negation and spatial prepositions.  Any other word
 is a content word and becomes a predicate symbol, so there is deliberately no list of nouns or
 adjectives in this module.
 """
@@ -19,16 +19,20 @@ WORD_FOR_NUMBER: dict[int, str] = {n: w for w, n in NUMBER_WORDS.items()}
 
 #: spatial relation symbol -> the words that express it before a landmark
 _PHRASES = {"left": ("to", "the", "left", "of"), "right": ("to", "the", "right", "of"),
-            "front": ("in", "front", "of"), "behind": ("behind",)}
+            "front": ("in", "front", "of"), "behind": ("behind",), "above": ("above",), "below": ("below",)}
 RELATION_PHRASES: dict[str, tuple[str, ...]] = {r: _PHRASES[r] for r in SPATIAL_RELATIONS}
 RELATIONS = frozenset(SPATIAL_RELATIONS)
 
-DETERMINER_WORDS = frozenset({"a", "an", "every", "all", "the", "both", "exactly", "at", "most", "least", "but"})
-PREPOSITION_WORDS = frozenset({"to", "of", "left", "right", "in", "front", "behind", "inside"})
-#: function words outside the fragment; reserved so they are never mistaken for content words
-OTHER_FUNCTION_WORDS = frozenset({"and", "or", "not", "no", "this", "that", "these", "those", "some", "any"})
+#: "not R" negates the referential expression R (its restrictor: <Q x. neg(φ)>)
+NEGATION = "not"
 
-CLOSED_CLASS = DETERMINER_WORDS | PREPOSITION_WORDS | OTHER_FUNCTION_WORDS | frozenset(NUMBER_WORDS)
+DETERMINER_WORDS = frozenset({"a", "an", "every", "all", "the", "both", "exactly", "at", "most", "least", "but"})
+PREPOSITION_WORDS = frozenset({"to", "of", "left", "right", "in", "front", "behind", "above", "below", "inside"})
+#: function words outside the fragment; reserved so they are never mistaken for content words
+OTHER_FUNCTION_WORDS = frozenset({"and", "or", "no", "this", "that", "these", "those", "some", "any"})
+
+CLOSED_CLASS = (DETERMINER_WORDS | PREPOSITION_WORDS | OTHER_FUNCTION_WORDS | frozenset(NUMBER_WORDS)
+                | frozenset({NEGATION}))
 
 #: shape of a content word; symbols must also be valid ProbLog atoms
 WORD = re.compile(r"[a-z][a-z0-9]*")

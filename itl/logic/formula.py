@@ -164,6 +164,8 @@ class Not(Formula):
         return not next(values)
 
     def _text(self, sym: Mapping[str, str]) -> str:
+        if isinstance(self.arg, Quantified):  # the thesis writes a negated quantifier neg(Q x.(φ, ψ))
+            return f"neg({self.arg._text(sym)})"
         return sym["not"] + _operand(self.arg, 4, sym)
 
 
@@ -333,7 +335,7 @@ def to_string(f: Formula | RefExpr, ascii: bool = False) -> str:
     The printer and the parser (:mod:`itl.logic.lf_parser`) are exact inverses on formula trees:
     an operand is parenthesised whenever it binds no tighter than its parent operator, so an n-ary
     ``And`` nested inside an ``And`` stays visible as ``(a ∧ b) ∧ c``.  Precedence, loosest first:
-    ↔, →, ∨, ∧, ¬.
+    ↔, →, ∨, ∧, ¬.  A negated quantifier prints as the thesis writes it, ``neg(Q x.(φ, ψ))``.
     """
     sym = ASCII if ascii else UNICODE
     if isinstance(f, RefExpr):
