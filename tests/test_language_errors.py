@@ -38,6 +38,19 @@ CASES = [
     ("the red and blue cube", 9, "unexpected 'and'"),
     ("the cube's top", 9, "unexpected character"),
     ("a cube, a cone", 7, "unexpected character"),
+    ("not not a cube", 5, "double negation"),
+    ("a cube above not not a cone", 18, "double negation"),
+    ("a not red cube", 3, "misplaced 'not'"),
+    ("a red not cube", 7, "misplaced 'not'"),
+    ("the cube not behind a cone", 10, "misplaced 'not'"),
+    ("the cube not", 10, "misplaced 'not'"),
+    ("every cube to the left of a cone not", 34, "misplaced 'not'"),
+    ("not", 1, "dangling 'not'"),
+    ("a cube below not", 14, "dangling 'not'"),
+    ("not red cube", 5, "missing determiner"),
+    ("not above a cube", 5, "unknown determiner"),
+    ("a cube above", 8, "dangling preposition 'above'"),
+    ("a cube to not the left of a cone", 8, "incomplete preposition"),
 ]
 
 

@@ -5,7 +5,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from itl.language import Description, GenerationError, Lexicon, describe, generate, generate_labels, parse_refexpr
-from itl.logic.formula import And, Atom, Or, Quantified, RefExpr, Var
+from itl.language.generator import determiner, is_plural
+from itl.logic.formula import And, Atom, Not, Or, Quantified, RefExpr, Var
+from itl.logic.model import SPATIAL_RELATIONS
 from itl.logic.quantifiers import Quantifier as Q
 
 X, X1 = Var("x"), Var("x1")
@@ -100,7 +102,8 @@ quantifiers = st.one_of(
     st.builds(lambda k, n: Q(k, n), st.sampled_from(["the", "exactly", "at_most", "at_least", "all_but"]), numbers),
     numbers.flatmap(lambda m: st.builds(lambda n: Q("of_the", n, m), st.integers(0, m))),
 )
-relations = st.sampled_from(["left", "right", "front", "behind"])
+relations = st.sampled_from(SPATIAL_RELATIONS)
+negations = st.booleans()
 
 
 def labels(vocabulary):
@@ -108,21 +111,21 @@ def labels(vocabulary):
 
 
 def descriptions(vocabulary, depth=3):
-    leaf = st.builds(lambda q, s: (q, s, None), quantifiers, labels(vocabulary))
-    return st.recursive(leaf, lambda inner: st.builds(lambda q, s, r, lm: (q, s, (r, lm)),
-                                                      quantifiers, labels(vocabulary), relations, inner),
+    leaf = st.builds(lambda q, s, n: (q, s, None, n), quantifiers, labels(vocabulary), negations)
+    return st.recursive(leaf, lambda inner: st.builds(lambda q, s, r, lm, n: (q, s, (r, lm), n),
+                                                      quantifiers, labels(vocabulary), relations, inner, negations),
                         max_leaves=depth)
 
 
 def build(spec, lexicon):
-    q, symbols, pp = spec
+    q, symbols, pp, negated = spec
     if pp is None:
-        return describe(q, symbols, lexicon=lexicon)
-    return describe(q, symbols, pp[0], build(pp[1], lexicon), lexicon)
+        return describe(q, symbols, lexicon=lexicon, negated=negated)
+    return describe(q, symbols, pp[0], build(pp[1], lexicon), lexicon, negated=negated)
 
 
 def expected_lf(description, depth=0):
-    """The LF of DESIGN §2/§3, built independently of Description.to_refexpr."""
+    """The LF of DESIGN §2/§3, built independently of Description.to_refexpr ("not R" negates R's restrictor)."""
     var = Var("x" if depth == 0 else f"x{depth}")
     atoms = tuple(Atom(s, (var,)) for s in description.symbols)
     if description.landmark is None:
@@ -132,7 +135,21 @@ def expected_lf(description, depth=0):
         lvar = inner.var
         body = (*atoms, Atom(description.relation, (var, lvar)))
         rstr = Quantified(inner.quantifier, lvar, inner.rstr, And(body))
-    return RefExpr(description.quantifier, var, rstr)
+    return RefExpr(description.quantifier, var, Not(rstr) if description.negated else rstr)
+
+
+def expected_text(description):
+    """The English of a description, spelt out by hand for the blocks vocabulary (no multiword nouns)."""
+    words = [*description.symbols[:-1], description.symbols[-1] + ("s" if is_plural(description.quantifier) else "")]
+    det = determiner(description.quantifier)
+    if det == "a":
+        det = "an" if words[0][0] in "aeiou" else "a"
+    text = " ".join(["not"] * description.negated + [det, *words])
+    if description.landmark is None:
+        return text
+    phrase = {"left": "to the left of", "right": "to the right of", "front": "in front of"}.get(
+        description.relation, description.relation)
+    return f"{text} {phrase} {expected_text(description.landmark)}"
 
 
 @settings(max_examples=300, deadline=None)
@@ -144,6 +161,18 @@ def test_round_trip_blocks(spec):
     lf = parse_refexpr(text, lexicon)
     assert lf == expected_lf(description)
     assert generate(lf, lexicon) == text
+
+
+REGULAR = ["plain", "dotted", "starry", "red", "blue", "green", "magenta", "grey", "cube", "cylinder", "rectangle",
+           "dax", "wug", "blicket", "toma", "fep", "zorb", "kiki", "sphere", "cone"]  # plural: + "s", article by vowel
+
+
+@settings(max_examples=200, deadline=None)
+@given(descriptions(REGULAR))
+def test_generated_text_is_the_expected_english(spec):
+    """'not' comes first, 'above'/'below' are one word, each landmark is realised like a top-level expression."""
+    description = build(spec, Lexicon.default("blocks"))
+    assert generate(description) == expected_text(description)
 
 
 @settings(max_examples=200, deadline=None)

@@ -23,7 +23,7 @@ def test_relation_placement_satisfies_relation(seed):
     env.reset(seed=seed)
     ids = [r["id"] for r in env.records()]
     done = 0
-    for rel in ("left", "right", "front", "behind"):
+    for rel in ("left", "right", "front", "behind", "above", "below"):
         obj, lm = ids[done % 6], ids[(done + 3) % 6]
         try:
             env.move(obj, rel, lm)
@@ -64,7 +64,7 @@ def test_pick_place_steps_and_errors():
     with pytest.raises(SceneError):
         env.move("o9", "left", "o1")
     with pytest.raises(SceneError):
-        env.move("o1", "above", "o2")
+        env.move("o1", "near", "o2")  # not a relation of the simulator
 
 
 def test_fruit_into_basket():
