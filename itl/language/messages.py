@@ -54,7 +54,7 @@ class ShowMe(Message):
 
 @dataclass(frozen=True)
 class Move(Message):
-    """Teacher's rearrangement task: "Move R1 to the left of R2." (or right of / in front of / behind)."""
+    """Teacher's rearrangement task: "Move R1 to the left of R2." (or right of / in front of / behind / above / below)."""
 
     target: RefExpr
     relation: str
