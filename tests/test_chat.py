@@ -42,6 +42,8 @@ def truth() -> dict[str, frozenset[str]]:
 
 
 def session(tmp_path: Path, **kw) -> Session:
+    """The fixed scene; the learner acts without asking unless ``questions="eig"`` (tests of the act path)."""
+    kw.setdefault("questions", "never")
     return Session(seed=SEED, objects=N, out=tmp_path / "pictures", display=False, **kw)
 
 
@@ -157,7 +159,8 @@ BAD_IDLE = {
     "ungrammatical": ("Show me the of red.", "cannot read"),
     "no pending question": ("Yes.", "has not asked or answered anything"),
     "no pending question, pointing": ("Here it is. o2", "has not asked or answered anything"),
-    "move task": ("Move the one red cylinder to the left of the one cyan cube.", "not supported yet"),
+    "put task": ("Put the one red cylinder inside the basket.", "not supported in the chat yet"),
+    "silence with nothing to judge": ("(silence)", "not waiting for silence"),
     "unknown command": (":frobnicate", "unknown command"),
     "why unknown word": (":why o3 blorp", "does not know the word"),
     "why no object": (":why red", "say which atom"),
@@ -177,7 +180,7 @@ BAD_PENDING = {
 
 @pytest.fixture(scope="module")
 def pending(tmp_path_factory):
-    s = Session(seed=SEED, objects=N, out=tmp_path_factory.mktemp("p"), display=False)
+    s = Session(seed=SEED, objects=N, out=tmp_path_factory.mktemp("p"), display=False, questions="never")
     s.say("Show me the one cyan cube.")
     yield s
     s.close()
@@ -258,7 +261,7 @@ def test_scene_files(tmp_path, capsys):
     assert "do not match the scene" in capsys.readouterr().err
     logical = tmp_path / "logical.json"
     logical.write_text('{"objects": ["a1", "a2", "a3"], "labels": {"a1": ["red"], "a2": ["blue"], "a3": ["red"]}}')
-    s = Session(scene=logical, out=tmp_path, display=False)
+    s = Session(scene=logical, out=tmp_path, display=False, questions="never")
     r = s.say("Show me every red object.")
     assert r.accepted and frozenset(r.said.pointing) == referent_in_map(s.belief, "every red object")
     assert r.picture.exists()
@@ -266,7 +269,7 @@ def test_scene_files(tmp_path, capsys):
 
 
 def test_fruit_domain_multiword_nouns(tmp_path):
-    s = Session(domain="fruit", seed=1, out=tmp_path, display=False)
+    s = Session(domain="fruit", seed=1, out=tmp_path, display=False, questions="never")
     r = s.say("Show me the two granny smiths.")
     assert r.accepted and len(r.said.pointing) == 2 and s.belief.vocabulary == ("granny_smith",)
     assert "basket" not in s.objects
@@ -325,7 +328,7 @@ def test_script_conversation_and_memory_file(tmp_path, capsys):
     script, memory = tmp_path / "lesson.txt", tmp_path / "memory.json"
     script.write_text(SCRIPT)
     code = main(["chat", "--seed", str(SEED), "--objects", str(N), "--script", str(script), "--memory", str(memory),
-                 "--out", str(tmp_path / "pics")])
+                 "--out", str(tmp_path / "pics"), "--questions", "never"])
     captured = capsys.readouterr()
     assert code == 1 and "1 line of" in captured.err and "(line 6)" in captured.err  # "Yes." with nothing pending
     assert f"{script}:6: the learner has not asked" in captured.out
@@ -389,7 +392,7 @@ class Child:
 
 
 def test_interactive_under_a_pseudo_terminal(tmp_path):
-    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path))
+    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--questions", "never")
     child.expect("you> ")
     assert "scene-1.png" in child.out
     mark = child.type("Show me the one cyan cube.")
@@ -402,7 +405,8 @@ def test_interactive_under_a_pseudo_terminal(tmp_path):
 def test_ctrl_c_saves_the_memory_and_the_next_session_has_the_same_grounded_weights(tmp_path):
     memory = tmp_path / "memory.json"
     lines = ["Show me the one cyan cube.", "No. Here it is. o3"]
-    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--memory", str(memory))
+    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--memory", str(memory),
+                  "--questions", "never")
     child.expect("you> ")
     for line in lines:
         child.expect("you> ", since=child.type(line))

@@ -8,13 +8,19 @@
   of a correction, as after a pick (the correction says the pointed object is not what was asked);
   an object the learner did not point at only gets ξ(r_corr, ·).  An agent without an analysis of
   corrections (π_mix1, π_mix2) stores nothing; one without the coherence conjunct keeps ξ(r_corr, D).
+
+During a move task the learner's own :class:`~itl.interaction.rearrangement.RearrangementSession` stores ζ
+after a correction; :func:`move_correction_formula` is the same formula, computed beforehand so that a
+correction contradicting Δ is refused before the move is undone.
 """
 
 from __future__ import annotations
 
+from itl.analysis.correction import correction
 from itl.analysis.reference import xi
+from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
-from itl.language.messages import Correct, HereItIs, Message, PointAnswer, ThisIs
+from itl.language.messages import Correct, HereItIs, Message, Move, PointAnswer, ThisIs
 from itl.logic.formula import Formula, RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.simplify import mk_and, mk_not
@@ -40,3 +46,15 @@ def feedback_formula(agent: Agent, ref: RefExpr, said: PointAnswer, reply: Messa
         wrong = [mk_not(instantiate_ref(ref, o, b.objects)) for o in reply.pointing if o in said.pointing]
         return mk_and(said_of, *wrong)
     raise TypeError(f"{reply!r} is not feedback on an answer")
+
+
+def move_correction_formula(agent: Agent, task: Move, said: object, reply: ThisIs) -> Formula | None:
+    """ζ of "No. This is r_corr." pointing at o after a pick (o is not r_direct), a place (o is not
+    r_indirect) or "I have finished the task." — what RearrangementSession.observe stores (§9.3)."""
+    b, spec = agent.belief, agent.spec
+    if b is None or spec.correction_coherence is None:
+        return None
+    (obj,) = reply.pointing
+    wrong = task.target if isinstance(said, Pick) else task.landmark if isinstance(said, Place) else None
+    return correction(reply.ref, obj, b.objects, wrong, semantic=spec.semantic,
+                      with_coherence=spec.correction_coherence)

@@ -1,28 +1,41 @@
 """Where the learner's dialogue policy plugs into the chat: ask a question before acting, or act.
 
-The chat calls ``policy.question(agent, instruction, asked)`` after every task instruction and after
-every answer; a message ("Before that, show me R." / "Before that, is this R?" pointing at an object)
-is said to the person, None means act now.  :class:`ActDirectly` (the default, used while no dialogue
-policy exists) always acts.  The dialogue package (``itl/dialogue/``, DESIGN §10) plugs in by
-passing any object with this ``question`` method to :class:`itl.chat.Session` (``policy=``); the
-default is chosen in :func:`default_policy`.
+The chat calls ``policy.question(agent, instruction, asked)`` after every "Show me r." instruction and
+after every answer; a message ("Before that, show me R." / "Before that, is this R?" pointing at an
+object) is said to the person, None means act now.
 
-The answers are stored with the same analyses the simulated teacher's answers get (DESIGN §4):
-"Yes." / "No." to "is this r?" pointing at o ⇒ φ[x/o] / ¬φ[x/o]; "Here it is." pointing at D to
-"show me r" ⇒ ξ(r, D) (ξ_sem or ξ_base by the agent's switches).  An agent that has its own
-``observe_answer(question, reply, source=...)`` (the dialogue work may add one) is used instead.
+- :class:`EIGQuestions` (the default, ``--questions eig``) is the dialogue policy of DESIGN §10
+  (:mod:`itl.dialogue`): the candidates are exactly the simulated dialogue's —
+  :meth:`itl.dialogue.learner.DialogueLearner.candidates`, the act first, then every exploration and
+  clarification question of r not yet asked in this task — and :meth:`itl.dialogue.policy.Policy.decide`
+  picks the one of largest Q = θ1·I[b, a] + θ2·E[R(a)], greedily.  θ defaults to the thesis's for the
+  agent's decision analysis (θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0], as ``itl experiment dialogue
+  --theta thesis``); ``itl chat --theta FILE`` takes a theta.json of ``itl train dialogue``.
+- :class:`ActDirectly` (``--questions never``) never asks.
+
+The answers are stored with the same analyses the simulated teacher's answers get (DESIGN §9.2):
+:func:`itl.dialogue.answers.stored_answer` — "Yes." / "No." to "is this r?" pointing at o ⇒ φ[x/o] /
+¬φ[x/o]; "Here it is." pointing at D to "show me r" ⇒ ξ(r, D) (ξ_sem or ξ_base by the agent's
+grounding switch) — through :meth:`itl.interaction.agent.Agent.observe_answer`, the experiments' code path.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Protocol
 
-from itl.analysis.clarification import clarification_answer
-from itl.analysis.reference import xi
+from itl.dialogue.actions import is_question, message_of
+from itl.dialogue.answers import stored_answer
+from itl.dialogue.learner import DialogueLearner
+from itl.dialogue.policy import THESIS_THETA, Decision, DecisionSettings, Policy
+from itl.dialogue.questions import check_questions
+from itl.errors import ItlError
 from itl.interaction.agent import Agent
-from itl.language.messages import Answer, ClarificationQuestion, ExplorationQuestion, HereItIs, Message
+from itl.interaction.scoring import DEFAULT_COSTS, Costs
+from itl.language.messages import Message, ShowMe
 from itl.logic.formula import Formula
+
+QUESTION_MODES = ("eig", "never")  # itl chat --questions
 
 
 class QuestionPolicy(Protocol):
@@ -39,9 +52,66 @@ class ActDirectly:
         return None
 
 
-def default_policy() -> QuestionPolicy:
-    """The policy a chat uses when none is given.  Plug the dialogue policy in here once it exists."""
-    return ActDirectly()
+class EIGQuestions:
+    """The dialogue policy of DESIGN §10 in the chat: the simulated dialogue's candidates, Policy.decide.
+
+    ``theta`` per decision analysis (sem / base; default the thesis's), ``questions`` the exploration
+    set (code | subsets, §9.2), ``settings`` the remaining readings (entropy, act value, costs, `a`).
+    ``last`` is the last decision (every candidate's I, E[R] and Q), for whoever wants to show it."""
+
+    def __init__(self, theta: Mapping[str, Sequence[float]] | None = None, questions: str = "code", *,
+                 entropy: str = "marginals", act_value: str = "referent", eig_samples: int = 0,
+                 costs: Costs = DEFAULT_COSTS, seed: int = 0):
+        self.theta = {k: tuple(float(x) for x in v) for k, v in (theta or THESIS_THETA).items()}
+        self.questions, self.entropy, self.act_value = questions, entropy, act_value
+        self.eig_samples, self.costs, self.seed = eig_samples, costs, seed
+        check_questions(questions)
+        self.last: Decision | None = None
+
+    def policy_for(self, agent: Agent) -> Policy:
+        analysis = agent.spec.decision
+        if analysis is None:
+            raise ItlError(f"agent {agent.name} takes no decisions; it cannot ask questions")
+        if analysis not in self.theta:
+            raise ItlError(f"no θ for decision analysis {analysis!r} (agent {agent.name}); "
+                           f"the θ given covers {', '.join(sorted(self.theta)) or 'nothing'}")
+        settings = DecisionSettings(analysis, self.entropy, self.act_value, self.eig_samples, self.costs,
+                                    agent.a_referent)
+        return Policy(self.theta[analysis], settings, seed=self.seed)
+
+    def question(self, agent: Agent, instruction: Message, asked: Sequence[Message]) -> Message | None:
+        if not isinstance(instruction, ShowMe) or agent.belief is None or not agent.spec.asks_questions:
+            return None
+        learner = DialogueLearner(self.policy_for(agent), self.questions, asked=list(asked))
+        try:
+            candidates = learner.candidates(agent)
+        except ValueError:  # r has no referent in the MAP model: nothing to point at; the session says so
+            return None
+        decision = learner.policy.decide(agent.belief, candidates)
+        self.last = decision
+        return message_of(decision.action) if is_question(decision.action) else None
+
+
+def theta_from_file(values: Mapping[str, Sequence[float]], agent: str) -> dict[str, tuple[float, float]]:
+    """θ for ``agent``'s decision analysis from a theta.json's agent → [θ1, θ2] (``itl train dialogue``)."""
+    from itl.interaction.agent import agent_spec
+
+    spec = agent_spec(agent)
+    if agent not in values:
+        raise ItlError(f"the θ file gives no θ for agent {agent} (it has {', '.join(sorted(values)) or 'none'})")
+    t = values[agent]
+    if not (isinstance(t, list | tuple) and len(t) == 2 and all(isinstance(x, int | float) for x in t)):
+        raise ItlError(f"θ of {agent} must be two numbers, got {t!r}")
+    if spec.decision is None:
+        raise ItlError(f"agent {agent} takes no decisions; a θ does not apply")
+    return {spec.decision: (float(t[0]), float(t[1]))}
+
+
+def default_policy(questions: str = "eig", theta: Mapping[str, Sequence[float]] | None = None) -> QuestionPolicy:
+    """The chat's policy: ``eig`` (the dialogue policy, thesis θ unless ``theta`` is given) or ``never``."""
+    if questions not in QUESTION_MODES:
+        raise ItlError(f"questions must be one of {', '.join(QUESTION_MODES)}, not {questions!r}")
+    return EIGQuestions(theta) if questions == "eig" else ActDirectly()
 
 
 def answer_formula(agent: Agent, question: Message, reply: Message) -> Formula | None:
@@ -49,21 +119,5 @@ def answer_formula(agent: Agent, question: Message, reply: Message) -> Formula |
     b = agent.belief
     if b is None or not agent.spec.stores_answers:
         return None
-    if isinstance(question, ClarificationQuestion) and isinstance(reply, Answer):
-        (obj,) = question.pointing
-        return clarification_answer(question.ref, obj, reply.yes, b.objects)
-    if isinstance(question, ExplorationQuestion) and isinstance(reply, HereItIs):
-        return xi(question.ref, reply.pointing, b.objects, semantic=agent.spec.semantic)
-    raise TypeError(f"{reply!r} does not answer {question!r}")
+    return stored_answer(question, reply, b.objects, semantic=agent.spec.semantic)
 
-
-def observe_answer(agent: Agent, question: Message, reply: Message, source: str | None = None) -> None:
-    """Update the agent with the person's answer to its question."""
-    own = getattr(agent, "observe_answer", None)
-    if callable(own):
-        own(question, reply, source=source)
-        return
-    f = answer_formula(agent, question, reply)
-    if f is not None and agent.belief is not None:
-        agent.belief.update(f, source=source)
-        agent.updates += 1

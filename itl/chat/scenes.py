@@ -8,7 +8,8 @@ fruit domain is in the picture but is not one of the learner's objects.
 ``--scene FILE`` takes the file ``itl scene`` writes (re-drawn from its domain and seed, and checked
 against the file) or the logical form ``{"objects", "labels", "relations"}``; the latter has no
 pixels, so its embeddings are seeded noisy one-hot codes of its labels (as the synthetic experiment
-worlds) and its picture is a schematic grid.
+worlds) and its picture is a schematic grid (whose boxes give the spatial relations when the file
+gives none; a move then places boxes next to each other without a collision check).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 
 from itl.errors import SceneError
 from itl.interaction.scenes import model_from_records
-from itl.interaction.world import World
+from itl.interaction.world import World, relations_from_boxes
 from itl.logic.model import Model, model_from_scene
 
 MOVABLE = ("block", "apple")
@@ -73,6 +74,8 @@ def logical_world(scene_id: int, model: Model, seed: int, noise: float = 0.35) -
         rows.append(np.abs(code + noise * rng.standard_normal(code.size)) + 1e-3)
         col, row = i % 4, i // 4
         boxes[o] = (col * 150 + 30, row * 150 + 40, col * 150 + 130, row * 150 + 140)
+    if not model.binary:  # no relations given: those of the grid, so that moves change them consistently
+        model = Model(model.objects, model.unary, relations_from_boxes(model.objects, boxes))
     return World(scene_id, model, np.vstack(rows), bboxes=boxes)
 
 

@@ -11,6 +11,12 @@ and the conversation runs through the same :class:`~itl.interaction.env.Conversa
 behind the Teacher protocol.  Scores come from the person: "Correct." is the judgement; there is no
 F1, since no ground truth is consulted.
 
+"Move r1 <rel> r2." is played by the learner's own
+:class:`~itl.interaction.rearrangement.RearrangementSession` (the experiments' code): it plans from its MAP
+model, each pick / place is carried out in the world and shown, and the person stays silent (an empty
+line) or corrects ("No. This is a red cube. o4"); a correction undoes the move, the learner updates with
+ζ and tries again, at most 5 times (DESIGN §9.3).
+
 Input the session cannot use (unknown object, ungrammatical English, pointing missing or where none
 belongs, an answer when the learner asked nothing, a reply that contradicts what was said before)
 gets one line saying why and what is accepted, and changes nothing: the belief, the conversation
@@ -20,7 +26,7 @@ state and the files stay as they were.
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,13 +36,14 @@ import numpy as np
 from itl.analysis.task import task_theory
 from itl.belief.persistence import read_belief
 from itl.belief.state import Belief
-from itl.chat.feedback import feedback_formula
+from itl.chat.feedback import feedback_formula, move_correction_formula
 from itl.chat.pictures import scene_picture, write_png
-from itl.chat.policy import QuestionPolicy, answer_formula, default_policy, observe_answer
+from itl.chat.policy import QuestionPolicy, answer_formula, default_policy
 from itl.chat.reading import FORMS, ChatInputError, read_message
 from itl.chat.scenes import SimScenes, check_same_scene, logical_world, read_scene_file
 from itl.chat.teacher import HumanTask, HumanTeacher, ReplyError, check_reply, expected_replies
 from itl.errors import InconsistentEvidence, ItlError
+from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
 from itl.interaction.env import ConversationEnv, Percept
 from itl.interaction.tasks import Stream
@@ -46,27 +53,37 @@ from itl.language.lexicon import Lexicon
 from itl.language.messages import (
     Answer,
     Correct,
+    Execute,
     ExplorationQuestion,
+    Finished,
     HereItIs,
     Message,
     Move,
     PointAnswer,
     Put,
     ShowMe,
+    Shown,
+    Sorry,
+    TaskCorrect,
     ThisIs,
     render,
 )
+from itl.language.vocabulary import RELATION_PHRASES
 from itl.logic.model import model_from_scene
 from itl.logic.semantics import is_referent_set
 
 DOMAINS = ("blocks", "fruit")
+SILENCE = "(silence)"  # what an empty line means after a pick or a place (also accepted typed)
 VIEWS = ("top", "bird")
 
 HELP = """\
 Teach the learner in English; point by writing object ids after the sentence.
   tasks      Show me the two dotted cubes. · Show me every cube to the left of the one red cylinder.
+             Move the one red cube to the left of the one blue cylinder.
   answers    Yes. · No. · Here it is. o3 o5            (to the learner's questions)
   feedback   Correct. · No. Here it is. o2 · No. This is a red cube. o4
+  moves      after each pick / place: an empty line (silence) if it is right, else No. This is a red cube. o4
+             after 'I have finished the task.': You have executed the task correctly. · No. This is R. o4
   commands   :belief              marginals CON_w_g(p(o)) of every atom (* = true in the MAP model)
              :why o3 red          where the numbers of red(o3) come from (Belief.explain)
              :program             the belief as a ProbLog program
@@ -82,7 +99,7 @@ class Reply:
     picture of its pointing (if any), whether the line was accepted, and whether the person left."""
 
     lines: list[str] = field(default_factory=list)
-    said: Message | None = None
+    said: Message | Pick | Place | None = None
     picture: Path | None = None
     accepted: bool = True
     quit: bool = False
@@ -120,7 +137,8 @@ class Session:
     Parameters: ``domain`` blocks | fruit, ``objects`` per scene (default from the seed), ``seed`` of the
     first scene (``:scene`` draws seed+1, seed+2, …), ``scene`` a scene file instead (``itl scene``
     output or the logical form), ``memory`` a memory file to continue from and save to, ``agent`` a
-    preset (sem, base, mix1, mix2, corr), ``view`` top | bird (bird also writes the bird's-eye view of
+    preset (sem, base, mix1, mix2, corr), ``questions`` eig (the dialogue policy, DESIGN §10) | never,
+    ``theta`` {decision analysis: θ} for the policy (default the thesis's), ``view`` top | bird (bird also writes the bird's-eye view of
     each scene), ``out`` folder of the pictures (default: a temporary folder), ``policy`` the question
     policy (:mod:`itl.chat.policy`), ``a_referent`` the reading of "Show me a φ." (DESIGN §9.1),
     ``display`` show pictures inline (default: when running in a Jupyter kernel).
@@ -129,7 +147,8 @@ class Session:
     def __init__(self, *, domain: str = "blocks", objects: int | None = None, seed: int = 0,
                  scene: str | Path | None = None, memory: str | Path | None = None, agent: str = "sem",
                  view: str = "top", out: str | Path | None = None, policy: QuestionPolicy | None = None,
-                 a_referent: str = "set", display: bool | None = None):
+                 a_referent: str = "set", display: bool | None = None, questions: str = "eig",
+                 theta: Mapping[str, Sequence[float]] | None = None):
         if domain not in DOMAINS:
             raise ItlError(f"unknown domain {domain!r}; expected one of {', '.join(DOMAINS)}")
         if view not in VIEWS:
@@ -143,16 +162,17 @@ class Session:
         self.out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="itl-chat-"))
         self.lexicon = Lexicon.default(domain)
         self.agent = Agent.make(agent, a_referent=a_referent)
-        self.policy: QuestionPolicy = policy if policy is not None else default_policy()
+        self.policy: QuestionPolicy = policy if policy is not None else default_policy(questions, theta)
         self.teacher = HumanTeacher()
         self._worlds: dict[int, World] = {}
         self._tasks: list[HumanTask] = []
-        self.env = ConversationEnv(Stream(self._worlds, self._tasks), self.teacher)
+        # a rearranged scene stays as the learner left it: the person sees the result and goes on from there
+        self.env = ConversationEnv(Stream(self._worlds, self._tasks), self.teacher, restore=False)
         self._sim = SimScenes(domain, objects)
         self.display = _in_notebook() if display is None else display
         self.world: World | None = None
         self.task: HumanTask | None = None
-        self.pending: Message | None = None  # the learner's last message, awaiting the person's reply
+        self.pending: Message | Pick | Place | None = None  # the learner's last message, awaiting a reply
         self.asked: list[Message] = []  # this task's questions
         self.turn = 0
         self.judged = self.correct = 0
@@ -172,12 +192,20 @@ class Session:
 
     # ---- one line from the person ---------------------------------------------------------------
     def say(self, text: str) -> Reply:
-        """The person says ``text`` (English or a ``:command``); returns the session's reply."""
+        """The person says ``text`` (English or a ``:command``; an empty line is silence after a pick or
+        place); returns the session's reply."""
         line = text.strip()
-        if not line:
-            return Reply()
+        if not line or line.lower() == SILENCE:
+            if self.awaits_silence:
+                line = ""
+            else:
+                return Reply() if not line else _refused("the learner is not waiting for silence; "
+                                                         "silence answers a pick or a place")
         try:
-            reply = self._command(line) if line.startswith(":") else self._message(line)
+            if not line:
+                reply = self._move_reply(None)
+            else:
+                reply = self._command(line) if line.startswith(":") else self._message(line)
         except (ChatInputError, ReplyError) as exc:
             return _refused(str(exc))
         except InconsistentEvidence as exc:
@@ -185,6 +213,11 @@ class Session:
         if reply.picture is not None and self.display:
             self._show(reply.picture)
         return reply
+
+    @property
+    def awaits_silence(self) -> bool:
+        """Whether the learner's last step was a pick or a place, which silence (an empty line) accepts."""
+        return isinstance(self.pending, Pick | Place)
 
     def _message(self, line: str) -> Reply:
         hint = FORMS if self.pending is None else f"{expected_replies(self.pending)}, or a new task"
@@ -194,24 +227,35 @@ class Session:
         if self.pending is None:
             raise ChatInputError("the learner has not asked or answered anything to reply to; give a task first, "
                                  "e.g. 'Show me the one red cube.'")
-        if isinstance(message, Answer) and message.yes and isinstance(self.pending, PointAnswer) and not message.pointing:
-            message = Correct()  # "Yes." to "I think you are asking for this." means "Correct."
+        said = self.pending
+        if isinstance(message, HereItIs) and isinstance(said, ExplorationQuestion):
+            message = Shown(pointing=message.pointing)  # the simulated teacher's answer to "show me r"
+        if isinstance(message, Answer) and message.yes and not message.pointing:
+            if isinstance(said, PointAnswer):
+                message = Correct()  # "Yes." to "I think you are asking for this." means "Correct."
+            elif isinstance(said, Finished):
+                message = TaskCorrect()
+        if isinstance(message, Correct) and isinstance(said, Finished) and not message.pointing:
+            message = TaskCorrect()  # "Correct." to "I have finished the task."
+        if isinstance(self.task.message, Move):  # type: ignore[union-attr]
+            return self._move_reply(message)
         return self._reply(message)
 
     # ---- tasks ----------------------------------------------------------------------------------
     def _task(self, message: Message) -> Reply:
-        if not self._supports(message):
-            kind = "Move" if isinstance(message, Move) else "Put"
-            raise ChatInputError(f"'{kind} …' tasks are not supported yet: this learner cannot act on them; "
-                                 "give a 'Show me …' task")
+        if isinstance(message, Put):
+            raise ChatInputError("'Put …' tasks are not supported in the chat yet (its scenes have no basket the "
+                                 "learner can see); give a 'Show me …' or 'Move …' task")
         if message.pointing:
             raise ChatInputError("a task does not point; write it without object ids")
-        assert isinstance(message, ShowMe)
         b = self.belief
-        b.hypothetical(task_theory(message.ref, b.objects), source=render(message, self.lexicon))  # refuse early
-        lines = []
-        if self.pending is not None:
-            lines.append(f"(the unfinished task '{self.task.text}' is dropped)")  # type: ignore[union-attr]
+        if isinstance(message, Move):
+            theory = task_theory(message.target, b.objects, message.landmark)
+        else:
+            assert isinstance(message, ShowMe)
+            theory = task_theory(message.ref, b.objects)
+        b.hypothetical(theory, source=render(message, self.lexicon))  # refuse early
+        lines = self._drop_unfinished()
         task = HumanTask(len(self._tasks), self.world.scene_id, message, render(message, self.lexicon))  # type: ignore[union-attr]
         self._tasks.append(task)
         instruction, info = self.env.reset(options={"task": task.index})
@@ -221,15 +265,20 @@ class Session:
         reply.lines[:0] = lines
         return reply
 
-    def _supports(self, message: Message) -> bool:
-        if isinstance(message, ShowMe):
-            return True
-        supports = getattr(self.agent, "supports", None)  # an agent that can act on move tasks says so
-        return bool(callable(supports) and supports(message))
+    def _drop_unfinished(self) -> list[str]:
+        """Drop the task in progress (if any): an object the learner holds is put back where it was."""
+        if self.pending is None:
+            return []
+        if self.world is not None and self.world.holding is not None:
+            self.world.undo()
+        self.pending = None
+        return [f"(the unfinished task '{self.task.text}' is dropped)"]  # type: ignore[union-attr]
 
     def _learner_turn(self) -> Reply:
         """The learner asks (if its policy says so) or acts on the current task."""
         assert self.task is not None
+        if isinstance(self.task.message, Move):
+            return self._move_turn([])
         question = None
         if self.agent.spec.asks_questions:
             question = self.policy.question(self.agent, self.task.instruction, tuple(self.asked))
@@ -250,6 +299,100 @@ class Session:
             picture = self._picture(f"turn-{self.turn:03d}.png", said.pointing, f"learner: {render(said, self.lexicon)}")
             lines.append(f"         picture: {picture}")
         return Reply(lines, said=said, picture=picture)
+
+    # ---- move tasks -----------------------------------------------------------------------------
+    def _move_turn(self, lines: list[str]) -> Reply:
+        """The learner's turns of a move task up to the next one the person judges: announcements
+        ("Okay. Let's try to execute the task.", "Sorry. Let's try again.") need no reply; a pick or
+        place is carried out in the world and shown; a question or "I have finished the task." waits."""
+        lines = list(lines)
+        while True:
+            said = self.agent.act()
+            self.turn += 1
+            text = self._say_text(said)
+            if isinstance(said, Execute | Sorry):
+                lines.append(f"learner: {text}")
+                self.teacher.hear(None)
+                _reply, _r, _term, _trunc, info = self.env.step(said)
+                self.agent.observe(said, None, info)
+                continue
+            pointed: tuple[str, ...] = ()
+            if isinstance(said, Pick):
+                pointed = (said.object,)
+            elif isinstance(said, Place):
+                pointed = (self.world.holding, said.landmark)  # type: ignore[union-attr,assignment]
+            elif isinstance(said, Message):
+                pointed = said.pointing
+            if isinstance(said, Pick | Place):
+                info = self.env.perform(said)
+                if "placement_failed" in info:
+                    text += " (no collision-free place: put back)"
+            self.pending = said
+            if isinstance(said, ExplorationQuestion):
+                self.asked.append(said)
+            picture = self._picture(f"turn-{self.turn:03d}.png", pointed, f"learner: {text}")
+            lines += [f"learner: {text}", f"         picture: {picture}"]
+            if isinstance(said, Pick | Place):
+                lines.append("         (an empty line if that is right, or 'No. This is R. oN')")
+            return Reply(lines, said=said, picture=picture)
+
+    def _say_text(self, said: Message | Pick | Place) -> str:
+        if isinstance(said, Pick):
+            return f"(picks up {said.object})"
+        if isinstance(said, Place):
+            return f"(puts it down {' '.join(RELATION_PHRASES[said.relation])} {said.landmark})"
+        return render(said, self.lexicon)
+
+    def _move_reply(self, message: Message | None) -> Reply:
+        """The person's reply to a step of a move task: silence, a correction, an answer, the judgement."""
+        said, task = self.pending, self.task
+        assert said is not None and task is not None and isinstance(task.message, Move)
+        try:
+            check_reply(said, message)
+        except ReplyError:
+            raise ChatInputError(f"the learner said '{self._say_text(said)}'; answer with "
+                                 f"{expected_replies(said)}") from None
+        formula = None
+        about = f"{self._say_text(said)} · {task.text}"
+        source = f"{render(message, self.lexicon) if message is not None else '(silence)'} [{about}]"
+        if isinstance(message, ThisIs):
+            formula = self._check_move_correction(task.message, said, message)
+        elif isinstance(message, Shown | HereItIs):
+            self._check_pointing(said, message)
+            formula = answer_formula(self.agent, said, message)
+        elif isinstance(message, Correct | Answer | TaskCorrect) and message.pointing:
+            raise ChatInputError(f"'{render(message, self.lexicon)}' does not point; write it without object ids")
+        if formula is not None:
+            self.belief.hypothetical(formula, source=source)  # a contradiction is refused before anything moves
+        self.teacher.hear(message)
+        reply, reward, terminated, truncated, info = self.env.step(said)
+        self.reward += reward
+        self.agent.observe(said, reply, info, source=source)  # RearrangementSession: ξ of answers, ζ of corrections
+        self.pending = None
+        if isinstance(reply, ThisIs | Shown | HereItIs):
+            lines = [self._status(formula is not None)]
+        else:
+            lines = []
+        if terminated or truncated:
+            self.judged += 1
+            self.correct += int(bool(info.get("correct")))
+            if truncated:
+                lines.append(f"(the learner stops after {info['attempts']} corrections; give another task)")
+            lines.append(self._status(False, done=True))
+            return Reply(lines)
+        return self._move_turn(lines)
+
+    def _check_move_correction(self, task: Move, said: Message | Pick | Place, reply: ThisIs):  # noqa: ANN202
+        if len(reply.pointing) != 1:
+            raise ChatInputError("a correction during a move points at one object: 'No. This is a red cube. o4'")
+        (obj,) = reply.pointing
+        if isinstance(said, Pick) and obj != said.object:
+            raise ChatInputError(f"after a pick, point at the object it picked ({said.object}): "
+                                 f"'No. This is R. {said.object}'")
+        if isinstance(said, Place) and obj != said.landmark:
+            raise ChatInputError(f"after a place, point at the object it used as landmark ({said.landmark}): "
+                                 f"'No. This is R. {said.landmark}'")
+        return move_correction_formula(self.agent, task, said, reply)
 
     # ---- the person's replies -------------------------------------------------------------------
     def _reply(self, message: Message) -> Reply:
@@ -285,14 +428,14 @@ class Session:
             self.correct += int(bool(info.get("correct")))
             self.pending = None
             return Reply([self._status(formula is not None)])
-        observe_answer(self.agent, said, reply, source=source)
+        self.agent.observe(said, reply, info, source=source)  # Agent.observe_answer: the experiments' code path
         return self._learner_turn()
 
     def _check_pointing(self, said: Message, message: Message) -> None:
         if isinstance(message, Correct | Answer) and message.pointing:
             word = "Correct." if isinstance(message, Correct) else "Yes." if message.yes else "No."
             raise ChatInputError(f"'{word}' does not point; write it without object ids")
-        if isinstance(message, HereItIs):
+        if isinstance(message, HereItIs | Shown):
             ref = said.ref if isinstance(said, ExplorationQuestion) else self.task.ref  # type: ignore[union-attr]
             d = set(message.pointing)
             if isinstance(said, PointAnswer) and d == set(said.pointing):
@@ -306,12 +449,12 @@ class Session:
             if not is_referent_set(q, set(message.pointing), set(message.pointing)) and q.kind != "a":
                 raise ChatInputError(f"{len(message.pointing)} objects cannot be '{generate(message.ref, self.lexicon)}'")
 
-    def _status(self, learned: bool) -> str:
+    def _status(self, learned: bool, *, done: bool = False) -> str:
         b = self.belief
-        what = "belief updated" if learned else "nothing stored: this learner does not analyse that"
+        what = "task over" if done else "belief updated" if learned else "nothing stored: this learner does not analyse that"
         words = ", ".join(b.vocabulary) or "none"
         return (f"({what} · words: {words} · |Δ| = {len(b.delta)} · you judged {self.correct} of "
-                f"{self.judged} answers correct · reward {self.reward:+.1f})")
+                f"{self.judged} tasks correct · reward {self.reward:+.1f})")
 
     # ---- commands -------------------------------------------------------------------------------
     def _command(self, line: str) -> Reply:

@@ -25,12 +25,15 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     Correct,
+    Execute,
     ExplorationQuestion,
     Finished,
     HereItIs,
     Message,
     PointAnswer,
     ShowMe,
+    Shown,
+    Sorry,
     TaskCorrect,
     ThisIs,
 )
@@ -63,16 +66,16 @@ class HumanTask:
 # what the learner said -> the replies that answer it, with how to say them (for the hint)
 _REPLIES: list[tuple[type, tuple[type, ...], str]] = [
     (PointAnswer, (Correct, HereItIs, ThisIs), "'Correct.', 'No. Here it is. o2 o5' or 'No. This is R. o4'"),
-    (ExplorationQuestion, (HereItIs,), "'Here it is. o3 o5'"),
+    (ExplorationQuestion, (Shown, HereItIs), "'Here it is. o3 o5'"),
     (ClarificationQuestion, (Answer,), "'Yes.' or 'No.'"),
-    (Finished, (TaskCorrect, ThisIs), "'You have executed the task correctly.' or 'No. This is R. o4'"),
+    (Finished, (TaskCorrect, ThisIs), "'You have executed the task correctly.' (or 'Correct.') or 'No. This is R. o4'"),
 ]
 
 
 def expected_replies(said: Message | Pick | Place) -> str:
     """How the person may answer ``said`` (for one-line hints)."""
     if isinstance(said, Pick | Place):
-        return "nothing (silence) or 'No. This is R. o4'"
+        return "silence (an empty line) if that is right, or 'No. This is R. o4'"
     for kind, _, text in _REPLIES:
         if isinstance(said, kind):
             return text
@@ -83,6 +86,9 @@ def check_reply(said: Message | Pick | Place, reply: Message | None) -> None:
     """ReplyError unless ``reply`` is a reply the protocol allows to ``said`` (None: silence)."""
     if isinstance(said, Pick | Place):
         if reply is None or isinstance(reply, ThisIs):
+            return
+    elif isinstance(said, Execute | Sorry):  # the learner announcing what it does next: nothing to judge
+        if reply is None:
             return
     else:
         for kind, allowed, _ in _REPLIES:

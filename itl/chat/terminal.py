@@ -4,8 +4,10 @@ Interactive: line editing and history from the standard library's ``readline`` (
 ``:commands`` and object ids); Ctrl-D, Ctrl-C, SIGTERM and SIGHUP leave cleanly, saving the memory
 when a memory file was given (the save itself is not interruptible by a second Ctrl-C, and it is
 atomic).  ``--script FILE``: the person's lines from a file, echoed after the prompt so the output
-reads as the conversation; blank lines and ``#`` comments are skipped; a refused line is reported
-with its line number and makes the exit status 1 (the rest of the script still runs).
+reads as the conversation; a refused line is reported
+with its line number and makes the exit status 1 (the rest of the script still runs).  An empty line
+is the person's silence when the learner has just picked or placed an object (a move task), and is
+skipped otherwise; so is a ``#`` comment.
 """
 
 from __future__ import annotations
@@ -141,7 +143,7 @@ def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> i
     try:
         with _leave_on_signals():
             for number, line in enumerate(lines, start=1):
-                if not line.strip() or line.lstrip().startswith("#"):
+                if line.lstrip().startswith("#") or not line.strip() and not session.awaits_silence:
                     continue
                 print(f"{PROMPT}{line.strip()}", file=out)
                 reply = _say(session, line)

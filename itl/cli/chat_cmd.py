@@ -4,7 +4,9 @@ Renders a scene (the top-down view with the object ids drawn on it, written to a
 printed), then reads your lines: tasks ("Show me the two dotted cubes."), answers to the learner's
 questions ("Yes." / "No." / "Here it is. o3 o5"), feedback ("Correct." / "No. Here it is. o2" /
 "No. This is a red cube. o4") and commands (:belief, :why o3 red, :program, :scene, :save, :quit,
-:help).  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved
+:help).  The learner asks before acting when its dialogue policy says so (--questions eig, θ from
+--theta or the thesis's) and plays move tasks ("Move the one red cube to the left of the one blue
+cylinder."): after each pick or place, an empty line is silence, or correct it ("No. This is a red cube. o4").  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved
 to it when you leave (Ctrl-D, Ctrl-C or :quit; atomic write).
 """
 
@@ -25,6 +27,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--agent", default="sem", metavar="NAME", help="learner preset: sem, base, mix1, mix2, corr (default sem)")
     p.add_argument("--a-referent", choices=("set", "member"), default="set",
                    help="'Show me a φ.': point at every satisfier (set, the thesis) or at one (member)")
+    p.add_argument("--questions", choices=("eig", "never"), default="eig",
+                   help="the learner asks before acting when the dialogue policy says so (eig, DESIGN §10; default) "
+                        "or never asks")
+    p.add_argument("--theta", default=None, metavar="FILE",
+                   help="θ of the dialogue policy from a theta.json (itl train dialogue); default the thesis's "
+                        "θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]")
     p.add_argument("--view", choices=("top", "bird"), default="top", help="bird also writes each scene's bird's-eye view")
     p.add_argument("--out", default="itl-chat", metavar="DIR", help="folder of the pictures (default itl-chat)")
     p.add_argument("--script", default=None, metavar="FILE", help="read your lines from FILE instead of the keyboard")
@@ -43,6 +51,14 @@ def run(args: argparse.Namespace) -> int:
         raise ItlError("--out is empty: name a folder for the pictures")
     if args.objects is not None and not 4 <= args.objects <= 10:
         raise ItlError(f"--objects must be between 4 and 10, got {args.objects}")
+    theta = None
+    if args.theta is not None:
+        from itl.chat.policy import theta_from_file
+        from itl.cli.dialogue_options import read_theta_file
+
+        if args.questions == "never":
+            raise ItlError("--theta is the dialogue policy's; it does nothing with --questions never")
+        theta = theta_from_file(read_theta_file(args.theta), args.agent)
     if args.script is not None:
         from itl.inputs import read_text
 
@@ -50,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
     with main_thread_signals():  # the renderer's threads must not take Ctrl-C (see main_thread_signals)
         session = Session(domain=args.domain, objects=args.objects, seed=args.seed, scene=args.scene,
                           memory=args.memory, agent=args.agent, view=args.view, out=args.out,
-                          a_referent=args.a_referent, display=False)
+                          a_referent=args.a_referent, display=False, questions=args.questions, theta=theta)
     if args.script is not None:
         return scripted(session, args.script)
     return interactive(session)

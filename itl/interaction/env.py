@@ -17,7 +17,8 @@ the teacher's reply alone: ``info["correct"]`` is the person's "Correct.", ``tru
 An episode ends (``terminated``) after the learner's answer to "Show me r." or after "You have
 executed the task correctly."; it is ``truncated`` after ``max_attempts`` corrections or ``max_turns``
 steps.  During rearrangement the environment performs the learner's pick / place in the world, and
-undoes the move after a correction.
+undoes the move after a correction.  A person judging a move must see it first: :meth:`perform`
+carries the pick / place out before the ``step`` that asks the teacher.
 """
 
 from __future__ import annotations
@@ -71,6 +72,7 @@ class ConversationEnv:
         self.world: World | None = None
         self.turns = self.attempts = 0
         self.done = True
+        self._performed: tuple[Pick | Place, str | None] | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Message, dict]:
         """Start the next task (``options["task"]``: a task index instead); returns (instruction, info)."""
@@ -85,11 +87,40 @@ class ConversationEnv:
         self._scene = self.task.scene_id
         self.turns = self.attempts = 0
         self.done = False
+        self._performed = None
         instruction = self.teacher.begin(self.world, self.task, seed=seed)
         info = {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
         if isinstance(self.task, ReferenceTask):  # what "Show me a φ." asks for: the learner may know it
             info["a_referent"] = self.task.a_referent
         return instruction, info
+
+    def perform(self, action: Pick | Place) -> dict:
+        """Carry out a pick / place in the world now, before the teacher is asked — a person must see the
+        move to judge it — so that the next ``step(action)`` (the same object) only asks the teacher.
+        Returns the world as perceived now (``percept``; ``placement_failed`` if it was put back)."""
+        if self.done or self.world is None:
+            raise RuntimeError("ConversationEnv.perform: the episode is over; call reset()")
+        failed = self._carry_out(action)
+        self._performed = (action, failed)
+        info: dict[str, Any] = {"percept": Percept.of(self.world)}
+        if failed is not None:
+            info["placement_failed"] = failed
+        return info
+
+    def _carry_out(self, message: Message | Pick | Place) -> str | None:
+        """The world part of a step: pick / place (a place with no collision-free pose is put back and
+        its reason returned; the teacher still judges the landmark the learner tried to use)."""
+        world = self.world
+        assert world is not None
+        if isinstance(message, Pick):
+            world.pick(message.object)
+        elif isinstance(message, Place):
+            try:
+                world.place(message.relation, message.landmark)
+            except PlacementError as exc:
+                world.undo()
+                return str(exc)
+        return None
 
     def step(self, message: Message | Pick | Place) -> tuple[Message | None, float, bool, bool, dict]:
         """The learner says or does ``message``; returns (teacher's reply or None, reward, terminated,
@@ -97,15 +128,11 @@ class ConversationEnv:
         if self.done or self.task is None or self.world is None:
             raise RuntimeError("ConversationEnv.step: the episode is over; call reset()")
         world, task = self.world, self.task
-        failed = None
-        if isinstance(message, Pick):
-            world.pick(message.object)
-        elif isinstance(message, Place):
-            try:
-                world.place(message.relation, message.landmark)
-            except PlacementError as exc:  # no collision-free pose: the object goes back; the teacher
-                world.undo()                # still judges the landmark the learner tried to use
-                failed = str(exc)
+        if self._performed is not None and self._performed[0] is message:
+            failed = self._performed[1]  # carried out by perform() already
+        else:
+            failed = self._carry_out(message)
+        self._performed = None
         reply = self.teacher.respond(message)
         r = reward(message, reply, self.costs)
         info: dict[str, Any] = {"task": task}
