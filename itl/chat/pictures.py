@@ -22,10 +22,14 @@ def scene_picture(world: World, pointed: Iterable[str] = (), caption: str = "") 
     """RGB image: ids drawn at each object's box, the pointed objects framed in orange."""
     import cv2
 
+    all_boxes = world.bboxes
     if world.image is not None:
         img = np.array(world.image, dtype=np.uint8, copy=True)
-    else:
-        boxes = world.bboxes.values()
+    else:  # a schematic: the boxes shifted into view (a move may have put one left of or above the grid)
+        dx = 30 - min((b[0] for b in all_boxes.values()), default=30)
+        dy = 40 - min((b[1] for b in all_boxes.values()), default=40)
+        all_boxes = {o: (b[0] + dx, b[1] + dy, b[2] + dx, b[3] + dy) for o, b in all_boxes.items()}
+        boxes = all_boxes.values()
         w = int(max((b[2] for b in boxes), default=200) + 40)
         h = int(max((b[3] for b in boxes), default=200) + 40)
         img = np.full((h, w, 3), 245, np.uint8)
@@ -33,7 +37,7 @@ def scene_picture(world: World, pointed: Iterable[str] = (), caption: str = "") 
             cv2.rectangle(img, (int(x0), int(y0)), (int(x1), int(y1)), (120, 120, 120), 1)
     pointed = set(pointed)
     font = cv2.FONT_HERSHEY_SIMPLEX
-    for o, (x0, y0, x1, y1) in world.bboxes.items():
+    for o, (x0, y0, x1, y1) in all_boxes.items():
         if o in pointed:
             cv2.rectangle(img, (int(x0) - 3, int(y0) - 3), (int(x1) + 3, int(y1) + 3), POINTED, 3)
         (tw, th), _ = cv2.getTextSize(o, font, 0.5, 1)

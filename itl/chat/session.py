@@ -195,6 +195,8 @@ class Session:
         """The person says ``text`` (English or a ``:command``; an empty line is silence after a pick or
         place); returns the session's reply."""
         line = text.strip()
+        if not line and isinstance(self.pending, Finished):
+            return _refused(f"the learner has finished the task; answer with {expected_replies(self.pending)}")
         if not line or line.lower() == SILENCE:
             if self.awaits_silence:
                 line = ""
