@@ -178,6 +178,7 @@ class Session:
         self.judged = self.correct = 0
         self.reward = 0.0
         self.last_picture: Path | None = None
+        self._hinted = False
         self.opening = self._first_scene(scene)
 
     # ---- the state ------------------------------------------------------------------------------
@@ -334,7 +335,8 @@ class Session:
                 self.asked.append(said)
             picture = self._picture(f"turn-{self.turn:03d}.png", pointed, f"learner: {text}")
             lines += [f"learner: {text}", f"         picture: {picture}"]
-            if isinstance(said, Pick | Place):
+            if isinstance(said, Pick | Place) and not self._hinted:
+                self._hinted = True  # once a session: how to stay silent
                 lines.append("         (an empty line if that is right, or 'No. This is R. oN')")
             return Reply(lines, said=said, picture=picture)
 
