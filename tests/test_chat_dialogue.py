@@ -383,3 +383,18 @@ def test_a_new_task_drops_the_move_and_puts_the_held_object_back(picked):
     r = picked.say("Show me the one red cube.")
     assert r.accepted and "is dropped" in r.lines[0] and picked.world.holding is None
     assert picked.world.bboxes == boxes
+
+
+
+def test_silence_at_the_keyboard(scene, tmp_path):
+    """Under a pseudo-terminal an empty line (Enter) is silence after a pick: the learner places."""
+    from tests.test_chat import Child
+
+    child = Child("--scene", str(scene), "--out", str(tmp_path))
+    child.expect("you> ")
+    child.expect("learner: I have finished the task.", since=child.type(MOVE))  # the unaware learner's plan
+    child.expect("! the learner has finished the task", since=child.type(""))  # Enter is no judgement
+    child.expect("learner: (picks up o2)", since=child.type("No. This is a red cube. o2"))
+    child.expect("learner: (puts it down", since=child.type(""))
+    child.type(":quit")
+    assert child.wait() == 0

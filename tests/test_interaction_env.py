@@ -137,6 +137,25 @@ def test_rearrangement_monitoring_corrections_undo_and_success():
     assert isinstance(reply, TaskCorrect) and reward == 1.0 and terminated and not truncated
 
 
+def test_perform_carries_a_move_out_before_the_teacher_is_asked():
+    """perform() then step() (a person sees the move, then judges) = step() alone (the oracle judges)."""
+    def run(performed: bool) -> list:
+        world = _blocks()
+        task = RearrangementTask.make(0, 0, parse_refexpr("every red cube"), "behind", parse_refexpr("the one blue cube"))
+        env = ConversationEnv(Stream({0: world}, [task]), restore=False)
+        env.reset()
+        out = []
+        for action in (Pick("o1"), Place("behind", "o3"), Pick("o1"), Place("behind", "o2")):
+            if performed:
+                seen = env.perform(action)["percept"].relations
+                assert seen == tuple(world.relation_atoms())  # what the person sees is already the new world
+            reply, reward, terminated, truncated, info = env.step(action)
+            out.append((reply, reward, terminated, truncated, info["percept"].relations, world.holding))
+        return out
+
+    assert run(True) == run(False)
+
+
 def test_attempts_are_bounded():
     world = _blocks()
     task = RearrangementTask.make(0, 0, parse_refexpr("every red cube"), "behind", parse_refexpr("the one blue cube"))
