@@ -52,6 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--objects", type=_range, default=(6, 8), help="objects per scene, e.g. 6-8")
     p.add_argument("--quantifier-prob", type=float, default=0.7,
                    help="probability of a consequence-bearing quantifier (every / the n)")
+    p.add_argument("--relational", type=float, default=0.0, metavar="P",
+                   help="resolution: probability that an instruction's expression carries a prepositional phrase "
+                        "with its own quantifier ('the one red cube to the left of every dotted cylinder'; default 0)")
     p.add_argument("--agents", type=_agents, default=None,
                    help="default: sem,base (resolution); sem,base,mix1,mix2 (dialogue); sem,base,corr "
                         "(rearrangement, fruit)")
@@ -143,6 +146,8 @@ def _dialogue(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.relational and args.protocol != "resolution":
+        raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
     args.runs = 5 if args.runs is None else args.runs
@@ -160,7 +165,8 @@ def _run(args: argparse.Namespace) -> int:
                               featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
                               scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed,
                               priors=dict(args.prior), a_referent=args.a_referent, task_theory=args.task_theory,
-                              support_fallback=args.support_fallback, feature_noise=args.feature_noise)
+                              support_fallback=args.support_fallback, feature_noise=args.feature_noise,
+                              relational=args.relational)
     with executor_from_args(args) as executor:
         if args.sweep:
             table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,

@@ -62,6 +62,7 @@ class ResolutionConfig:
     task_theory: str = "stored"
     support_fallback: str = "random"  # DESIGN §9.1 reading; "first" = memory order
     feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
+    relational: float = 0.0  # probability that an instruction's expression carries a PP (itl.interaction.tasks)
 
     def __post_init__(self) -> None:
         lo, hi = self.objects
@@ -81,6 +82,8 @@ class ResolutionConfig:
             problems.append(f"objects range {lo}-{hi} is empty or not positive")
         if not 0.0 <= self.quantifier_prob <= 1.0:
             problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
+        if not (isinstance(self.relational, int | float) and 0.0 <= self.relational <= 1.0):
+            problems.append(f"relational probability {self.relational!r} is not in [0, 1]")
         unknown = [a for a in self.agents if a not in PRESETS]
         if unknown or not self.agents:
             problems.append(f"unknown agents {unknown}; expected some of {', '.join(PRESETS)}")
@@ -140,7 +143,8 @@ def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None
         for _ in range(config.tasks_per_scene):
             if len(tasks) < n_tasks:
                 tasks.append(sample_task(world, len(tasks), rng, config.quantifier_prob,
-                                         a_referent=config.a_referent, symbols=symbols))
+                                         a_referent=config.a_referent, symbols=symbols,
+                                         relational=getattr(config, "relational", 0.0)))
     return Stream(worlds, tasks)
 
 
@@ -173,11 +177,14 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
         agent.begin(instruction, info)
         trace.append(f"Teacher: {render(instruction)}")
         terminated = truncated = False
+        rejected = agent.rejected
         while not (terminated or truncated):
             said = agent.act()
             reply, reward, terminated, truncated, step = env.step(said)
             trace += [f"Learner: {render(said)}", f"Teacher: {render(reply)}"]
             agent.observe(said, reply, step, source=task.text)
+        if agent.rejected > rejected:  # only a head-only agent misreads the teacher into a contradiction
+            trace.append(f"({agent.rejected - rejected} analysis of the head-only reading contradicted Δ: not stored)")
         pointed = frozenset(said.pointing)
         rows.append({"run": run, "agent": agent_name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,

@@ -7,7 +7,13 @@ An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mi
   None for an agent that takes no decisions (π_corr);
 - ``asks_questions``: whether the agent may ask (a protocol may allow none);
 - ``correction_coherence``: corrections analysed with the coherence conjunct (True), without it
-  (False), or not at all (None: the agent has no analysis of corrections).
+  (False), or not at all (None: the agent has no analysis of corrections);
+- ``head_only``: every referential expression the teacher says is read without its prepositional
+  phrases (:func:`itl.analysis.head.head_only`, the NAACL 2022 baseline π_head: "the one red cube to the
+  left of every dotted cylinder" read as "the one red cube").  Such a misreading can be false in the
+  scene, so a head-only agent's Δ can become contradictory: a message whose analysis contradicts Δ is
+  then not stored (the belief stays exactly as it was; ``Agent.rejected`` counts them), and the MAP
+  referent is taken without Φ(t) if Φ(t) itself contradicts Δ.
 
 :class:`Agent` answers "Show me r." with the referent of r in its MAP model M̂ of Δ ∧ Φ(t) under the
 grounded weights — the belief's MAP with its tie rule — and updates with the analysis its switches
@@ -29,11 +35,12 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from itl.analysis.head import without_pps
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief import DEFAULT_TAU
 from itl.belief.state import Belief
-from itl.errors import ItlError
+from itl.errors import InconsistentEvidence, ItlError
 from itl.grounding.fallback import SupportFallback
 from itl.interaction.rearrangement import QuestionPolicy, RearrangementSession, never_ask
 from itl.interaction.scoring import content_symbols
@@ -73,6 +80,7 @@ class AgentSpec:
     decision: Analysis | None
     asks_questions: bool
     correction_coherence: bool | None
+    head_only: bool = False
 
     def __post_init__(self) -> None:
         if self.grounding not in ("sem", "base", "corrections-only"):
@@ -97,11 +105,12 @@ PRESETS: dict[str, AgentSpec] = {
     "mix1": AgentSpec("mix1", "base", "sem", True, None),
     "mix2": AgentSpec("mix2", "sem", "base", True, None),
     "corr": AgentSpec("corr", "corrections-only", None, False, True),
+    "head": AgentSpec("head", "sem", "sem", True, True, head_only=True),
 }
 
 
 def agent_spec(name: str) -> AgentSpec:
-    """A named preset (sem, base, mix1, mix2, corr)."""
+    """A named preset (sem, base, mix1, mix2, corr, head)."""
     if name not in PRESETS:
         raise ItlError(f"unknown agent {name!r}; expected one of {', '.join(PRESETS)}")
     return PRESETS[name]
@@ -116,6 +125,7 @@ class Agent:
     priors: Mapping[str, float] = field(default_factory=dict)
     belief: Belief | None = None
     updates: int = 0
+    rejected: int = 0  # messages a head-only agent could not store: their misreading contradicted Δ
     instruction: Message | None = None
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
@@ -171,6 +181,8 @@ class Agent:
             self.start_scene(info["percept"])
         elif "percept" in info:
             self._sync_relations(info["percept"])
+        if self.spec.head_only:
+            instruction = without_pps(instruction)
         self.instruction = instruction
         self.a_referent = check_a_referent(info.get("a_referent", self.a_referent))
         self.session = None
@@ -186,9 +198,22 @@ class Agent:
     def store_task(self, ref: RefExpr, source: str | None = None) -> None:
         """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
         b = self._require()
-        b.update(task_theory(ref, b.objects), source=source)
+        if not self._store(task_theory(ref, b.objects), source):
+            self._stored = None
+            return
         b.extend_vocabulary(content_symbols(ref))  # no-op unless Φ(t) simplified away a symbol
         self._stored = ref
+
+    def _store(self, formula: Any, source: str | None) -> bool:
+        """Update(b, formula); for a head-only agent a contradiction leaves b as it was (False)."""
+        try:
+            self._require().update(formula, source=source)
+        except InconsistentEvidence:
+            if not self.spec.head_only:
+                raise
+            self.rejected += 1
+            return False
+        return True
 
     def act(self) -> Message:
         """The learner's next message for the current task."""
@@ -227,7 +252,13 @@ class Agent:
         b.extend_vocabulary(content_symbols(ref))
         objects = b.objects
         phi_t = None if self._stored == ref else task_theory(ref, objects)
-        model = b.map_model("grounded", given=phi_t)  # the belief's MAP, with its tie rule
+        try:
+            model = b.map_model("grounded", given=phi_t)  # the belief's MAP, with its tie rule
+        except InconsistentEvidence:
+            if not self.spec.head_only or phi_t is None:
+                raise
+            phi_t = None  # a head-only misreading contradicting Δ: the MAP of Δ alone
+            model = b.map_model("grounded")
         if ref.quantifier.kind == "a" and self.a_referent == "set":
             return candidates(ref, model)  # R̂ = {{o} : o satisfies φ in M̂}: point at all of them
         count = count_referents(ref, model)  # never enumerate: the sets are not needed beyond one
@@ -258,8 +289,8 @@ class Agent:
             return
         b = self._require()
         designated = list(pointed) if isinstance(feedback, Correct) else list(feedback.pointing)
-        b.update(xi(ref, designated, b.objects, semantic=self.spec.semantic), source=source)
-        self.updates += 1
+        if self._store(xi(ref, designated, b.objects, semantic=self.spec.semantic), source):
+            self.updates += 1
 
     def observe_answer(self, question: Message, reply: Message | None, source: str | None = None) -> None:
         """Update with the teacher's answer to a question (DESIGN §9.2): ξ(r_exp, D) after "Here it is.",
@@ -269,5 +300,5 @@ class Agent:
         from itl.dialogue.answers import stored_answer
 
         b = self._require()
-        b.update(stored_answer(question, reply, b.objects, semantic=self.spec.semantic), source=source)
-        self.updates += 1
+        if self._store(stored_answer(question, reply, b.objects, semantic=self.spec.semantic), source):
+            self.updates += 1
