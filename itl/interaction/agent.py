@@ -12,8 +12,9 @@ An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mi
   phrases (:func:`itl.analysis.head.head_only`, the NAACL 2022 baseline π_head: "the one red cube to the
   left of every dotted cylinder" read as "the one red cube").  Such a misreading can be false in the
   scene, so a head-only agent's Δ can become contradictory: a message whose analysis contradicts Δ is
-  then not stored (the belief stays exactly as it was; ``Agent.rejected`` counts them), and the MAP
-  referent is taken without Φ(t) if Φ(t) itself contradicts Δ.
+  then not stored (the belief stays exactly as it was; ``Agent.rejected`` counts them), the MAP
+  referent is taken without Φ(t) if Φ(t) itself contradicts Δ, and if that MAP model has no referent
+  the agent points at the object most likely to satisfy φ.
 
 :class:`Agent` answers "Show me r." with the referent of r in its MAP model M̂ of Δ ∧ Φ(t) under the
 grounded weights — the belief's MAP with its tie rule — and updates with the analysis its switches
@@ -279,6 +280,9 @@ class Agent:
     def answer(self, ref: RefExpr) -> PointAnswer:
         pointed = self.predict(ref)
         objects = self._require().objects
+        if not pointed and self.spec.head_only:  # Δ (misread) has no referent for r: the likeliest satisfier
+            post = self._require().posteriors_of(ref)
+            pointed = frozenset({max(objects, key=lambda o: (post[o], -objects.index(o)))})
         return PointAnswer(pointing=tuple(sorted(pointed, key=objects.index)))
 
     def observe_reference(self, ref: RefExpr, pointed: Sequence[str], feedback: Message | None,
