@@ -96,3 +96,36 @@ def test_seed_ranges():
     assert _seeds("0-7") == list(range(8))
     assert _seeds("0,3, 5") == [0, 3, 5]
     assert _seeds("0-2,7") == [0, 1, 2, 7]
+
+
+def test_relational_workload_marginals_equal_the_enumerator():
+    from itl.logic.enumeration import marginals_by_enumeration
+    from itl.logic.formula import Count, Quantified, conj
+    from itl.reasoning import Theory
+
+    def counts(f):
+        return isinstance(f, Count) or any(counts(c) for c in f.children())
+
+    counting = 0
+    for seed in range(4):
+        w = workloads.make_relational(4, 3, seed=seed, n_utterances=3, symbols=("cube", "cylinder", "rectangle"))
+        assert len(w.base) == 2 and 1 <= len(w.utterances) <= 3 and len(w.weights) == 12
+        assert not any(isinstance(f, Quantified) for f in [*w.base, *w.utterances])
+        counting += any(counts(f) for f in [*w.base, *w.utterances])
+        th = Theory.from_problog(w.program)
+        for f in w.base:
+            th = th.conjoin(f)
+        for u in w.utterances:
+            got = th.conjoin(u).marginals()
+            want = marginals_by_enumeration(conj(*w.base, u), list(w.weights), w.weights)
+            assert max(abs(got[a] - want[a]) for a in w.weights) <= 1e-12
+    assert counting >= 2  # nested quantifiers became counting constraints
+
+
+def test_engine_row_relational_agrees_with_problog():
+    row = bench.bench_one(5, cap=60, workload="relational")
+    assert row.workload == "relational" and row.predicates == 13
+    assert row.problog_gc_status == row.problog_default_status == "ok"
+    assert row.max_abs_diff is not None and row.max_abs_diff <= 1e-9
+    with pytest.raises(ValueError, match="workload"):
+        bench.bench_one(4, workload="nested", problog=False)

@@ -4,6 +4,8 @@
 in its own capped subprocess -- ``get_evaluatable("sdd")`` with ``sdd_auto_gc=True``, and
 ``get_evaluatable()`` (what the ``problog`` command does: SDD without auto-gc).  Neither is always
 faster, so the speedup is taken against the faster of the two (subprocesses: :mod:`.sandbox`).
+Two workloads (:mod:`.workloads`): ``exactly`` ("exactly c" constraints over random conjunctions) and
+``relational`` (analyses of instructions whose PP has its own quantifier: nested quantifiers in Δ).
 ``bench_memory`` (``itl bench memory``): RSS over many hypothetical updates; ``bench_map`` (``itl
 bench map``): MAP with the tie rule.  Whole-process comparisons are :mod:`.infer`.
 """
@@ -72,6 +74,10 @@ class Row:
     problog_best: str | None = None  # "auto-gc" / "default"
     speedup_lower_bound: bool = False
     itl_s: float | None = None  # compile + first update, the figure the speedup divides by
+    workload: str = "exactly"  # see WORKLOADS
+
+
+WORKLOADS = ("exactly", "relational")
 
 
 def _ms(xs: list[float]) -> float:
@@ -86,12 +92,21 @@ def bench_one(
     seed: int = 0,
     problog: bool = True,
     mem_gib: float | None = MEM_CAP_GIB,
+    workload: str = "exactly",
 ) -> Row:
-    """One table row: itl timings on ``workloads.make(...)``; ProbLog both ways on base + first utterance."""
+    """One table row: itl timings on ``workloads.make(...)`` (``workload="relational"``:
+    ``workloads.make_relational``, whose 13 symbols are the blocks vocabulary); ProbLog both ways on
+    base + first utterance."""
     from itl.benchmarking import workloads
     from itl.reasoning import Theory
 
-    w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
+    if workload not in WORKLOADS:
+        raise ValueError(f"unknown workload {workload!r}; expected one of {', '.join(WORKLOADS)}")
+    if workload == "relational":
+        w = workloads.make_relational(n_objects, n_constraints, seed=seed)
+        n_predicates = len(w.predicates)
+    else:
+        w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
     t0 = time.perf_counter()
     th = Theory.from_problog(w.program)
     for f in w.base:
@@ -133,6 +148,7 @@ def bench_one(
         None,
         None,
         itl_s=itl_s,
+        workload=workload,
     )
     if problog:
         _add_problog(row, workloads.query_text(first), first_marg, cap, mem_gib)

@@ -3,6 +3,13 @@
 Shaped like the experiments: n objects × 13 unary predicates with random weights, and Δ made of
 "exactly c" constraints over per-object conjunctions (instructions, "the c red cubes") plus a
 few literals (pointing, corrections).  The last constraint + literals is the "new utterance".
+
+:func:`make_relational` is the relational workload (issue 17): a synthetic blocks scene (13 symbols,
+objects on a grid, so every spatial relation occurs), and Δ made of the analyses Φ(t) ∧ ξ_sem(r, D)
+of relational instructions sampled by the experiments' own sampler ("Show me the one red cube to the
+left of every dotted cylinder.", D the true referent), grounded against the scene's relations as a
+belief grounds them: nested quantifiers become counting constraints over the landmark's atoms for
+every candidate referent.  Every analysis is true in the scene, so Δ always has a model.
 """
 
 from __future__ import annotations
@@ -94,6 +101,45 @@ def make(
             continue
         utterances.append(f)
     return Workload(objs, preds, weights, base, utterances)
+
+
+def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utterances: int = 8,
+                    symbols: tuple[str, ...] | None = None) -> Workload:
+    """The relational workload: ``n_constraints - 1`` analyses in the base Δ, ``n_utterances`` more as
+    alternative new utterances (``symbols``: restrict the vocabulary, e.g. for brute-force checks)."""
+    import numpy as np
+
+    from itl.analysis.reference import xi_sem
+    from itl.analysis.task import task_theory
+    from itl.interaction.scenes import synthetic_world
+    from itl.interaction.tasks import sample_relational_refexpr
+    from itl.interaction.teacher import Oracle
+    from itl.logic.propositional import condition
+    from sims.concepts import COLOURS, SHAPES, TEXTURES
+
+    world = synthetic_world(0, seed, n_objects)
+    model, objs = world.model, list(world.objects)
+    preds = list(symbols or (*TEXTURES, *COLOURS, *SHAPES))  # the learner's vocabulary, present or not
+    rng = np.random.default_rng([seed, n_objects, n_constraints])
+    weights = {atom(p, o).key: round(float(rng.uniform(0.05, 0.95)), 4) for o in objs for p in preds}
+    relations = {f"{r}({a},{b})" for r, ext in model.binary.items() for a, b in ext}
+
+    def known(a: Atom) -> bool | None:
+        return (a.key in relations) if len(a.args) == 2 else None
+
+    analyses: list[Formula] = []
+    for _ in range(100 * (n_constraints + n_utterances)):
+        if len(analyses) == n_constraints - 1 + n_utterances:
+            break
+        ref = sample_relational_refexpr(world, rng, 0.7, symbols=preds)
+        if ref is None:
+            continue
+        shown = Oracle(model).shown(ref)
+        f = condition(conj(task_theory(ref, objs), xi_sem(ref, sorted(shown), objs)), known)
+        if f not in analyses:
+            analyses.append(f)
+    base = analyses[: n_constraints - 1]
+    return Workload(objs, preds, weights, base, analyses[n_constraints - 1:])
 
 
 def belief_theory(n_objects: int, n_constraints: int = 4, n_predicates: int = 13, seed: int = 0):

@@ -30,6 +30,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")
+    p.add_argument("--workload", choices=["exactly", "relational"], default="exactly",
+                   help="engine: Δ of 'exactly c' constraints (default) or of analyses of relational instructions "
+                        "('the one red cube to the left of every dotted cylinder': nested quantifiers; objects "
+                        "default 8,16,32, 13 symbols)")
     p.add_argument("--constraints", type=int, default=4, help="counting constraints in Δ (incl. the new utterance)")
     p.add_argument("--predicates", type=int, default=13)
     p.add_argument("--cap", type=float, default=60.0, help="seconds allowed to each ProbLog run")
@@ -172,10 +176,14 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
         return 0
     rows = []
-    for i, n in enumerate(_counts(args.objects)):
+    sizes = [8, 16, 32] if args.workload == "relational" and args.objects == "4,6,8,10,16" else _counts(args.objects)
+    if text and args.workload == "relational":
+        print("relational workload: Δ = analyses Φ(t) ∧ ξ_sem of 'Show me Q X <rel> Q' Y.' (13 symbols)")
+    for i, n in enumerate(sizes):
         rows.append(
             bench.bench_one(
-                n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog, mem_gib=mem
+                n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog, mem_gib=mem,
+                workload=args.workload,
             )
         )
         if text:
