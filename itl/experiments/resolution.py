@@ -184,7 +184,7 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
             trace += [f"Learner: {render(said)}", f"Teacher: {render(reply)}"]
             agent.observe(said, reply, step, source=task.text)
         if agent.rejected > rejected:  # only a head-only agent misreads the teacher into a contradiction
-            trace.append(f"({agent.rejected - rejected} analysis of the head-only reading contradicted Δ: not stored)")
+            trace.append(f"(head-only reading: {agent.rejected - rejected} of this task's analyses contradicted Δ, not stored)")
         pointed = frozenset(said.pointing)
         rows.append({"run": run, "agent": agent_name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
