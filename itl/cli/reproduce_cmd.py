@@ -1,5 +1,8 @@
 """``itl reproduce table-4.1|table-4.2 [--format text|csv]``: the thesis's worked-example tables;
-``itl reproduce chapter-4 --out DIR``: the chapter's experiments under every reading, beside Tables 4.3/4.4."""
+``itl reproduce chapter-4|chapter-5|chapter-6 --out DIR``: a chapter's experiments beside the thesis's tables
+(chapter 4 under every reading, Tables 4.3/4.4; chapter 5, Table 5.1; chapter 6, Tables 6.2 and 6.4);
+``itl reproduce all --out DIR``: the three chapters into DIR/chapter4, DIR/chapter5, DIR/chapter6 — the one
+command that writes docs/results."""
 
 from __future__ import annotations
 
@@ -9,19 +12,27 @@ import sys
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 
-TABLES = ("table-4.1", "table-4.2", "chapter-4")
+TABLES = ("table-4.1", "table-4.2", "chapter-4", "chapter-5", "chapter-6", "all")
+CHAPTERS = ("chapter-4", "chapter-5", "chapter-6")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("reproduce", help="reproduce a table of the thesis (worked example, chapter 4)",
-                              description="Print a table of the thesis's worked example computed by itl, or run "
-                              "chapter 4's experiments and write them beside the thesis's Tables 4.3 and 4.4.")
+    p = subparsers.add_parser("reproduce", help="reproduce a table of the thesis (worked example, chapters 4-6)",
+                              description="Print a table of the thesis's worked example computed by itl, or run a "
+                              "chapter's experiments and write them beside the thesis's tables (all: chapters 4, "
+                              "5 and 6 into OUT/chapter4, OUT/chapter5, OUT/chapter6).")
     p.add_argument("table", choices=TABLES, help="table-4.1: CON/MAP under base weights; "
                    "table-4.2: support, prototypes, grounded posteriors and MAP; "
-                   "chapter-4: the protocol under each reading and the three sweeps (needs --out)")
+                   "chapter-4: the protocol under each reading and the three sweeps; chapter-5: the dialogue "
+                   "protocol (Table 5.1, Fig. 5.2); chapter-6: rearrangement under three priors and the fruit "
+                   "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out)")
     p.add_argument("--format", choices=("text", "csv"), default="text", help="text for people (default) or CSV")
-    g = p.add_argument_group("chapter-4")
+    g = p.add_argument_group("chapters")
     g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
+    g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
+    g.add_argument("--seed", type=int, default=0)
+    g.add_argument("--no-progress", action="store_true")
+    g = p.add_argument_group("chapter-4")
     g.add_argument("--readings", default="all",
                    help="comma-separated reading names of the plan (see --plan), or 'all'")
     g.add_argument("--sweep-readings", default="thesis,previous,thesis+feature-noise=0.1",
@@ -31,19 +42,35 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="tasks-per-scene sweep: hold N = --tasks fixed (default) or the number of scenes")
     g.add_argument("--no-sweeps", action="store_true", help="only the default protocol under each reading")
     g.add_argument("--plan", action="store_true", help="print the plan of runs and exit")
-    g.add_argument("--runs", type=int, default=5)
-    g.add_argument("--tasks", type=int, default=60)
-    g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
+    g.add_argument("--runs", type=int, default=5, help="chapters 4, 5 and 6's rearrangement (default 5)")
+    g.add_argument("--tasks", type=int, default=60, help="chapters 4, 5 and 6's rearrangement (default 60)")
     g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
-    g.add_argument("--seed", type=int, default=0)
-    g.add_argument("--no-progress", action="store_true")
+    g.add_argument("--train-tasks", type=int, default=300, help="chapter 5: SARSA training tasks per agent")
     add_executor_arguments(p)  # --workers, --executor local|ray, --ray-address
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.table in CHAPTERS or args.table == "all":
+        if args.plan and args.table != "chapter-4":
+            raise ItlError("--plan lists chapter 4's runs: use it with chapter-4")
+        if not args.out and not args.plan:
+            raise ItlError(f"{args.table} needs --out DIR")
+    if args.table == "all":
+        from pathlib import Path
+
+        out = Path(args.out)
+        for chapter, fn in (("chapter4", _chapter_4), ("chapter5", _chapter_5), ("chapter6", _chapter_6)):
+            args.out = str(out / chapter)
+            print(f"== {chapter} → {args.out}")
+            fn(args)
+        return 0
     if args.table == "chapter-4":
         return _chapter_4(args)
+    if args.table == "chapter-5":
+        return _chapter_5(args)
+    if args.table == "chapter-6":
+        return _chapter_6(args)
     from itl.experiments import worked_example as we
 
     beliefs = we.build_beliefs()
@@ -81,8 +108,6 @@ def _chapter_4(args: argparse.Namespace) -> int:
     if args.plan:
         print(c4.plan_text(runs))
         return 0
-    if not args.out:
-        raise ItlError("chapter-4 needs --out DIR")
     started = time.perf_counter()
     with signals_interrupt(), executor_from_args(args) as executor:  # SIGTERM/SIGHUP stop the workers too
         folders = c4.execute(runs, base, args.out, executor=executor, progress=not args.no_progress)
@@ -90,4 +115,46 @@ def _chapter_4(args: argparse.Namespace) -> int:
     print(tables["readings"].to_string(index=False))
     print(f"{len(folders)} result folders; {time.perf_counter() - started:.0f} s")
     print(f"wrote {args.out}/table_4_3.csv, table_4_4.csv, readings.csv, plan.json and the plots")
+    return 0
+
+
+def _chapter_5(args: argparse.Namespace) -> int:
+    import time
+
+    from itl.experiments import chapter5
+    from itl.experiments.shutdown import signals_interrupt
+
+    started = time.perf_counter()
+    cfg = chapter5.config(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
+                          train_tasks=args.train_tasks)
+    with signals_interrupt(), executor_from_args(args) as executor:
+        table = chapter5.reproduce(args.out, cfg, executor=executor, workers=args.workers,
+                                   progress=not args.no_progress)
+    cols = ["comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    print(table[[c for c in cols if c in table.columns]].to_string(index=False))
+    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/results.csv, turns.csv, theta.csv, stats.csv "
+          "(Table 5.1), curves.png (Fig. 5.2), table_5_2.txt, traces.txt")
+    return 0
+
+
+def _chapter_6(args: argparse.Namespace) -> int:
+    import time
+
+    from itl.experiments import chapter6
+    from itl.experiments.fruit import FruitConfig
+    from itl.experiments.rearrangement import RearrangementConfig
+    from itl.experiments.shutdown import signals_interrupt
+
+    started = time.perf_counter()
+    rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes)
+    fruit = FruitConfig(seed=args.seed)
+    with signals_interrupt(), executor_from_args(args) as executor:
+        tables = chapter6.reproduce(args.out, rearrangement, fruit, executor=executor, workers=args.workers,
+                                    progress=not args.no_progress)
+    cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    t62 = tables["table_6_2"]
+    print(t62[[c for c in cols if c in t62.columns]].to_string(index=False))
+    print(tables["table_6_4"].to_string(index=False))
+    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/rearrangement (table_6_2.csv, table_6_3.txt, "
+          f"curves, differences) and {args.out}/fruit (table_6_4.csv)")
     return 0

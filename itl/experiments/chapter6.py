@@ -113,3 +113,14 @@ def run_fruit(config: object, out: str | Path, workers: int = 1, progress: bool 
     table = table_6_4(results, config.questions)
     atomic_write_csv(out / "table_6_4.csv", table)
     return table
+
+
+def reproduce(out: str | Path, rearrangement: RearrangementConfig, fruit: object, executor: Executor | None = None,
+              workers: int = 1, progress: bool = True) -> dict[str, pd.DataFrame]:
+    """Chapter 6 at the protocols' defaults: Table 6.2 (all three prior settings) into ``out/rearrangement``
+    and Table 6.4 into ``out/fruit``; what ``itl reproduce chapter-6 --out DIR`` runs."""
+    out = Path(out)
+    table_6_2 = run_rearrangement(rearrangement, PRIOR_SETTINGS, out / "rearrangement", workers=workers,
+                                  progress=progress, executor=executor)
+    table_6_4 = run_fruit(fruit, out / "fruit", workers=workers, progress=progress, executor=executor)
+    return {"table_6_2": table_6_2, "table_6_4": table_6_4}

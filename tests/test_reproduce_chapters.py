@@ -1,0 +1,56 @@
+"""``itl reproduce chapter-5|chapter-6|all``: the chapters' protocols at their defaults, one command each.
+
+Small sizes on synthetic scenes: the point is that the command runs exactly the protocol the experiment
+command runs (same config, hence the same rows) and writes the thesis-shaped tables."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from itl.cli import main
+from itl.experiments import chapter5, chapter6
+from itl.experiments.dialogue import DialogueConfig
+from itl.experiments.fruit import FruitConfig
+from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+
+
+def test_chapter_5_is_the_dialogue_experiment_at_its_defaults(tmp_path) -> None:
+    assert chapter5.config() == DialogueConfig()  # the protocol's defaults, nothing else
+    a, b = tmp_path / "reproduce", tmp_path / "experiment"
+    assert main(["reproduce", "chapter-5", "--out", str(a), "--runs", "1", "--tasks", "3", "--train-tasks", "4",
+                 "--scenes", "synthetic", "--no-progress"]) == 0
+    assert main(["experiment", "dialogue", "--out", str(b), "--runs", "1", "--tasks", "3", "--train-tasks", "4",
+                 "--scenes", "synthetic", "--no-progress"]) == 0
+    assert json.loads((a / "config.json").read_text()) == json.loads((b / "config.json").read_text())
+    for name in ("results.csv", "turns.csv", "theta.csv", "stats.csv", "table_5_2.txt"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    stats = pd.read_csv(a / "stats.csv", keep_default_na=False)
+    assert {"thesis_p", "p_value"} <= set(stats.columns)
+
+
+def test_chapter_6_writes_both_tables(tmp_path) -> None:
+    tables = chapter6.reproduce(tmp_path, RearrangementConfig(runs=2, tasks=2, scenes="synthetic"),
+                                FruitConfig(runs=2), progress=False)
+    t62 = pd.read_csv(tmp_path / "rearrangement" / "table_6_2.csv", keep_default_na=False)
+    assert sorted(t62["setting"].unique()) == sorted(f"priors={s}" for s in PRIOR_SETTINGS)
+    assert len(t62) == len(tables["table_6_2"])
+    for setting in PRIOR_SETTINGS:
+        assert (tmp_path / "rearrangement" / f"priors_{setting}" / "results.csv").is_file()
+    t64 = pd.read_csv(tmp_path / "fruit" / "table_6_4.csv", keep_default_na=False)
+    assert len(t64) == len(tables["table_6_4"]) > 0
+    fruit = pd.read_csv(tmp_path / "fruit" / "results.csv")
+    assert sorted(fruit["run"].unique()) == [0, 1]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["reproduce", "chapter-5"], "chapter-5 needs --out DIR"),
+    (["reproduce", "all"], "all needs --out DIR"),
+    (["reproduce", "chapter-6", "--plan"], "--plan lists chapter 4's runs"),
+])
+def test_cli_errors_are_one_line(argv, message, capsys) -> None:
+    assert main(argv) == 1
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
