@@ -10,7 +10,7 @@ from itl.errors import ItlError
 
 
 def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
-    g = parser.add_argument_group("dialogue (DESIGN §9.2, §10)")
+    g = parser.add_argument_group("dialogue policy (DESIGN §9.2, §10; also rearrangement/fruit with --question-policy eig)")
     g.add_argument("--questions", choices=["code", "subsets"], default="code",
                    help="exploration questions: r, a + r's restrictor, every + r's restrictor (the authors' code, "
                         "default) or also a / every over every subset of r's symbols (thesis §5.2)")
@@ -20,8 +20,10 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
                    help="E[R] of acting: probability of the predicted referent (default) or of the MAP model (Eq. 5.4)")
     g.add_argument("--eig-samples", type=int, default=0, metavar="K",
                    help="Monte Carlo estimate of the expected information gain from K sampled answers (default 0: exact)")
-    g.add_argument("--c-point", type=float, default=0.1, help="cost per object pointed at (default 0.1)")
-    g.add_argument("--c-ref", type=float, default=0.1, help="cost per content symbol of a question (default 0.1)")
+    g.add_argument("--c-point", type=float, default=None,
+                   help="cost per object pointed at (default 0.1; fruit 0.2)")
+    g.add_argument("--c-ref", type=float, default=None,
+                   help="cost per content symbol of a question (default 0.1; fruit 0.6)")
     g.add_argument("--alpha", type=float, default=0.1, help="SARSA step size (default 0.1)")
     g.add_argument("--gamma", type=float, default=0.99, help="SARSA discount (default 0.99)")
     g.add_argument("--epsilon", type=float, default=0.1, help="SARSA exploration after a task's first decision")
@@ -30,7 +32,8 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
 def dialogue_fields(args: argparse.Namespace) -> dict:
     """The DialogueConfig fields the shared options set."""
     return {"questions": args.questions, "entropy": args.entropy, "act_value": args.act_value,
-            "eig_samples": args.eig_samples, "c_point": args.c_point, "c_ref": args.c_ref, "alpha": args.alpha,
+            "eig_samples": args.eig_samples, "c_point": 0.1 if args.c_point is None else args.c_point,
+            "c_ref": 0.1 if args.c_ref is None else args.c_ref, "alpha": args.alpha,
             "gamma": args.gamma, "epsilon": args.epsilon}
 
 

@@ -14,7 +14,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--executed", action="store_true",
                    help="the Panda carries out every pick and place by IK under physics (else kinematic moves)")
     p.add_argument("--agent", choices=["sem", "base", "corr"], default="sem")
-    p.add_argument("--question-policy", choices=["none", "fixed"], default="none")
+    p.add_argument("--question-policy", choices=["eig", "none", "fixed"], default="eig",
+                   help="π_sem / π_base ask by the EIG policy with the thesis's θ (default), never, or by a fixed "
+                        "policy (r_direct, r_indirect once)")
     p.add_argument("--view", choices=["bird", "side", "top"], default="bird")
     p.add_argument("--out", required=True, help="output folder: frames/, episode.gif, conversation.txt")
     p.set_defaults(func=run)

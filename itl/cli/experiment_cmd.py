@@ -58,8 +58,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--priors", default="default,optimistic,pessimistic", metavar="SETTING,...",
                    help="rearrangement: texture base weights, one experiment per setting (default 0.5, optimistic "
                         "0.7, pessimistic 0.3); fruit: one setting")
-    p.add_argument("--question-policy", choices=["none", "fixed"], default="none",
-                   help="rearrangement/fruit: no questions (default; the EIG policy is not wired in yet) or a "
+    p.add_argument("--question-policy", choices=["eig", "none", "fixed"], default="eig",
+                   help="rearrangement/fruit: π_sem and π_base ask 'Before that, show me r.' when the EIG policy's "
+                        "Q = θ·[I, E[R]] says so (DESIGN §10, default; π_corr never asks), no agent asks, or a "
                         "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
     p.add_argument("--orderings", choices=["all", "6"], default="all",
                    help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
@@ -91,9 +92,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="agent pairs to test (default: every pair of --agents), e.g. sem-base,sem-mix1")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder (a rerun with the same folder resumes)")
-    p.add_argument("--theta", default="train", metavar="train|thesis|FILE",
-                   help="dialogue: θ of each agent — learned by SARSA in each run's train phase (default), the "
-                        "thesis's θ_sem/θ_base, or a JSON file (agent -> [θ1, θ2], e.g. itl train's theta.json)")
+    p.add_argument("--theta", default=None, metavar="train|thesis|FILE",
+                   help="θ of each agent — dialogue: learned by SARSA in each run's train phase (default), the "
+                        "thesis's θ_sem/θ_base, or a JSON file (agent -> [θ1, θ2], e.g. itl train's theta.json); "
+                        "rearrangement/fruit (--question-policy eig): thesis (default) or FILE")
     p.add_argument("--train-tasks", type=int, default=300, help="dialogue: SARSA training tasks per agent and run")
     from itl.cli.dialogue_options import add_dialogue_arguments
 
@@ -111,15 +113,22 @@ def run(args: argparse.Namespace) -> int:
         return _run(args)
 
 
+def theta_source(text: str) -> tuple[str, dict]:
+    """--theta: a named source (train, thesis) or a JSON file of θ per agent."""
+    from itl.cli.dialogue_options import read_theta_file
+
+    return (text, {}) if text in ("train", "thesis") else ("file", read_theta_file(text))
+
+
 def _dialogue(args: argparse.Namespace) -> int:
     from itl.belief import DEFAULT_TAU
-    from itl.cli.dialogue_options import dialogue_fields, read_theta_file
+    from itl.cli.dialogue_options import dialogue_fields
     from itl.experiments.dialogue import DialogueConfig, reading_text
     from itl.experiments.runner import run_experiment
 
     if args.sweep:
         raise ItlError("--sweep is not available for the dialogue protocol")
-    theta, values = (args.theta, {}) if args.theta in ("train", "thesis") else ("file", read_theta_file(args.theta))
+    theta, values = theta_source(args.theta or "train")
     config = DialogueConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                             objects=args.objects, quantifier_prob=args.quantifier_prob,
                             agents=args.agents or ("sem", "base", "mix1", "mix2"), featurizer=args.featurizer,
@@ -178,6 +187,27 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+QUESTION_POLICY_TEXT = {"eig": "π_sem and π_base decide by the EIG policy (DESIGN §10); π_corr never asks",
+                        "none": "no agent asks", "fixed": "a fixed non-EIG question policy"}
+
+
+def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
+    """The EIG question policy's config fields for rearrangement / fruit: θ (thesis unless a file is
+    given; SARSA training belongs to the dialogue protocol), the dialogue switches, the costs (the
+    protocol's own defaults unless --c-point / --c-ref are given)."""
+    from itl.experiments.fruit import FRUIT_COSTS
+    from itl.interaction.scoring import DEFAULT_COSTS
+
+    if args.theta == "train":
+        raise ItlError(f"--theta train: the {protocol} protocol learns no θ; use thesis (default) or the "
+                       "theta.json of `itl train dialogue`")
+    theta, values = theta_source(args.theta or "thesis")
+    costs = FRUIT_COSTS if protocol == "fruit" else DEFAULT_COSTS
+    return {"theta": theta, "theta_values": values, "entropy": args.entropy, "act_value": args.act_value,
+            "eig_samples": args.eig_samples, "c_point": costs.point if args.c_point is None else args.c_point,
+            "c_ref": costs.ref if args.c_ref is None else args.c_ref}
+
+
 def _run_chapter6(args: argparse.Namespace) -> int:
     from itl.belief import DEFAULT_TAU
     from itl.experiments.chapter6 import run_fruit, run_rearrangement
@@ -191,7 +221,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
     common = {"agents": args.agents or ("sem", "base", "corr"), "featurizer": args.featurizer,
               "tau": DEFAULT_TAU if args.tau is None else args.tau, "seed": args.seed, "questions": args.question_policy,
               "task_theory": args.task_theory, "support_fallback": args.support_fallback,
-              "max_attempts": args.max_attempts}
+              "max_attempts": args.max_attempts, **decision_fields(args, args.protocol)}
     with executor_from_args(args) as executor:
         if args.protocol == "fruit":
             if len(settings) > 1 and args.priors != "default,optimistic,pessimistic":
@@ -211,8 +241,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
                                   executor=executor)
     cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[cols].to_string(index=False))
-    print(f"question-policy={args.question_policy}: " + ("no agent asks (the EIG policy is not wired in yet)"
-                                              if args.question_policy == "none" else "a fixed non-EIG question policy"))
+    print(f"question-policy={args.question_policy}: " + QUESTION_POLICY_TEXT[args.question_policy])
     print(f"wrote {args.out}/table_6_2.csv, table_6_3.txt, results.csv, turns.csv, stats.csv, curves_*.png, "
           "differences_*.png, traces.txt")
     return 0

@@ -65,14 +65,15 @@ def _referent_answers(belief: Belief, ref: RefExpr, semantic: bool, found: Seque
     return _normalised(items)
 
 
-def referent_candidates(belief: Belief, ref: RefExpr, a_referent: str = "set") -> list[CandidateReferent]:
+def referent_candidates(belief: Belief, ref: RefExpr, a_referent: str = "set", given: Formula | None = None
+                        ) -> list[CandidateReferent]:
     """The candidate referents of r: single satisfiers for `a` under ``member``, else satisfier sets
-    (`a` under ``set`` reads as the set of all satisfiers)."""
+    (`a` under ``set`` reads as the set of all satisfiers); probabilities joint with ``given`` if any."""
     if ref.quantifier.kind == "a":
         if a_referent == "member":
-            return single_satisfiers(belief, ref)
-        return satisfier_sets(belief, ref, Quantifier("every"))
-    return satisfier_sets(belief, ref)
+            return single_satisfiers(belief, ref, given=given)
+        return satisfier_sets(belief, ref, Quantifier("every"), given=given)
+    return satisfier_sets(belief, ref, given=given)
 
 
 def question_answers(belief: Belief, question: Message, analysis: str) -> list[PossibleAnswer]:

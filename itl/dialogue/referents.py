@@ -10,6 +10,9 @@ that probability.  The search costs two CON queries per visited node, i.e. O(|le
 
 For an expression answered by one object (exploration with `a`, `a` under the ``member`` reading)
 the candidates are the objects o with CON(φ[x/o] | b) > 0.
+
+``given`` (a formula ψ) makes every probability joint, CON(ψ ∧ …): the referents of a second expression
+jointly with an event about the first (rearrangement's (direct, landmark) pairs), by the same search.
 """
 
 from __future__ import annotations
@@ -46,9 +49,9 @@ def size_bounds(q: Quantifier, n_objects: int) -> tuple[int, int]:
 
 
 def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None = None,
-                   kind: WeightKind = "grounded") -> list[CandidateReferent]:
-    """Every D with CON_w(∧_{o∈D} φ[x/o] ∧ ∧_{o∉D} ¬φ[x/o] | b) > 0 whose size ``quantifier`` (default:
-    r's) admits, in depth-first order (φ true before false, objects in scene order)."""
+                   kind: WeightKind = "grounded", given: Formula | None = None) -> list[CandidateReferent]:
+    """Every D with CON_w(ψ ∧ ∧_{o∈D} φ[x/o] ∧ ∧_{o∉D} ¬φ[x/o] | b) > 0 whose size ``quantifier`` (default:
+    r's) admits, in depth-first order (φ true before false, objects in scene order); ψ = ``given`` or ⊤."""
     q = quantifier or ref.quantifier
     objects = belief.objects
     lo, hi = size_bounds(q, len(objects))
@@ -68,15 +71,18 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
             if q_ > 0.0:
                 search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt, q_)
 
-    search(0, (), (), 1.0)
+    search(0, (), () if given is None else (given,), 1.0 if given is None else belief.con(given, kind))
     return out
 
 
-def single_satisfiers(belief: Belief, ref: RefExpr, kind: WeightKind = "grounded") -> list[CandidateReferent]:
-    """Every object o with CON_w(φ[x/o] | b) > 0 (the answers that point at one satisfier)."""
+def single_satisfiers(belief: Belief, ref: RefExpr, kind: WeightKind = "grounded", given: Formula | None = None
+                      ) -> list[CandidateReferent]:
+    """Every object o with CON_w(ψ ∧ φ[x/o] | b) > 0 (the answers that point at one satisfier); ψ = ``given``
+    or ⊤."""
     out = []
     for o in belief.objects:
-        p = belief.con(instantiate_ref(ref, o, belief.objects), kind)
+        phi = instantiate_ref(ref, o, belief.objects)
+        p = belief.con(phi if given is None else mk_and(given, phi), kind)
         if p > 0.0:
             out.append(CandidateReferent((o,), p))
     return out

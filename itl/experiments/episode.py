@@ -104,9 +104,10 @@ def fruit_stream(seed: int, mode: str) -> Stream:
 
 
 def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, agent_name: str = "sem",
-                view: str = "bird", questions: str = "none") -> dict:
+                view: str = "bird", questions: str = "eig") -> dict:
     """Play one task and write the recording; returns a summary (task, reward, frames, GIF path)."""
-    from itl.experiments.rearrangement import QUESTION_POLICIES, play, texture_priors
+    from itl.experiments.fruit import FruitConfig
+    from itl.experiments.rearrangement import RearrangementConfig, play, question_policy, texture_priors
     from itl.interaction.agent import Agent
     from itl.interaction.env import ConversationEnv
     from itl.interaction.scoring import Costs
@@ -122,9 +123,10 @@ def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, 
     recorder = Recorder(sim, view=view)
     if executed:
         sim.step_hook = recorder.on_step
-    costs = Costs(0.2, 0.6) if domain == "fruit" else Costs()
+    config = (FruitConfig if domain == "fruit" else RearrangementConfig)(agents=(agent_name,), questions=questions)
+    costs = Costs(config.c_point, config.c_ref)
     agent = Agent.make(agent_name, priors=texture_priors("default") if domain == "blocks" else {},
-                       question_policy=QUESTION_POLICIES[questions])
+                       question_policy=question_policy(config, 0, agent_name))
     env = ConversationEnv(stream, SimulatedTeacher(), costs=costs, restore=False)
     lexicon = Lexicon.default(domain)
     try:

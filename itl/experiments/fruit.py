@@ -5,7 +5,9 @@ golden delicious, russet, red delicious and bramley apples) are played in every 
 ordering of the four environments (4! = 24 orderings; ``orderings=6`` keeps the six that start with the
 first environment, one reading of the thesis's "6").  The learner's ``granny_smith`` base weight per
 apple is the simulated detector score (sims/fruit.py, in [0.4, 0.7]; in E3 and E4 a bramley outscores a
-granny smith), questions cost c_point = 0.2, c_ref = 0.6, and a task allows 5 attempts.  ``table_6_4.csv``
+granny smith), questions cost c_point = 0.2, c_ref = 0.6 (realised and in decisions), and a task allows 5
+attempts.  Questions are decided as in the rearrangement protocol (``questions="eig"`` by default: π_sem
+and π_base ask "Before that, show me r_show." when Q = θ·[I, E[R]] says so; θ from the thesis or a file).  ``table_6_4.csv``
 gives cR and mF1 (%) as mean ± 95% CI over the runs' final values, beside the thesis's.
 """
 
@@ -13,14 +15,14 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import pandas as pd
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 from itl.experiments.protocols import Protocol, agent_tasks, register
-from itl.experiments.rearrangement import RESULT_COLUMNS, check_common, play_stream, reading_text
+from itl.experiments.rearrangement import RESULT_COLUMNS, check_common, play_stream, reading_of, reading_text
 from itl.experiments.statistics import mean_ci
 from itl.experiments.thesis import METRIC_NAMES, TABLE_6_4
 from itl.interaction.move_tasks import PutTask
@@ -56,10 +58,17 @@ class FruitConfig:
     seed: int = 0
     orderings: str = "all"
     priors: str = "default"
-    questions: str = "none"
+    questions: str = "eig"
     task_theory: str = "stored"
     support_fallback: str = "random"
     max_attempts: int = 5
+    theta: str = "thesis"
+    theta_values: dict[str, list[float]] = field(default_factory=dict)
+    entropy: str = "marginals"
+    act_value: str = "referent"
+    eig_samples: int = 0
+    c_point: float = FRUIT_COSTS.point
+    c_ref: float = FRUIT_COSTS.ref
 
     @property
     def tasks(self) -> int:
@@ -78,6 +87,7 @@ class FruitConfig:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["agents"] = list(self.agents)
+        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
         return d
 
     @classmethod
@@ -87,7 +97,7 @@ class FruitConfig:
         return cls(**d)
 
     def reading(self) -> dict[str, str]:
-        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+        return reading_of(self, READING_FIELDS)
 
 
 def put_granny_smiths() -> object:
@@ -113,7 +123,7 @@ def make_stream(config: FruitConfig, run: int) -> Stream:
 def run_once(config: FruitConfig, run: int, on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str]:
     stream = make_stream(config, run)
     order = " ".join(f"E{e + 1}" for e in orderings(config.orderings)[run])
-    rows, trace = play_stream(config, run, stream, FRUIT_COSTS, on_task, lexicon=Lexicon.default("fruit"), priors={})
+    rows, trace = play_stream(config, run, stream, Costs(config.c_point, config.c_ref), on_task, lexicon=Lexicon.default("fruit"), priors={})
     return pd.DataFrame(rows, columns=RESULT_COLUMNS), f"# ordering {order}\n{trace}"
 
 

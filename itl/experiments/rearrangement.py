@@ -7,22 +7,35 @@ tidy, one per run × agent × task; the trace prints every turn with its reward 
 ``turns.csv`` is derived (:func:`turns_from_trace`).
 
 Readings recorded with every result: ``priors`` (texture base weights: default 0.5, optimistic 0.7,
-pessimistic 0.3, for all agents), ``questions`` (``none``: no agent asks — the EIG policy of §10 is not
-wired in yet; ``fixed``: a fixed non-EIG policy asks r_direct and r_indirect under their own
-quantifiers once per task, :func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory``
-and ``support_fallback`` as in chapter 4.
+pessimistic 0.3, for all agents), ``questions`` (``eig``, the default: π_sem and π_base decide between
+"Before that, show me r_show." and acting by Q = θ·[I, E[R]], DESIGN §10, through
+:class:`itl.dialogue.rearrangement.EigQuestionPolicy`; ``none``: no agent asks; ``fixed``: a fixed
+non-EIG policy asks r_direct and r_indirect under their own quantifiers once per task,
+:func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory`` and ``support_fallback`` as in
+chapter 4; with ``eig`` also ``theta`` and the dialogue switches ``entropy``, ``act_value``,
+``eig_samples``.  π_corr never asks.
+
+θ: ``thesis`` (default: θ_sem = [0.2, 1.5] for an agent deciding with ξ_sem, θ_base = [0.2, 1.0] with
+ξ_base — DESIGN §10's learned values; §11 gives the chapter-6 agents no θ of their own and the thesis
+trains none for rearrangement) or ``file`` (``theta_values``: agent → θ, e.g. the theta.json of
+``itl train dialogue``).  c_point / c_ref are both the teacher's realised question costs and the C̃ of
+decisions.
 """
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 import pandas as pd
 
 from itl.belief import DEFAULT_TAU
+from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy
+from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
+from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
 from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
@@ -40,8 +53,11 @@ from itl.language.messages import render
 from sims.concepts import TEXTURES
 
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}
-QUESTION_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
+FIXED_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
+QUESTION_POLICIES = ("eig", *FIXED_POLICIES)
+THETA_SOURCES = ("thesis", "file")
 READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
+EIG_READING_FIELDS = ("theta", "entropy", "act_value", "eig_samples")
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "relation", "predicted_direct",
                   "predicted_landmarks", "truth_direct", "truth_landmarks", "attempts", "questions", "plans",
@@ -76,6 +92,61 @@ def check_common(config: object, problems: list[str]) -> None:
         problems.append("an agent is named more than once")
     if not isinstance(c.seed, int) or c.seed < 0:
         problems.append(f"seed must be a non-negative integer, got {c.seed}")
+    check_decisions(c, problems)
+
+
+def check_decisions(config: object, problems: list[str]) -> None:
+    """The EIG policy's settings: θ source and values, the dialogue switches, the costs."""
+    c = config
+    for name, value, choices in (("theta", c.theta, THETA_SOURCES), ("entropy", c.entropy, ENTROPIES),
+                                 ("act-value", c.act_value, ACT_VALUES)):
+        if value not in choices:
+            hint = " (θ is learned by `itl train dialogue`; pass its theta.json)" if value == "train" else ""
+            problems.append(f"{name} {value!r} is not one of {', '.join(choices)}{hint}")
+    if not isinstance(c.eig_samples, int) or isinstance(c.eig_samples, bool) or c.eig_samples < 0:
+        problems.append(f"eig-samples must be a non-negative integer (0: exact), got {c.eig_samples!r}")
+    for name, v in (("c-point", c.c_point), ("c-ref", c.c_ref)):
+        if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
+            problems.append(f"{name} {v!r} must be a non-negative number")
+    if c.theta == "file" and c.questions == "eig":
+        missing = [a for a in c.agents if a in PRESETS and asks(a) and a not in c.theta_values]
+        if missing:
+            problems.append(f"the θ file gives no θ for {', '.join(missing)}")
+    for a, t in c.theta_values.items():
+        if not (isinstance(t, list | tuple) and len(t) == 2
+                and all(isinstance(x, int | float) and math.isfinite(x) for x in t)):
+            problems.append(f"θ of {a} must be two finite numbers, got {t!r}")
+
+
+def asks(agent: str) -> bool:
+    """Whether a preset takes decisions (π_corr does not: it never asks)."""
+    spec = PRESETS[agent]
+    return spec.asks_questions and spec.decision is not None
+
+
+def theta_of(config: object, agent: str) -> tuple[float, float]:
+    """The agent's θ: the thesis's for its decision analysis, or the file's."""
+    if config.theta == "file":
+        t = config.theta_values[agent]
+        return float(t[0]), float(t[1])
+    return THESIS_THETA[PRESETS[agent].decision]  # type: ignore[index]
+
+
+def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
+    """The agent's question policy under ``config.questions`` (a fresh EIG policy per run and agent)."""
+    if config.questions != "eig":
+        return FIXED_POLICIES[config.questions]
+    if not asks(agent):
+        return never_ask
+    spec = PRESETS[agent]
+    settings = DecisionSettings(spec.decision, config.entropy, config.act_value, config.eig_samples,  # type: ignore[arg-type]
+                                Costs(config.c_point, config.c_ref))
+    return EigQuestionPolicy(Policy(theta_of(config, agent), settings, seed=derive_seed(config.seed, run * 100)))
+
+
+def reading_of(config: object, fields: tuple[str, ...]) -> dict[str, str]:
+    names = fields + (EIG_READING_FIELDS if config.questions == "eig" else ())
+    return {k: str(getattr(config, k)) for k in names}
 
 
 @dataclass(frozen=True)
@@ -93,10 +164,17 @@ class RearrangementConfig:
     tau: float = DEFAULT_TAU
     seed: int = 0
     priors: str = "default"
-    questions: str = "none"
+    questions: str = "eig"
     task_theory: str = "stored"
     support_fallback: str = "random"
     max_attempts: int = 5
+    theta: str = "thesis"
+    theta_values: dict[str, list[float]] = field(default_factory=dict)
+    entropy: str = "marginals"
+    act_value: str = "referent"
+    eig_samples: int = 0
+    c_point: float = 0.1
+    c_ref: float = 0.1
 
     def __post_init__(self) -> None:
         problems: list[str] = []
@@ -114,6 +192,7 @@ class RearrangementConfig:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["objects"], d["agents"] = list(self.objects), list(self.agents)
+        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
         return d
 
     @classmethod
@@ -123,7 +202,7 @@ class RearrangementConfig:
         return cls(**d)
 
     def reading(self) -> dict[str, str]:
-        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+        return reading_of(self, READING_FIELDS)
 
 
 def reading_text(config: object) -> str:
@@ -178,8 +257,13 @@ def play(agent: Agent, env: ConversationEnv, lexicon: Lexicon | None = None,
     total = 0.0
     terminated = truncated = False
     step: dict = {}
+    policy = agent.question_policy
+    decided = getattr(policy, "decisions", 0)
     while not (terminated or truncated):
         said = agent.act()
+        if getattr(policy, "decisions", 0) != decided:
+            decided = policy.decisions  # type: ignore[attr-defined]
+            lines.append(decision_text(policy.last, lexicon))  # type: ignore[attr-defined]
         reply, reward, terminated, truncated, step = env.step(said)
         total += reward
         said_text = _say(said, lexicon)
@@ -207,6 +291,19 @@ def play(agent: Agent, env: ConversationEnv, lexicon: Lexicon | None = None,
     return scores, lines, turns
 
 
+def decision_text(decision: Decision, lexicon: Lexicon | None = None) -> str:
+    """One trace line: every candidate's Q (I, E[R]) of an EIG decision ("show me r_show" as r_show), the
+    chosen one starred."""
+    from itl.language.generator import generate
+
+    def item(c: CandidateScore) -> str:
+        name = "act" if c.action is decision.candidates[0].action else generate(c.action.ref, lexicon)
+        mark = "*" if c is decision.chosen else ""
+        return f"{mark}{name} {c.q:.3f} (I {c.info_gain:.3f}, E[R] {c.expected_reward:.3f})"
+
+    return f"  [Q: {' | '.join(item(c) for c in decision.candidates)}]"
+
+
 def _say(said: object, lexicon: Lexicon | None) -> str:
     from itl.interaction.actions import Pick, Place
     from itl.language.vocabulary import RELATION_PHRASES
@@ -228,7 +325,7 @@ class AgentRunner:
         self.agent = Agent.make(agent_name, tau=config.tau,
                                 priors=texture_priors(config.priors) if priors is None else priors,
                                 task_theory=config.task_theory, fallback=fallback,
-                                question_policy=QUESTION_POLICIES[config.questions])
+                                question_policy=question_policy(config, run, agent_name))
         self.env = ConversationEnv(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
         self.rows: list[dict] = []
@@ -276,7 +373,7 @@ def play_stream(config: object, run: int, stream: Stream, costs: Costs, on_task:
 def run_once(config: RearrangementConfig, run: int, factory: WorldFactory | None = None,
              on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str]:
     stream = make_stream(config, run, factory)
-    rows, trace = play_stream(config, run, stream, Costs(), on_task)
+    rows, trace = play_stream(config, run, stream, Costs(config.c_point, config.c_ref), on_task)
     return pd.DataFrame(rows, columns=RESULT_COLUMNS), trace
 
 

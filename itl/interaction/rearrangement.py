@@ -12,11 +12,11 @@ A :class:`RearrangementSession` is what :class:`~itl.interaction.agent.Agent` de
   decides again.
 
 The question policy is pluggable: ``QuestionPolicy = Callable[[RearrangementSession], ExplorationQuestion
-| None]``.  :func:`never_ask` (the default) always acts; :func:`ask_own_referents` is a fixed,
+| None]``.  The thesis's is the expected-information-gain policy of §10,
+:class:`itl.dialogue.rearrangement.EigQuestionPolicy` (Q = θ·[I, E[R]] over {act} ∪ :meth:`candidates`,
+on :meth:`decision_belief`; E[R] of acting is :meth:`act_value`, C̃ of a question :meth:`expected_cost`).
+:func:`never_ask` (the session's default, π_corr's) always acts; :func:`ask_own_referents` is a fixed,
 non-EIG policy (ask r_direct and r_indirect under their own quantifiers once, before the first attempt).
-The expected-information-gain policy of §10 plugs in here: it gets :meth:`RearrangementSession.candidates`
-(the valid questions), :meth:`~RearrangementSession.act_value` (E_b[R(act)], the conjunction over both
-referents) and :meth:`~RearrangementSession.expected_cost` (C̃ of a question), and the belief.
 """
 
 from __future__ import annotations
@@ -47,7 +47,6 @@ from itl.language.messages import (
 )
 from itl.logic.formula import Formula, RefExpr
 from itl.logic.quantifiers import Quantifier
-from itl.logic.simplify import mk_and
 
 if TYPE_CHECKING:
     from itl.interaction.agent import Agent
@@ -56,7 +55,7 @@ QuestionPolicy = Callable[["RearrangementSession"], ExplorationQuestion | None]
 
 
 def never_ask(session: RearrangementSession) -> ExplorationQuestion | None:
-    """Always act (π_corr's policy; the default until the EIG policy is plugged in)."""
+    """Always act (π_corr's policy, and the ``none`` reading for every agent)."""
     return None
 
 
@@ -87,10 +86,10 @@ def candidate_questions(target: RefExpr, landmark: RefExpr) -> list[ExplorationQ
 
 def expected_cost(question: ExplorationQuestion, n_objects: int, costs: Costs = DEFAULT_COSTS) -> float:
     """C̃(q) = c_point·Obj + c_ref·Sym (§9.2): Obj = 1 for `a` / `the one`, n for `the n`, (|O| − 1)/2 for
-    `every`."""
-    q = question.ref.quantifier
-    obj = (n_objects - 1) / 2 if q.kind == "every" else (q.n if q.kind == "the" and q.n else 1)
-    return costs.point * obj + costs.ref * len(content_symbols(question.ref))
+    `every` (:func:`itl.dialogue.costs.expected_cost`, the one home of C̃)."""
+    from itl.dialogue.costs import expected_cost as dialogue_cost
+
+    return dialogue_cost(question, n_objects, costs)
 
 
 class RearrangementSession:
@@ -137,16 +136,19 @@ class RearrangementSession:
     def expected_cost(self, question: ExplorationQuestion) -> float:
         return expected_cost(question, len(self.belief.objects), self.costs)
 
-    def act_value(self, analysis: str | None = None) -> float:
-        """E_b[R(act)] = 2·CON_{w_g}(ξ(r_direct, D̂) ∧ ξ(r_indirect, L̂) | b) − 1 (§10, the code's reading for
-        rearrangement), D̂, L̂ the planned referents, ξ the agent's decision analysis (``analysis``)."""
-        plan = self.make_plan()
-        semantic = (analysis or self.agent.spec.decision or "sem") == "sem"
+    def decision_belief(self) -> Belief:
+        """The belief decisions are made on: b, or Update(b, Φ(t)) hypothetically when Φ(t) is not in Δ."""
         b = self.belief
-        f = mk_and(xi(self.target, plan.direct, b.objects, semantic),
-                   xi(self.landmark, plan.landmarks, b.objects, semantic))
-        belief = b if self.given is None else b.hypothetical(self.given, source="instruction")
-        return 2.0 * belief.con(f) - 1.0
+        return b if self.given is None else b.hypothetical(self.given, source="instruction")
+
+    def act_value(self, how: str = "referent") -> float:
+        """E_b[R(act)] = 2·CON_{w_g}(ξ_sem(r_direct, D̂) ∧ ξ_sem(r_indirect, L̂) | b) − 1 (§10, the code's reading
+        for rearrangement; `a` = one satisfier), D̂, L̂ the planned referents | ``model``: the MAP model's
+        (:func:`itl.dialogue.rearrangement.move_act_value`)."""
+        from itl.dialogue.rearrangement import move_act_value
+
+        plan = self.make_plan()
+        return move_act_value(self.decision_belief(), self.target, self.landmark, plan.direct, plan.landmarks, how)
 
     def make_plan(self) -> Plan:
         return make_plan(self.belief, self.target, self.relation, self.landmark, self.boxes, self.given)

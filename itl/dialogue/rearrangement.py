@@ -1,0 +1,101 @@
+"""The dialogue policy (DESIGN §10) deciding a rearrangement task (§9.3): "Before that, show me r_show." or act.
+
+A rearrangement act — "Okay. Let's try to execute the task." and the plan from M̂ — concerns two
+referents at once, so :meth:`Policy.decide` gets its quantities from here (the questions' are the
+dialogue protocol's, one referent each):
+
+- E[R(act)] = 2·CON_{w_g}(D̂ is r_direct's referent ∧ L̂ is r_indirect's referent | b) − 1 with D̂, L̂
+  the plan's (DESIGN §10, the code: "for rearrangement the conjunction over both referents"); each
+  event is ξ_sem (:func:`~itl.dialogue.answers.referent_formula`) for every agent, as in the dialogue
+  protocol, with `a` read as *one* satisfier (``member``: a move task is done by moving any one of
+  them, :func:`~itl.interaction.teacher.still_to_move`) | ``model``: 2·CON(Ψ(MAP_{w_g}(b)) | b) − 1;
+- the act's answers: one per candidate referent *pair* (D, L) — the teacher's monitoring reveals what
+  had to be moved where — with non-zero joint probability, found by the referent search of
+  :mod:`itl.dialogue.referents` for r_indirect conditioned on "D is r_direct's referent"; each adds
+  ξ(r_direct, D) ∧ ξ(r_indirect, L) in the agent's decision analysis, P normalised over the pairs as
+  for one referent (:mod:`itl.dialogue.answers`: the joint event's probability under ξ_sem, the
+  formula's own CON under ξ_base).
+
+:class:`EigQuestionPolicy` is a :data:`~itl.interaction.rearrangement.QuestionPolicy`: it asks the
+question with the largest Q, or returns None (act) when the act's Q is largest (ties: act) or no
+question is left (A = {act}, nothing computed).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+from itl.analysis.reference import xi
+from itl.belief.state import Belief
+from itl.dialogue.actions import Act
+from itl.dialogue.answers import PossibleAnswer, _normalised, referent_candidates, referent_formula
+from itl.dialogue.policy import Decision, Policy
+from itl.dialogue.quantities import check_choice, model_value
+from itl.language.messages import Execute, ExplorationQuestion, HereItIs
+from itl.logic.formula import RefExpr
+from itl.logic.simplify import mk_and
+
+if TYPE_CHECKING:
+    from itl.interaction.planner import Plan
+    from itl.interaction.rearrangement import RearrangementSession
+
+MOVE_A_REFERENT = "member"  # "move a red cube ...": any one red cube will do
+
+
+def move_act_value(belief: Belief, target: RefExpr, landmark: RefExpr, direct: Sequence[str],
+                   landmarks: Sequence[str], how: str = "referent") -> float:
+    """E[R(act)] of a plan moving ``direct`` in relation to ``landmarks`` (−1 if they cannot be the
+    referents, e.g. the plan found no landmark)."""
+    if how == "model":
+        return model_value(belief)
+    check_choice("act-value", how, ("referent", "model"))
+    objects = belief.objects
+    d = referent_formula(target, sorted(direct, key=objects.index), objects, MOVE_A_REFERENT)
+    lm = referent_formula(landmark, sorted(landmarks, key=objects.index), objects, MOVE_A_REFERENT)
+    return -1.0 if d is None or lm is None else 2.0 * belief.con(mk_and(d, lm)) - 1.0
+
+
+def move_act_answers(belief: Belief, target: RefExpr, landmark: RefExpr, analysis: str) -> list[PossibleAnswer]:
+    """The act's possible outcomes: one per (D, L) with CON(D is r_direct's ∧ L is r_indirect's referent) > 0."""
+    semantic = check_choice("decision analysis", analysis, ("sem", "base")) == "sem"
+    objects = belief.objects
+    items = []
+    for d in referent_candidates(belief, target, MOVE_A_REFERENT):
+        event = referent_formula(target, d.objects, objects, MOVE_A_REFERENT)
+        for lm in referent_candidates(belief, landmark, MOVE_A_REFERENT, given=event):
+            f = mk_and(xi(target, d.objects, objects, semantic), xi(landmark, lm.objects, objects, semantic))
+            items.append((HereItIs(pointing=(*d.objects, *lm.objects)), f,
+                          lm.probability if semantic else belief.con(f)))
+    return _normalised(items)
+
+
+@dataclass
+class EigQuestionPolicy:
+    """π(b) = argmax_a θ·h(b, a) over {act} ∪ the session's valid questions (greedy, the Policy's settings).
+
+    ``last`` is the latest :class:`~itl.dialogue.policy.Decision` and ``decisions`` how many were taken
+    (the trace prints them)."""
+
+    policy: Policy
+    last: Decision | None = field(default=None, init=False)
+    decisions: int = field(default=0, init=False)
+
+    def __call__(self, session: RearrangementSession) -> ExplorationQuestion | None:
+        questions = session.candidates()
+        if not questions:
+            return None
+        self.last = self.decide(session, questions)
+        self.decisions += 1
+        action = self.last.action
+        return None if isinstance(action, Act) else action  # type: ignore[return-value]
+
+    def decide(self, session: RearrangementSession, questions: Sequence[ExplorationQuestion]) -> Decision:
+        s = self.policy.settings
+        plan: Plan = session.make_plan()
+        target, landmark = session.target, session.landmark
+        return self.policy.decide(
+            session.decision_belief(), [Act(Execute()), *questions],
+            act_value=lambda b: move_act_value(b, target, landmark, plan.direct, plan.landmarks, s.act_value),
+            act_answers=lambda b: move_act_answers(b, target, landmark, s.analysis))
