@@ -5,6 +5,7 @@ command runs (same config, hence the same rows) and writes the thesis-shaped tab
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pandas as pd
@@ -54,3 +55,18 @@ def test_cli_errors_are_one_line(argv, message, capsys) -> None:
     assert main(argv) == 1
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_relational_is_chapter_4_with_pps_and_the_head_agent(tmp_path) -> None:
+    from itl.experiments import relational
+    from itl.experiments.resolution import ResolutionConfig
+
+    cfg = relational.config()
+    assert cfg == dataclasses.replace(ResolutionConfig(), relational=0.5, agents=("sem", "base", "head"))
+    assert main(["reproduce", "relational", "--out", str(tmp_path), "--runs", "2", "--tasks", "4",
+                 "--scenes", "synthetic", "--no-progress"]) == 0
+    table = pd.read_csv(tmp_path / "table_relational.csv", keep_default_na=False)
+    assert list(table["comparison"]) == ["sem-head", "sem-head"]
+    stats = pd.read_csv(tmp_path / "stats.csv", keep_default_na=False)
+    got = stats[(stats["comparison"] == "sem-head")] if "comparison" in stats.columns else stats
+    assert len(got) > 0

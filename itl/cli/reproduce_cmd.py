@@ -1,8 +1,9 @@
 """``itl reproduce table-4.1|table-4.2 [--format text|csv]``: the thesis's worked-example tables;
 ``itl reproduce chapter-4|chapter-5|chapter-6 --out DIR``: a chapter's experiments beside the thesis's tables
 (chapter 4 under every reading, Tables 4.3/4.4; chapter 5, Table 5.1; chapter 6, Tables 6.2 and 6.4);
-``itl reproduce all --out DIR``: the three chapters into DIR/chapter4, DIR/chapter5, DIR/chapter6 — the one
-command that writes docs/results."""
+``itl reproduce relational --out DIR``: §4.4's complex referential expressions (π_sem, π_base, π_head);
+``itl reproduce all --out DIR``: all of them into DIR/chapter4, DIR/relational, DIR/chapter5, DIR/chapter6 — the
+one command that writes docs/results."""
 
 from __future__ import annotations
 
@@ -12,18 +13,20 @@ import sys
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 
-TABLES = ("table-4.1", "table-4.2", "chapter-4", "chapter-5", "chapter-6", "all")
-CHAPTERS = ("chapter-4", "chapter-5", "chapter-6")
+TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all")
+CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("reproduce", help="reproduce a table of the thesis (worked example, chapters 4-6)",
                               description="Print a table of the thesis's worked example computed by itl, or run a "
                               "chapter's experiments and write them beside the thesis's tables (all: chapters 4, "
-                              "5 and 6 into OUT/chapter4, OUT/chapter5, OUT/chapter6).")
+                              "5 and 6 and the relational experiment into OUT/chapter4, OUT/relational, "
+                              "OUT/chapter5, OUT/chapter6).")
     p.add_argument("table", choices=TABLES, help="table-4.1: CON/MAP under base weights; "
                    "table-4.2: support, prototypes, grounded posteriors and MAP; "
-                   "chapter-4: the protocol under each reading and the three sweeps; chapter-5: the dialogue "
+                   "chapter-4: the protocol under each reading and the three sweeps; relational: chapter 4's "
+                   "protocol with PP instructions and π_head (§4.4, NAACL 2022); chapter-5: the dialogue "
                    "protocol (Table 5.1, Fig. 5.2); chapter-6: rearrangement under three priors and the fruit "
                    "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out)")
     p.add_argument("--format", choices=("text", "csv"), default="text", help="text for people (default) or CSV")
@@ -60,13 +63,16 @@ def run(args: argparse.Namespace) -> int:
         from pathlib import Path
 
         out = Path(args.out)
-        for chapter, fn in (("chapter4", _chapter_4), ("chapter5", _chapter_5), ("chapter6", _chapter_6)):
+        for chapter, fn in (("chapter4", _chapter_4), ("relational", _relational), ("chapter5", _chapter_5),
+                            ("chapter6", _chapter_6)):
             args.out = str(out / chapter)
             print(f"== {chapter} → {args.out}")
             fn(args)
         return 0
     if args.table == "chapter-4":
         return _chapter_4(args)
+    if args.table == "relational":
+        return _relational(args)
     if args.table == "chapter-5":
         return _chapter_5(args)
     if args.table == "chapter-6":
@@ -157,4 +163,23 @@ def _chapter_6(args: argparse.Namespace) -> int:
     print(tables["table_6_4"].to_string(index=False))
     print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/rearrangement (table_6_2.csv, table_6_3.txt, "
           f"curves, differences) and {args.out}/fruit (table_6_4.csv)")
+    return 0
+
+
+def _relational(args: argparse.Namespace) -> int:
+    import time
+
+    from itl.experiments import relational
+    from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.shutdown import signals_interrupt
+
+    started = time.perf_counter()
+    cfg = relational.config(ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, seed=args.seed))
+    with signals_interrupt(), executor_from_args(args) as executor:
+        table = relational.reproduce(args.out, cfg, executor=executor, workers=args.workers,
+                                     progress=not args.no_progress)
+    cols = ["comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    print(table[[c for c in cols if c in table.columns]].to_string(index=False))
+    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt, "
+          "table_relational.csv")
     return 0

@@ -11,6 +11,10 @@ onto its parent's circuit, :meth:`Belief.refinement`), i.e. O(|leaves|·|O|).
 
 For an expression answered by one object (exploration with `a`, `a` under the ``member`` reading)
 the candidates are the objects o with CON(φ[x/o] | b) > 0.
+
+``given`` (a formula ψ) makes every probability joint, CON(ψ ∧ …): the referents of a second expression
+jointly with an event about the first (rearrangement's (direct, landmark) pairs), by the same search
+started from Δ ∧ ψ.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from dataclasses import dataclass
 
 from itl.belief.state import Belief, Refinement, WeightKind
 from itl.errors import ItlError
-from itl.logic.formula import RefExpr
+from itl.logic.formula import Formula, RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.quantifiers import Quantifier
 from itl.logic.simplify import mk_not
@@ -47,9 +51,9 @@ def size_bounds(q: Quantifier, n_objects: int) -> tuple[int, int]:
 
 
 def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None = None,
-                   kind: WeightKind = "grounded") -> list[CandidateReferent]:
-    """Every D with CON_w(∧_{o∈D} φ[x/o] ∧ ∧_{o∉D} ¬φ[x/o] | b) > 0 whose size ``quantifier`` (default:
-    r's) admits, in depth-first order (φ true before false, objects in scene order)."""
+                   kind: WeightKind = "grounded", given: Formula | None = None) -> list[CandidateReferent]:
+    """Every D with CON_w(ψ ∧ ∧_{o∈D} φ[x/o] ∧ ∧_{o∉D} ¬φ[x/o] | b) > 0 whose size ``quantifier`` (default:
+    r's) admits, in depth-first order (φ true before false, objects in scene order); ψ = ``given`` or ⊤."""
     q = quantifier or ref.quantifier
     objects = belief.objects
     lo, hi = size_bounds(q, len(objects))
@@ -67,15 +71,20 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
             if nxt.probability > 0.0:
                 search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt)
 
-    search(0, (), belief.refinement(kind))
+    root = belief.refinement(kind)
+    search(0, (), root if given is None else root.conjoin(given))
     return out
 
 
-def single_satisfiers(belief: Belief, ref: RefExpr, kind: WeightKind = "grounded") -> list[CandidateReferent]:
-    """Every object o with CON_w(φ[x/o] | b) > 0 (the answers that point at one satisfier)."""
+def single_satisfiers(belief: Belief, ref: RefExpr, kind: WeightKind = "grounded", given: Formula | None = None
+                      ) -> list[CandidateReferent]:
+    """Every object o with CON_w(ψ ∧ φ[x/o] | b) > 0 (the answers that point at one satisfier); ψ = ``given``
+    or ⊤."""
     out = []
+    root = None if given is None else belief.refinement(kind).conjoin(given)
     for o in belief.objects:
-        p = belief.con(instantiate_ref(ref, o, belief.objects), kind)
+        phi = instantiate_ref(ref, o, belief.objects)
+        p = belief.con(phi, kind) if root is None else root.conjoin(phi).probability
         if p > 0.0:
             out.append(CandidateReferent((o,), p))
     return out

@@ -136,6 +136,13 @@ TABLE_5_1: tuple[Finding, ...] = _pairs("5.1", [
     _f("5.1", MAIN, CR, "mix2", "ends_positive", None, "Fig. 5.2: π_mix2 ends with cR > 0"),
 )
 
+# §4.4, citing the NAACL 2022 paper: the full referential expression beats its head alone; the thesis gives
+# the claim (p < 0.05), not a p-value, and no table: ours is written as "4.4-relational"
+RELATIONAL: tuple[Finding, ...] = (
+    _f("4.4-relational", MAIN, CR, "sem-head", "greater", None, "π_sem > π_head on cR, p < 0.05"),
+    _f("4.4-relational", MAIN, MF1, "sem-head", "greater", None, "π_sem > π_head on mF1, p < 0.05"),
+)
+
 TABLE_6_2: tuple[Finding, ...] = (
     _pairs("6.2", [("sem-base", 1e-22, 1e-30), ("sem-corr", 4e-26, 3e-42), ("base-corr", 1e-21, 4e-8)],
            "priors=default")
@@ -251,6 +258,11 @@ def findings_table(findings: Sequence[Finding], by_setting: Mapping[str, pd.Data
 def table_4_3(results: pd.DataFrame | None, reading: str) -> pd.DataFrame:
     """Table 4.3 (π_sem vs π_base, default protocol) with the thesis's p-values beside ours."""
     return findings_table(TABLE_4_3, {} if results is None else {MAIN: results}, reading)
+
+
+def relational_table(results: pd.DataFrame | None, reading: str) -> pd.DataFrame:
+    """The §4.4 (NAACL 2022) claim, π_sem above π_head with relational instructions, beside ours."""
+    return findings_table(RELATIONAL, {} if results is None else {MAIN: results}, reading)
 
 
 def table_4_4(by_setting: Mapping[str, pd.DataFrame], reading: str) -> pd.DataFrame:
