@@ -502,10 +502,14 @@ class Refinement:
     """CON_w(φ1 ∧ … ∧ φk | b) built one conjunct at a time (see :meth:`Belief.refinement`); the formulas
     are validated and their observed atoms substituted as :meth:`Belief.con` does."""
 
-    __slots__ = ("_belief", "_chain", "formulas")
+    __slots__ = ("_belief", "_chain", "formulas", "_prepared")
 
-    def __init__(self, belief: Belief, chain: Any, formulas: tuple[Formula, ...]):
+    def __init__(self, belief: Belief, chain: Any, formulas: tuple[Formula, ...],
+                 prepared: dict[int, tuple[Formula, Formula]] | None = None):
         self._belief, self._chain, self.formulas = belief, chain, formulas
+        # a search conjoins the same few literals on many branches: prepare each once (by identity; the
+        # memo holds the formula, so its id is not reused while the entry lives)
+        self._prepared = {} if prepared is None else prepared
 
     @property
     def probability(self) -> float:
@@ -514,11 +518,15 @@ class Refinement:
     def conjoin(self, formula: Formula) -> Refinement:
         formulas = (*self.formulas, formula)
         if self._chain is None:
-            return Refinement(self._belief, None, formulas)
-        f = self._belief._prepare(formula)
+            return Refinement(self._belief, None, formulas, self._prepared)
+        hit = self._prepared.get(id(formula))
+        if hit is None or hit[0] is not formula:
+            hit = self._prepared[id(formula)] = (formula, self._belief._prepare(formula))
+        f = hit[1]
         if isinstance(f, Bottom):
-            return Refinement(self._belief, None, formulas)
-        return Refinement(self._belief, self._chain if isinstance(f, Top) else self._chain.conjoin(f), formulas)
+            return Refinement(self._belief, None, formulas, self._prepared)
+        chain = self._chain if isinstance(f, Top) else self._chain.conjoin(f)
+        return Refinement(self._belief, chain, formulas, self._prepared)
 
 
 # ---- pure transition functions ---------------------------------------------------------------------

@@ -15,6 +15,10 @@ from itl.errors import ItlError
 
 TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
+# Exact EIG over a move act's (direct, landmark) referent pairs (hundreds to thousands of hypothetical
+# updates per decision) makes the full rearrangement protocol take about 2 h of CPU here; the committed
+# chapter-6 results use DESIGN §10's Monte Carlo option with this budget (stated in their config.json)
+REARRANGEMENT_EIG_SAMPLES = 16
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -49,6 +53,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--tasks", type=int, default=60, help="chapters 4, 5 and 6's rearrangement (default 60)")
     g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
     g.add_argument("--train-tasks", type=int, default=300, help="chapter 5: SARSA training tasks per agent")
+    g.add_argument("--rearrangement-eig-samples", type=int, default=REARRANGEMENT_EIG_SAMPLES, metavar="K",
+                   help="chapter 6: Monte Carlo answers per EIG in the rearrangement protocol (default "
+                   f"{REARRANGEMENT_EIG_SAMPLES}; 0 = exact, DESIGN's default, about 2 h CPU on 2 cores here); "
+                   "the fruit experiment is always exact")
     add_executor_arguments(p)  # --workers, --executor local|ray, --ray-address
     p.set_defaults(func=run)
 
@@ -152,7 +160,8 @@ def _chapter_6(args: argparse.Namespace) -> int:
     from itl.experiments.shutdown import signals_interrupt
 
     started = time.perf_counter()
-    rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes)
+    rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
+                                        eig_samples=args.rearrangement_eig_samples)
     fruit = FruitConfig(seed=args.seed)
     with signals_interrupt(), executor_from_args(args) as executor:
         tables = chapter6.reproduce(args.out, rearrangement, fruit, executor=executor, workers=args.workers,

@@ -58,6 +58,7 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
     objects = belief.objects
     lo, hi = size_bounds(q, len(objects))
     phis = [instantiate_ref(ref, o, objects) for o in objects]
+    negs = [mk_not(phi) for phi in phis]
     out: list[CandidateReferent] = []
 
     def search(i: int, chosen: tuple[str, ...], prefix: Refinement) -> None:
@@ -67,7 +68,7 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
             out.append(CandidateReferent(chosen, prefix.probability))
             return
         for truth in (True, False):
-            nxt = prefix.conjoin(phis[i] if truth else mk_not(phis[i]))
+            nxt = prefix.conjoin(phis[i] if truth else negs[i])
             if nxt.probability > 0.0:
                 search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt)
 

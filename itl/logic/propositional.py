@@ -73,9 +73,27 @@ def instantiate(var: Var, formula: Formula, obj: str, objects: Collection[str]) 
     return propositionalise(formula.substitute({var: Const(obj)}), objects)
 
 
+_MEMO_LIMIT = 4096
+_memo: dict[tuple[int, str, int], tuple[RefExpr, tuple[str, ...], Formula]] = {}
+
+
 def instantiate_ref(ref: RefExpr, obj: str, objects: Collection[str]) -> Formula:
-    """φ[x/obj] for a referential expression ``<Q x.φ>``."""
-    return instantiate(ref.var, ref.rstr, obj, objects)
+    """φ[x/obj] for a referential expression ``<Q x.φ>``.
+
+    Memoised for an object *tuple* (immutable, like ``Belief.objects``): a decision builds ξ for every
+    candidate referent of the same expressions, each needing the same φ[x/o].  The memo keeps the
+    expression and the tuple it was computed for, so an identity match is a true match."""
+    if not isinstance(objects, tuple):
+        return instantiate(ref.var, ref.rstr, obj, objects)
+    key = (id(ref), obj, id(objects))
+    hit = _memo.get(key)
+    if hit is not None and hit[0] is ref and hit[1] is objects:
+        return hit[2]
+    out = instantiate(ref.var, ref.rstr, obj, objects)
+    if len(_memo) >= _MEMO_LIMIT:
+        _memo.clear()
+    _memo[key] = (ref, objects, out)
+    return out
 
 
 def _ground(f: Formula, objs: list[str]) -> Formula:
