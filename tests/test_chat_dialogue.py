@@ -214,13 +214,16 @@ def step_text(said) -> str:
     return render(said)
 
 
-def simulated(w, lines: list[str]):
+def simulated(w, lines: list[str], move_questions=None):
     """The simulated protocol on ``w``: "Show me" lines, then MOVE, each taught by the oracle.  Returns
-    the agent and what a person types for the oracle's replies (one list per task; silence = "")."""
+    the agent and what a person types for the oracle's replies (one list per task; silence = "").
+    ``move_questions``: the agent's rearrangement question policy (default: never ask)."""
     tasks = [show_me(i, w, t) for i, t in enumerate(lines)]
     move = parse_message(MOVE)
     tasks.append(RearrangementTask(len(tasks), 0, move.target, move.relation, move.landmark, MOVE))
     agent, env = Agent.make("sem"), oracle_env(w, tasks)
+    if move_questions is not None:
+        agent.question_policy = move_questions
     typed_replies, steps = [], []
     for _ in tasks:
         instruction, info = env.reset(seed=0)
@@ -267,7 +270,7 @@ def test_move_with_corrections_undone_and_retried_as_the_simulated_protocol(scen
     reference, replies, steps = simulated(w, [])
     corrections = [r for _, r in replies[-1] if isinstance(r, ThisIs)]
     assert corrections and Sorry() in steps  # the unaware learner is corrected at least once
-    s = chat(scene, tmp_path)
+    s = chat(scene, tmp_path, questions="never")
     play_chat(s, [], replies)
     assert_same(s, reference, w)
     assert s.env.attempts == len(corrections) and s.reward == pytest.approx(1.0 - len(corrections), abs=1e-12)
@@ -302,12 +305,27 @@ def test_script_of_a_move_task_with_silence_and_corrections(scene, tmp_path, cap
     script, memory = tmp_path / "move.txt", tmp_path / "memory.json"
     script.write_text("# a move task\n" + "\n".join(person) + "\n")
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--memory", str(memory),
-                 "--out", str(tmp_path / "pics")]) == 0
+                 "--out", str(tmp_path / "pics"), "--questions", "never"]) == 0
     out = capsys.readouterr().out
     said = [line[len("learner: "):] for line in out.splitlines() if line.startswith("learner: ")]
     assert said == [step_text(x) for x in steps]
     saved = Belief.load(memory)
     assert formulas(saved) == formulas(reference.belief) and saved.relations == reference.belief.relations
+
+
+def test_move_task_asks_by_the_eig_policy_as_the_simulated_protocol(scene, tmp_path):
+    """With the default policy the chat learner decides "Before that, show me r." or act in a move task
+    by the same EIG policy the rearrangement protocol uses (thesis θ), and ends in the same belief."""
+    from itl.dialogue.rearrangement import EigQuestionPolicy
+
+    w = world()
+    s = chat(scene, tmp_path)
+    reference, replies, steps = simulated(w, [], move_questions=EigQuestionPolicy(s.policy.policy_for(s.agent)))
+    asked = [x for x in steps if isinstance(x, ExplorationQuestion)]
+    assert asked, "the unaware learner asks before moving"
+    play_chat(s, [], replies)
+    assert_same(s, reference, w)
+    s.close()
 
 
 def world_state(s: Session) -> tuple:
@@ -390,7 +408,7 @@ def test_silence_at_the_keyboard(scene, tmp_path):
     """Under a pseudo-terminal an empty line (Enter) is silence after a pick: the learner places."""
     from tests.test_chat import Child
 
-    child = Child("--scene", str(scene), "--out", str(tmp_path))
+    child = Child("--scene", str(scene), "--out", str(tmp_path), "--questions", "never")
     child.expect("you> ")
     child.expect("learner: I have finished the task.", since=child.type(MOVE))  # the unaware learner's plan
     child.expect("! the learner has finished the task", since=child.type(""))  # Enter is no judgement

@@ -79,6 +79,16 @@ class EIGQuestions:
                                     agent.a_referent)
         return Policy(self.theta[analysis], settings, seed=self.seed)
 
+    def move_policy(self, agent: Agent):
+        """The rearrangement question policy for ``agent``'s move tasks: the same θ and settings deciding
+        "Before that, show me r." or act (:class:`~itl.dialogue.rearrangement.EigQuestionPolicy`)."""
+        from itl.dialogue.rearrangement import EigQuestionPolicy
+        from itl.interaction.rearrangement import never_ask
+
+        if agent.spec.decision is None or not agent.spec.asks_questions:
+            return never_ask
+        return EigQuestionPolicy(self.policy_for(agent))
+
     def question(self, agent: Agent, instruction: Message, asked: Sequence[Message]) -> Message | None:
         if not isinstance(instruction, ShowMe) or agent.belief is None or not agent.spec.asks_questions:
             return None

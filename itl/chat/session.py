@@ -163,6 +163,9 @@ class Session:
         self.lexicon = Lexicon.default(domain)
         self.agent = Agent.make(agent, a_referent=a_referent)
         self.policy: QuestionPolicy = policy if policy is not None else default_policy(questions, theta)
+        move_policy = getattr(self.policy, "move_policy", None)  # move tasks decide by the same policy
+        if move_policy is not None:
+            self.agent.question_policy = move_policy(self.agent)
         self.teacher = HumanTeacher()
         self._worlds: dict[int, World] = {}
         self._tasks: list[HumanTask] = []
