@@ -18,18 +18,21 @@ from itl.experiments.fruit import FruitConfig
 from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig
 
 
-def test_chapter_5_is_the_dialogue_experiment_at_its_defaults(tmp_path) -> None:
+def test_chapter_5_is_the_dialogue_experiment_at_its_defaults_under_both_thetas(tmp_path) -> None:
     assert chapter5.config() == DialogueConfig()  # the protocol's defaults, nothing else
-    a, b = tmp_path / "reproduce", tmp_path / "experiment"
-    assert main(["reproduce", "chapter-5", "--out", str(a), "--runs", "1", "--tasks", "3", "--train-tasks", "4",
-                 "--scenes", "synthetic", "--no-progress"]) == 0
-    assert main(["experiment", "dialogue", "--out", str(b), "--runs", "1", "--tasks", "3", "--train-tasks", "4",
-                 "--scenes", "synthetic", "--no-progress"]) == 0
-    assert json.loads((a / "config.json").read_text()) == json.loads((b / "config.json").read_text())
-    for name in ("results.csv", "turns.csv", "theta.csv", "stats.csv", "table_5_2.txt"):
-        assert (a / name).read_bytes() == (b / name).read_bytes(), name
-    stats = pd.read_csv(a / "stats.csv", keep_default_na=False)
-    assert {"thesis_p", "p_value"} <= set(stats.columns)
+    a = tmp_path / "reproduce"
+    small = ["--runs", "1", "--tasks", "3", "--train-tasks", "4", "--scenes", "synthetic", "--no-progress"]
+    assert main(["reproduce", "chapter-5", "--out", str(a), *small]) == 0
+    for theta in ("train", "thesis"):
+        b = tmp_path / f"experiment_{theta}"
+        assert main(["experiment", "dialogue", "--out", str(b), "--theta", theta, *small]) == 0
+        got = a / f"theta_{theta}"
+        assert json.loads((got / "config.json").read_text()) == json.loads((b / "config.json").read_text())
+        for name in ("results.csv", "turns.csv", "theta.csv", "stats.csv", "table_5_2.txt"):
+            assert (got / name).read_bytes() == (b / name).read_bytes(), (theta, name)
+    table = pd.read_csv(a / "table_5_1.csv", keep_default_na=False)
+    assert sorted(table["theta"].unique()) == ["thesis", "train"]
+    assert {"thesis_p", "p_value"} <= set(table.columns)
 
 
 def test_chapter_6_writes_both_tables(tmp_path) -> None:

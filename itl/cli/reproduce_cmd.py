@@ -144,10 +144,11 @@ def _chapter_5(args: argparse.Namespace) -> int:
     with signals_interrupt(), executor_from_args(args) as executor:
         table = chapter5.reproduce(args.out, cfg, executor=executor, workers=args.workers,
                                    progress=not args.no_progress)
-    cols = ["comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    cols = ["theta", "comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[[c for c in cols if c in table.columns]].to_string(index=False))
-    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/results.csv, turns.csv, theta.csv, stats.csv "
-          "(Table 5.1), curves.png (Fig. 5.2), table_5_2.txt, traces.txt")
+    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/table_5_1.csv and, in theta_train/ and "
+          "theta_thesis/, results.csv, turns.csv, theta.csv, stats.csv (Table 5.1), curves.png (Fig. 5.2), "
+          "table_5_2.txt, traces.txt")
     return 0
 
 

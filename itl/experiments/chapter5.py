@@ -1,20 +1,27 @@
-"""Chapter 5 reproduced: the dialogue protocol at the thesis's parameters (DESIGN §10–§11), one folder.
+"""Chapter 5 reproduced: the dialogue protocol at the thesis's parameters (DESIGN §10–§11).
 
-``itl reproduce chapter-5 --out DIR`` is ``itl experiment dialogue --out DIR`` at its defaults (train θ by
-SARSA for the four agents on V_train, 300 tasks each, then evaluate 5 runs × 60 tasks on all 13 symbols),
-so that docs/results/chapter5 is written by the same one command as the other chapters.  A rerun into the
+``itl reproduce chapter-5 --out DIR`` runs ``itl experiment dialogue`` at its defaults twice:
+``DIR/theta_train`` — the protocol as DESIGN §10 states it (θ learned by SARSA for each agent on V_train,
+300 tasks per run, then 5 runs × 60 evaluation tasks on all 13 symbols) — and ``DIR/theta_thesis`` — the
+same evaluation with the thesis's learned values θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0] (mixed agents by
+their decision analysis), which separates what the policy does from what our training learns.  The top
+level gets ``table_5_1.csv``: both readings' Table 5.1 rows, with a ``theta`` column.  A rerun into the
 same folder resumes: finished runs are kept.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pandas as pd
 
 from itl.experiments.dialogue import DialogueConfig
 from itl.experiments.executors import Executor
+from itl.experiments.io import atomic_write_csv
 from itl.experiments.runner import run_experiment
+
+THETA_READINGS = ("train", "thesis")
 
 
 def config(runs: int = 5, tasks: int = 60, seed: int = 0, scenes: str = "sim", train_tasks: int = 300
@@ -25,6 +32,15 @@ def config(runs: int = 5, tasks: int = 60, seed: int = 0, scenes: str = "sim", t
 
 def reproduce(out: str | Path, cfg: DialogueConfig, executor: Executor | None = None, workers: int = 1,
               progress: bool = True) -> pd.DataFrame:
-    """Run (or resume) the protocol into ``out``; returns Table 5.1 (``out/stats.csv``)."""
-    run_experiment(cfg, out, workers=workers, progress=progress, executor=executor)
-    return pd.read_csv(Path(out) / "stats.csv", keep_default_na=False)
+    """Run (or resume) both θ readings into ``out/theta_<reading>``; writes and returns ``table_5_1.csv``."""
+    out = Path(out)
+    tables = []
+    for theta in THETA_READINGS:
+        folder = out / f"theta_{theta}"
+        run_experiment(dataclasses.replace(cfg, theta=theta), folder, workers=workers, progress=progress,
+                       executor=executor)
+        stats = pd.read_csv(folder / "stats.csv", keep_default_na=False)
+        tables.append(stats.assign(theta=theta))
+    table = pd.concat(tables, ignore_index=True)
+    atomic_write_csv(out / "table_5_1.csv", table)
+    return table
