@@ -16,7 +16,8 @@ candidate with that probability (SARSA's exploration), using the policy's seeded
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -37,6 +38,20 @@ THETA0: tuple[float, float] = (1.0, 1.0)  # DESIGN §10: not in the thesis
 
 ActValue = Callable[[Belief], float]
 ActAnswers = Callable[[Belief], Sequence[PossibleAnswer]]
+
+
+def theta_problems(values: Mapping[str, object], agents: Sequence[str]) -> list[str]:
+    """What is wrong with agent → θ ``values`` (a θ file) for ``agents``: a missing agent, or a θ that is not
+    two finite numbers (the protocols' config checks)."""
+    problems = []
+    missing = [a for a in agents if a not in values]
+    if missing:
+        problems.append(f"the θ file gives no θ for {', '.join(missing)}")
+    for a, t in values.items():
+        if not (isinstance(t, list | tuple) and len(t) == 2
+                and all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in t)):
+            problems.append(f"θ of {a} must be two finite numbers, got {t!r}")
+    return problems
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
 from itl.dialogue.episode import Turn, play_task
 from itl.dialogue.learner import DialogueLearner
-from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy
+from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.questions import QUESTION_SETS
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
@@ -117,13 +117,7 @@ class DialogueConfig:
             if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
                 problems.append(f"{name} {v!r} must be a non-negative number")
         if self.theta == "file":
-            missing = [a for a in self.agents if a not in self.theta_values]
-            if missing:
-                problems.append(f"the θ file gives no θ for {', '.join(missing)}")
-            for a, t in self.theta_values.items():
-                if not (isinstance(t, list | tuple) and len(t) == 2
-                        and all(isinstance(x, int | float) and math.isfinite(x) for x in t)):
-                    problems.append(f"θ of {a} must be two finite numbers, got {t!r}")
+            problems += theta_problems(self.theta_values, self.agents)
         unused = sorted(set(self.priors) - set(COLOURS + SHAPES + TEXTURES))
         if unused:
             problems.append(f"priors for {', '.join(unused)}: no task of this protocol uses them")

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from itl.belief import DEFAULT_TAU
-from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy
+from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
@@ -108,14 +108,8 @@ def check_decisions(config: object, problems: list[str]) -> None:
     for name, v in (("c-point", c.c_point), ("c-ref", c.c_ref)):
         if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
             problems.append(f"{name} {v!r} must be a non-negative number")
-    if c.theta == "file" and c.questions == "eig":
-        missing = [a for a in c.agents if a in PRESETS and asks(a) and a not in c.theta_values]
-        if missing:
-            problems.append(f"the θ file gives no θ for {', '.join(missing)}")
-    for a, t in c.theta_values.items():
-        if not (isinstance(t, list | tuple) and len(t) == 2
-                and all(isinstance(x, int | float) and math.isfinite(x) for x in t)):
-            problems.append(f"θ of {a} must be two finite numbers, got {t!r}")
+    needed = [a for a in c.agents if a in PRESETS and asks(a)] if c.theta == "file" and c.questions == "eig" else []
+    problems += theta_problems(c.theta_values, needed)
 
 
 def asks(agent: str) -> bool:
