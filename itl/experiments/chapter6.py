@@ -92,6 +92,8 @@ def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out:
     if stats:
         atomic_write_csv(out / "stats.csv", pd.concat(stats, ignore_index=True))
     reading = f"questions={config.questions}, task-theory={config.task_theory}"
+    if config.questions == "eig":  # the decision's readings: θ source and exact or Monte Carlo EIG
+        reading += f", theta={config.theta}, eig-samples={config.eig_samples}"
     table = table_6_2(by_setting, reading, pairs)
     table.insert(3, "questions", config.questions)
     atomic_write_csv(out / "table_6_2.csv", table)
