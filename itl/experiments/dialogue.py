@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +34,7 @@ from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.questions import QUESTION_SETS
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
 from itl.errors import ItlError
+from itl.experiments.config_codec import ConfigCodec
 from itl.experiments.io import atomic_write_csv, atomic_write_text
 from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
@@ -60,7 +61,7 @@ TRAJECTORY_COLUMNS = ["run", "agent", "task", "turns", "theta_info", "theta_rewa
 
 
 @dataclass(frozen=True)
-class DialogueConfig:
+class DialogueConfig(ConfigCodec):
     """The protocol's parameters (DESIGN §9.2, §10, §11 defaults)."""
 
     runs: int = 5
@@ -127,20 +128,6 @@ class DialogueConfig:
             problems.append(str(exc))
         if problems:
             raise ItlError("; ".join(problems))
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["objects"] = list(self.objects)
-        d["agents"] = list(self.agents)
-        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> DialogueConfig:
-        d = dict(d)
-        d["objects"] = tuple(d["objects"])
-        d["agents"] = tuple(d["agents"])
-        return cls(**d)
 
     def reading(self) -> dict[str, str]:
         return {k: str(getattr(self, k)) for k in READING_FIELDS}

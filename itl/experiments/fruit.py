@@ -15,14 +15,20 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 
 import pandas as pd
 
-from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 from itl.experiments.protocols import Protocol, agent_tasks, register
-from itl.experiments.rearrangement import RESULT_COLUMNS, check_common, play_stream, reading_of, reading_text
+from itl.experiments.rearrangement import (
+    RESULT_COLUMNS,
+    Chapter6Settings,
+    check_common,
+    play_stream,
+    reading_of,
+    reading_text,
+)
 from itl.experiments.statistics import mean_ci
 from itl.experiments.thesis import METRIC_NAMES, TABLE_6_4
 from itl.interaction.move_tasks import PutTask
@@ -50,24 +56,10 @@ def orderings(which: str) -> list[tuple[int, ...]]:
 
 
 @dataclass(frozen=True)
-class FruitConfig:
+class FruitConfig(Chapter6Settings):
     runs: int = 24  # one per ordering
-    agents: tuple[str, ...] = ("sem", "base", "corr")
-    featurizer: str = "default"
-    tau: float = DEFAULT_TAU
-    seed: int = 0
     orderings: str = "all"
-    priors: str = "default"
-    questions: str = "eig"
-    task_theory: str = "stored"
-    support_fallback: str = "random"
-    max_attempts: int = 5
-    theta: str = "thesis"
-    theta_values: dict[str, list[float]] = field(default_factory=dict)
-    entropy: str = "marginals"
-    act_value: str = "referent"
-    eig_samples: int = 0
-    c_point: float = FRUIT_COSTS.point
+    c_point: float = FRUIT_COSTS.point  # the thesis's fruit costs (DESIGN §9.3)
     c_ref: float = FRUIT_COSTS.ref
 
     @property
@@ -83,18 +75,6 @@ class FruitConfig:
             problems.append(f"{self.runs} runs but only {len(orderings(self.orderings))} orderings")
         if problems:
             raise ItlError("; ".join(problems))
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["agents"] = list(self.agents)
-        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> FruitConfig:
-        d = dict(d)
-        d["agents"] = tuple(d["agents"])
-        return cls(**d)
 
     def reading(self) -> dict[str, str]:
         return reading_of(self, READING_FIELDS)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -37,6 +37,7 @@ from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, Decision
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
+from itl.experiments.config_codec import ConfigCodec
 from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
@@ -144,17 +145,12 @@ def reading_of(config: object, fields: tuple[str, ...]) -> dict[str, str]:
 
 
 @dataclass(frozen=True)
-class RearrangementConfig:
-    """The protocol's parameters (DESIGN §9.3/§11 defaults)."""
+class Chapter6Settings(ConfigCodec):
+    """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
+    question policy's readings (validated by :func:`check_common`)."""
 
-    runs: int = 5
-    tasks: int = 60
-    objects: tuple[int, int] = (6, 8)
-    quantifier_prob: float = 0.7
     agents: tuple[str, ...] = ("sem", "base", "corr")
     featurizer: str = "default"
-    featurizer_dir: str | None = None
-    scenes: str = "sim"
     tau: float = DEFAULT_TAU
     seed: int = 0
     priors: str = "default"
@@ -170,6 +166,18 @@ class RearrangementConfig:
     c_point: float = 0.1
     c_ref: float = 0.1
 
+
+@dataclass(frozen=True)
+class RearrangementConfig(Chapter6Settings):
+    """The protocol's parameters (DESIGN §9.3/§11 defaults)."""
+
+    runs: int = 5
+    tasks: int = 60
+    objects: tuple[int, int] = (6, 8)
+    quantifier_prob: float = 0.7
+    featurizer_dir: str | None = None
+    scenes: str = "sim"
+
     def __post_init__(self) -> None:
         problems: list[str] = []
         check_common(self, problems)
@@ -182,18 +190,6 @@ class RearrangementConfig:
             problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
         if problems:
             raise ItlError("; ".join(problems))
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["objects"], d["agents"] = list(self.objects), list(self.agents)
-        d["theta_values"] = {k: list(v) for k, v in self.theta_values.items()}
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> RearrangementConfig:
-        d = dict(d)
-        d["objects"], d["agents"] = tuple(d["objects"]), tuple(d["agents"])
-        return cls(**d)
 
     def reading(self) -> dict[str, str]:
         return reading_of(self, READING_FIELDS)

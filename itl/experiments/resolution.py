@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Collection
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
+from itl.experiments.config_codec import ConfigCodec
 from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
@@ -43,7 +44,7 @@ RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", 
 
 
 @dataclass(frozen=True)
-class ResolutionConfig:
+class ResolutionConfig(ConfigCodec):
     """The protocol's parameters (DESIGN §9/§11 defaults)."""
 
     runs: int = 5
@@ -99,20 +100,12 @@ class ResolutionConfig:
         if problems:
             raise ItlError("; ".join(problems))
 
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["objects"] = list(self.objects)
-        d["agents"] = list(self.agents)
-        return d
-
     @classmethod
     def from_dict(cls, d: dict) -> ResolutionConfig:
         d = dict(d)
-        d["objects"] = tuple(d["objects"])
-        d["agents"] = tuple(d["agents"])
         for k, v in PREVIOUS_READING.items():  # folders written before the option: what the code did then
             d.setdefault(k, v)
-        return cls(**d)
+        return super().from_dict(d)
 
     def reading(self) -> dict[str, str]:
         """The protocol's readings (DESIGN §9.1) as field → value, e.g. {"a_referent": "set", ...}."""
