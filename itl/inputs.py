@@ -17,10 +17,20 @@ from itl.errors import ItlError, ParseError
 MAX_INPUT_BYTES = 64 * 1024 * 1024  # any one input file (scene, program, memory, rules)
 MAX_NESTING = 100  # brackets and negations inside one LF / English expression / JSON document
 MAX_EXPRESSION_CHARS = 100_000  # one LF or English expression
+MAX_RUNS = 10_000  # runs of one experiment (each is a job: --runs 1e8 would build 1e8 jobs before any work)
+MAX_TASKS = 100_000  # tasks (evaluation or training) of one run
 
 
 class InputError(ItlError, ValueError):
     """An input file that is too large, not UTF-8 text, or nested too deeply."""
+
+
+def check_counts(config: Any) -> None:
+    """Refuse an experiment config whose runs or tasks exceed the limits, naming the setting."""
+    for name, limit in (("runs", MAX_RUNS), ("tasks", MAX_TASKS), ("train_tasks", MAX_TASKS)):
+        value = getattr(config, name, None)
+        if isinstance(value, int) and value > limit:
+            raise InputError(f"--{name.replace('_', '-')} {value} is above the limit of {limit:,}")
 
 
 def read_bytes(path: str | os.PathLike[str], what: str = "input", limit: int = MAX_INPUT_BYTES) -> bytes:

@@ -357,3 +357,32 @@ def test_zero_or_malformed_counts_are_refused_before_any_work(tmp_path, capsys, 
     code, _, err = run(capsys, *argv, *extra)
     assert code == 1 and err.strip().endswith(message) and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+@pytest.mark.parametrize("argv", [
+    ["experiment", "resolution", "--runs", "100000000"],
+    ["experiment", "dialogue", "--runs", "100000000"],
+    ["experiment", "rearrangement", "--runs", "100000000", "--priors", "default"],
+    ["reproduce", "relational", "--runs", "100000000"],
+    ["reproduce", "chapter-5", "--train-tasks", "1000000000"],
+    ["experiment", "resolution", "--tasks", "1000000000"],
+])
+def test_huge_counts_are_one_line_and_write_nothing(capsys, tmp_path, argv) -> None:
+    """A huge --runs would build that many jobs before any work: refused at once, nothing written."""
+    out = tmp_path / "out"
+    assert main([*argv, "--out", str(out), "--scenes", "synthetic", "--no-progress"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert "above the limit" in err and "\n" not in err
+    assert not out.exists()
+
+
+def test_ctrl_c_says_interrupted(capsys, monkeypatch) -> None:
+    """A bare KeyboardInterrupt (Ctrl-C) is reported as one line saying so, exit 130."""
+    import itl.cli.reproduce_cmd as reproduce_cmd
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(reproduce_cmd, "_chapter_5", interrupted)
+    assert main(["reproduce", "chapter-5", "--out", "unused"]) == 130
+    assert capsys.readouterr().err.strip() == "itl reproduce: interrupted"

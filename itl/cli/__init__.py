@@ -59,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"itl {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 1
     except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM/SIGHUP where a command turns them into this
-        print(f"itl {args.command}: {exc or 'interrupted'}", file=sys.stderr)
+        print(f"itl {args.command}: {str(exc) or 'interrupted'}", file=sys.stderr)
         return 128 + getattr(exc, "signum", 2)
     except RecursionError:
         if _debug(args):

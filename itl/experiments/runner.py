@@ -27,6 +27,7 @@ from itl.experiments.plots import learning_curves
 from itl.experiments.protocols import Protocol, protocol_of
 from itl.experiments.resume import check_config, run_finished
 from itl.experiments.statistics import comparison_table
+from itl.inputs import check_counts
 
 
 def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
@@ -52,6 +53,7 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     the merged results.  ``executor`` defaults to serial for one worker, local processes otherwise;
     ``pairs`` are the agent comparisons of stats.csv (default: every pair)."""
     proto = protocol_of(config)
+    check_counts(config)  # --runs 1e8: one line, before any job is built or any file written
     agent_pairs(config, pairs)  # bad comparison: fail before running
     out = Path(out)
     if proto.preflight is not None:
