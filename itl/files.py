@@ -58,3 +58,33 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     finally:
         os.close(dfd)
     return target
+
+
+class NotWritable(ItlError):
+    """A write target in a folder where no file can be created."""
+
+
+def check_writable(path: str | os.PathLike[str], what: str = "") -> None:
+    """Refuse, before any work, a target :func:`atomic_write_text` could not write: one that exists and
+    is not a regular file, or whose folder (the nearest existing one: the rest is created when
+    writing) takes no new file; ``what`` names the file in the error ("memory file").  Probed by creating and removing a temporary file, since permission
+    bits do not tell (root, read-only or virtual file systems such as /proc)."""
+    target = Path(path)
+    name = f"the {what} {os.fspath(path)}" if what else os.fspath(path)
+    if target.is_symlink():
+        target = Path(os.path.realpath(target))
+    if target.exists() and not target.is_file():
+        kind = "a folder" if target.is_dir() else "not a regular file (a device, FIFO or socket)"
+        raise NotRegularFile(f"cannot write {name}: it is {kind}")
+    folder = target.parent if str(target.parent) else Path(".")
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise NotWritable(f"cannot write {name}: {folder} is not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".probe", dir=folder)
+    except OSError as exc:
+        raise NotWritable(f"cannot write {name}: no file can be created in {folder} "
+                          f"({exc.strerror or exc})") from None
+    os.close(fd)
+    Path(probe).unlink(missing_ok=True)

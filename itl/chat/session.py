@@ -25,6 +25,7 @@ state and the files stay as they were.
 
 from __future__ import annotations
 
+import html
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -39,10 +40,13 @@ from itl.belief.state import Belief
 from itl.chat.feedback import feedback_formula, move_correction_formula
 from itl.chat.pictures import scene_picture, write_png
 from itl.chat.policy import QuestionPolicy, answer_formula, default_policy
-from itl.chat.reading import FORMS, ChatInputError, read_message
+from itl.chat.reading import FORMS, ChatInputError, read_message, split_pointing
 from itl.chat.scenes import SimScenes, check_same_scene, logical_world, read_scene_file
 from itl.chat.teacher import HumanTask, HumanTeacher, ReplyError, check_reply, expected_replies
+from itl.chat.typos import Typo, find_typo, known_words, message_symbols, yes_or_no
 from itl.errors import InconsistentEvidence, ItlError
+from itl.files import NotRegularFile, check_writable
+from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
 from itl.interaction.env import ConversationEnv, Percept
@@ -118,8 +122,20 @@ class Reply:
         p.text(self.text)
 
 
+class SessionClosed(ItlError):
+    """``say`` on a session that was closed (its simulator is released, its memory saved)."""
+
+
 def _refused(line: str) -> Reply:
     return Reply([line], accepted=False)
+
+
+def _can_display() -> bool:
+    try:
+        import IPython.display  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def _in_notebook() -> bool:
@@ -159,6 +175,8 @@ class Session:
             raise ItlError(f"objects must be between 1 and 10, got {objects}")
         self.domain, self.view, self.seed = domain, view, seed
         self.memory_path = Path(memory) if memory is not None else None
+        if self.memory_path is not None:
+            check_writable(self.memory_path, "memory file")  # refused now, not after the lesson when it is saved
         self.out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="itl-chat-"))
         self.lexicon = Lexicon.default(domain)
         self.agent = Agent.make(agent, a_referent=a_referent)
@@ -182,7 +200,16 @@ class Session:
         self.reward = 0.0
         self.last_picture: Path | None = None
         self._hinted = False
+        self.typo: Typo | None = None  # a line held back by "did you mean …?", until yes or no
+        self._new_words: set[str] = set()  # words the person confirmed are new (not asked again)
+        self.closed = False
+        self._memory_failed = False  # the last save to memory_path failed
+        self._quit_saved = False  # :quit saved the memory already
+        self.save_failed = False  # close() could not write the memory file
+        self._logical = False  # started from a logical-form scene: no simulated scenes follow
         self.opening = self._first_scene(scene)
+        if self.display:
+            self._present_opening()
 
     # ---- the state ------------------------------------------------------------------------------
     @property
@@ -197,8 +224,27 @@ class Session:
     # ---- one line from the person ---------------------------------------------------------------
     def say(self, text: str) -> Reply:
         """The person says ``text`` (English or a ``:command``; an empty line is silence after a pick or
-        place); returns the session's reply."""
+        place); returns the session's reply.
+
+        A line whose new word is one edit from a known word ("yelow") is held back: the reply is
+        "did you mean 'yellow'?", and the next ``say("yes")`` uses the line with the known word,
+        ``say("no")`` the line as written ('yelow' a new word).  Other lines are refused until then
+        (``:commands`` still work).  After :meth:`close`, ``say`` raises :class:`SessionClosed`."""
+        if self.closed:
+            raise SessionClosed("this session is closed (its memory saved, its simulator released); "
+                                "start a new Session to go on teaching")
+        if len(text) > MAX_EXPRESSION_CHARS:
+            return _refused(f"the line has {len(text):,} characters, above the input limit of "
+                            f"{MAX_EXPRESSION_CHARS:,}; nothing was read")
         line = text.strip()
+        if self.typo is not None and not line.startswith(":"):
+            answer = yes_or_no(line)
+            if answer is None:
+                return _refused(f"first answer yes or no: {self.typo.question}")
+            typo, self.typo = self.typo, None
+            if not answer:
+                self._new_words.add(typo.word.lower())
+            line = typo.corrected if answer else typo.line
         if not line and isinstance(self.pending, Finished):
             return _refused(f"the learner has finished the task; answer with {expected_replies(self.pending)}")
         if not line or line.lower() == SILENCE:
@@ -216,8 +262,9 @@ class Session:
             return _refused(str(exc))
         except InconsistentEvidence as exc:
             return _refused(f"that contradicts what you said before in this scene ({_first(exc)}); nothing was updated")
-        if reply.picture is not None and self.display:
-            self._show(reply.picture)
+        if reply.picture is not None and self.display and self._show(reply.picture):
+            shown = f"picture: {reply.picture}"  # the image is inline: its path is not repeated under it
+            reply.lines = [ln for ln in reply.lines if ln.strip() != shown]
         return reply
 
     @property
@@ -228,6 +275,10 @@ class Session:
     def _message(self, line: str) -> Reply:
         hint = FORMS if self.pending is None else f"{expected_replies(self.pending)}, or a new task"
         message = read_message(line, self.objects, self.lexicon, hint)
+        typo = self._typo_in(line, message)
+        if typo is not None:
+            self.typo = typo
+            return Reply([typo.question])
         if isinstance(message, ShowMe | Move | Put):
             return self._task(message)
         if self.pending is None:
@@ -246,6 +297,15 @@ class Session:
         if isinstance(self.task.message, Move):  # type: ignore[union-attr]
             return self._move_reply(message)
         return self._reply(message)
+
+    def _typo_in(self, line: str, message: Message) -> Typo | None:
+        """A new word of ``message`` that is one edit from a known word (see :mod:`itl.chat.typos`)."""
+        learned = set(self.belief.vocabulary)
+        new = message_symbols(message) - learned - set(self.lexicon.symbols()) - self._new_words
+        if not new:
+            return None
+        body, _ = split_pointing(line, self.objects)
+        return find_typo(line, body, new, known_words(self.lexicon, learned))
 
     # ---- tasks ----------------------------------------------------------------------------------
     def _task(self, message: Message) -> Reply:
@@ -342,6 +402,10 @@ class Session:
                 self._hinted = True  # once a session: how to stay silent
                 lines.append("         (an empty line if that is right, or 'No. This is R. oN')")
             return Reply(lines, said=said, picture=picture)
+
+    def say_text(self, said: Message | Pick | Place) -> str:
+        """How the chat shows one of the learner's messages or moves."""
+        return self._say_text(said)
 
     def _say_text(self, said: Message | Pick | Place) -> str:
         if isinstance(said, Pick):
@@ -499,8 +563,17 @@ class Session:
     def _scene_command(self, rest: str) -> Reply:
         if rest and not rest.isdigit():
             raise ChatInputError(f":scene takes a non-negative integer seed, not {rest!r}")
+        if self._logical:
+            raise ChatInputError(":scene draws simulated scenes, but this chat started from a logical scene file, "
+                                 "whose objects the learner sees as label codes, not the simulator's features; "
+                                 "start a new chat (without --scene, or with a file of `itl scene`) for other scenes")
         seed = int(rest) if rest else self._next_seed
         world = self._sim.world(self.world.scene_id + 1, seed)  # type: ignore[union-attr]
+        dim = self.belief.memory.dim
+        if world.embeddings.shape[1] != dim:  # e.g. a memory file of another featurizer: refuse before changing
+            raise ChatInputError(f":scene: the new scene's features have dimension {world.embeddings.shape[1]}, "
+                                 f"the learner's memory {dim}; the scene is not changed")
+        self.scene_seed = seed
         self._next_seed = seed + 1
         lines = [] if self.pending is None else [f"(the unfinished task '{self.task.text}' is dropped)"]  # type: ignore[union-attr]
         self._enter(world)
@@ -514,11 +587,45 @@ class Session:
         path = Path(rest) if rest else self.memory_path
         if path is None:
             raise ChatInputError("no memory file: start with --memory FILE or say ':save FILE'")
-        self.belief.save(path)
-        return Reply([f"saved the memory to {path}"])
+        problem = self._write_memory(path)
+        if problem is not None:
+            if path == self.memory_path:
+                self._memory_failed = True
+            return _refused(f"{problem}; nothing was written and the session goes on: save elsewhere with "
+                            f"':save FILE' (e.g. ':save {self._fallback_path()}')")
+        lines = [f"saved the memory to {path}"]
+        if self._memory_failed and path != self.memory_path:
+            lines.append(f"(the memory file is now {path}: :quit saves there)")
+            self.memory_path, self._memory_failed = path, False
+        elif path == self.memory_path:
+            self._memory_failed = False
+        return Reply(lines)
 
     def _quit(self, rest: str) -> Reply:
-        return Reply(quit=True)
+        if self.memory_path is None:
+            return Reply(quit=True)
+        problem = self._write_memory(self.memory_path)
+        if problem is not None:  # leaving now would lose the lesson
+            self._memory_failed = True
+            return _refused(f"{problem}; the session stays open so that the lesson is not lost: ':save FILE' "
+                            f"(e.g. ':save {self._fallback_path()}') saves it there and makes it the memory "
+                            f"file, then ':quit'")
+        self._quit_saved = True
+        return Reply([f"saved the memory to {self.memory_path}"], quit=True)
+
+    def _write_memory(self, path: Path) -> str | None:
+        """Save the memory to ``path``; None, or one line saying why it could not (the OS's reason)."""
+        try:
+            self.belief.save(path)
+        except NotRegularFile as exc:
+            return f"cannot save the memory to {path}: {str(exc).split(': ', 1)[-1]}"
+        except OSError as exc:
+            return f"cannot save the memory to {path}: {exc.strerror or exc}"
+        return None
+
+    def _fallback_path(self) -> Path:
+        """Where else the memory can go: the pictures' folder, which the chat already writes to."""
+        return self.out / "memory.json"
 
     # ---- scenes and pictures --------------------------------------------------------------------
     def _first_scene(self, scene: str | Path | None) -> Reply:
@@ -539,8 +646,10 @@ class Session:
                 self.seed = data["seed"]
             else:
                 world = logical_world(0, model_from_scene(data), self.seed)
+                self._logical = True
             lines.append(f"scene: {scene}, {len(world.objects)} objects {', '.join(world.objects)}")
         self._next_seed = self.seed + 1
+        self.scene_seed = self.seed  # the seed of the scene on the table (for how the session shows itself)
         self._enter(world)
         lines += self._start_belief(world)
         reply = self._scene_picture()
@@ -587,21 +696,84 @@ class Session:
         self.last_picture = path
         return path
 
-    def _show(self, path: Path) -> None:
+    def _show(self, path: Path) -> bool:
+        """Show the picture inline (in a notebook); whether it was shown."""
         try:
             from IPython.display import Image, display
         except ImportError:
-            return
+            return False
         display(Image(filename=str(path)))
+        return True
+
+    def _present_opening(self) -> None:
+        """In a notebook the session's first output is its scene: the description, then the picture."""
+        picture, lines = self.opening.picture, self.opening.lines
+        inline = picture is not None and _can_display()
+        if inline:
+            lines = [ln for ln in lines if ln.strip() != f"picture: {picture}"]
+        print("\n".join(lines))
+        if inline:
+            self._show(picture)  # type: ignore[arg-type]
+
+    # ---- how a session shows itself ------------------------------------------------------------
+    def summary(self) -> list[tuple[str, str]]:
+        """(what, value) rows: the scene, the vocabulary, Δ, the tasks, the memory, what is awaited."""
+        b = self.agent.belief
+        world = self.world
+        scene = "none"
+        if world is not None:
+            ids = ", ".join(world.objects)
+            where = f"{self.domain} seed {self.scene_seed}" if not self._logical else "logical scene"
+            scene = f"{where}, scene {world.scene_id + 1}: {len(world.objects)} objects ({ids})"
+        waiting = "a task"
+        if self.typo is not None:
+            waiting = f"yes or no: did you mean '{self.typo.suggestion}'?"
+        elif self.pending is not None:
+            waiting = f"a reply to '{self._say_text(self.pending)}'"
+        rows = [("scene", scene),
+                ("words", ", ".join(b.vocabulary) if b is not None and b.vocabulary else "none"),
+                ("|Δ|", str(len(b.delta)) if b is not None else "0"),
+                ("tasks", f"{len(self._tasks)} given, {self.correct} of {self.judged} judged correct"),
+                ("reward", f"{self.reward:+.1f}"),
+                ("memory", str(self.memory_path) if self.memory_path is not None else "none"),
+                ("waiting for", "nothing (closed)" if self.closed else waiting)]
+        return rows
+
+    def __repr__(self) -> str:
+        return "<Session " + " · ".join(f"{k}: {v}" for k, v in self.summary()) + ">"
+
+    def _repr_html_(self) -> str:
+        rows = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
+                       f"{html.escape(v)}</td></tr>" for k, v in self.summary())
+        picture = ""
+        if self.last_picture is not None and self.last_picture.exists():
+            import base64
+
+            data = base64.b64encode(self.last_picture.read_bytes()).decode("ascii")
+            picture = f"<img src='data:image/png;base64,{data}' style='max-width:480px'/>"
+        return f"<div><b>itl.chat.Session</b><table>{rows}</table>{picture}</div>"
 
     # ---- leaving ---------------------------------------------------------------------------------
     def close(self) -> list[str]:
-        """Save the memory (when a memory file was given) and release the simulator; returns what it did."""
+        """Save the memory (when a memory file was given) and release the simulator; returns what it did.
+
+        If the memory file cannot be written, the memory goes to the pictures' folder instead
+        (``memory.json`` there), so the lesson is not lost; :attr:`save_failed` says so."""
+        if self.closed:
+            return []
         lines = []
-        if self.memory_path is not None and self.agent.belief is not None:
-            self.belief.save(self.memory_path)
-            lines.append(f"saved the memory to {self.memory_path}")
+        if self.memory_path is not None and self.agent.belief is not None and not self._quit_saved:
+            problem = self._write_memory(self.memory_path)
+            if problem is None:
+                lines.append(f"saved the memory to {self.memory_path}")
+            else:
+                self.save_failed = True
+                fallback = self._fallback_path()
+                lines.append(problem)
+                second = self._write_memory(fallback) if fallback != self.memory_path else problem
+                lines.append(f"saved it to {fallback} instead" if second is None else second)
         self._sim.close()
+        self.closed = True
         return lines
 
 

@@ -5,9 +5,12 @@ Interactive: line editing and history from the standard library's ``readline`` (
 when a memory file was given (the save itself is not interruptible by a second Ctrl-C, and it is
 atomic).  ``--script FILE``: the person's lines from a file, echoed after the prompt so the output
 reads as the conversation; a refused line is reported
-with its line number and makes the exit status 1 (the rest of the script still runs).  An empty line
+with its line number and makes the exit status 1 (the rest of the script still runs).  A line that
+answers the wrong move (a question where the learner acted, a new task while it waits for a reply, …;
+see :mod:`itl.chat.script`) stops the script there with the file, the line number and what the
+learner had said: a script of fixed replies is written for ``--questions never``.  An empty line
 is the person's silence when the learner has just picked or placed an object (a move task), and is
-skipped otherwise; so is a ``#`` comment.
+skipped otherwise; so is a ``#`` comment.  A line longer than the input limit is refused in one line.
 """
 
 from __future__ import annotations
@@ -78,7 +81,8 @@ def _say(session: Session, line: str) -> Reply:
 def _close(session: Session, out: TextIO) -> None:
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not cut the save short
     try:
-        _print(session.close(), out)
+        lines = session.close()
+        _print(lines, sys.stderr if session.save_failed else out)
     finally:
         signal.signal(signal.SIGINT, previous)
 
@@ -129,23 +133,31 @@ def interactive(session: Session, out: TextIO | None = None) -> int:
     except KeyboardInterrupt:
         print(file=out)
     _close(session, out)
-    return 0
+    return 1 if session.save_failed else 0
 
 
 def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> int:
     """Play the person's lines from ``path``; 1 if any line was refused."""
     out = out or sys.stdout
+    from itl.chat.script import out_of_step
     from itl.inputs import read_text
 
     lines = read_text(Path(path), "script").splitlines()
     _print(session.opening.lines, out)
     refused: list[int] = []
+    stopped = left = False
     try:
         with _leave_on_signals():
             for number, line in enumerate(lines, start=1):
                 if line.lstrip().startswith("#") or not line.strip() and not session.awaits_silence:
                     continue
                 print(f"{PROMPT}{line.strip()}", file=out)
+                mismatch = out_of_step(session, line, f"script {path} line {number}")
+                if mismatch is not None:
+                    refused.append(number)
+                    stopped = True
+                    _print([f"! {mismatch}; the script stops here"], out)
+                    break
                 reply = _say(session, line)
                 if not reply.accepted:
                     refused.append(number)
@@ -153,10 +165,21 @@ def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> i
                 else:
                     _print(reply.lines, out)
                 if reply.quit:
+                    left = True
                     break
     except KeyboardInterrupt:
         print(file=out)
+    else:
+        waiting = dict(session.summary())["waiting for"]
+        if not stopped and not left and (session.pending is not None or session.typo is not None):
+            _print([f"(the script ends while the chat waits for {waiting})"], out)
     _close(session, out)
+    if stopped:
+        print(f"itl chat: {path} stopped at line {refused[-1]}: out of step with the learner (see the line above)",
+              file=sys.stderr)
+        return 1
+    if session.save_failed:
+        return 1
     if refused:
         where = ", ".join(map(str, refused))
         print(f"itl chat: {len(refused)} line{'s' if len(refused) > 1 else ''} of {path} refused "
