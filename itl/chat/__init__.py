@@ -6,11 +6,14 @@
 - :mod:`~itl.chat.policy` — the dialogue policy in the chat (EIG, DESIGN §10; or never ask);
 - :mod:`~itl.chat.feedback` — what feedback on an answer adds to Δ;
 - :mod:`~itl.chat.scenes`, :mod:`~itl.chat.pictures` — the scenes and the pictures of pointing;
+- :mod:`~itl.chat.typos` — "did you mean 'yellow'?" before a one-edit typo becomes a new word;
+- :mod:`~itl.chat.script` — a script line that answers a move the learner did not make stops the script;
 - :mod:`~itl.chat.terminal` — the read–eval loop (line editing, history, scripts, Ctrl-C / Ctrl-D).
 """
 
 from itl.chat.policy import ActDirectly, EIGQuestions, QuestionPolicy, default_policy
-from itl.chat.session import Reply, Session
+from itl.chat.session import Reply, Session, SessionClosed
 from itl.chat.teacher import HumanTask, HumanTeacher
 
-__all__ = ["ActDirectly", "EIGQuestions", "HumanTask", "HumanTeacher", "QuestionPolicy", "Reply", "Session", "default_policy"]
+__all__ = ["ActDirectly", "EIGQuestions", "HumanTask", "HumanTeacher", "QuestionPolicy", "Reply", "Session", "SessionClosed",
+           "default_policy"]

@@ -15,7 +15,7 @@ F1, since no ground truth is consulted.
 :class:`~itl.interaction.rearrangement.RearrangementSession` (the experiments' code): it plans from its MAP
 model, each pick / place is carried out in the world and shown, and the person stays silent (an empty
 line) or corrects ("No. This is a red cube. o4"); a correction undoes the move, the learner updates with
-ζ and tries again, at most 5 times (DESIGN §9.3).
+ζ and tries again, at most 5 times.
 
 Input the session cannot use (unknown object, ungrammatical English, pointing missing or where none
 belongs, an answer when the learner asked nothing, a reply that contradicts what was said before)
@@ -153,11 +153,17 @@ class Session:
     Parameters: ``domain`` blocks | fruit, ``objects`` per scene (default from the seed), ``seed`` of the
     first scene (``:scene`` draws seed+1, seed+2, …), ``scene`` a scene file instead (``itl scene``
     output or the logical form), ``memory`` a memory file to continue from and save to, ``agent`` a
-    preset (sem, base, mix1, mix2, corr), ``questions`` eig (the dialogue policy, DESIGN §10) | never,
+    preset (sem, base, mix1, mix2, corr), ``questions`` eig (the dialogue policy) | never,
     ``theta`` {decision analysis: θ} for the policy (default the thesis's), ``view`` top | bird (bird also writes the bird's-eye view of
     each scene), ``out`` folder of the pictures (default: a temporary folder), ``policy`` the question
-    policy (:mod:`itl.chat.policy`), ``a_referent`` the reading of "Show me a φ." (DESIGN §9.1),
+    policy (:mod:`itl.chat.policy`), ``a_referent`` the reading of "Show me a φ." (set | member),
     ``display`` show pictures inline (default: when running in a Jupyter kernel).
+
+    A memory file that cannot be written is refused here, before the scene is drawn.  With ``display``
+    the session shows its scene when it starts (the description, then the picture), and a reply's
+    picture is shown inline instead of its path.  ``repr(session)`` (and the notebook's HTML view)
+    says the scene, the words, |Δ|, the tasks, the memory file and what the session waits for.
+    A line with a new word one edit from a known one is answered "did you mean …?" (see :meth:`say`).
     """
 
     def __init__(self, *, domain: str = "blocks", objects: int | None = None, seed: int = 0,

@@ -7,7 +7,16 @@ questions ("Yes." / "No." / "Here it is. o3 o5"), feedback ("Correct." / "No. He
 :help).  The learner asks before acting when its dialogue policy says so (--questions eig, θ from
 --theta or the thesis's) and plays move tasks ("Move the one red cube to the left of the one blue
 cylinder."): after each pick or place, an empty line is silence, or correct it ("No. This is a red cube. o4").  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved
-to it when you leave (Ctrl-D, Ctrl-C or :quit; atomic write).
+to it when you leave (Ctrl-D, Ctrl-C or :quit; atomic write); a FILE that cannot be written is refused
+before the scene is drawn, and a save that fails keeps the session open (:save OTHER.json).
+
+A new word one letter away from a word the chat knows ("yelow") is asked about first: "did you mean
+'yellow'?"; answer yes or no (in a script, the next line answers it).
+
+--script FILE: your lines from a file.  A script is a fixed sequence of replies, so write it for
+--questions never: with eig the learner may ask where the script expected it to act (or act where it
+expected a question); the script then stops at the first line that answers a move the learner did not
+make, naming the file, the line and what the learner said.
 """
 
 from __future__ import annotations
@@ -28,14 +37,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--a-referent", choices=("set", "member"), default="set",
                    help="'Show me a φ.': point at every satisfier (set, the thesis) or at one (member)")
     p.add_argument("--questions", choices=("eig", "never"), default="eig",
-                   help="the learner asks before acting when the dialogue policy says so (eig, DESIGN §10; default) "
-                        "or never asks")
+                   help="the learner asks before acting when the dialogue policy says so (eig, default) or never "
+                        "asks (never: use it for a --script of fixed replies)")
     p.add_argument("--theta", default=None, metavar="FILE",
                    help="θ of the dialogue policy from a theta.json (itl train dialogue); default the thesis's "
                         "θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]")
     p.add_argument("--view", choices=("top", "bird"), default="top", help="bird also writes each scene's bird's-eye view")
     p.add_argument("--out", default="itl-chat", metavar="DIR", help="folder of the pictures (default itl-chat)")
-    p.add_argument("--script", default=None, metavar="FILE", help="read your lines from FILE instead of the keyboard")
+    p.add_argument("--script", default=None, metavar="FILE",
+                   help="read your lines from FILE instead of the keyboard (write it for --questions never; a line "
+                        "that answers a move the learner did not make stops the script)")
     p.set_defaults(func=run)
 
 
