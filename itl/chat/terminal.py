@@ -65,6 +65,12 @@ def main_thread_signals() -> Iterator[None]:
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
+def _echo(line: str, width: int = 200) -> str:
+    """The script line as echoed after the prompt; a very long one is cut (its length said)."""
+    text = line.strip()
+    return text if len(text) <= width else f"{text[:width // 2]}… ({len(text):,} characters)"
+
+
 def _say(session: Session, line: str) -> Reply:
     """The session's reply; an unexpected failure is one line and the chat goes on (the belief is
     never half-updated: updates swap in complete snapshots).  ITL_DEBUG=1 shows the traceback."""
@@ -151,7 +157,7 @@ def scripted(session: Session, path: str | Path, out: TextIO | None = None) -> i
             for number, line in enumerate(lines, start=1):
                 if line.lstrip().startswith("#") or not line.strip() and not session.awaits_silence:
                     continue
-                print(f"{PROMPT}{line.strip()}", file=out)
+                print(f"{PROMPT}{_echo(line)}", file=out)
                 mismatch = out_of_step(session, line, f"script {path} line {number}")
                 if mismatch is not None:
                     refused.append(number)
