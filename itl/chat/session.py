@@ -242,6 +242,7 @@ class Session:
         if len(text) > MAX_EXPRESSION_CHARS:
             return _refused(f"the line has {len(text):,} characters, above the input limit of "
                             f"{MAX_EXPRESSION_CHARS:,}; nothing was read")
+        self._quit_saved = False  # a line after :quit changes the lesson again: close() saves it
         line = text.strip()
         if self.typo is not None and not line.startswith(":"):
             answer = yes_or_no(line)
