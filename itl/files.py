@@ -58,3 +58,37 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     finally:
         os.close(dfd)
     return target
+
+
+def check_output_folder(path: str | os.PathLike[str], option: str = "--out") -> Path:
+    """Make sure ``path`` is a folder this process can write into, before any work is done.
+
+    A command that computes for a while and only then finds its output folder unwritable has wasted
+    that time; this creates the folder (and missing parents) and writes and removes a probe file in it,
+    which also catches read-only file systems and pseudo file systems where permission bits lie (and
+    a root user, for whom they are not checked).  Folders it created are removed again on failure.
+    """
+    text = os.fspath(path)
+    if not text.strip():
+        raise ItlError(f"{option} is empty: name an output folder")
+    folder = Path(text)
+    if folder.exists() and not folder.is_dir():
+        raise ItlError(f"{option} {text}: exists and is not a folder")
+    missing = []
+    probe = folder
+    while not probe.exists() and probe.parent != probe:
+        missing.append(probe)
+        probe = probe.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".itl-write-check.", dir=folder)
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as exc:
+        for made in missing:  # deepest first
+            try:
+                made.rmdir()
+            except OSError:
+                pass
+        raise ItlError(f"{option} {text}: cannot write there ({exc.strerror or exc})") from None
+    return folder
