@@ -62,7 +62,7 @@ def _one_changed(start: Reading, to: Mapping[str, Any]) -> tuple[Reading, ...]:
     return tuple(Reading(f"{start.name}+{k.replace('_', '-')}={v}", {**start.options, k: v}) for k, v in to.items())
 
 
-NOISE = 0.1  # σ at which the default featurizer's colour accuracy falls to ≈ 0.86 (README, itl bench separability)
+NOISE = 0.1  # σ at which the default featurizer's colour accuracy falls to ≈ 0.86 (docs/results/README.md, itl bench separability)
 READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS) + _one_changed(PREVIOUS, THESIS_OPTIONS) \
     + _one_changed(THESIS, PREVIOUS_OPTIONS) + _one_changed(THESIS, {"feature_noise": NOISE})
 NOISY = READINGS[-1]

@@ -1,6 +1,6 @@
 """How hard the grounding problem is: nearest-prototype accuracy of a featurizer on rendered blocks.
 
-Protocol (README "Perception"): render blocks scenes of seeds 100–139 (8 blocks each, 320 blocks), embed
+Protocol (docs/results/README.md, "Perception"): render blocks scenes of seeds 100–139 (8 blocks each, 320 blocks), embed
 every block, and per concept group (colour, shape, texture) classify each block by cosine to class
 prototypes, a prototype being the mean of k = 5 random examples of the class; accuracy per class on the
 remaining blocks, averaged over 20 draws of the examples; a group's accuracy is the mean over its

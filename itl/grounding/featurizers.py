@@ -222,7 +222,7 @@ def feature_noise(x: np.ndarray, sigma: float, keys: Sequence[Sequence[int]]) ->
 
 class NoisyFeaturizer:
     """A featurizer whose output gets seeded Gaussian noise before (re)normalisation: a perception-difficulty
-    knob (the offline default separates concepts more easily than DINOv2 on the thesis's renders, README).
+    knob (the offline default separates concepts more easily than DINOv2 on the thesis's renders, docs/results/README.md).
 
     ``keys`` name each patch (e.g. ``(scene_seed, object_index)``); without them a patch is keyed by a hash
     of its pixels, which is also order-independent.  ``seed`` shifts every draw."""
