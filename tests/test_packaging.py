@@ -62,3 +62,8 @@ def test_wheel_carries_the_licence(wheel):
     text = wheel.read(lic).decode()
     assert text.startswith("MIT License") and "Copyright (c) 2026 the itl authors" in text
     assert "License: MIT" in _dist_info(wheel, "METADATA")
+
+
+def test_default_output_folders_are_ignored_by_git():
+    ignored = (ROOT / ".gitignore").read_text().split()
+    assert {"itl-demo/", "itl-chat/"} <= set(ignored)
