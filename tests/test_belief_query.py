@@ -178,7 +178,7 @@ def test_rule_errors_point_into_the_users_text(b23) -> None:
     assert str(exc.value) == "rules 'shapes' line 1, column 22: Incomplete statement"
     with pytest.raises(ItlError) as exc:
         b23.add_rules("cuboid(X) :- cube(X).\nquery(cuboidd(o1)).\n", name="shapes")
-    assert str(exc.value) == "rules 'shapes' line 2, column 7: No clauses found for 'cuboidd/1'"
+    assert str(exc.value) == "rules 'shapes' line 2, column 7: No clauses found for 'cuboidd/1' (did you mean cuboid/1 or cube/1?)"
     # the rule, not the teacher's message, is the culprit
     with pytest.raises(InconsistentEvidence) as exc:
         b23.add_rules("evidence(red(o4), true).", name="wrong")

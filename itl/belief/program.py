@@ -104,7 +104,7 @@ def rule_heads(rules: Sequence[RuleSource]) -> set[tuple[str, int]]:
             else:  # pragma: no cover - problog yields only the above
                 continue
             for h in targets:
-                if h.functor in ("query", "evidence", ":-"):
+                if h.functor in ("query", "evidence", ":-", "_directive"):  # _directive: a `:- goal.` line
                     continue
                 heads.add((str(h.functor), h.arity))
     return heads

@@ -28,10 +28,14 @@ from itl.reasoning.query import (
 
 def known_predicates(b: Any) -> set[tuple[str, int]]:
     """(name, arity) of every predicate a query on ``b`` may use."""
+    return snapshot_predicates(b._s)
+
+
+def snapshot_predicates(s: Any) -> set[tuple[str, int]]:
+    """(name, arity) of every predicate of a belief snapshot's program, relations closed-world."""
     from itl.logic.formula import OBJECT
     from itl.logic.model import SPATIAL_RELATIONS
 
-    s = b._s
     known = {(p, 1) for p in s.vocabulary} | {(OBJECT, 1)} | set(s.derived)
     known |= {(r.partition("(")[0], 2) for r in s.scene.relations}
     known |= {(r, 2) for r in SPATIAL_RELATIONS}
@@ -92,4 +96,4 @@ def query_belief(b: Any, query: str, evidence: str | Mapping[str, bool] | Formul
     return answer_table(goal, rows)
 
 
-__all__ = ["belief_formula", "check_names", "known_predicates", "query_belief"]
+__all__ = ["belief_formula", "check_names", "known_predicates", "query_belief", "snapshot_predicates"]

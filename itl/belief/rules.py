@@ -21,6 +21,7 @@ from typing import Any
 
 from itl.belief.program import RuleSource, block_of_text, evidence_atoms, rule_block_at, rule_heads
 from itl.errors import InconsistentEvidence, ItlError, ParseError
+from itl.reasoning.ground_program import ProgramError
 
 
 def fresh_name(rules: Sequence[RuleSource]) -> str:
@@ -43,26 +44,34 @@ def name_blocks(rules: Sequence[RuleSource]) -> tuple[RuleSource, ...]:
     return tuple(out)
 
 
-def derivable_atoms(theory: Any, derived: frozenset[tuple[str, int]], exclude: set[str]) -> list[str]:
-    """Ground instances of the derived predicates that ProbLog's engine derives in some world."""
+def derivable_atoms(theory: Any, derived: frozenset[tuple[str, int]], exclude: set[str],
+                    rules: Sequence[RuleSource] = ()) -> list[str]:
+    """Ground instances of the derived predicates that ProbLog's engine derives in some world.  An
+    instance with an unbound argument (``r(X) :- cube(O2).``) is an error naming the clause to blame."""
     from problog.engine import UnknownClause
     from problog.errors import ProbLogError
-    from problog.logic import Term
+    from problog.logic import Term, Var
 
+    from itl.belief.rule_check import unbound_head_error
+    from itl.reasoning.engine_state import engine_call
     from itl.reasoning.ground_program import problog_error
 
     program = theory._core.program
     out: list[str] = []
     for pred, arity in sorted(derived):
         try:
-            answers = program.engine.query(program.db, Term(pred, *[None] * arity))
-        except UnknownClause:
+            with engine_call(program.engine, f"{pred}/{arity}"):
+                answers = program.engine.query(program.db, Term(pred, *[None] * arity))
+        except UnknownClause:  # its body calls a closed-world relation without facts: never derived
             continue
         except ProbLogError as exc:
             raise problog_error(exc, program.text) from None
         for args in answers:
             if any(a is None for a in args):
                 continue
+            if any(not isinstance(a, Term) or isinstance(a, Var) or not a.is_ground() for a in args):
+                raise unbound_head_error(rules, pred, arity, str(Term(pred, *(a if isinstance(a, Term) else Var("_")
+                                                                              for a in args))))
             key = str(Term(pred, *args))
             if key not in exclude and key not in out:
                 out.append(key)
@@ -78,7 +87,7 @@ def compile_belief_program(text: str, rules: Sequence[RuleSource], derived: froz
         theory = Theory.from_problog(text)
         if not derived:
             return theory
-        queries = derivable_atoms(theory, derived, evidence_atoms(rules))
+        queries = derivable_atoms(theory, derived, evidence_atoms(rules), rules)
         if not queries:
             return theory
         return Theory.from_problog(text + "% derived atoms (user rules)\n" + "".join(f"query({q}).\n" for q in queries))
@@ -135,8 +144,17 @@ def with_rules(s: Any, src: RuleSource, relabel: Callable[..., Any]) -> Any:
     if clash:
         raise ItlError(f"{src.label}: defines {', '.join(clash)}, which the learner grounds as a symbol")
     _check_delta_keeps_meaning(s, derived)
+    from itl.belief.query import snapshot_predicates
+    from itl.belief.rule_check import check_block
+
+    check_block(src, rules_t, snapshot_predicates(s) | derived)
     try:
         return relabel(replace(s, rules=rules_t, derived=derived, cache={}), recompile=True)
+    except ProgramError as exc:
+        if any(str(exc).startswith(r.label) for r in rules_t):
+            raise
+        # an error at a line of the generated program, or at none: the new block caused it
+        raise type(exc)(f"{src.label}: {getattr(exc, 'reason', None) or exc}") from None
     except InconsistentEvidence as exc:
         if exc.culprit == src.label:
             raise

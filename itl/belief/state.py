@@ -576,9 +576,10 @@ def _prepare(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
         for t in a.args:
             if isinstance(t, Var):
                 raise ItlError(f"formula is not ground: {a.key} has the variable {t}")
-            if str(t) not in index:
+            if str(t) not in index and not _rule_constant(s, a, str(t)):
+                rules = " nor a constant of the rules" if (a.pred, len(a.args)) in s.derived else ""
                 raise SceneError(f"{a.key}: {str(t)!r} is not an object of the scene "
-                                 f"(objects: {', '.join(s.scene.objects)})")
+                                 f"(objects: {', '.join(s.scene.objects)}){rules}")
         if a.pred == OBJECT:
             if len(a.args) != 1:
                 raise ArityError(f"predicate '{OBJECT}' is unary but is used with {len(a.args)} arguments")
@@ -609,6 +610,19 @@ def _prepare(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
         return None
 
     return condition(formula, known), new
+
+
+def _rule_constant(s: _Snapshot, atom: Atom, value: str) -> bool:
+    """Whether ``value``, an argument of ``atom`` that is no object of the scene, is still a constant of
+    the program: only atoms of rule-defined predicates take such arguments — a number, a constant the
+    rules mention (``size(o1,big)``), or any argument of a derived atom the belief reports."""
+    from itl.belief.rule_check import is_number, rule_constants
+
+    if (atom.pred, len(atom.args)) not in s.derived:
+        return False
+    if is_number(value) or value in rule_constants(s.rules):
+        return True
+    return s.theory is not None and atom.key in s.theory.queries
 
 
 def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:

@@ -21,6 +21,7 @@ from problog.program import PrologString
 
 from itl.errors import ItlError, ParseError
 from itl.logic.atoms import parse_atom_key
+from itl.reasoning.engine_state import engine_call
 
 LABEL = "itl"  # label of the names we ground ourselves (kept by cycle breaking)
 
@@ -257,7 +258,8 @@ class GroundProgram:
             return None
         n_before, c_before = len(self.lf), self._constraint_signature()
         try:
-            self.engine.ground(self.db, term, target=self.lf, label=LABEL)
+            with engine_call(self.engine, key):  # a failed call must not leave the engine unusable
+                self.engine.ground(self.db, term, target=self.lf, label=LABEL)
         except UnknownClause:
             self._nodes[key] = None
             return None

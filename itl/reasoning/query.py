@@ -207,8 +207,11 @@ def substitutions(program: Any, goal: Goal) -> list[dict[str, str]]:
     db.add_clause(Clause(head, goal.term))
     from problog.engine import UnknownClause
 
+    from itl.reasoning.engine_state import engine_call
+
     try:
-        results = program.engine.query(db, Term(GOAL_HEAD, *[None] * len(goal.variables)))
+        with engine_call(program.engine, f"query {goal.text!r}"):
+            results = program.engine.query(db, Term(GOAL_HEAD, *[None] * len(goal.variables)))
     except UnknownClause:  # a closed-world predicate without any fact (an observed relation never true)
         return []
     except ProbLogError as exc:
@@ -217,9 +220,14 @@ def substitutions(program: Any, goal: Goal) -> list[dict[str, str]]:
     out: list[dict[str, str]] = []
     seen: set[tuple[str, ...]] = set()
     for args in results:
+        # ProbLog hands back an unbound variable as None, a Var or a bare int (its slot in the context)
+        unbound = [v for v, a in zip(goal.variables, args, strict=True) if not isinstance(a, Term) or isinstance(a, Var)]
+        if unbound:
+            v = unbound[0]
+            raise ItlError(f"query {goal.text!r}: ProbLog derives it without a value for {v} (a variable that "
+                           f"occurs only under \\+ means 'there is none': \\+ red(X) is 'no X is red'); bind {v} "
+                           f"first, e.g. 'object({v}), {goal.text.strip().rstrip('.')}'")
         values = tuple(str(a) for a in args)
-        if any(isinstance(a, Var) or a is None for a in args):
-            raise ItlError(f"query {goal.text!r}: some answers leave a variable unbound")
         if values not in seen:
             seen.add(values)
             out.append(dict(zip(goal.variables, values, strict=True)))
