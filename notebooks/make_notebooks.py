@@ -164,14 +164,17 @@ assert len(axes) == 3
 plt.show()
 """),
     md("## 9. The circuit\n\n`to_dot()` gives the compiled SDD of Δ as Graphviz text, literals named by their atoms; "
-       "with the `graphviz` package and binary installed it renders as a picture."),
+       "with the `graphviz` package and Graphviz's `dot` program installed it renders as a picture."),
     code("""
-from itl.reasoning.dot import render_dot
+from itl.reasoning.dot import graphviz_missing, render_dot
 
 small = Belief(["o1", "o2"], we.EMBEDDINGS[:2], tau=we.TAU)
 small.update(xi_sem(parse_refexpr("the one red cube"), ["o2"], small.objects))
 print(f"circuit size {small.theory.size}, {small.theory.node_count} decision nodes")
-render_dot(small.to_dot())
+missing = graphviz_missing()
+if missing:
+    print(missing, "- the DOT text:", small.to_dot()[:300], "...", sep="\\n")
+render_dot(small.to_dot()) if not missing else None
 """),
 ]
 

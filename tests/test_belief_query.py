@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from itl.belief import Belief
 from itl.cli import main
-from itl.errors import InconsistentEvidence, ItlError, ParseError
+from itl.errors import InconsistentEvidence, ItlError, ParseError, SceneError
 from itl.experiments import worked_example as we
 from itl.logic.formula import Atom, Const, Not, Or, conj
 from itl.logic.lf_parser import parse_formula
@@ -306,3 +306,160 @@ def test_named_blocks_survive_save_and_load(b23, tmp_path) -> None:
     assert [r.name for r in back.rules()] == ["big"]
     back.add_rules("0.8::big(X) :- cube(X).", name="big")  # still replaces, not duplicates
     assert back.marginals() == pytest.approx(b23.marginals(), abs=1e-12)
+
+
+# ---- a ProbLog user's first hour: constants, block checks, no engine dump -----------------------------
+
+def _small() -> Belief:
+    return Belief(["o1", "o2", "o3", "o4"], [[.7, .2], [.1, .7], [.6, .1], [.9, .8]], vocabulary=["red", "cube"],
+                  tau=0.7)
+
+
+def test_derived_atoms_over_other_constants_are_queryable(tmp_path) -> None:
+    b = _small()
+    b.add_rules("0.3::size(X,small); 0.5::size(X,big) :- object(X).\n"
+                "n(N) :- findall(X, red(X), L), length(L, N).\n", name="c")
+    m = b.marginals()
+    assert b.query("size(o1,big)") == pytest.approx(m["size(o1,big)"], abs=1e-12) == pytest.approx(0.5, abs=1e-12)
+    assert b.con("size(o2,small)") == pytest.approx(0.3, abs=1e-12)
+    table = b.query("size(o1,S)")
+    assert dict(zip(table["S"], table["probability"], strict=True)) == pytest.approx({"small": 0.3, "big": 0.5})
+    # n(k) = P(exactly k of the four objects are red), by enumeration over the red/1 weights
+    w = [b.grounded_weights[f"red(o{i})"] for i in range(1, 5)]
+    for k in range(5):
+        exact = sum(math.prod(w[i] if bits >> i & 1 else 1 - w[i] for i in range(4))
+                    for bits in range(16) if bin(bits).count("1") == k)
+        assert b.query(f"n({k})") == pytest.approx(exact, abs=1e-12) == pytest.approx(m[f"n({k})"], abs=1e-12)
+    assert b.query("n(7)") == 0.0  # a number is never an object; n(7) is simply not derivable
+    assert str(b.explain("size(o1,big)")).startswith("size(o1,big): CON_w_b = 0.5000")
+    frame = b.to_frame()
+    assert frame.set_index("atom").loc["size(o1,big)", "con_grounded"] == pytest.approx(0.5, abs=1e-12)
+    # an unknown object (or a constant nobody mentions) is still an error naming the scene's objects
+    for bad in ("size(o9,big)", "size(o1,huge)", "red(big)"):
+        with pytest.raises(SceneError, match=r"is not an object of the scene \(objects: o1, o2, o3, o4\)"):
+            b.query(bad)
+
+
+def _one_line(exc: BaseException) -> None:
+    assert "\n" not in str(exc) and "InvalidEngineState" not in str(exc) and "=====" not in str(exc)
+
+
+BAD_BLOCKS = [
+    ("q(X) :- cubee(X).", UnknownName, "rules 'b' line 1, column 9: No clauses found for 'cubee/1' "
+                                       "(did you mean cube/1 or cuboid/1?)"),
+    ("cuboid(X) :- cube(X).\nbig(X) :- cuboidd(X).", UnknownName,
+     "rules 'b' line 2, column 11: No clauses found for 'cuboidd/1' (did you mean cuboid/1 or cube/1?)"),
+    ("p(X) :- findall(Y, (cube(Y), rde(Y)), X).", UnknownName,
+     "rules 'b' line 1, column 30: No clauses found for 'rde/1' (did you mean red/1?)"),
+    ("p :- red(o1, o2).", UnknownName,
+     "rules 'b' line 1, column 6: No clauses found for 'red/2' ('red' is defined with 1 argument)"),
+    ("t :- cube(o1).\nr(X) :- cube(O2).", ItlError,
+     "rules 'b' line 2: r/1 is derived with X unbound: no atom of the body of 'r(X) :- cube(O2)' (outside \\+) "
+     "binds X; bind it, e.g. with object(X)"),
+    ("q(X) :- \\+ red(X).", ItlError,
+     "rules 'b' line 1: q/1 is derived with X unbound: no atom of the body of 'q(X) :- \\+red(X)' (outside \\+) "
+     "binds X; bind it, e.g. with object(X)"),
+    ("ok.\nlt(X, Y) :- X < Y.", ItlError, "rules 'b' line 2, column 15: Invalid argument types for call to '</2'"),
+    ("0.5::p(X) :- cube(o1).", ItlError, "rules 'b' line 1, column 6: Encountered a non-ground probabilistic clause"),
+]
+
+
+@pytest.mark.parametrize(("text", "error", "message"), BAD_BLOCKS)
+def test_refused_blocks_are_one_line_in_the_block(capfd, text, error, message) -> None:
+    b = _small()
+    b.add_rules("cuboid(X) :- cube(X).", name="a")
+    before, program = b.marginals(), b.program(resolved=True)
+    with pytest.raises(error) as exc:
+        b.add_rules(text, name="b")
+    assert str(exc.value).startswith(message)
+    _one_line(exc.value)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""  # ProbLog's stack dump never reaches the user
+    assert b.marginals() == before and b.program(resolved=True) == program and [r.name for r in b.rules()] == ["a"]
+    # the engine is still usable: a query with variables (which runs ProbLog's engine) answers
+    assert list(b.query("cuboid(X)")["X"]) == ["o1", "o2", "o3", "o4"]
+
+
+def test_closed_world_relation_in_a_body_and_unknown_fail(capfd) -> None:
+    b = _small()
+    # above/2 is a spatial relation with no fact in this scene: the rule is never derived, nothing breaks
+    b.add_rules("high(X) :- above(X, Y).\nz(X) :- cube(X).", name="h")
+    assert b.query("high(o1)") == 0.0 and b.query("z(o1)") == pytest.approx(b.query("cube(o1)"), abs=1e-12)
+    assert b.query("high(o2)") == 0.0 and len(b.query("z(X)")) == 4
+    b.add_rules(":- unknown(fail).\nzz :- nothing.", name="u")  # undefined calls fail, as ProbLog is told
+    assert b.query("zz") == 0.0
+    assert capfd.readouterr() == ("", "")
+
+
+def test_nonground_negation_query_is_one_line(capfd) -> None:
+    b = _small()
+    b.add_rules("cuboid(X) :- cube(X).\nbig(X) :- cuboid(X), red(X).", name="shapes")
+    for _ in range(2):  # the second time too: the failed call left the engine clean
+        with pytest.raises(ItlError, match=r"without a value for X .*bind X first, e.g. 'object\(X\), \\\+ red\(X\)'"):
+            b.query("\\+ red(X)")
+    assert capfd.readouterr() == ("", "")
+    # bound first, it is an ordinary query: P(¬red(o)) per object
+    table = b.query("object(X), \\+ red(X)")
+    assert list(table["probability"]) == pytest.approx([1 - b.grounded_weights[f"red({o})"] for o in b.objects])
+
+
+def test_readme_typo_example_and_rules_file_still_work(capfd) -> None:
+    b = _small()
+    with pytest.raises(UnknownName) as exc:
+        b.add_rules("cuboid(X) :- cube(X).\nbig(X) :- cuboidd(X).\n", name="shapes")
+    _one_line(exc.value)
+    assert capfd.readouterr() == ("", "")
+    b.add_rules("cuboid(X) :- cube(X).\nbig(X) :- cuboid(X).\n", name="shapes")
+    assert b.query("big(o1)") == pytest.approx(b.query("cube(o1)"), abs=1e-12)
+
+
+def test_evidence_as_a_list() -> None:
+    b = _small()
+    as_dict = b.query("red(o1)", evidence={"cube(o1)": True, "red(o2)": False})
+    assert b.query("red(o1)", evidence=[("cube(o1)", True), ("red(o2)", False)]) == as_dict
+    assert b.query("red(o1)", evidence=["cube(o1)", "red(o2)"]) == b.query("red(o1)", evidence="cube(o1), red(o2)")
+    th = Theory.from_problog(PROGRAM)
+    assert th.query("s", evidence=[("red(a)", True)]) == th.query("s", evidence="red(a)")
+    with pytest.raises(ItlError, match=r"evidence item 3: expected an atom"):
+        b.query("red(o1)", evidence=[3])
+    with pytest.raises(InconsistentEvidence):
+        b.query("red(o1)", evidence=[("cube(o1)", True), ("cube(o1)", False)])
+
+
+def test_extend_vocabulary_with_a_derived_symbol_warns() -> None:
+    b = _small()
+    b.add_rules("blue(o1).", name="facts")
+    with pytest.warns(UserWarning, match=r"'blue' is defined by rules 'facts', so it is derived, not grounded"):
+        b.extend_vocabulary(["blue", "green"])
+    assert b.vocabulary == ("red", "cube", "green") and b.query("blue(o1)") == 1.0
+
+
+def test_render_dot_without_graphviz_says_what_is_missing(monkeypatch) -> None:
+    import builtins
+    import types
+
+    from itl.reasoning.dot import render_dot
+
+    dot = _small().to_dot()
+    real_import = builtins.__import__
+
+    def no_graphviz(name, *args, **kwargs):
+        if name == "graphviz":
+            raise ImportError("No module named 'graphviz'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_graphviz)
+    with pytest.raises(ItlError, match=r"needs the graphviz Python package, which is not installed \(pip install"):
+        render_dot(dot)
+    monkeypatch.setattr(builtins, "__import__", real_import)
+
+    class ExecutableNotFound(RuntimeError):
+        pass
+
+    def version() -> None:
+        raise ExecutableNotFound("failed to execute PosixPath('dot')")
+
+    fake = types.SimpleNamespace(ExecutableNotFound=ExecutableNotFound, version=version)
+    monkeypatch.setitem(sys.modules, "graphviz", fake)
+    with pytest.raises(ItlError, match=r"needs Graphviz's dot program, which is not on PATH"):
+        render_dot(dot)

@@ -8,7 +8,7 @@ with the closest known names — never a silent probability 0.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from itl.errors import InconsistentEvidence, ItlError
@@ -64,7 +64,8 @@ def belief_formula(b: Any, formula: Formula | str, what: str = "query") -> Formu
     return formula
 
 
-def query_belief(b: Any, query: str, evidence: str | Mapping[str, bool] | Formula | None, kind: str) -> Any:
+def query_belief(b: Any, query: str, evidence: str | Mapping[str, bool] | Sequence[Any] | Formula | None,
+                 kind: str) -> Any:
     """See :meth:`itl.belief.Belief.query`."""
     goal = parse_goal(query)
     check_goal(goal, known_predicates(b))

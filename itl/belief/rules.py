@@ -166,6 +166,11 @@ def with_rules(s: Any, src: RuleSource, relabel: Callable[..., Any]) -> Any:
         raise
 
 
+def defining_block(rules: Sequence[RuleSource], pred: str, arity: int) -> str:
+    """The label of the first block whose heads include ``pred/arity`` (for messages)."""
+    return next((r.label for r in rules if (pred, arity) in rule_heads([r])), "the rules")
+
+
 def without_rules(s: Any, name: str, relabel: Callable[..., Any]) -> Any:
     """The snapshot without the block called ``name``, relabelled by ``relabel``."""
     from itl.reasoning.query import UnknownName, hint
@@ -192,4 +197,4 @@ def _check_delta_keeps_meaning(s: Any, derived: frozenset[tuple[str, int]], remo
             raise ItlError(f"{what} would undefine {', '.join(used)}, which the message {source or f} uses")
 
 
-__all__ = ["compile_belief_program", "derivable_atoms", "fresh_name", "name_blocks", "with_rules", "without_rules"]
+__all__ = ["compile_belief_program", "defining_block", "derivable_atoms", "fresh_name", "name_blocks", "with_rules", "without_rules"]

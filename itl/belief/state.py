@@ -17,6 +17,7 @@ weight vectors, never by recompiling.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, Literal
@@ -203,11 +204,19 @@ class Belief:
     def extend_vocabulary(self, symbols: Iterable[str]) -> Belief:
         """Become aware of ``symbols`` (a message used them) without learning anything about them:
         the hypothesis space grows, Δ is unchanged; new symbols start at their base weight.  Returns
-        self; symbols already known, derived by rules, or `object` are skipped."""
+        self; symbols already known and `object` are skipped.  A symbol a rule block defines
+        (``blue(o1).``, ``cuboid(X) :- cube(X).``) is derived, never grounded: it is skipped with a
+        warning naming the block (remove the block first to ground it)."""
         s = self._s
         new = []
         for p in symbols:
-            if p == OBJECT or p in s.vocabulary or p in new or (p, 1) in s.derived:
+            if p == OBJECT or p in s.vocabulary or p in new:
+                continue
+            if (p, 1) in s.derived:
+                from itl.belief.rules import defining_block
+
+                warnings.warn(f"extend_vocabulary: {p!r} is defined by {defining_block(s.rules, p, 1)}, so it is "
+                              "derived, not grounded; skipped (remove that block to ground it)", stacklevel=2)
                 continue
             _check_symbol(p, s.derived)
             new.append(p)
@@ -279,9 +288,12 @@ class Belief:
         ``source`` is ProbLog text, a ``Path``, or a ``str`` naming an existing ``.pl`` file.  A block
         with the ``name`` of an existing block replaces it (a re-run notebook cell changes nothing);
         a file's default name is its path, so re-adding a file replaces it too.  Unnamed text is
-        appended, except that the exact text of an existing block is not added twice.  Errors
-        (syntax, undefined predicates, rules that contradict Δ) name the block and a line in it;
-        the belief is then unchanged."""
+        appended, except that the exact text of an existing block is not added twice.  Every goal of
+        the block must call a predicate the program defines (the vocabulary, ``object/1``, relations,
+        rule heads, ProbLog builtins; not checked under ``:- unknown(fail).``).  Errors (syntax,
+        undefined predicates with the closest defined names, head variables the body leaves unbound,
+        any other ProbLog error, rules that contradict Δ) are one line naming the block and a line
+        in it; the belief is then unchanged."""
         from itl.belief.rules import with_rules
 
         self._s = with_rules(self._s, RuleSource.load(source, name), _relabel)
@@ -327,12 +339,18 @@ class Belief:
         the whole conjunction again (what a depth-first search over partial assignments needs)."""
         return Refinement(self, self._s.theory.refinement(weights=self.weights(kind)), ())
 
-    def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
+    def query(self, query: str, evidence: str | Mapping[str, bool] | Sequence[Any] | Formula | None = None,
               kind: WeightKind = "grounded") -> Any:
         """A ProbLog query on the belief: a ground goal (``"cuboid(o1)"``, ``"\\+ red(o1), cube(o2)"``,
         ``"s"``) gives CON_w(goal | b, evidence); a goal with variables (``"cube(X)"``) a pandas
-        DataFrame, one row per instance ProbLog derives.  ``evidence``: ground ProbLog text or a dict
-        ``{"red(o1)": True}``; it conditions this query only (Δ is unchanged)."""
+        DataFrame, one row per instance ProbLog derives.  ``evidence``: ground ProbLog text, a dict
+        ``{"red(o1)": True}``, a list of (atom, bool) pairs ``[("red(o1)", True)]`` or a list of atoms
+        (each observed true); it conditions this query only (Δ is unchanged).
+
+        Arguments: an atom of the vocabulary or an observed relation takes objects of the scene; an
+        atom of a rule-defined predicate also takes numbers and any constant the rules mention
+        (``size(o1,big)``, ``n(2)``), so every atom of :meth:`marginals` can be asked.  Any other
+        argument (``red(o9)``, ``size(o9,big)``) is an error naming the scene's objects."""
         from itl.belief.query import query_belief
 
         return query_belief(self, query, evidence, kind)

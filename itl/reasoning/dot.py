@@ -72,17 +72,40 @@ def _esc(text: str) -> str:
         .replace("}", "\\}").replace("<", "\\<").replace(">", "\\>")
 
 
-def render_dot(dot: str, fmt: str = "svg") -> Any:
-    """Rendered picture of DOT text when the ``graphviz`` package and binary are installed (an
-    object Jupyter displays), else the DOT text itself (paste it into any Graphviz viewer)."""
+def graphviz_missing() -> str | None:
+    """Why :func:`render_dot` cannot draw here (the ``graphviz`` Python package or Graphviz's ``dot``
+    program is missing), or None when it can."""
     try:
         import graphviz  # type: ignore[import-not-found]
+    except ImportError:
+        return ("rendering DOT needs the graphviz Python package, which is not installed (pip install graphviz; "
+                "it also needs Graphviz's dot program)")
+    try:
+        graphviz.version()  # runs `dot -V`
+    except graphviz.ExecutableNotFound:
+        return ("rendering DOT needs Graphviz's dot program, which is not on PATH (apt install graphviz, "
+                "brew install graphviz or conda install graphviz)")
+    except Exception as exc:  # noqa: BLE001 - a dot that does not run is as good as none
+        return f"rendering DOT needs Graphviz's dot program, which does not run here ({exc})"
+    return None
 
-        src = graphviz.Source(dot, format=fmt)
-        src.pipe()  # fails here, not in the notebook's display, when the dot binary is missing
-        return src
-    except Exception:  # noqa: BLE001 - any missing piece means: show the text
-        return dot
+
+def render_dot(dot: str, fmt: str = "svg") -> Any:
+    """The rendered picture of DOT text (an object Jupyter displays); an :class:`ItlError` saying what
+    is missing when the ``graphviz`` package or the ``dot`` program is not installed (the DOT text
+    itself can be pasted into any Graphviz viewer)."""
+    missing = graphviz_missing()
+    if missing:
+        raise ItlError(missing)
+    import graphviz  # type: ignore[import-not-found]
+
+    src = graphviz.Source(dot, format=fmt)
+    try:
+        src.pipe()  # fails here, not in the notebook's display
+    except graphviz.CalledProcessError as exc:
+        detail = (exc.stderr or b"").decode(errors="replace").strip().splitlines()
+        raise ItlError(f"Graphviz's dot could not render the DOT text: {detail[0] if detail else exc}") from None
+    return src
 
 
 def theory_html(theory: Any, *, limit: int = 60) -> str:

@@ -13,7 +13,7 @@ naming it, with the closest known names as a hint (ProbLog itself stops with "No
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -234,14 +234,28 @@ def substitutions(program: Any, goal: Goal) -> list[dict[str, str]]:
     return out
 
 
-def evidence_formula(evidence: str | Mapping[str, bool] | Formula, *, what: str = "evidence") -> tuple[Formula, str]:
-    """Evidence as ProbLog text (``"red(o1), \\+ cube(o2)"``), a dict ``{"red(o1)": True}`` or a formula;
-    returns the formula and a text naming it in messages."""
+def evidence_formula(evidence: str | Mapping[str, bool] | Sequence[str | tuple[str, bool]] | Formula, *,
+                     what: str = "evidence") -> tuple[Formula, str]:
+    """Evidence as ProbLog text (``"red(o1), \\+ cube(o2)"``), a dict ``{"red(o1)": True}``, a list of
+    (atom, bool) pairs ``[("red(o1)", True)]`` or of atoms (each observed true), or a formula; returns the
+    formula and a text naming it in messages."""
     if isinstance(evidence, Formula):
         return evidence, str(evidence)
-    if isinstance(evidence, Mapping):
+    if isinstance(evidence, list | tuple):
+        pairs = []
+        for item in evidence:
+            if isinstance(item, str):
+                pairs.append((item, True))
+            elif isinstance(item, list | tuple) and len(item) == 2 and isinstance(item[0], str):
+                pairs.append((item[0], item[1]))
+            else:
+                raise ItlError(f"{what} item {item!r}: expected an atom ('red(o1)') or an (atom, True/False) pair")
+        evidence = pairs
+    elif isinstance(evidence, Mapping):
+        evidence = list(evidence.items())
+    if isinstance(evidence, list):
         parts: list[Formula] = []
-        for key, value in evidence.items():
+        for key, value in evidence:
             if not isinstance(value, bool):
                 raise ItlError(f"{what} {key!r}: the value must be True or False, got {value!r}")
             g = parse_goal(str(key), what=what)
@@ -249,7 +263,7 @@ def evidence_formula(evidence: str | Mapping[str, bool] | Formula, *, what: str 
             if not isinstance(f, Atom):
                 raise ItlError(f"{what} key {key!r} must be one atom")
             parts.append(f if value else Not(f))
-        text = ", ".join(k if v else f"\\+ {k}" for k, v in evidence.items())
+        text = ", ".join(k if v else f"\\+ {k}" for k, v in evidence)
         return (And(tuple(parts)) if len(parts) != 1 else parts[0]) if parts else Top(), text
     g = parse_goal(evidence, what=what)
     if not g.ground:
