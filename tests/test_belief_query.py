@@ -178,7 +178,8 @@ def test_rule_errors_point_into_the_users_text(b23) -> None:
     assert str(exc.value) == "rules 'shapes' line 1, column 22: Incomplete statement"
     with pytest.raises(ItlError) as exc:
         b23.add_rules("cuboid(X) :- cube(X).\nquery(cuboidd(o1)).\n", name="shapes")
-    assert str(exc.value) == "rules 'shapes' line 2, column 7: No clauses found for 'cuboidd/1' (did you mean cuboid/1 or cube/1?)"
+    assert str(exc.value).startswith("rules 'shapes' line 2, column 7: No clauses found for 'cuboidd/1' "
+                                     "(did you mean cuboid/1 or cube/1?")
     # the rule, not the teacher's message, is the culprit
     with pytest.raises(InconsistentEvidence) as exc:
         b23.add_rules("evidence(red(o4), true).", name="wrong")
@@ -346,11 +347,12 @@ def _one_line(exc: BaseException) -> None:
 
 BAD_BLOCKS = [
     ("q(X) :- cubee(X).", UnknownName, "rules 'b' line 1, column 9: No clauses found for 'cubee/1' "
-                                       "(did you mean cube/1 or cuboid/1?)"),
+                                       "(did you mean cube/1 or cuboid/1?; or, for a symbol the learner has not met yet, "
+                                       "b.extend_vocabulary(['cubee']) first)"),
     ("cuboid(X) :- cube(X).\nbig(X) :- cuboidd(X).", UnknownName,
-     "rules 'b' line 2, column 11: No clauses found for 'cuboidd/1' (did you mean cuboid/1 or cube/1?)"),
+     "rules 'b' line 2, column 11: No clauses found for 'cuboidd/1' (did you mean cuboid/1 or cube/1?"),
     ("p(X) :- findall(Y, (cube(Y), rde(Y)), X).", UnknownName,
-     "rules 'b' line 1, column 30: No clauses found for 'rde/1' (did you mean red/1?)"),
+     "rules 'b' line 1, column 30: No clauses found for 'rde/1' (did you mean red/1?"),
     ("p :- red(o1, o2).", UnknownName,
      "rules 'b' line 1, column 6: No clauses found for 'red/2' ('red' is defined with 1 argument)"),
     ("t :- cube(o1).\nr(X) :- cube(O2).", ItlError,
@@ -386,6 +388,8 @@ def test_closed_world_relation_in_a_body_and_unknown_fail(capfd) -> None:
     b.add_rules("high(X) :- above(X, Y).\nz(X) :- cube(X).", name="h")
     assert b.query("high(o1)") == 0.0 and b.query("z(o1)") == pytest.approx(b.query("cube(o1)"), abs=1e-12)
     assert b.query("high(o2)") == 0.0 and len(b.query("z(X)")) == 4
+    with pytest.raises(UnknownName, match=r"'blue/1' \(did you mean cube/1\?; or, .*extend_vocabulary\(\['blue'\]\)"):
+        b.add_rules("clash :- object(X), red(X), blue(X).")
     b.add_rules(":- unknown(fail).\nzz :- nothing.", name="u")  # undefined calls fail, as ProbLog is told
     assert b.query("zz") == 0.0
     assert capfd.readouterr() == ("", "")

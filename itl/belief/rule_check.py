@@ -145,11 +145,12 @@ def _suggest(name: str, arity: int, defined: Iterable[tuple[str, int]]) -> str:
         return f" ('{name}' is defined with {n} argument{'s' if other != [1] else ''})"
     names = sorted({f"{p}/{a}" for p, a in defined})
     close = difflib.get_close_matches(f"{name}/{arity}", names, n=3, cutoff=0.6)
+    symbol = arity == 1 and name[:1].islower() and name.replace("_", "a").isalnum()
+    unmet = f"b.extend_vocabulary([{name!r}]) first" if symbol else ""
     if close:
-        return " (did you mean " + " or ".join(close) + "?)"
-    if arity == 1 and name[:1].islower() and name.replace("_", "a").isalnum():
-        return f" (not a symbol the learner knows; b.extend_vocabulary([{name!r}]) adds it)"
-    return ""
+        more = f"; or, for a symbol the learner has not met yet, {unmet}" if unmet else ""
+        return " (did you mean " + " or ".join(close) + f"?{more})"
+    return f" (not a symbol the learner knows yet: {unmet})" if unmet else ""
 
 
 _NUMBER = re.compile(r"^-?\d+(\.\d+)?([eE][-+]?\d+)?$")
