@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from itl.belief import Belief
+from itl.belief.mpe import TIE_RTOL
 from itl.logic.formula import And, Atom, Const, Count, Formula, Implies, Not, Or
 from itl.reasoning import Theory
 from itl.reasoning.oracle import Oracle
@@ -61,7 +62,7 @@ def test_theory_mpe_tie_rule_equals_enumeration(seed: int) -> None:
     if seed % 2:  # a tie order that is not the circuit's (alphabetical, object-major) order
         rng.shuffle(order)
     oracle = Oracle(text, formulas)
-    got = th.mpe_assignment(prefer_false=order, tol=1e-9)
+    got = th.mpe_assignment(prefer_false=order, tol=TIE_RTOL)
     assert {k: got[k] for k in order} == oracle.mpe_tie_rule(order)
     # the whole assignment (AD members included) is a most probable total choice
     assert oracle.weight_of(got) == oracle.mpe_value()
@@ -70,8 +71,8 @@ def test_theory_mpe_tie_rule_equals_enumeration(seed: int) -> None:
 def test_ties_at_half_go_to_false_in_order() -> None:
     th = Theory.from_problog("0.5::a.\n0.5::b.\n0.5::c.\n").conjoin(Count((Atom("a", ()), Atom("b", ()),
                                                                               Atom("c", ())), "==", 1))
-    assert th.mpe_assignment(prefer_false=["a", "b", "c"], tol=1e-9) == {"a": False, "b": False, "c": True}
-    assert th.mpe_assignment(prefer_false=["c", "b", "a"], tol=1e-9) == {"a": True, "b": False, "c": False}
+    assert th.mpe_assignment(prefer_false=["a", "b", "c"], tol=TIE_RTOL) == {"a": False, "b": False, "c": True}
+    assert th.mpe_assignment(prefer_false=["c", "b", "a"], tol=TIE_RTOL) == {"a": True, "b": False, "c": False}
 
 
 def test_plain_mpe_is_unchanged_without_a_tie_order() -> None:

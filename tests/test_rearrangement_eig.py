@@ -19,6 +19,7 @@ from itl.interaction.scenes import synthetic_world
 from itl.language.messages import ExplorationQuestion
 from itl.logic.enumeration import probability
 from itl.logic.simplify import mk_and
+from itl.ties import tie
 
 TOL = 1e-9
 
@@ -100,9 +101,11 @@ def test_eig_policy_asks_what_q_ranks_highest(seed, name):
         assert q == pytest.approx(expected[a][0], abs=TOL), a
     assert decision.candidates[0].expected_reward == pytest.approx(expected[None][1], abs=TOL)
     assert session.act_value() == pytest.approx(expected[None][1], abs=TOL)
+    # the tie rule of docs/method.md: the first candidate (the act, then the questions in order) whose
+    # Q ties with the largest; equal answers and costs give Q values a few ulps apart
     best = max(v[0] for v in expected.values())
-    winners = [a for a, v in expected.items() if v[0] >= best - TOL]  # ties (equal answers and cost): the first
-    assert chosen == winners[0]  # in order: the act, then the candidate questions
+    winners = [a for a, v in expected.items() if tie(v[0], best)]
+    assert chosen == winners[0]
 
 
 @pytest.mark.parametrize("analysis", ["sem", "base"])

@@ -20,6 +20,7 @@ from typing import Any
 
 from itl.logic.formula import Atom, Formula, Not, conj
 from itl.reasoning.query import UnknownName, hint, parse_goal, to_formula
+from itl.ties import tie
 
 FORCE_TOL = 1e-12
 
@@ -163,7 +164,7 @@ def explain(b: Any, atom: str, kind: str = "grounded", *, base_theory: Callable[
             p_alt = b.theory.probability(_world(alt), weights=weights)
             alt_text = f"the best assignment with {key} {'true' if not map_value else 'false'} is {_true(alt)} " \
                        f"(P = {p_alt:.4g})"
-            if abs(p_alt - p_map) <= 1e-9 * max(p_map, 1e-300):
+            if tie(p_alt, p_map, atol=0.0):  # the MAP's tie rule: relative tolerance only
                 from itl.belief.mpe import TIE_RULE
 
                 alt_text += f" — a tie, and {TIE_RULE}"

@@ -10,9 +10,11 @@ branch"), which changes when the circuit does.  The belief promises instead:
 This is one max-product pass whose values are (log weight, true atoms as a bit-vector in this
 order) and one top-down decode (:mod:`itl.reasoning.maxproduct`); the lexicographic order is
 compatible with the product over a decision's prime and sub, so the pass is exact for any vtree
-and any atom order.  Probabilities within a relative :data:`TIE_RTOL` of each other count as equal:
-log weights are sums of ≤ a few hundred float logs, whose rounding (~1e-13 relative) is far below
-it, while genuinely different assignments of a belief differ by whole weight ratios.
+and any atom order.  Probabilities within a relative :data:`TIE_RTOL` of each other count as equal
+— the relative tolerance of the one tie rule of docs/method.md (Decisions and ties); its absolute
+floor does not apply, as unnormalised weights have no scale.  Log weights are sums of ≤ a few
+hundred float logs, whose rounding (~1e-13 relative) is far below it, while genuinely different
+assignments of a belief differ by whole weight ratios.
 """
 
 from __future__ import annotations
@@ -20,7 +22,8 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-TIE_RTOL = 1e-9
+from itl.ties import RTOL as TIE_RTOL
+
 TIE_RULE = ("ties between equally probable assignments go to false, atom by atom in object-major order "
             "(o1's atoms first, each object's atoms in vocabulary order)")
 

@@ -400,18 +400,19 @@ class Belief:
         """The designation the learner commits to: its referent of ``ref`` in the MAP model.
 
         When the quantifier admits several sets (a, exactly n, at least n, ...) the set whose members
-        have the largest summed posterior CON_w(φ[x/o] | b) is chosen (ties: earliest objects first);
-        on referential failure the empty set."""
+        have the largest summed posterior CON_w(φ[x/o] | b) is chosen (ties, see docs/method.md
+        (Decisions and ties): the set whose sorted scene positions come first); on referential failure
+        the empty set."""
+        from itl.ties import best
+
         sets = self.referents(ref, kind)
         if len(sets) <= 1:
             return next(iter(sets), frozenset())
         score = self.posteriors_of(ref, kind)
         order = self._s.scene.index
-
-        def key(s: frozenset[str]) -> tuple[float, list[int]]:
-            return (-sum(score[o] for o in s), sorted(order[o] for o in s))
-
-        return min(sets, key=key)
+        ordered = sorted(sets, key=lambda s: sorted(order[o] for o in s))
+        return best(ordered, lambda s: sum(score[o] for o in sorted(s, key=order.__getitem__)),
+                    context="belief: summed posterior over r's referent sets")
 
     def posteriors_of(self, ref: RefExpr, kind: WeightKind = "grounded") -> dict[str, float]:
         """CON_w(φ[x/o] | b) for every object o: how likely each object satisfies the restrictor."""

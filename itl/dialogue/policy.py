@@ -10,8 +10,10 @@ reference resolution's: E[R] per the ``act-value`` reading, one answer per candi
     decision = policy.decide(belief, [Act(PointAnswer(pointing=r_hat), ref), *questions])
     decision.action, decision.chosen.q, [c.info_gain for c in decision.candidates]
 
-Ties go to the earliest candidate (put the act first).  ``epsilon`` > 0 picks a uniformly random
-candidate with that probability (SARSA's exploration), using the policy's seeded RNG.
+Ties — Q values equal up to the tolerance of docs/method.md (Decisions and ties) — go to the earliest
+candidate in the order given (the act first, then the questions in their generated order), never to
+float noise.  ``epsilon`` > 0 picks a uniformly random candidate with that probability (SARSA's
+exploration), using the policy's seeded RNG.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from itl.dialogue.quantities import act_value as reference_act_value
 from itl.errors import ItlError
 from itl.interaction.scoring import DEFAULT_COSTS, Costs
 from itl.interaction.tasks import check_a_referent
+from itl.ties import best_index
 
 THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2, 1.0)}  # thesis §5.4
 THETA0: tuple[float, float] = (1.0, 1.0)  # DESIGN §10: not in the thesis
@@ -167,12 +170,13 @@ class Policy:
 
     def decide(self, belief: Belief, actions: Sequence[Action], *, act_value: ActValue | None = None,
                act_answers: ActAnswers | None = None, epsilon: float = 0.0) -> Decision:
-        """π(b): the candidate with the largest Q (ties: the earliest); with probability ``epsilon`` a
-        uniformly random candidate instead."""
+        """π(b): the candidate with the largest Q (ties within the tolerance: the earliest, see
+        docs/method.md (Decisions and ties)); with probability ``epsilon`` a uniformly random candidate
+        instead."""
         scores, h_now, updates = self.score(belief, actions, act_value=act_value, act_answers=act_answers)
         explored = epsilon > 0.0 and self.rng.random() < epsilon
         if explored:
             chosen = scores[int(self.rng.integers(len(scores)))]
         else:
-            chosen = max(scores, key=lambda c: c.q)  # max keeps the first of equal maxima
+            chosen = scores[best_index([c.q for c in scores], context="policy: Q over the candidates")]
         return Decision(chosen, tuple(scores), h_now, updates, explored)

@@ -17,8 +17,9 @@ dialogue protocol's, one referent each):
   formula's own CON under ξ_base).
 
 :class:`EigQuestionPolicy` is a :data:`~itl.interaction.rearrangement.QuestionPolicy`: it asks the
-question with the largest Q, or returns None (act) when the act's Q is largest (ties: act) or no
-question is left (A = {act}, nothing computed).
+question with the largest Q, or returns None (act) when the act's Q is largest (ties within the
+tolerance of docs/method.md (Decisions and ties): the act, then the questions in the session's order)
+or no question is left (A = {act}, nothing computed).
 """
 
 from __future__ import annotations

@@ -60,6 +60,7 @@ from itl.language.messages import (
 from itl.logic.formula import RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates, count_referents, referents
+from itl.ties import best
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
@@ -268,21 +269,20 @@ class Agent:
         if count == 1:
             return next(iter(referents(ref, model)))
         # `a` under "member" (or another quantifier admitting several sets): point at the member of the
-        # predicted referent with the highest posterior of φ; ties to the first object.  With two sets
-        # or more, every candidate is in one of them.
+        # predicted referent with the highest posterior of φ; ties (docs/method.md, Decisions and ties)
+        # to the first object in scene order.  With two sets or more, every candidate is in one of them.
         members = sorted(candidates(ref, model), key=objects.index)
         theory = b.theory if phi_t is None else b.theory.conjoin(phi_t, source="instruction")
         weights = b.weights("grounded")
         post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
-        best = max(members, key=lambda o: (post[o], -objects.index(o)))
-        return frozenset({best})
+        return frozenset({best(members, post.__getitem__, context="agent: posterior of φ over r's members")})
 
     def answer(self, ref: RefExpr) -> PointAnswer:
         pointed = self.predict(ref)
         objects = self._require().objects
         if not pointed and self.spec.head_only:  # Δ (misread) has no referent for r: the likeliest satisfier
             post = self._require().posteriors_of(ref)
-            pointed = frozenset({max(objects, key=lambda o: (post[o], -objects.index(o)))})
+            pointed = frozenset({best(objects, post.__getitem__, context="agent: posterior of φ, no referent")})
         return PointAnswer(pointing=tuple(sorted(pointed, key=objects.index)))
 
     def observe_reference(self, ref: RefExpr, pointed: Sequence[str], feedback: Message | None,

@@ -43,7 +43,8 @@ class PutTask(RearrangementTask):
 
 def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes: Mapping[str, Box]) -> str:
     """The landmark whose box bounds the relation's region: an object left of it is left of every
-    landmark (left: least x0; right: greatest x1; behind: least y0; front: greatest y1; ties: first id)."""
+    landmark (left: least x0; right: greatest x1; behind: least y0; front: greatest y1; ties within the
+    tolerance of docs/method.md (Decisions and ties): the first id in sorted order)."""
     if not landmarks:
         raise ValueError("no landmark")
     from sims.relations import geometry
@@ -51,7 +52,9 @@ def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes:
     relation = geometry(relation)
     key = {"left": lambda o: boxes[o][0], "right": lambda o: -boxes[o][2],
            "behind": lambda o: boxes[o][1], "front": lambda o: -boxes[o][3]}.get(relation, lambda o: 0.0)
-    return min(sorted(landmarks), key=key)
+    from itl.ties import best
+
+    return best(sorted(landmarks), key, lowest=True, context=f"planner: extreme landmark ({relation})")
 
 
 def true_sets(task: RearrangementTask, world: World, predicted: tuple[frozenset[str], frozenset[str]]

@@ -9,7 +9,8 @@ pose itself is sampled collision-free inside the relation's region by the world 
 the learner already sees in the relation (observed relations) is not moved again.
 
 When a quantifier admits several referent sets in M̂ (`a`), the plan takes the set whose members have
-the largest summed posterior of φ (ties: earliest objects), as :meth:`Belief.predict_referent` does.
+the largest summed posterior of φ (ties, see docs/method.md (Decisions and ties): the set whose sorted
+scene positions come first), as :meth:`Belief.predict_referent` does.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from itl.logic.formula import Formula, RefExpr
 from itl.logic.model import Model
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import referents
+from itl.ties import best
 
 Step = Pick | Place | Finished
 
@@ -52,7 +54,9 @@ def believed_referent(belief: Belief, ref: RefExpr, model: Model, given: Formula
     theory = belief.theory if given is None else belief.theory.conjoin(given, source="instruction")
     weights = belief.weights("grounded")
     post = {o: theory.probability(instantiate_ref(ref, o, objects), weights=weights) for o in members}
-    return min(sets, key=lambda s: (-sum(post[o] for o in s), sorted(objects.index(o) for o in s)))
+    ordered = sorted(sets, key=lambda s: sorted(objects.index(o) for o in s))  # canonical: earliest objects
+    return best(ordered, lambda s: sum(post[o] for o in sorted(s, key=objects.index)),
+                context="planner: summed posterior over r's referent sets")
 
 
 def make_plan(belief: Belief, target: RefExpr, relation: str, landmark: RefExpr, boxes: Mapping[str, Box],

@@ -1,0 +1,147 @@
+"""The one tie rule for every decision taken over computed floats (docs/method.md, "Decisions and ties").
+
+Scores that are equal in exact arithmetic (symmetric objects, equal supports, equal costs) come out
+of floating-point sums a few ulps apart, in an order that depends on the CPU, the summation order
+and the hash seed.  A plain float argmax then lets that noise pick the winner.  Every decision of
+the learner goes through here instead:
+
+- two values *tie* iff ``|a − b| ≤ max(RTOL·max(|a|, |b|), ATOL)`` (:func:`tie`);
+- the winner of a choice is the canonically-first candidate whose value ties with the best value
+  ``m`` (the maximum, or the minimum with ``lowest=True``) — :func:`best_index`, :func:`best`.
+  "Canonically first" is the position in the sequence the caller passes, which must be an order
+  that does not depend on float values (the protocol's: the act first, then the questions in their
+  generated order; objects in scene order);
+- a ranking is repeated choice: the winner, then the winner of the rest, … (:func:`ranked`).
+
+Ties within a tolerance are not transitive; anchoring every comparison at the best value ``m``
+makes the rule well defined and deterministic.
+
+Two test/audit hooks, neither of which touches a recorded value:
+
+- :func:`perturbed` (or env ``ITL_TIE_PERTURB=seed:scale``) multiplies every value *inside the
+  comparison* by ``1 + u``, ``u`` uniform in ±scale from a seeded RNG, and scans the candidates in
+  reverse order; a decision that survives it does not depend on float noise;
+- env ``ITL_TIE_LOG=FILE`` appends one line per decision where the rule's choice differs from the
+  plain float argmax (first maximum): the caller's context label, both positions and values.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+from collections.abc import Callable, Iterator, Sequence
+from typing import TypeVar
+
+import numpy as np
+
+RTOL = 1e-9  # relative tolerance of a tie
+ATOL = 1e-12  # absolute floor near 0 (values are differences of O(1) quantities there)
+LOG_ENV = "ITL_TIE_LOG"
+PERTURB_ENV = "ITL_TIE_PERTURB"
+
+T = TypeVar("T")
+
+_perturbation: tuple[np.random.Generator, float] | None = None
+_perturbation_env: str | None = None
+
+
+def tie(a: float, b: float, *, atol: float = ATOL) -> bool:
+    """Whether ``a`` and ``b`` are equal up to the tie tolerance (``atol=0``: relative only, for
+    scale-free quantities such as unnormalised probabilities)."""
+    if a == b:  # also ±inf against itself
+        return True
+    return abs(a - b) <= max(RTOL * max(abs(a), abs(b)), atol)
+
+
+@contextlib.contextmanager
+def perturbed(seed: int, scale: float = 1e-13) -> Iterator[None]:
+    """Within the block, every comparison of the rule sees its values times ``1 + u`` (u uniform in
+    ±``scale``, seeded) and its candidates in reverse order.  Also exported as ``ITL_TIE_PERTURB`` so
+    worker processes started inside the block do the same."""
+    global _perturbation
+    previous, previous_env = _perturbation, os.environ.get(PERTURB_ENV)
+    _perturbation = (np.random.default_rng(seed), float(scale))
+    os.environ[PERTURB_ENV] = f"{seed}:{scale!r}"
+    try:
+        yield
+    finally:
+        _perturbation = previous
+        if previous_env is None:
+            os.environ.pop(PERTURB_ENV, None)
+        else:
+            os.environ[PERTURB_ENV] = previous_env
+
+
+def _active_perturbation() -> tuple[np.random.Generator, float] | None:
+    global _perturbation, _perturbation_env
+    if _perturbation is None:
+        env = os.environ.get(PERTURB_ENV)
+        if env and env != _perturbation_env:  # a worker process started inside perturbed(...)
+            seed, scale = env.split(":")
+            _perturbation, _perturbation_env = (np.random.default_rng([int(seed), os.getpid()]), float(scale)), env
+    return _perturbation
+
+
+def compared(values: Sequence[float]) -> list[float]:
+    """The values as the rule compares them: unchanged, or inside :func:`perturbed` times ``1 + u``
+    (fresh noise on every call)."""
+    vals = [float(v) for v in values]
+    noise = _active_perturbation()
+    if noise is None:
+        return vals
+    rng, scale = noise
+    return [v * (1.0 + u) for v, u in zip(vals, rng.uniform(-scale, scale, len(vals)), strict=True)]
+
+
+def best_index(values: Sequence[float], *, context: str, lowest: bool = False, atol: float = ATOL) -> int:
+    """Position of the winner among ``values`` (given in canonical order): the first whose value ties
+    with the best one.  ``context`` names the decision for the audit log."""
+    vals = [float(v) for v in values]
+    if not vals:
+        raise ValueError(f"{context}: no candidate to choose from")
+    if any(math.isnan(v) for v in vals):
+        raise ValueError(f"{context}: a candidate's score is NaN: {vals}")
+    seen = compared(vals)
+    order = range(len(vals)) if _active_perturbation() is None else range(len(vals) - 1, -1, -1)
+    m = min(seen[i] for i in order) if lowest else max(seen[i] for i in order)
+    winner = min(i for i in order if tie(seen[i], m, atol=atol))
+    _audit(vals, winner, context, lowest)
+    return winner
+
+
+def _audit(vals: list[float], winner: int, context: str, lowest: bool) -> None:
+    path = os.environ.get(LOG_ENV)
+    if not path:
+        return
+    plain = min(range(len(vals)), key=vals.__getitem__) if lowest else max(range(len(vals)), key=vals.__getitem__)
+    if plain != winner:
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(f"{context}\t{'min' if lowest else 'max'}\tchosen #{winner} = {vals[winner]!r}\t"
+                     f"float arg{'min' if lowest else 'max'} #{plain} = {vals[plain]!r}\t"
+                     f"of {len(vals)}\tdiff {abs(vals[winner] - vals[plain]):.3g}\n")
+
+
+def best(items: Sequence[T], score: Callable[[T], float], *, context: str, lowest: bool = False) -> T:
+    """The winning item of ``items`` (canonical order) by ``score``: :func:`best_index` of the scores."""
+    return items[best_index([score(x) for x in items], context=context, lowest=lowest)]
+
+
+def tied_with_best(values: Sequence[float], *, lowest: bool = False, atol: float = ATOL) -> list[int]:
+    """Positions of every value that ties with the best one (in canonical order)."""
+    vals = [float(v) for v in values]
+    m = min(vals) if lowest else max(vals)
+    return [i for i, v in enumerate(vals) if tie(v, m, atol=atol)]
+
+
+def ranked(items: Sequence[T], score: Callable[[T], float], *, context: str, lowest: bool = False) -> list[T]:
+    """``items`` from best to worst by repeated choice: the winner, then the winner of the rest, …
+    (each step the rule of :func:`best_index`, remaining items kept in canonical order)."""
+    scores = [score(x) for x in items]
+    rest = list(range(len(items)))
+    out: list[T] = []
+    while rest:
+        k = rest.pop(best_index([scores[i] for i in rest], context=context, lowest=lowest))
+        out.append(items[k])
+    return out
+
