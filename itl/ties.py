@@ -44,6 +44,7 @@ T = TypeVar("T")
 
 _perturbation: tuple[np.random.Generator, float] | None = None
 _perturbation_env: str | None = None
+_counts = {"decisions": 0, "tied": 0}
 
 
 def tie(a: float, b: float, *, atol: float = ATOL) -> bool:
@@ -51,6 +52,8 @@ def tie(a: float, b: float, *, atol: float = ATOL) -> bool:
     scale-free quantities such as unnormalised probabilities)."""
     if a == b:  # also ±inf against itself
         return True
+    if math.isinf(a) or math.isinf(b):
+        return False
     return abs(a - b) <= max(RTOL * max(abs(a), abs(b)), atol)
 
 
@@ -105,9 +108,17 @@ def best_index(values: Sequence[float], *, context: str, lowest: bool = False, a
     seen = compared(vals)
     order = range(len(vals)) if _active_perturbation() is None else range(len(vals) - 1, -1, -1)
     m = min(seen[i] for i in order) if lowest else max(seen[i] for i in order)
-    winner = min(i for i in order if tie(seen[i], m, atol=atol))
+    tied = [i for i in order if tie(seen[i], m, atol=atol)]
+    winner = min(tied)
+    _counts["decisions"] += 1
+    _counts["tied"] += len(tied) > 1
     _audit(vals, winner, context, lowest)
     return winner
+
+
+def counts() -> dict[str, int]:
+    """How many decisions this process took by the rule, and how many of them had a tie (a copy)."""
+    return dict(_counts)
 
 
 def _audit(vals: list[float], winner: int, context: str, lowest: bool) -> None:

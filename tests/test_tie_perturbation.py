@@ -1,0 +1,107 @@
+"""No decision depends on float noise: the seeded protocols give the same bytes when every score the
+tie rule compares is perturbed by ±1e-13 (relative) and its candidates are scanned in reverse.
+
+The perturbation lives inside itl.ties' comparison only (recorded Q values, posteriors and CSVs are
+untouched), so any difference in the outputs is a decision that float noise could flip.  The first
+test shows the hook flips a naive float argmax on a real decision of the rearrangement protocol.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
+from itl.dialogue.rearrangement import EigQuestionPolicy
+from itl.experiments.dialogue import DialogueConfig
+from itl.experiments.fruit import FruitConfig
+from itl.experiments.rearrangement import RearrangementConfig
+from itl.experiments.resolution import ResolutionConfig
+from itl.experiments.runner import run_experiment
+from itl.ties import best_index, counts, perturbed, tie
+from tests.test_chat_dialogue import chat, oracle_env, show_me, typed, world
+from tests.test_chat_dialogue import scene as scene  # noqa: F401 - the fixture
+from tests.test_rearrangement_eig import session_for
+from tests.test_ties import naive_argmax
+
+
+def test_the_hook_flips_a_naive_argmax_on_a_protocol_decision() -> None:
+    """The rearrangement session of the issue: two questions with equal answers and costs."""
+    policy = EigQuestionPolicy(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
+    agent, _, _ = session_for(3, "sem", policy=policy)
+    policy(agent.session)
+    qs = [c.q for c in policy.last.candidates]
+    m = max(qs)
+    assert sum(tie(q, m) for q in qs) >= 2  # a tie in exact arithmetic
+    naive, rule = set(), set()
+    for seed in range(12):
+        with perturbed(seed, 1e-13):
+            naive.add(naive_argmax(qs))
+            rule.add(best_index(qs, context="test"))
+    assert len(naive) >= 2 and rule == {best_index(qs, context="test")}
+    assert policy.last.chosen is policy.last.candidates[rule.pop()]
+
+
+PROTOCOLS = {
+    "resolution": ResolutionConfig(runs=2, tasks=4, tasks_per_scene=2, objects=(4, 5), scenes="synthetic", seed=2,
+                                   a_referent="member"),  # "a": point at the likeliest member
+    "dialogue": DialogueConfig(runs=2, tasks=2, train_tasks=2, scenes="synthetic", agents=("sem", "base"),
+                               objects=(4, 5)),
+    "rearrangement": RearrangementConfig(runs=2, tasks=3, objects=(5, 6), scenes="synthetic", seed=1),
+    "fruit": FruitConfig(runs=1),
+}
+
+
+def outputs(out: Path) -> dict[str, bytes]:
+    """Every file a run wrote but its wall-clock timing."""
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("*"))
+            if p.is_file() and p.name != "timing.json"}
+
+
+@pytest.mark.parametrize("name", list(PROTOCOLS))
+def test_protocol_outputs_do_not_depend_on_float_noise(name: str, tmp_path: Path) -> None:
+    cfg = PROTOCOLS[name]
+    before = counts()
+    run_experiment(cfg, tmp_path / "plain", progress=False)
+    taken = counts()
+    with perturbed(seed=7, scale=1e-13):
+        run_experiment(cfg, tmp_path / "perturbed", progress=False)
+    assert taken["decisions"] > before["decisions"]  # the protocol's decisions went through the rule
+    print(name, {k: taken[k] - before[k] for k in taken})
+    plain, noisy = outputs(tmp_path / "plain"), outputs(tmp_path / "perturbed")
+    assert "results.csv" in plain and set(plain) == set(noisy)
+    for file, data in plain.items():
+        assert noisy[file] == data, file
+
+
+TEXTS = ("Show me every cube.", "Show me a red object.", "Show me the one red cube.", "Show me every cylinder.")
+
+
+def chat_transcript(scene: Path, tmp_path: Path) -> list[str]:
+    """The chat's lines and final belief, the person answering as the oracle does."""
+    w = world()
+    s = chat(scene, tmp_path)
+    lines: list[str] = []
+    for text in TEXTS:
+        env = oracle_env(w, [show_me(0, w, text)])
+        env.reset(seed=0)
+        r = s.say(text)
+        lines += r.lines
+        while True:
+            reply, _, terminated, _, _ = env.step(r.said)
+            r = s.say(typed(reply))
+            lines += r.lines
+            if terminated:
+                break
+    lines += [repr(f) for f, _ in s.belief.delta] + [repr(sorted(s.belief.grounded_weights.items()))]
+    s.close()
+    return lines
+
+
+def test_scripted_chat_does_not_depend_on_float_noise(scene, tmp_path: Path) -> None:  # noqa: F811
+    plain = chat_transcript(scene, tmp_path / "plain")
+    with perturbed(seed=11, scale=1e-13):
+        noisy = chat_transcript(scene, tmp_path / "perturbed")
+    assert any(line.startswith("learner: Before that") for line in plain)  # the policy asked
+    assert noisy == plain
