@@ -68,7 +68,6 @@ def test_protocol_outputs_do_not_depend_on_float_noise(name: str, tmp_path: Path
     with perturbed(seed=7, scale=1e-13):
         run_experiment(cfg, tmp_path / "perturbed", progress=False)
     assert taken["decisions"] > before["decisions"]  # the protocol's decisions went through the rule
-    print(name, {k: taken[k] - before[k] for k in taken})
     plain, noisy = outputs(tmp_path / "plain"), outputs(tmp_path / "perturbed")
     assert "results.csv" in plain and set(plain) == set(noisy)
     for file, data in plain.items():
@@ -96,7 +95,7 @@ def chat_transcript(scene: Path, tmp_path: Path) -> list[str]:
                 break
     lines += [repr(f) for f, _ in s.belief.delta] + [repr(sorted(s.belief.grounded_weights.items()))]
     s.close()
-    return lines
+    return [line.replace(str(tmp_path), "OUT") for line in lines]  # the pictures' folder aside
 
 
 def test_scripted_chat_does_not_depend_on_float_noise(scene, tmp_path: Path) -> None:  # noqa: F811
