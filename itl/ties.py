@@ -138,11 +138,20 @@ def best(items: Sequence[T], score: Callable[[T], float], *, context: str, lowes
     return items[best_index([score(x) for x in items], context=context, lowest=lowest)]
 
 
-def tied_with_best(values: Sequence[float], *, lowest: bool = False, atol: float = ATOL) -> list[int]:
-    """Positions of every value that ties with the best one (in canonical order)."""
-    vals = [float(v) for v in values]
-    m = min(vals) if lowest else max(vals)
-    return [i for i, v in enumerate(vals) if tie(v, m, atol=atol)]
+def tied_with_best(values: Sequence[float] | np.ndarray, *, lowest: bool = False, atol: float = ATOL) -> np.ndarray:
+    """Positions (ascending: canonical order) of every value that ties with the best one — for a
+    decision that draws among the ties itself.  Vectorised; the perturbation hook applies."""
+    vals = np.asarray(values, dtype=np.float64)
+    if vals.size == 0 or np.isnan(vals).any():
+        raise ValueError(f"tie class of {vals.size} values: empty or NaN")
+    noise = _active_perturbation()
+    if noise is not None:
+        rng, scale = noise
+        vals = vals * (1.0 + rng.uniform(-scale, scale, vals.size))
+    m = vals.min() if lowest else vals.max()
+    with np.errstate(invalid="ignore"):  # inf - inf
+        close = np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), abs(m)), atol)
+    return np.flatnonzero((vals == m) | (close & np.isfinite(vals) & bool(np.isfinite(m))))
 
 
 def ranked(items: Sequence[T], score: Callable[[T], float], *, context: str, lowest: bool = False) -> list[T]:

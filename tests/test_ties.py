@@ -46,7 +46,9 @@ def test_the_winner_is_the_first_candidate_tying_with_the_best() -> None:
     assert tie(a, b) and tie(b, c) and not tie(a, c)
     assert best_index([a, b, c], context="t") == 1 and best_index([c, b, a], context="t") == 0
     assert best(["x", "y", "z"], {"x": 0.1, "y": 0.3, "z": 0.3}.__getitem__, context="t") == "y"
-    assert tied_with_best([0.3, 0.1, 0.3 + 1e-17, 0.2]) == [0, 2]
+    assert tied_with_best([0.3, 0.1, 0.3 + 1e-16, 0.2]).tolist() == [0, 2]
+    assert tied_with_best([0.0, 1e-13, 2e-12, 0.5], lowest=True).tolist() == [0, 1]
+    assert tied_with_best([float("inf"), 1e308, float("inf")]).tolist() == [0, 2]
 
 
 def test_ranked_is_repeated_choice() -> None:

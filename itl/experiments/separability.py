@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from itl.errors import ItlError
+from itl.ties import best_index
 
 SCENE_SEEDS = tuple(range(100, 140))
 N_OBJECTS = 8
@@ -64,7 +65,8 @@ def render_blocks(seeds: Sequence[int] = SCENE_SEEDS, n_objects: int = N_OBJECTS
 def nearest_prototype_accuracy(x: np.ndarray, labels: Sequence[str], k: int = EXAMPLES, seed: int = 0
                                ) -> dict[str, float]:
     """Per class: accuracy of cosine nearest-prototype classification, prototypes from k examples per class
-    (drawn with ``seed``), tested on every block not drawn."""
+    (drawn with ``seed``), tested on every block not drawn; ties between prototypes by the rule of
+    docs/method.md (Decisions and ties), classes in sorted order."""
     rng = np.random.default_rng(seed)
     classes = sorted(set(labels))
     lab = np.asarray(labels)
@@ -76,7 +78,8 @@ def nearest_prototype_accuracy(x: np.ndarray, labels: Sequence[str], k: int = EX
     protos = np.stack([xn[train[c]].mean(0) for c in classes])
     protos /= np.linalg.norm(protos, axis=1, keepdims=True)
     test = np.setdiff1d(np.arange(len(lab)), np.concatenate(list(train.values())))
-    pred = np.asarray(classes)[np.argmax(xn[test] @ protos.T, 1)]
+    sims = xn[test] @ protos.T
+    pred = np.asarray(classes)[[best_index(row, context="separability: nearest prototype") for row in sims]]
     return {c: float(np.mean(pred[lab[test] == c] == c)) for c in classes}
 
 

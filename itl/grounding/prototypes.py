@@ -2,9 +2,10 @@
 
 z⁺_p = mean over S⁺_p of y_p·x and z⁻_p = mean over S⁻_p of (1 − y_p)·x, where
 S⁺_p = {y_p > 0.5, H(y_p) ≤ τ} and S⁻_p = {y_p < 0.5, H(y_p) ≤ τ}.  An empty support set falls back
-to the single entry with the largest (+) / smallest (−) y_p, weighted the same way; exact ties (up to
-``LABEL_EPS``) are broken by a :class:`~itl.grounding.fallback.SupportFallback`: the first entry in memory
-order (earlier scenes first, then object order; the default) or a seeded uniform draw.
+to the single entry with the largest (+) / smallest (−) y_p, weighted the same way; ties (within the
+tolerance of docs/method.md (Decisions and ties)) are broken by a
+:class:`~itl.grounding.fallback.SupportFallback`: the first entry in memory order (earlier scenes first,
+then object order; the default) or a seeded uniform draw.
 
 Sums over the frozen past of the memory are cached per τ, so recomputing prototypes after an update
 (or a hypothetical one) touches only the current scene's entries.
@@ -17,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from itl.grounding.fallback import SupportFallback
-from itl.grounding.support import LABEL_EPS, SupportMemory, support_masks
+from itl.grounding.support import SupportMemory, support_masks
+from itl.ties import tied_with_best
 
 
 @dataclass(frozen=True, eq=False)
@@ -66,10 +68,9 @@ FIRST = SupportFallback()
 
 
 def fallback_ties(labels: np.ndarray, positive: bool) -> np.ndarray:
-    """Entry indices (memory order) whose label ties the largest (+) / smallest (−) one."""
-    if positive:
-        return np.flatnonzero(labels >= labels.max() - LABEL_EPS)
-    return np.flatnonzero(labels <= labels.min() + LABEL_EPS)
+    """Entry indices (memory order) whose label ties the largest (+) / smallest (−) one, by the one tie
+    rule (docs/method.md, Decisions and ties)."""
+    return tied_with_best(labels, lowest=not positive)
 
 
 def _fallback(memory: SupportMemory, j: int, positive: bool, rule: SupportFallback, draw: int

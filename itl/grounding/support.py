@@ -18,9 +18,9 @@ import numpy as np
 from itl.errors import ItlError
 from itl.reasoning.entropy import binary_entropy
 
-# Labels come out of floating-point model counting: 0.5 may arrive as 0.49999999999999994.  Every
-# comparison in the support rules (y > 0.5, H(y) <= tau, ties between extremes) uses this slack so a
-# rounding error can never move an entry in or out of a support set.
+# Labels come out of floating-point model counting: 0.5 may arrive as 0.49999999999999994.  The
+# thresholds of the support rules (y > 0.5, H(y) <= tau) use this slack so a rounding error can never
+# move an entry in or out of a support set; ties between extremes follow itl.ties (docs/method.md).
 LABEL_EPS = 1e-9
 
 
