@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import subprocess
@@ -249,6 +250,40 @@ def test_sigterm_stops_the_workers(tmp_path) -> None:
     while time.time() < deadline and any(_alive(c) for c in children):
         time.sleep(0.2)
     assert not any(_alive(c) for c in children)
+
+
+def test_sigkilled_driver_leaves_no_workers(tmp_path) -> None:
+    """SIGKILL reaches no handler: the workers notice the driver is gone and exit (the resource tracker,
+    whose pipe they held open, follows), instead of computing on for minutes."""
+    import signal
+    import time
+
+    import psutil
+
+    proc = subprocess.Popen([sys.executable, "-m", "itl", "experiment", "resolution", "--scenes", "synthetic",
+                             "--runs", "4", "--tasks", "400", "--workers", "2", "--no-progress",
+                             "--out", str(tmp_path / "exp")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    children: list[psutil.Process] = []
+    try:
+        driver = psutil.Process(proc.pid)
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            children = driver.children(recursive=True)
+            if sum("spawn_main" in " ".join(c.cmdline()) for c in children) == 2 and len(children) >= 3:
+                break
+            time.sleep(0.3)
+        assert len(children) >= 3, f"workers did not start: {children}"
+        time.sleep(1.0)  # the workers are computing their runs
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+        _, alive = psutil.wait_procs(children, timeout=5)
+        assert not alive, f"still running 5 s after the driver was killed: {alive}"
+    finally:
+        for c in children:
+            with contextlib.suppress(psutil.Error):
+                c.kill()
+        if proc.poll() is None:
+            proc.kill()
 
 
 def _children(pid: int) -> list[int]:

@@ -13,6 +13,7 @@ calling :func:`execute` remotely; results must be the same bytes as :class:`Seri
 from __future__ import annotations
 
 import multiprocessing
+import os
 import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -21,7 +22,7 @@ from typing import Any, Protocol
 
 import pandas as pd
 
-from itl.experiments.shutdown import workers_stopped_on_error
+from itl.experiments.shutdown import exit_with_parent, workers_stopped_on_error
 
 
 @dataclass(frozen=True)
@@ -106,7 +107,7 @@ class SerialExecutor:
 
 class LocalProcessExecutor:
     """Jobs in a pool of ``workers`` spawned processes (no forked MuJoCo / GL / torch state);
-    progress is reported per finished run."""
+    progress is reported per finished run.  Each worker exits by itself if the driver dies."""
 
     def __init__(self, workers: int = 2):
         if workers < 1:
@@ -118,7 +119,8 @@ class LocalProcessExecutor:
         if not jobs:
             return failures
         ctx = multiprocessing.get_context("spawn")
-        with (ProcessPoolExecutor(max_workers=min(self.workers, len(jobs)), mp_context=ctx) as pool,
+        with (ProcessPoolExecutor(max_workers=min(self.workers, len(jobs)), mp_context=ctx,
+                                  initializer=exit_with_parent, initargs=(os.getpid(),)) as pool,
               workers_stopped_on_error(pool)):  # Ctrl-C / SIGTERM / an error end the workers too
             futures = {pool.submit(execute, job): job for job in jobs}
             for fut in as_completed(futures):

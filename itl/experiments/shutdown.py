@@ -5,16 +5,21 @@ SIGHUP sent to the parent alone would leave them running (and holding stdout ope
 the pipe hangs): :func:`signals_interrupt` turns those signals into :class:`Terminated` (a
 KeyboardInterrupt) in the main thread, and :func:`workers_stopped_on_error` terminates a pool's
 workers whenever the block it guards is left by an exception, before the pool waits for them.
+SIGKILL reaches no handler: each worker runs :func:`exit_with_parent` and ends itself (within
+:data:`PARENT_POLL` seconds) once the driver is gone, so no worker computes on for an absent driver.
 """
 
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
 import threading
+import time
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 
+PARENT_POLL = 0.5  # seconds between a worker's checks that its driver still exists
 SIGNALS = tuple(s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None)
 
 
@@ -67,3 +72,27 @@ def workers_stopped_on_error(pool: ProcessPoolExecutor) -> Iterator[ProcessPoolE
     except BaseException:
         terminate_workers(pool)
         raise
+
+
+def parent_gone(parent: int) -> bool:
+    """Whether process ``parent`` (this worker's driver) has exited: on POSIX an orphan is adopted by
+    another process, so its parent id changes; Windows keeps the creator's id, so ask whether it runs."""
+    if os.name == "posix":
+        return os.getppid() != parent
+    import psutil
+
+    return not psutil.pid_exists(parent)
+
+
+def _watch_parent(parent: int, poll: float) -> None:
+    while not parent_gone(parent):
+        time.sleep(poll)
+    os._exit(1)  # the driver writes every file, so nothing of this worker's is left half-done
+
+
+def exit_with_parent(parent: int, poll: float = PARENT_POLL) -> None:
+    """Pool-worker initializer: a daemon thread ends this process once ``parent`` has exited (even by
+    SIGKILL, which leaves no chance to terminate the workers), instead of computing on for minutes."""
+    if parent_gone(parent):
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent, poll), name="itl-parent-watch", daemon=True).start()
