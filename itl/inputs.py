@@ -19,6 +19,10 @@ MAX_NESTING = 100  # brackets and negations inside one LF / English expression /
 MAX_EXPRESSION_CHARS = 100_000  # one LF or English expression
 MAX_RUNS = 10_000  # runs of one experiment (each is a job: --runs 1e8 would build 1e8 jobs before any work)
 MAX_TASKS = 100_000  # tasks (evaluation or training) of one run
+MAX_SCENE_OBJECTS = 256  # objects of one scene file: relations are computed over every pair (a relational
+# expression is answered in a few seconds at 256; 1,000 objects take about a minute)
+MAX_EXPERIMENT_OBJECTS = 32  # objects per scene of an experiment (--objects); exact inference grows fast past that
+SIM_OBJECTS = (4, 10)  # what the MuJoCo blocks scenes (--scenes sim) hold
 
 
 class InputError(ItlError, ValueError):
@@ -26,11 +30,26 @@ class InputError(ItlError, ValueError):
 
 
 def check_counts(config: Any) -> None:
-    """Refuse an experiment config whose runs or tasks exceed the limits, naming the setting."""
+    """Refuse an experiment config whose runs, tasks or objects per scene exceed the limits, naming the setting."""
     for name, limit in (("runs", MAX_RUNS), ("tasks", MAX_TASKS), ("train_tasks", MAX_TASKS)):
         value = getattr(config, name, None)
         if isinstance(value, int) and value > limit:
             raise InputError(f"--{name.replace('_', '-')} {value} is above the limit of {limit:,}")
+    objects = getattr(config, "objects", None)
+    if isinstance(objects, tuple) and len(objects) == 2:
+        lo, hi = objects
+        given = f"--objects {lo}" if lo == hi else f"--objects {lo}-{hi}"
+        if hi > MAX_EXPERIMENT_OBJECTS:
+            raise InputError(f"{given} is above the limit of {MAX_EXPERIMENT_OBJECTS} objects per scene")
+        if getattr(config, "scenes", None) == "sim" and not SIM_OBJECTS[0] <= lo <= hi <= SIM_OBJECTS[1]:
+            raise InputError(f"{given}: the MuJoCo scenes hold {SIM_OBJECTS[0]} to {SIM_OBJECTS[1]} "
+                             f"blocks (--scenes synthetic takes up to {MAX_EXPERIMENT_OBJECTS})")
+
+
+def check_scene_size(count: int) -> None:
+    """Refuse a scene of more than :data:`MAX_SCENE_OBJECTS` objects before any relation is computed."""
+    if count > MAX_SCENE_OBJECTS:
+        raise InputError(f"'objects' lists {count:,} objects, above the limit of {MAX_SCENE_OBJECTS} per scene")
 
 
 def read_bytes(path: str | os.PathLike[str], what: str = "input", limit: int = MAX_INPUT_BYTES) -> bytes:

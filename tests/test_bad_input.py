@@ -161,6 +161,55 @@ def test_huge_referents_are_counted_not_enumerated(capsys, tmp_path) -> None:
         referent_sets(Quantifier("at_least", 1), {f"o{i}" for i in range(60)})
 
 
+def _boxed_scene(tmp_path: Path, n: int) -> str:
+    """An ``itl scene``-format file of ``n`` blocks on a grid (relations come from the boxes)."""
+    kinds = [["red", "cube", "plain"], ["green", "cylinder", "dotted"]]
+    recs = [{"id": f"o{i}", "labels": kinds[i % 2], "bbox": [30 * (i % 16), 30 * (i // 16), 30 * (i % 16) + 20,
+                                                              30 * (i // 16) + 20]} for i in range(1, n + 1)]
+    path = tmp_path / f"boxed{n}.json"
+    path.write_text(json.dumps({"domain": "blocks", "seed": 0, "objects": recs}))
+    return str(path)
+
+
+def test_scene_objects_are_capped(capsys, tmp_path) -> None:
+    """Relations are computed over every pair of objects: a scene above the limit is refused in one line
+    naming the file and the limit, before any relation is computed; 32 objects are answered."""
+    from itl.inputs import MAX_SCENE_OBJECTS
+
+    expr = "the one red cube to the left of every dotted cylinder"
+    for scene in (_boxed_scene(tmp_path, MAX_SCENE_OBJECTS + 1), _scene(tmp_path, MAX_SCENE_OBJECTS + 1)):
+        for argv in (["refer", "--scene", scene, expr], ["refer", "--count", "--scene", scene, expr],
+                     ["analyse", "--scene", scene, "--referent", "o1", "a red cube"]):
+            line = one_line_error(capsys, argv, f"above the limit of {MAX_SCENE_OBJECTS} per scene")
+            assert scene in line and f"{MAX_SCENE_OBJECTS + 1} objects" in line
+    from itl.logic.model import load_scene
+
+    scene = _boxed_scene(tmp_path, 32)
+    model = load_scene(scene)
+    cylinders = [o for o in model.objects if o in model.unary["dotted"] and o in model.unary["cylinder"]]
+    fits = [o for o in model.objects if o in model.unary["red"] and o in model.unary["cube"]
+            and all((o, c) in model.binary.get("left", ()) for c in cylinders)]
+    assert len(fits) == 2  # the grid's first column: o16 and o32
+    code, out, _ = run(capsys, "refer", "--scene", scene, "the two red cubes to the left of every dotted cylinder")
+    assert code == 0 and json.loads(out) == {"referent": [fits]}
+    code, out, _ = run(capsys, "refer", "--scene", scene, expr)
+    assert code == 0 and json.loads(out) == {"referent": []}
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--objects", "500", "--scenes", "synthetic"], "--objects 500 is above the limit of 32 objects per scene"),
+    (["--objects", "30-33", "--scenes", "synthetic"], "--objects 30-33 is above the limit of 32 objects per scene"),
+    (["--objects", "11-12"], "--objects 11-12: the MuJoCo scenes hold 4 to 10 blocks"),
+    (["--objects", "3-5"], "--objects 3-5: the MuJoCo scenes hold 4 to 10 blocks"),
+    (["--sweep", "objects=4-6,40-41", "--scenes", "synthetic"], "--objects 40-41 is above the limit"),
+])
+def test_experiment_objects_are_capped(capsys, tmp_path, argv: list[str], fragment: str) -> None:
+    out = tmp_path / "exp"
+    one_line_error(capsys, ["experiment", "resolution", "--runs", "1", "--tasks", "2", "--no-progress",
+                            *argv, "--out", str(out)], fragment)
+    assert not out.exists()
+
+
 def _quantifiers() -> list[Quantifier]:
     out = [Quantifier("a"), Quantifier("every"), Quantifier("both")]
     out += [Quantifier(k, n) for k in ("the", "exactly", "at_most", "at_least", "all_but") for n in range(4)]

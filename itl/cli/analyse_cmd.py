@@ -7,6 +7,7 @@ import json
 
 from itl.cli.parse_cmd import add_expression_arguments
 from itl.errors import ItlError
+from itl.inputs import MAX_SCENE_OBJECTS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -14,7 +15,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               description="Print ξ_sem(r, D) (or ξ_base with --base) over the scene's objects; with "
                                           "--marginals also P(p(o) | formula) for every object and property of EXPR, "
                                           "relations observed from the scene, priors 0.5, exact.")
-    p.add_argument("--scene", required=True, metavar="SCENE.json", help="scene file (objects, labels, relations)")
+    p.add_argument("--scene", required=True, metavar="SCENE.json", help=f"scene file (objects, labels, relations; at most {MAX_SCENE_OBJECTS} objects)")
     p.add_argument("--referent", required=True, metavar="O1,O2", help="comma-separated ids of the objects pointed at")
     p.add_argument("--base", action="store_true", help="base analysis ξ_base (no consequences for other objects)")
     p.add_argument("--marginals", action="store_true", help='print JSON {"formula": ..., "marginals": {...}}')

@@ -6,6 +6,7 @@ import argparse
 
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
+from itl.inputs import MAX_EXPERIMENT_OBJECTS, SIM_OBJECTS
 
 
 def _range(text: str) -> tuple[int, int]:
@@ -49,7 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--runs", type=int, default=None, help="runs (default 5; fruit: one per ordering, 24)")
     p.add_argument("--tasks", type=int, default=60)
     p.add_argument("--tasks-per-scene", type=int, default=2)
-    p.add_argument("--objects", type=_range, default=(6, 8), help="objects per scene, e.g. 6-8")
+    p.add_argument("--objects", type=_range, default=(6, 8),
+                   help=f"objects per scene, e.g. 6-8 (MuJoCo scenes: {SIM_OBJECTS[0]}-{SIM_OBJECTS[1]}; synthetic: "
+                        f"at most {MAX_EXPERIMENT_OBJECTS})")
     p.add_argument("--quantifier-prob", type=float, default=0.7,
                    help="probability of a consequence-bearing quantifier (every / the n)")
     p.add_argument("--relational", type=float, default=0.0, metavar="P",

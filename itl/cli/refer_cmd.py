@@ -7,6 +7,7 @@ import json
 
 from itl.cli.parse_cmd import add_expression_arguments
 from itl.errors import ItlError
+from itl.inputs import MAX_SCENE_OBJECTS
 
 PRINT_LIMIT = 10_000  # referent sets printed at most; --count reports any size
 
@@ -15,7 +16,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("refer", help="print the referent of an expression in a scene",
                               description="Evaluate an expression against the scene's labels and relations and print "
                                           'its referent as JSON {"referent": [[...], ...]} (empty list = failure).')
-    p.add_argument("--scene", required=True, metavar="SCENE.json", help="scene file (objects, labels, relations)")
+    p.add_argument("--scene", required=True, metavar="SCENE.json", help=f"scene file (objects, labels, relations; at most {MAX_SCENE_OBJECTS} objects)")
     p.add_argument("--count", action="store_true",
                    help='print only the number of referent sets, {"count": N} (no limit; never enumerates)')
     add_expression_arguments(p)

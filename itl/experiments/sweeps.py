@@ -23,6 +23,7 @@ from itl.experiments.plots import difference_curves
 from itl.experiments.protocols import protocol_of
 from itl.experiments.runner import agent_pairs, run_experiment
 from itl.experiments.statistics import final_paired_test, paired_test
+from itl.inputs import check_counts
 
 SWEEPS: dict[str, tuple[str, list]] = {
     "tasks-per-scene": ("tasks_per_scene", [1, 2, 3]),
@@ -98,15 +99,18 @@ def run_sweep(config: Any, sweep: str | tuple[str, Sequence[Any]], out: str | Pa
     comparisons = agent_pairs(config, pairs)
     if not comparisons:
         raise ItlError("a sweep compares agents: run at least two")
+    settings = []
+    for value in values:
+        try:
+            settings.append(replace(config, **{field_name: value}))
+        except TypeError as exc:
+            raise ItlError(f"--sweep: {exc}") from None
+        check_counts(settings[-1])  # every setting within the limits before the first one runs
     out = Path(out)
     by_setting: dict[str, pd.DataFrame] = {}
     rows = []
-    for value in values:
+    for value, setting in zip(values, settings, strict=True):
         label = setting_label(field_name, value)
-        try:
-            setting = replace(config, **{field_name: value})
-        except TypeError as exc:
-            raise ItlError(f"--sweep: {exc}") from None
         results = run_experiment(setting, out / label.replace("=", "_"), workers=workers, progress=progress,
                                  executor=executor)
         by_setting[label] = results

@@ -3,7 +3,8 @@
 A model is both what the simulator shows the teacher (SCENE.json, with ground-truth labels) and
 what the learner enumerates as a possible world.  The world is closed: a ground atom not listed is
 false; `object` is true of every object.  Loading validates everything and reports the first
-problem as a SceneError naming the key and index.
+problem as a SceneError naming the key and index.  A scene holds at most
+:data:`itl.inputs.MAX_SCENE_OBJECTS` objects.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from itl.errors import ArityError, SceneError
+from itl.inputs import InputError, check_scene_size
 from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom
 from itl.logic.signature import merge_signature
@@ -162,6 +164,11 @@ def model_from_scene(data: Any) -> Model:
     """
     if not isinstance(data, dict):
         raise SceneError(f"scene must be a JSON object, not {type(data).__name__}")
+    if isinstance(data.get("objects"), list):
+        try:  # before the relations over every pair of objects are computed
+            check_scene_size(len(data["objects"]))
+        except InputError as exc:
+            raise SceneError(str(exc)) from None
     if isinstance(data.get("objects"), list) and any(isinstance(o, dict) for o in data["objects"]):
         data = _from_records(data)
     unknown = sorted(set(data) - {"objects", "labels", "relations"})
