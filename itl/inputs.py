@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import unicodedata
 from typing import Any
 
 from itl.errors import ItlError, ParseError
@@ -112,12 +113,26 @@ def load_json(text: str, where: str, limit: int = MAX_NESTING, **kwargs: Any) ->
         raise InputError(f"{where}: JSON nested too deeply") from None
 
 
+def check_length(text: str) -> None:
+    """Refuse an expression (LF, English, a chat message) longer than :data:`MAX_EXPRESSION_CHARS`."""
+    if len(text) > MAX_EXPRESSION_CHARS:
+        raise ParseError(f"expression of {len(text):,} characters is longer than the limit of "
+                         f"{MAX_EXPRESSION_CHARS:,}", text, MAX_EXPRESSION_CHARS + 1)
+
+
+def describe_char(ch: str) -> str:
+    """A character as an error shows it: ``','``, or for anything outside ASCII its code point and
+    name too, ``'е' (U+0435 CYRILLIC SMALL LETTER IE)``, since a look-alike is otherwise invisible."""
+    if ch.isascii() and ch.isprintable():
+        return repr(ch)
+    return f"{ch!r} (U+{ord(ch):04X}{' ' + unicodedata.name(ch) if unicodedata.name(ch, '') else ''})"
+
+
 def check_nesting(text: str, opening: str = "(", closing: str = ")", prefix: str = "~¬",
                   limit: int = MAX_NESTING) -> None:
     """Refuse an expression longer than :data:`MAX_EXPRESSION_CHARS` or nested more than ``limit``
     deep (open brackets plus stacked prefix operators such as ``~``), naming the column."""
-    if len(text) > MAX_EXPRESSION_CHARS:
-        raise ParseError(f"expression longer than {MAX_EXPRESSION_CHARS} characters", text, MAX_EXPRESSION_CHARS + 1)
+    check_length(text)
     depth = 0
     run = 0  # consecutive prefix operators (each is one level of the parser's recursion)
     for i, ch in enumerate(text):

@@ -273,6 +273,54 @@ def test_resume_redoes_damaged_runs(tmp_path, damage: str) -> None:
     assert json.loads((out / "config.json").read_text()) == config.to_dict()
 
 
+def test_resume_redoes_runs_edited_after_they_finished(tmp_path, capsys) -> None:
+    """A digit edited in runs/run_000.csv keeps the file well-formed; its checksum shows the change, so
+    the run is redone (a warning names the file) and results.csv keeps its bytes."""
+    from itl.experiments.runner import run_experiment
+
+    config, out, first = _experiment(tmp_path)
+    results = (out / "results.csv").read_bytes()
+    csv = out / "runs" / "run_000.csv"
+    frame = pd.read_csv(csv, keep_default_na=False)
+    frame.loc[0, "reward"] += 7
+    csv.write_text(frame.to_csv(index=False, lineterminator="\n"))
+    capsys.readouterr()
+    again = run_experiment(config, out, progress=False)
+    err = capsys.readouterr().err
+    assert f"warning: {csv} differs from its checksum in run_000.sha256; redoing run 0" in err
+    pd.testing.assert_frame_equal(first, again)
+    assert (out / "results.csv").read_bytes() == results
+    assert subprocess.run(["sha256sum", "--quiet", "-c", "run_000.sha256", "run_001.sha256"],
+                          cwd=out / "runs").returncode == 0
+
+
+@pytest.mark.parametrize("bbox, fragment", [
+    ([float("nan"), 0, 10, 10], "objects[1] ('o2').bbox: x0 is nan; coordinates must be finite and non-negative"),
+    ([20, -5, 30, 10], "objects[1] ('o2').bbox: y0 is -5; coordinates must be finite and non-negative"),
+    ([20, 0, float("inf"), 10], "objects[1] ('o2').bbox: x1 is inf"),
+    ([30, 0, 20, 10], "objects[1] ('o2').bbox: [30, 0, 20, 10] is not [x0, y0, x1, y1] with x0 <= x1"),
+])
+def test_bad_boxes_are_named(capsys, tmp_path, bbox, fragment: str) -> None:
+    recs = [{"id": "o1", "labels": ["red", "cube"], "bbox": [0, 0, 10, 10]},
+            {"id": "o2", "labels": ["cube"], "bbox": bbox}]
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps({"domain": "blocks", "seed": 0, "objects": recs}))
+    one_line_error(capsys, ["refer", "--scene", str(path), "the one red cube to the left of a cube"], fragment)
+
+
+@pytest.mark.parametrize("bad", ["O2", "_x", "1", "Red"])
+def test_names_must_be_problog_constants(capsys, tmp_path, bad: str) -> None:
+    """An upper-case or '_' start is a ProbLog variable: such ids and labels are refused, stating the rule."""
+    rule = "names must start with a lower-case letter and hold only letters, digits and underscores"
+    path = tmp_path / "scene.json"
+    for scene, where in (({"objects": ["o1", bad], "labels": {"o1": ["red", "cube"]}}, "objects[1]"),
+                         ({"objects": ["o1"], "labels": {"o1": ["cube", bad]}}, "labels['o1'][1]")):
+        path.write_text(json.dumps(scene))
+        one_line_error(capsys, ["analyse", "--scene", str(path), "--referent", "o1", "--marginals", "the one cube"],
+                       f"{where}: {bad!r} is not a valid ")
+        one_line_error(capsys, ["refer", "--scene", str(path), "a cube"], rule)
+
+
 def test_sigterm_stops_the_workers(tmp_path) -> None:
     import signal
     import time

@@ -91,3 +91,32 @@ def test_bad_messages(text):
 def test_pointing_disagreement():
     with pytest.raises(ParseError):
         parse_message("No. Here it is. (points to o1)", pointing=("o2",))
+
+
+@pytest.mark.parametrize("text, column, shown", [
+    ("the one r\u0435d cube", 10, "'\u0435' (U+0435 CYRILLIC SMALL LETTER IE) in 'r\u0435d'"),  # a look-alike e
+    ("the one red cub\u0435", 16, "'\u0435' (U+0435 CYRILLIC SMALL LETTER IE) in 'cub\u0435'"),
+    ("\u0430 red cube", 1, "'\u0430' (U+0430 CYRILLIC SMALL LETTER A) in '\u0430'"),
+    ("a red caf\u00e9", 10, "'\u00e9' (U+00E9 LATIN SMALL LETTER E WITH ACUTE) in 'caf\u00e9'"),
+])
+def test_non_ascii_letters_are_named_where_they_are(text, column, shown):
+    with pytest.raises(ParseError) as info:
+        parse_refexpr(text)
+    assert info.value.column == column and not text[column - 1].isascii()
+    assert f"unexpected character {shown}" in str(info.value)
+
+
+@pytest.mark.parametrize("lf", [False, True])
+def test_expressions_above_the_length_limit_are_refused(capsys, lf):
+    """English is held to the same limit as LF (checked in itl.inputs), and the error states it."""
+    from itl.cli import main
+    from itl.inputs import MAX_EXPRESSION_CHARS
+
+    text = "<_the_1_q x. red(x)" + " & red(x)" * 12_000 + ">" if lf else "the one red cube " + "very " * 24_000
+    assert len(text) > MAX_EXPRESSION_CHARS
+    assert main(["parse", text]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.endswith(f"column 100001: expression of {len(text):,} characters is longer than the limit of 100,000")
+    short = "the one red cube " + "very " * 19_000  # below the limit: parsed
+    assert main(["parse", short]) == 0
+    capsys.readouterr()

@@ -4,12 +4,19 @@ A run counts as finished only if both its files are whole: the CSV parses, has t
 one row per agent × task of this run, and the trace is non-empty UTF-8 text ending in a newline (as
 written).  A damaged ``config.json`` leaves nothing trustworthy: it is rewritten from the current
 settings and every run is redone.  Different settings in a readable ``config.json`` are still refused.
+
+Each finished run also leaves ``run_NNN.sha256`` (``sha256sum`` format) over its files; a run whose
+file no longer matches (a value edited by hand, a disk fault) is redone, with a warning naming the
+file, rather than merged into ``results.csv``.  A run without that file (a folder written before it
+existed, or a stop between the CSV and its checksum) is judged by the checks above alone.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -56,3 +63,29 @@ def run_finished(csv: Path, txt: Path, run: int, rows: int, columns: list[str]) 
     if not (frame["run"].astype(str) == str(run)).all():
         return False
     return bool(trace.strip()) and trace.endswith("\n")
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def write_checksums(files: Sequence[Path], dest: Path, write_text: Callable[[Path, str], object]) -> None:
+    """Record the SHA-256 of each of ``files`` (same folder as ``dest``) in ``dest``, one ``HEX  NAME`` line each."""
+    write_text(dest, "".join(f"{_digest(f)}  {f.name}\n" for f in files))
+
+
+def changed_file(dest: Path) -> Path | None:
+    """The first file listed in checksum file ``dest`` whose bytes differ (or ``dest`` itself if it is
+    unreadable); None when every file matches or there is no checksum file."""
+    if not dest.is_file():
+        return None
+    try:
+        lines = dest.read_bytes().decode("utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        return dest
+    for line in lines:
+        digest, sep, name = line.partition("  ")
+        path = dest.parent / name
+        if not sep or "/" in name or not path.is_file() or _digest(path) != digest:
+            return path if sep else dest
+    return None if lines else dest

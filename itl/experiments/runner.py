@@ -1,7 +1,9 @@
 """Running an experiment to disk: any registered protocol, parallel runs, incremental results, resume.
 
 Layout of ``out``: ``config.json``; ``runs/run_NNN.csv`` and ``runs/run_NNN.txt`` (written atomically
-by the driver when a run finishes, so an interrupted experiment resumes from its finished runs); then
+by the driver when a run finishes, so an interrupted experiment resumes from its finished runs) and
+``runs/run_NNN.sha256``, their checksums: on resume a run whose files were changed since is redone, with a
+warning naming the file, so an edited value never reaches the merged results); then
 the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents, beside the
 protocol's readings), ``curves.png`` and
 ``traces.txt``; ``timing.json`` holds the wall time of the last invocation (kept out of the CSV, which
@@ -10,6 +12,7 @@ depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.exec
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Sequence
 from itertools import combinations
@@ -25,7 +28,7 @@ from itl.experiments.executors import Executor, Job, RunOutput
 from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.plots import learning_curves
 from itl.experiments.protocols import Protocol, protocol_of
-from itl.experiments.resume import check_config, run_finished
+from itl.experiments.resume import changed_file, check_config, run_finished, write_checksums
 from itl.experiments.statistics import comparison_table
 from itl.inputs import check_counts
 
@@ -38,13 +41,30 @@ def _table_path(out: Path, run: int, name: str) -> Path:
     return out / "runs" / f"run_{run:03d}.{name}.csv"
 
 
+def _checksum_path(out: Path, run: int) -> Path:
+    return out / "runs" / f"run_{run:03d}.sha256"
+
+
 def write_run(out: Path, run: int, output: RunOutput) -> None:
-    """The run's extra tables and trace, then its CSV (last: its presence marks the run as finished)."""
+    """The run's extra tables and trace, then its CSV (its presence marks the run as finished), then the
+    checksums of all three."""
     csv, txt = _run_paths(out, run)
-    for name, frame in output.tables.items():
-        atomic_write_csv(_table_path(out, run, name), frame)
+    tables = [_table_path(out, run, name) for name in output.tables]
+    for path, frame in zip(tables, output.tables.values(), strict=True):
+        atomic_write_csv(path, frame)
     atomic_write_text(txt, output.trace + "\n")
     atomic_write_csv(csv, output.frame)
+    write_checksums([*tables, txt, csv], _checksum_path(out, run), atomic_write_text)
+
+
+def _unchanged(out: Path, run: int) -> bool:
+    """Whether run ``run``'s files still match their checksums (see :mod:`itl.experiments.resume`)."""
+    changed = changed_file(_checksum_path(out, run))
+    if changed is None:
+        return True
+    print(f"itl experiment: warning: {changed} differs from its checksum in {_checksum_path(out, run).name}; "
+          f"redoing run {run}", file=sys.stderr)
+    return False
 
 
 def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: bool = True,
@@ -63,7 +83,7 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     rows = proto.units(config)  # one result row per agent × task
     todo = [r for r in range(config.runs)
             if not (trusted and run_finished(*_run_paths(out, r), r, rows, list(proto.columns))
-                    and all(_table_path(out, r, name).is_file() for name in proto.tables))]
+                    and all(_table_path(out, r, name).is_file() for name in proto.tables) and _unchanged(out, r))]
     executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
     per_run = rows + proto.train_units(config)  # the bar counts training tasks too

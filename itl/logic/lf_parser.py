@@ -23,7 +23,7 @@ import re
 from dataclasses import dataclass
 
 from itl.errors import ParseError
-from itl.inputs import check_nesting
+from itl.inputs import check_nesting, describe_char
 from itl.logic.formula import (
     FALSE,
     TRUE,
@@ -71,7 +71,7 @@ def tokenize(text: str) -> list[Token]:
     while pos < len(text):
         match = _TOKEN.match(text, pos)
         if not match:
-            raise ParseError(f"unexpected character {text[pos]!r}", text, pos + 1)
+            raise ParseError(f"unexpected character {describe_char(text[pos])}", text, pos + 1)
         kind = match.lastgroup or ""
         raw = match.group()
         if kind != "ws":

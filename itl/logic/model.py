@@ -10,6 +10,7 @@ problem as a SceneError naming the key and index.  A scene holds at most
 from __future__ import annotations
 
 import json
+import math
 import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -23,7 +24,9 @@ from itl.logic.formula import OBJECT, Atom
 from itl.logic.signature import merge_signature
 from itl.logic.symbols import is_variable_name
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_NAME = re.compile(r"^[a-z][A-Za-z0-9_]*$")
+NAME_RULE = "start with a lower-case letter and hold only letters, digits and underscores"
+"""Object, label and relation names: ProbLog constants (an upper-case or ``_`` start is a ProbLog variable)."""
 SPATIAL_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind", "above", "below")
 """The spatial relation symbols (one table; sims keeps its geometry keyed by the same names, see
 :mod:`sims.relations` for the definitions on the top-down image)."""
@@ -125,8 +128,17 @@ def _require_list(value: Any, where: str) -> list[Any]:
 
 def _require_name(value: Any, where: str, what: str) -> str:
     if not isinstance(value, str) or not _NAME.match(value):
-        raise SceneError(f"{where}: {value!r} is not a valid {what} name (letters, digits, underscores)")
+        raise SceneError(f"{where}: {value!r} is not a valid {what} name (names must {NAME_RULE})")
     return value
+
+
+def _check_box(box: list, where: str) -> None:
+    """Image coordinates: finite, non-negative, x0 <= x1 and y0 <= y1 (else every relation test is silently false)."""
+    for name, v in zip(("x0", "y0", "x1", "y1"), box, strict=True):
+        if isinstance(v, bool) or not math.isfinite(v) or v < 0:
+            raise SceneError(f"{where}: {name} is {v!r}; coordinates must be finite and non-negative")
+    if box[0] > box[2] or box[1] > box[3]:
+        raise SceneError(f"{where}: {box!r} is not [x0, y0, x1, y1] with x0 <= x1 and y0 <= y1")
 
 
 def _from_records(data: dict) -> dict:
@@ -146,6 +158,7 @@ def _from_records(data: dict) -> dict:
         box = rec.get("bbox")
         if not (isinstance(box, list) and len(box) == 4 and all(isinstance(v, int | float) for v in box)):
             raise SceneError(f"objects[{i}].bbox must be four numbers [x0, y0, x1, y1]")
+        _check_box(box, f"objects[{i}] ({rec['id']!r}).bbox")
         boxes[rec["id"]] = box
     if any(not isinstance(o, str) for o in ids):
         raise SceneError("objects[].id must be strings")
