@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import unicodedata
 from typing import Any
 
 from itl.errors import ItlError, ParseError
@@ -19,6 +20,10 @@ MAX_NESTING = 100  # brackets and negations inside one LF / English expression /
 MAX_EXPRESSION_CHARS = 100_000  # one LF or English expression
 MAX_RUNS = 10_000  # runs of one experiment (each is a job: --runs 1e8 would build 1e8 jobs before any work)
 MAX_TASKS = 100_000  # tasks (evaluation or training) of one run
+MAX_SCENE_OBJECTS = 256  # objects of one scene file: relations are computed over every pair (a relational
+# expression is answered in a few seconds at 256; 1,000 objects take about a minute)
+MAX_EXPERIMENT_OBJECTS = 32  # objects per scene of an experiment (--objects); exact inference grows fast past that
+SIM_OBJECTS = (4, 10)  # what the MuJoCo blocks scenes (--scenes sim) hold
 
 
 class InputError(ItlError, ValueError):
@@ -26,11 +31,26 @@ class InputError(ItlError, ValueError):
 
 
 def check_counts(config: Any) -> None:
-    """Refuse an experiment config whose runs or tasks exceed the limits, naming the setting."""
+    """Refuse an experiment config whose runs, tasks or objects per scene exceed the limits, naming the setting."""
     for name, limit in (("runs", MAX_RUNS), ("tasks", MAX_TASKS), ("train_tasks", MAX_TASKS)):
         value = getattr(config, name, None)
         if isinstance(value, int) and value > limit:
             raise InputError(f"--{name.replace('_', '-')} {value} is above the limit of {limit:,}")
+    objects = getattr(config, "objects", None)
+    if isinstance(objects, tuple) and len(objects) == 2:
+        lo, hi = objects
+        given = f"--objects {lo}" if lo == hi else f"--objects {lo}-{hi}"
+        if hi > MAX_EXPERIMENT_OBJECTS:
+            raise InputError(f"{given} is above the limit of {MAX_EXPERIMENT_OBJECTS} objects per scene")
+        if getattr(config, "scenes", None) == "sim" and not SIM_OBJECTS[0] <= lo <= hi <= SIM_OBJECTS[1]:
+            raise InputError(f"{given}: the MuJoCo scenes hold {SIM_OBJECTS[0]} to {SIM_OBJECTS[1]} "
+                             f"blocks (--scenes synthetic takes up to {MAX_EXPERIMENT_OBJECTS})")
+
+
+def check_scene_size(count: int) -> None:
+    """Refuse a scene of more than :data:`MAX_SCENE_OBJECTS` objects before any relation is computed."""
+    if count > MAX_SCENE_OBJECTS:
+        raise InputError(f"'objects' lists {count:,} objects, above the limit of {MAX_SCENE_OBJECTS} per scene")
 
 
 def read_bytes(path: str | os.PathLike[str], what: str = "input", limit: int = MAX_INPUT_BYTES) -> bytes:
@@ -93,12 +113,26 @@ def load_json(text: str, where: str, limit: int = MAX_NESTING, **kwargs: Any) ->
         raise InputError(f"{where}: JSON nested too deeply") from None
 
 
+def check_length(text: str) -> None:
+    """Refuse an expression (LF, English, a chat message) longer than :data:`MAX_EXPRESSION_CHARS`."""
+    if len(text) > MAX_EXPRESSION_CHARS:
+        raise ParseError(f"expression of {len(text):,} characters is longer than the limit of "
+                         f"{MAX_EXPRESSION_CHARS:,}", text, MAX_EXPRESSION_CHARS + 1)
+
+
+def describe_char(ch: str) -> str:
+    """A character as an error shows it: ``','``, or for anything outside ASCII its code point and
+    name too, ``'е' (U+0435 CYRILLIC SMALL LETTER IE)``, since a look-alike is otherwise invisible."""
+    if ch.isascii() and ch.isprintable():
+        return repr(ch)
+    return f"{ch!r} (U+{ord(ch):04X}{' ' + unicodedata.name(ch) if unicodedata.name(ch, '') else ''})"
+
+
 def check_nesting(text: str, opening: str = "(", closing: str = ")", prefix: str = "~¬",
                   limit: int = MAX_NESTING) -> None:
     """Refuse an expression longer than :data:`MAX_EXPRESSION_CHARS` or nested more than ``limit``
     deep (open brackets plus stacked prefix operators such as ``~``), naming the column."""
-    if len(text) > MAX_EXPRESSION_CHARS:
-        raise ParseError(f"expression longer than {MAX_EXPRESSION_CHARS} characters", text, MAX_EXPRESSION_CHARS + 1)
+    check_length(text)
     depth = 0
     run = 0  # consecutive prefix operators (each is one level of the parser's recursion)
     for i, ch in enumerate(text):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import subprocess
@@ -160,6 +161,55 @@ def test_huge_referents_are_counted_not_enumerated(capsys, tmp_path) -> None:
         referent_sets(Quantifier("at_least", 1), {f"o{i}" for i in range(60)})
 
 
+def _boxed_scene(tmp_path: Path, n: int) -> str:
+    """An ``itl scene``-format file of ``n`` blocks on a grid (relations come from the boxes)."""
+    kinds = [["red", "cube", "plain"], ["green", "cylinder", "dotted"]]
+    recs = [{"id": f"o{i}", "labels": kinds[i % 2], "bbox": [30 * (i % 16), 30 * (i // 16), 30 * (i % 16) + 20,
+                                                              30 * (i // 16) + 20]} for i in range(1, n + 1)]
+    path = tmp_path / f"boxed{n}.json"
+    path.write_text(json.dumps({"domain": "blocks", "seed": 0, "objects": recs}))
+    return str(path)
+
+
+def test_scene_objects_are_capped(capsys, tmp_path) -> None:
+    """Relations are computed over every pair of objects: a scene above the limit is refused in one line
+    naming the file and the limit, before any relation is computed; 32 objects are answered."""
+    from itl.inputs import MAX_SCENE_OBJECTS
+
+    expr = "the one red cube to the left of every dotted cylinder"
+    for scene in (_boxed_scene(tmp_path, MAX_SCENE_OBJECTS + 1), _scene(tmp_path, MAX_SCENE_OBJECTS + 1)):
+        for argv in (["refer", "--scene", scene, expr], ["refer", "--count", "--scene", scene, expr],
+                     ["analyse", "--scene", scene, "--referent", "o1", "a red cube"]):
+            line = one_line_error(capsys, argv, f"above the limit of {MAX_SCENE_OBJECTS} per scene")
+            assert scene in line and f"{MAX_SCENE_OBJECTS + 1} objects" in line
+    from itl.logic.model import load_scene
+
+    scene = _boxed_scene(tmp_path, 32)
+    model = load_scene(scene)
+    cylinders = [o for o in model.objects if o in model.unary["dotted"] and o in model.unary["cylinder"]]
+    fits = [o for o in model.objects if o in model.unary["red"] and o in model.unary["cube"]
+            and all((o, c) in model.binary.get("left", ()) for c in cylinders)]
+    assert len(fits) == 2  # the grid's first column: o16 and o32
+    code, out, _ = run(capsys, "refer", "--scene", scene, "the two red cubes to the left of every dotted cylinder")
+    assert code == 0 and json.loads(out) == {"referent": [fits]}
+    code, out, _ = run(capsys, "refer", "--scene", scene, expr)
+    assert code == 0 and json.loads(out) == {"referent": []}
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--objects", "500", "--scenes", "synthetic"], "--objects 500 is above the limit of 32 objects per scene"),
+    (["--objects", "30-33", "--scenes", "synthetic"], "--objects 30-33 is above the limit of 32 objects per scene"),
+    (["--objects", "11-12"], "--objects 11-12: the MuJoCo scenes hold 4 to 10 blocks"),
+    (["--objects", "3-5"], "--objects 3-5: the MuJoCo scenes hold 4 to 10 blocks"),
+    (["--sweep", "objects=4-6,40-41", "--scenes", "synthetic"], "--objects 40-41 is above the limit"),
+])
+def test_experiment_objects_are_capped(capsys, tmp_path, argv: list[str], fragment: str) -> None:
+    out = tmp_path / "exp"
+    one_line_error(capsys, ["experiment", "resolution", "--runs", "1", "--tasks", "2", "--no-progress",
+                            *argv, "--out", str(out)], fragment)
+    assert not out.exists()
+
+
 def _quantifiers() -> list[Quantifier]:
     out = [Quantifier("a"), Quantifier("every"), Quantifier("both")]
     out += [Quantifier(k, n) for k in ("the", "exactly", "at_most", "at_least", "all_but") for n in range(4)]
@@ -223,6 +273,54 @@ def test_resume_redoes_damaged_runs(tmp_path, damage: str) -> None:
     assert json.loads((out / "config.json").read_text()) == config.to_dict()
 
 
+def test_resume_redoes_runs_edited_after_they_finished(tmp_path, capsys) -> None:
+    """A digit edited in runs/run_000.csv keeps the file well-formed; its checksum shows the change, so
+    the run is redone (a warning names the file) and results.csv keeps its bytes."""
+    from itl.experiments.runner import run_experiment
+
+    config, out, first = _experiment(tmp_path)
+    results = (out / "results.csv").read_bytes()
+    csv = out / "runs" / "run_000.csv"
+    frame = pd.read_csv(csv, keep_default_na=False)
+    frame.loc[0, "reward"] += 7
+    csv.write_text(frame.to_csv(index=False, lineterminator="\n"))
+    capsys.readouterr()
+    again = run_experiment(config, out, progress=False)
+    err = capsys.readouterr().err
+    assert f"warning: {csv} differs from its checksum in run_000.sha256; redoing run 0" in err
+    pd.testing.assert_frame_equal(first, again)
+    assert (out / "results.csv").read_bytes() == results
+    assert subprocess.run(["sha256sum", "--quiet", "-c", "run_000.sha256", "run_001.sha256"],
+                          cwd=out / "runs").returncode == 0
+
+
+@pytest.mark.parametrize("bbox, fragment", [
+    ([float("nan"), 0, 10, 10], "objects[1] ('o2').bbox: x0 is nan; coordinates must be finite and non-negative"),
+    ([20, -5, 30, 10], "objects[1] ('o2').bbox: y0 is -5; coordinates must be finite and non-negative"),
+    ([20, 0, float("inf"), 10], "objects[1] ('o2').bbox: x1 is inf"),
+    ([30, 0, 20, 10], "objects[1] ('o2').bbox: [30, 0, 20, 10] is not [x0, y0, x1, y1] with x0 <= x1"),
+])
+def test_bad_boxes_are_named(capsys, tmp_path, bbox, fragment: str) -> None:
+    recs = [{"id": "o1", "labels": ["red", "cube"], "bbox": [0, 0, 10, 10]},
+            {"id": "o2", "labels": ["cube"], "bbox": bbox}]
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps({"domain": "blocks", "seed": 0, "objects": recs}))
+    one_line_error(capsys, ["refer", "--scene", str(path), "the one red cube to the left of a cube"], fragment)
+
+
+@pytest.mark.parametrize("bad", ["O2", "_x", "1", "Red"])
+def test_names_must_be_problog_constants(capsys, tmp_path, bad: str) -> None:
+    """An upper-case or '_' start is a ProbLog variable: such ids and labels are refused, stating the rule."""
+    rule = "names must start with a lower-case letter and hold only letters, digits and underscores"
+    path = tmp_path / "scene.json"
+    for scene, where in (({"objects": ["o1", bad], "labels": {"o1": ["red", "cube"]}}, "objects[1]"),
+                         ({"objects": ["o1"], "labels": {"o1": ["cube", bad]}}, "labels['o1'][1]")):
+        path.write_text(json.dumps(scene))
+        one_line_error(capsys, ["analyse", "--scene", str(path), "--referent", "o1", "--marginals", "the one cube"],
+                       f"{where}: {bad!r} is not a valid ")
+        one_line_error(capsys, ["refer", "--scene", str(path), "a cube"], rule)
+
+
 def test_sigterm_stops_the_workers(tmp_path) -> None:
     import signal
     import time
@@ -249,6 +347,40 @@ def test_sigterm_stops_the_workers(tmp_path) -> None:
     while time.time() < deadline and any(_alive(c) for c in children):
         time.sleep(0.2)
     assert not any(_alive(c) for c in children)
+
+
+def test_sigkilled_driver_leaves_no_workers(tmp_path) -> None:
+    """SIGKILL reaches no handler: the workers notice the driver is gone and exit (the resource tracker,
+    whose pipe they held open, follows), instead of computing on for minutes."""
+    import signal
+    import time
+
+    import psutil
+
+    proc = subprocess.Popen([sys.executable, "-m", "itl", "experiment", "resolution", "--scenes", "synthetic",
+                             "--runs", "4", "--tasks", "400", "--workers", "2", "--no-progress",
+                             "--out", str(tmp_path / "exp")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    children: list[psutil.Process] = []
+    try:
+        driver = psutil.Process(proc.pid)
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            children = driver.children(recursive=True)
+            if sum("spawn_main" in " ".join(c.cmdline()) for c in children) == 2 and len(children) >= 3:
+                break
+            time.sleep(0.3)
+        assert len(children) >= 3, f"workers did not start: {children}"
+        time.sleep(1.0)  # the workers are computing their runs
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+        _, alive = psutil.wait_procs(children, timeout=5)
+        assert not alive, f"still running 5 s after the driver was killed: {alive}"
+    finally:
+        for c in children:
+            with contextlib.suppress(psutil.Error):
+                c.kill()
+        if proc.poll() is None:
+            proc.kill()
 
 
 def _children(pid: int) -> list[int]:
