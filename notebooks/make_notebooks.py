@@ -494,14 +494,15 @@ at the object.  The move is undone, the learner says "Sorry. Let's try again." a
 correction's analysis ζ: what the teacher said about the object, and (the *coherence* conjunct) that the
 picked object was not one to move, or the landmark not the landmark.
 
-**Questions are disabled here** (`questions="none"`): the expected-information-gain policy of
-chapter 5 is not wired into this protocol yet, so π_sem, π_base and π_corr all act at once and learn from
-corrections only; with `r_corr` under `a`, ξ_sem and ξ_base of a correction coincide, so π_sem and π_base
-behave identically.  `questions="fixed"` is a fixed, non-EIG policy that asks "Before that, show me r."
-for r1 and r2 under their own quantifiers once per task — the one place where ξ_sem and ξ_base differ.
+**Questions** (`questions="eig"`, the default): before each attempt π_sem and π_base choose between
+"Before that, show me r_show." (r_show = r1 or r2 under its own quantifier, `a` or `every`) and acting, by
+Q = θ·[I, E[R]] with the thesis's learned θ — I the expected information gain (the act's possible answers
+are the candidate pairs of r1's and r2's referents), E[R] the probability that the plan is right, or minus
+the question's cost.  π_corr never asks and learns from corrections only.  `questions="none"` (no agent asks)
+and `questions="fixed"` (a fixed, non-EIG policy asking r1 and r2 once) are the other readings.
 
-By default the notebook runs a CI-sized configuration with the default priors.  Set `FULL = True` for the
-protocol of Table 6.2 (three prior settings × 3 agents × 5 runs × 60 tasks, about 20–30 minutes on 2 cores).
+By default the notebook runs a CI-sized configuration (4–5 objects per scene) with the default priors.  Set `FULL = True` for the
+protocol of Table 6.2 (three prior settings × 3 agents × 5 runs × 60 tasks; with the exact EIG policy this takes hours on 2 cores).
 """),
     code("""
 import os
@@ -515,8 +516,9 @@ from itl.experiments.fruit import FruitConfig
 from itl.experiments.rearrangement import RearrangementConfig
 
 FULL = False
-QUESTIONS = "fixed"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
-config = RearrangementConfig(questions=QUESTIONS) if FULL else RearrangementConfig(runs=2, tasks=5, questions=QUESTIONS)
+QUESTIONS = "eig"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
+config = (RearrangementConfig(questions=QUESTIONS) if FULL
+          else RearrangementConfig(runs=2, tasks=5, objects=(4, 5), questions=QUESTIONS))
 settings = ["default", "optimistic", "pessimistic"] if FULL else ["default"]
 out = Path(tempfile.mkdtemp(prefix="itl-rearrangement-"))
 table = run_rearrangement(config, settings, out, workers=2 if FULL else 1, progress=False)
