@@ -35,6 +35,16 @@ def test_refexpr_round_trip(q, rstr, ascii_) -> None:
     assert parse_refexpr(to_string(ref, ascii=ascii_)) == ref
 
 
+def test_refexpr_shows_its_logical_form() -> None:
+    from IPython.lib.pretty import pretty
+
+    ref = RefExpr(Quantifier("the", 1), x, And((atom("red", x), atom("cube", x))))
+    text = "<_the_1_q x. red(x) ∧ cube(x)>"
+    assert repr(ref) == text and pretty(ref) == text
+    assert repr([ref]) == f"[{text}]"  # inside containers too
+    assert parse_refexpr(repr(ref)) == ref
+
+
 def test_thesis_examples_parse_to_the_intended_trees() -> None:
     the_red_cube = RefExpr(Quantifier("the", 1), x, And((atom("red", x), atom("cube", x))))
     assert parse_refexpr("<_the_1_q x. red(x) ∧ cube(x)>") == the_red_cube

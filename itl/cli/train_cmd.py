@@ -35,13 +35,13 @@ def _run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     import pandas as pd
-    from tqdm.auto import tqdm
 
     from itl.cli.experiment_cmd import _range
     from itl.dialogue.plots import theta_trajectory_plot
     from itl.experiments.dialogue import V_TRAIN, DialogueConfig, TrainConfig
     from itl.experiments.executors import Job
     from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
+    from itl.progress import progress_bar
 
     if not args.out.strip():
         raise ItlError("--out is empty: name an output folder")
@@ -57,7 +57,8 @@ def _run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     jobs = [Job("dialogue-train", job_config.to_dict(), i) for i in range(len(agents))]
     done: dict[int, tuple[pd.DataFrame, str]] = {}
-    bar = tqdm(total=len(agents) * args.tasks, unit="task", desc=f"train → {out.name}", disable=args.no_progress)
+    bar = progress_bar(total=len(agents) * args.tasks, unit="task", desc=f"train → {out.name}",
+                       disable=args.no_progress)
     with executor_from_args(args) as executor:
         try:
             failures = executor.run(jobs, lambda job, o: done.__setitem__(job.run, (o.frame, o.trace)), bar.update)

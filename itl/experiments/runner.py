@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from tqdm.auto import tqdm
 
 from itl.errors import ItlError
 from itl.experiments.executor_factory import make_executor
@@ -28,6 +27,7 @@ from itl.experiments.protocols import Protocol, protocol_of
 from itl.experiments.resume import check_config, run_finished
 from itl.experiments.statistics import comparison_table
 from itl.inputs import check_counts
+from itl.progress import progress_bar
 
 
 def _run_paths(out: Path, run: int) -> tuple[Path, Path]:
@@ -67,8 +67,8 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     executor = executor if executor is not None else make_executor(workers)
     started = time.perf_counter()
     per_run = rows + proto.train_units(config)  # the bar counts training tasks too
-    bar = tqdm(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
-               desc=f"{proto.name} → {out.name}", disable=not progress)
+    bar = progress_bar(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
+                       desc=f"{proto.name} → {out.name}", disable=not progress)
     jobs = [Job(proto.name, config.to_dict(), run) for run in todo]
     try:
         failures = executor.run(jobs, lambda job, output: write_run(out, job.run, output), bar.update)

@@ -319,6 +319,14 @@ class RefExpr:
     def __str__(self) -> str:
         return to_string(self)
 
+    # the LF is what a reader wants to see (notebooks, REPL, containers' reprs); it parses back to
+    # this tree with itl.logic.notation.parse_refexpr, unlike the dataclass's field dump
+    def __repr__(self) -> str:
+        return to_string(self)
+
+    def _repr_pretty_(self, p: Any, cycle: bool) -> None:
+        p.text(to_string(self))
+
 
 def fold(f: Formula, fn: Callable[[Formula, tuple[Any, ...]], Any]) -> Any:
     """Bottom-up fold: ``fn(node, results of its children)``, like NLTK expressions' ``visit``.
