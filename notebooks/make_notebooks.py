@@ -313,7 +313,8 @@ import pandas as pd
 from IPython.display import Image, display
 from itl.experiments.resolution import ResolutionConfig
 from itl.experiments.runner import run_experiment
-from itl.experiments.statistics import mean_ci, curve_matrix
+from itl.experiments.plots import METRIC_RANGES, band
+from itl.experiments.statistics import curve_matrix
 
 FULL = False
 config = ResolutionConfig() if FULL else ResolutionConfig(runs=2, tasks=12)
@@ -331,9 +332,9 @@ display(Image(filename=str(out / "curves.png")))
 rows = []
 for agent in config.agents:
     row = {"agent": f"π_{agent}"}
-    for metric in ("cum_reward", "mean_f1"):
-        mean, half = mean_ci(curve_matrix(results, agent, metric)[:, -1:])
-        row[metric] = f"{mean[0]:.2f} ± {half[0]:.2f}"
+    for metric in ("cum_reward", "mean_f1"):  # mF1's interval clipped to [0, 1], as in the figure
+        mean, lower, upper = band(curve_matrix(results, agent, metric)[:, -1:], METRIC_RANGES.get(metric))
+        row[metric] = f"{mean[0]:.2f} (95% CI {lower[0]:.2f} to {upper[0]:.2f})"
     rows.append(row)
 table = pd.DataFrame(rows).set_index("agent")
 stats = pd.read_csv(out / "stats.csv")
@@ -378,9 +379,9 @@ committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chap
 if (committed / "table_4_3.csv").is_file():
     t43 = pd.read_csv(committed / "table_4_3.csv")
     t44 = pd.read_csv(committed / "table_4_4.csv")
-    display(t43[t43["reading"].isin(["thesis", "previous"])][SIDE + ["final_mean"]])
-    display(t44[t44["finding_matched"].notna()][SIDE + ["ours"]])  # the cells the thesis states a finding for
-    display(pd.read_csv(committed / "readings.csv"))
+    display(thesis.rows_run(t43[t43["reading"].isin(["thesis", "previous"])])[SIDE + ["final_mean"]])
+    display(thesis.rows_run(t44[t44["finding_matched"].notna()])[SIDE + ["ours"]])  # cells with a thesis finding
+    display(thesis.rows_run(pd.read_csv(committed / "readings.csv")))
 else:
     print(f"no committed tables under {committed} (not a source checkout)")
 """),
@@ -424,6 +425,7 @@ from itl.language import parse_refexpr
 from itl.language.messages import PointAnswer
 import numpy as np
 
+pd.options.display.max_colwidth = 100  # whole action texts, object ids included
 FULL = False
 """),
     md("""
@@ -442,9 +444,9 @@ policy = Policy((0.2, 1.5), DecisionSettings("sem"))
 decision = policy.decide(b, [Act(PointAnswer(pointing=r_hat), r), *candidate_questions(r, objects)])
 table = pd.DataFrame([{"action": c.text, "I": c.info_gain, "E[R]": c.expected_reward, "Q": c.q,
                        "answers": c.answers} for c in decision.candidates])
-fig, ax = plt.subplots(figsize=(10, 6))
-decision_bars(decision, ax)
+ax = decision_bars(decision)  # labels wrapped between words; the figure as tall as they need
 ax.set_title(f"H[b] = {decision.entropy:.2f} nats; {decision.updates} hypothetical updates")
+fig = ax.figure
 fig.tight_layout()
 picture = Path(tempfile.mkdtemp(prefix="itl-decision-")) / "decision.png"
 fig.savefig(picture, dpi=100)
@@ -501,8 +503,10 @@ are the candidate pairs of r1's and r2's referents), E[R] the probability that t
 the question's cost.  π_corr never asks and learns from corrections only.  `questions="none"` (no agent asks)
 and `questions="fixed"` (a fixed, non-EIG policy asking r1 and r2 once) are the other readings.
 
-By default the notebook runs a CI-sized configuration (4–5 objects per scene) with the default priors.  Set `FULL = True` for the
-protocol of Table 6.2 (three prior settings × 3 agents × 5 runs × 60 tasks; with the exact EIG policy this takes hours on 2 cores).
+By default the notebook runs a CI-sized configuration (under a minute): synthetic scenes of 4–5 objects,
+2 runs × 4 tasks with the default priors, and one ordering of the fruit environments.  Set `FULL = True`
+for the protocol of Table 6.2 (MuJoCo scenes, three prior settings × 3 agents × 5 runs × 60 tasks; with the
+exact EIG policy this takes hours on 2 cores) and all 24 fruit orderings.
 """),
     code("""
 import os
@@ -511,14 +515,16 @@ import tempfile
 from pathlib import Path
 import pandas as pd
 from IPython.display import Image, display
+from itl.experiments import thesis
 from itl.experiments.chapter6 import run_fruit, run_rearrangement
 from itl.experiments.fruit import FruitConfig
 from itl.experiments.rearrangement import RearrangementConfig
 
+pd.options.display.max_colwidth = 100  # whole instructions
 FULL = False
 QUESTIONS = "eig"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
 config = (RearrangementConfig(questions=QUESTIONS) if FULL
-          else RearrangementConfig(runs=2, tasks=5, objects=(4, 5), questions=QUESTIONS))
+          else RearrangementConfig(runs=2, tasks=4, objects=(4, 5), scenes="synthetic", questions=QUESTIONS))
 settings = ["default", "optimistic", "pessimistic"] if FULL else ["default"]
 out = Path(tempfile.mkdtemp(prefix="itl-rearrangement-"))
 table = run_rearrangement(config, settings, out, workers=2 if FULL else 1, progress=False)
@@ -531,10 +537,13 @@ results[["priors", "run", "agent", "task", "instruction", "attempts", "reward", 
 display(Image(filename=str(out / f"curves_{settings[0]}.png")))
 display(Image(filename=str(out / "differences_sem-corr.png")))
 """),
-    md("## Table 6.2: paired t-tests on the curves, with the thesis's p-values beside ours"),
+    md("## Table 6.2: paired t-tests on the curves, with the thesis's p-values beside ours\n\n"
+       "Only the prior settings this notebook ran (`table_6_2.csv` in the output folder lists all three)."),
     code("""
-cols = ["setting", "metric", "comparison", "questions", "thesis_p", "p_value", "mean_difference", "finding_matched", "status"]
-table[cols]
+cols = ["setting", "metric", "comparison", "questions", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+compact = thesis.rows_run(table)
+assert len(compact) == len(settings) * 3 * 2  # settings × comparisons × (cR, mF1)
+compact[cols]
 """),
     code("""
 # the per-task rows add up to the curves, and every episode ends correct or after at most 5 corrections
@@ -553,10 +562,11 @@ print((out / "table_6_3.txt").read_text())
 
 Four fixed apple environments, exactly two granny smiths each; the learner's base weight of
 `granny_smith` per apple is a simulated detector score in [0.4, 0.7] (in two environments a bramley
-outscores a granny smith).  A run is one order of the four environments (24 orders in the full run).
+outscores a granny smith).  A run is one order of the four environments (one by default, all 24 with
+`FULL`; with one run the table's ci95 is 0).
 """),
     code("""
-fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=2, questions=QUESTIONS)
+fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=1, questions=QUESTIONS)
 fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
 assert set(fruit_table["agent"]) == set(fruit.agents)
 fruit_table
@@ -570,6 +580,8 @@ def main() -> None:
                         ("05_rearrangement.ipynb", NB5)):
         nb = nbf.v4.new_notebook()
         nb.cells = cells
+        for i, cell in enumerate(cells):
+            cell.id = f"cell-{i:02d}"  # stable ids: regenerating an unchanged notebook changes nothing
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         nbf.write(nb, HERE / name)
 

@@ -110,6 +110,23 @@ def test_table_4_4_grid_claims_and_trends() -> None:
     assert again.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"] == ""
 
 
+def test_rows_run_keeps_only_the_settings_that_ran() -> None:
+    from itl.experiments.chapter6 import table_6_2
+
+    default = curves(gap=1.0, seed=3)
+    full = table_6_2({"priors=default": default}, "questions=eig", [("sem", "base")])
+    assert len(full) == 3 * 2 and (full.status != "ok").sum() == 4  # two prior settings not run
+    compact = thesis.rows_run(full)
+    assert list(compact.index) == [0, 1] and set(compact.setting) == {"priors=default"}
+    assert (compact.status == "ok").all() and compact.equals(full[full.setting == "priors=default"].reset_index(drop=True))
+    by_setting = {s: curves(gap=1.0, seed=i) for i, s in enumerate(thesis.TABLE_4_4_SETTINGS[:2])}
+    t44 = thesis.table_4_4(by_setting, "thesis")
+    kept = thesis.rows_run(t44)
+    assert not kept.empty and len(kept) < len(t44)
+    assert set(kept.setting) <= set(by_setting) and not kept.status.str.startswith("not run").any()
+    assert thesis.rows_run(thesis.table_4_3(None, "thesis")).empty
+
+
 def test_readings_table_against_scipy() -> None:
     res = curves(gap=0.3, seed=9)
     opts = {"thesis": {"a_referent": "set", "task_theory": "stored", "support_fallback": "random"},

@@ -12,6 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from itl.figure_text import wrap_words  # noqa: E402
+
 
 def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path) -> Path:
     """θ1 (information gain) and θ2 (expected reward) after every training task, one line per run × agent."""
@@ -31,17 +33,22 @@ def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path) -> Path:
     return path
 
 
-def decision_bars(decision: Any, ax: Any = None, max_label: int = 48) -> Any:
-    """Bar chart of I, E[R] and Q for every candidate action of one :class:`~itl.dialogue.policy.Decision`."""
+def decision_bars(decision: Any, ax: Any = None, width: int = 44, max_lines: int = 2) -> Any:
+    """Bar chart of I, E[R] and Q for every candidate action of one :class:`~itl.dialogue.policy.Decision`.
+
+    Each action's text is wrapped between words onto at most ``max_lines`` lines of ``width`` characters
+    (so "(points to o5, o6)" keeps its object ids whole); without ``ax`` the figure is as tall as the
+    labels need.
+    """
     cands = decision.candidates
+    labels = [("▶ " if c is decision.chosen else "") + wrap_words(c.text, width, max_lines) for c in cands]
+    lines = max((t.count("\n") + 1 for t in labels), default=1)
     if ax is None:
-        _, ax = plt.subplots(figsize=(10, 0.3 * len(cands) + 1.5))
+        _, ax = plt.subplots(figsize=(10, (0.12 * lines + 0.2) * len(cands) + 1.5))
     y = np.arange(len(cands))
-    width = 0.27
+    bar = 0.27
     for k, (attr, label) in enumerate((("info_gain", "I[b,a]"), ("expected_reward", "E[R(a)]"), ("q", "Q(b,a)"))):
-        ax.barh(y + (k - 1) * width, [getattr(c, attr) for c in cands], height=width, label=label)
-    labels = [c.text if len(c.text) <= max_label else c.text[: max_label - 1] + "…" for c in cands]
-    labels = [("▶ " if c is decision.chosen else "") + t for c, t in zip(cands, labels, strict=True)]
+        ax.barh(y + (k - 1) * bar, [getattr(c, attr) for c in cands], height=bar, label=label)
     ax.set_yticks(y, labels, fontsize=7)
     ax.invert_yaxis()
     ax.axvline(0, color="black", lw=0.8)

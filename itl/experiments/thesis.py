@@ -234,6 +234,12 @@ def _row(finding: Finding | None, table: str, reading: str, setting: str, metric
             "status": "not run: " + ", ".join(missing) if missing else "ok"}
 
 
+def rows_run(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows of a findings or readings table whose settings were all run (``status`` "ok"), renumbered
+    from 0: the compact view a notebook shows.  The CSVs keep every row, those not run included."""
+    return table[table["status"] == "ok"].reset_index(drop=True)
+
+
 def findings_table(findings: Sequence[Finding], by_setting: Mapping[str, pd.DataFrame], reading: str,
                    grid: Sequence[str] = (), table: str | None = None, comparison: str = "sem-base"
                    ) -> pd.DataFrame:

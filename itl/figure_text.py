@@ -1,0 +1,33 @@
+"""Text that fits a matplotlib figure: labels and titles wrapped at word boundaries, never inside a word
+(an object id such as ``o12`` is never split or cut)."""
+
+from __future__ import annotations
+
+import textwrap
+
+# average advance of a character of matplotlib's default sans-serif font, in units of the font size
+_CHAR_EM = 0.6
+
+
+def wrap_words(text: str, width: int, max_lines: int | None = None) -> str:
+    """``text`` on lines of at most ``width`` characters, broken between words; past ``max_lines`` the last
+    kept line ends in "…" after a whole word.  A single word longer than ``width`` stays whole."""
+    lines = textwrap.wrap(text, width, break_long_words=False, break_on_hyphens=False) or [""]
+    if max_lines is not None and len(lines) > max_lines:
+        kept = lines[:max_lines]
+        words = kept[-1].split(" ")
+        while len(words) > 1 and len(" ".join(words)) + 2 > width:
+            words.pop()
+        kept[-1] = " ".join(words) + " …"
+        lines = kept
+    return "\n".join(lines)
+
+
+def chars_across(width_inches: float, fontsize_points: float) -> int:
+    """How many characters of the default font fit across ``width_inches`` at ``fontsize_points``."""
+    return max(8, int(width_inches * 72 / (_CHAR_EM * fontsize_points)))
+
+
+def fit_title(text: str, width_inches: float, fontsize_points: float) -> str:
+    """A title wrapped so that every line fits ``width_inches`` (a figure's or an axes' width)."""
+    return wrap_words(text, chars_across(width_inches, fontsize_points))
