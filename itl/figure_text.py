@@ -3,16 +3,24 @@
 
 from __future__ import annotations
 
+import re
 import textwrap
 
 # average advance of a character of matplotlib's default sans-serif font, in units of the font size
 _CHAR_EM = 0.6
 
 
+_GLUE = "\u00a0"  # no-break space: textwrap does not break there
+_PARENTHESISED = re.compile(r"\([^()]*\)")
+
+
 def wrap_words(text: str, width: int, max_lines: int | None = None) -> str:
-    """``text`` on lines of at most ``width`` characters, broken between words; past ``max_lines`` the last
-    kept line ends in "…" after a whole word.  A single word longer than ``width`` stays whole."""
-    lines = textwrap.wrap(text, width, break_long_words=False, break_on_hyphens=False) or [""]
+    """``text`` on lines of at most ``width`` characters, broken between words; a parenthesised group such
+    as "(points to o5, o6)" stays on one line when it fits, and the line breaks of ``text`` are kept.  Past ``max_lines`` the last kept line ends in
+    "…" after a whole word.  A single word longer than ``width`` stays whole."""
+    glued = _PARENTHESISED.sub(lambda m: m[0].replace(" ", _GLUE) if len(m[0]) <= width else m[0], text)
+    lines = [line.replace(_GLUE, " ") for part in glued.split("\n")  # a given line break is kept
+             for line in textwrap.wrap(part, width, break_long_words=False, break_on_hyphens=False) or [""]]
     if max_lines is not None and len(lines) > max_lines:
         kept = lines[:max_lines]
         words = kept[-1].split(" ")

@@ -98,6 +98,10 @@ def test_wrap_words_breaks_between_words_only() -> None:
     assert cut.endswith(" …") and len(cut.splitlines()) == 2
     assert all(w in text.split() for w in cut.removesuffix(" …").split())  # whole words of the text only
     assert wrap_words("o123456789", 4) == "o123456789"  # one long word stays whole
+    assert wrap_words("Before that, is this a red object? (points to o4)", 44) == (
+        "Before that, is this a red object?\n(points to o4)")  # the pointing stays together
+    assert wrap_words("a b c\nd e", 3) == "a b\nc\nd e"  # given breaks kept
+    assert wrap_words("see (o1, o2, o3, o4, o5)", 10) == "see (o1,\no2, o3,\no4, o5)"  # too long to keep
     assert fit_title("a b", 10.0, 12.0) == "a b" and chars_across(10.0, 12.0) == 100
 
 

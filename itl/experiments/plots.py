@@ -91,4 +91,4 @@ def difference_curves(results_by_setting: dict[str, pd.DataFrame], path: str | P
             diff = curve_matrix(results, agent_a, metric) - curve_matrix(results, agent_b, metric)
             _band(ax, diff, setting, 0.2, difference_range(metric))
         ax.axhline(0.0, color="black", lw=0.8)
-    return _finish(fig, axes, [f"{label}: π_{agent_a} − π_{agent_b}" for label in METRIC_LABELS.values()], path, title)
+    return _finish(fig, axes, [f"{label}:\nπ_{agent_a} − π_{agent_b}" for label in METRIC_LABELS.values()], path, title)
