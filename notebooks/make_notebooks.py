@@ -503,10 +503,10 @@ are the candidate pairs of r1's and r2's referents), E[R] the probability that t
 the question's cost.  π_corr never asks and learns from corrections only.  `questions="none"` (no agent asks)
 and `questions="fixed"` (a fixed, non-EIG policy asking r1 and r2 once) are the other readings.
 
-By default the notebook runs a CI-sized configuration (under a minute): synthetic scenes of 4–5 objects,
-2 runs × 4 tasks with the default priors, and one ordering of the fruit environments.  Set `FULL = True`
+By default the notebook runs a CI-sized configuration (well under a minute): synthetic scenes of 4–5
+objects, 2 runs × 4 tasks with the default priors; Table 6.4 is the committed full run.  Set `FULL = True`
 for the protocol of Table 6.2 (MuJoCo scenes, three prior settings × 3 agents × 5 runs × 60 tasks; with the
-exact EIG policy this takes hours on 2 cores) and all 24 fruit orderings.
+exact EIG policy this takes hours on 2 cores) and to rerun all 24 fruit orderings.
 """),
     code("""
 import os
@@ -562,12 +562,22 @@ print((out / "table_6_3.txt").read_text())
 
 Four fixed apple environments, exactly two granny smiths each; the learner's base weight of
 `granny_smith` per apple is a simulated detector score in [0.4, 0.7] (in two environments a bramley
-outscores a granny smith).  A run is one order of the four environments (one by default, all 24 with
-`FULL`; with one run the table's ci95 is 0).
+outscores a granny smith).  A run is one order of the four environments, 24 orders in all.  By default
+this shows the committed result of `itl reproduce chapter-6` (`docs/results/chapter6/fruit` in a source
+checkout); with `FULL`, another `QUESTIONS`, or no committed table, it runs the experiment here (one order
+unless `FULL`).
 """),
     code("""
-fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=1, questions=QUESTIONS)
-fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
+import itl
+
+committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chapter6" / "fruit" / "table_6_4.csv"
+fruit_table = pd.read_csv(committed) if committed.is_file() else None
+if FULL or fruit_table is None or set(fruit_table["questions"]) != {QUESTIONS}:
+    fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=1, questions=QUESTIONS)
+    fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
+else:  # the committed table: the protocol's defaults, every ordering
+    fruit = FruitConfig(questions=QUESTIONS)
+    assert (fruit_table["runs"] == fruit.runs).all()
 assert set(fruit_table["agent"]) == set(fruit.agents)
 fruit_table
 """),
