@@ -316,7 +316,8 @@ import pandas as pd
 from IPython.display import Image, display
 from itl.experiments.resolution import ResolutionConfig
 from itl.experiments.runner import run_experiment
-from itl.experiments.statistics import mean_ci, curve_matrix
+from itl.experiments.plots import METRIC_RANGES, band
+from itl.experiments.statistics import curve_matrix
 
 FULL = False
 config = ResolutionConfig() if FULL else ResolutionConfig(runs=2, tasks=12)
@@ -334,9 +335,9 @@ display(Image(filename=str(out / "curves.png")))
 rows = []
 for agent in config.agents:
     row = {"agent": f"π_{agent}"}
-    for metric in ("cum_reward", "mean_f1"):
-        mean, half = mean_ci(curve_matrix(results, agent, metric)[:, -1:])
-        row[metric] = f"{mean[0]:.2f} ± {half[0]:.2f}"
+    for metric in ("cum_reward", "mean_f1"):  # mF1's interval clipped to [0, 1], as in the figure
+        mean, lower, upper = band(curve_matrix(results, agent, metric)[:, -1:], METRIC_RANGES.get(metric))
+        row[metric] = f"{mean[0]:.2f} (95% CI {lower[0]:.2f} to {upper[0]:.2f})"
     rows.append(row)
 table = pd.DataFrame(rows).set_index("agent")
 stats = pd.read_csv(out / "stats.csv")
@@ -381,9 +382,9 @@ committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chap
 if (committed / "table_4_3.csv").is_file():
     t43 = pd.read_csv(committed / "table_4_3.csv")
     t44 = pd.read_csv(committed / "table_4_4.csv")
-    display(t43[t43["reading"].isin(["thesis", "previous"])][SIDE + ["final_mean"]])
-    display(t44[t44["finding_matched"].notna()][SIDE + ["ours"]])  # the cells the thesis states a finding for
-    display(pd.read_csv(committed / "readings.csv"))
+    display(thesis.rows_run(t43[t43["reading"].isin(["thesis", "previous"])])[SIDE + ["final_mean"]])
+    display(thesis.rows_run(t44[t44["finding_matched"].notna()])[SIDE + ["ours"]])  # cells with a thesis finding
+    display(thesis.rows_run(pd.read_csv(committed / "readings.csv")))
 else:
     print(f"no committed tables under {committed} (not a source checkout)")
 """),
@@ -427,6 +428,7 @@ from itl.language import parse_refexpr
 from itl.language.messages import PointAnswer
 import numpy as np
 
+pd.options.display.max_colwidth = 100  # whole action texts, object ids included
 FULL = False
 """),
     md("""
@@ -445,9 +447,9 @@ policy = Policy((0.2, 1.5), DecisionSettings("sem"))
 decision = policy.decide(b, [Act(PointAnswer(pointing=r_hat), r), *candidate_questions(r, objects)])
 table = pd.DataFrame([{"action": c.text, "I": c.info_gain, "E[R]": c.expected_reward, "Q": c.q,
                        "answers": c.answers} for c in decision.candidates])
-fig, ax = plt.subplots(figsize=(10, 6))
-decision_bars(decision, ax)
+ax = decision_bars(decision)  # labels wrapped between words; the figure as tall as they need
 ax.set_title(f"H[b] = {decision.entropy:.2f} nats; {decision.updates} hypothetical updates")
+fig = ax.figure
 fig.tight_layout()
 picture = Path(tempfile.mkdtemp(prefix="itl-decision-")) / "decision.png"
 fig.savefig(picture, dpi=100)
@@ -497,14 +499,17 @@ at the object.  The move is undone, the learner says "Sorry. Let's try again." a
 correction's analysis ζ: what the teacher said about the object, and (the *coherence* conjunct) that the
 picked object was not one to move, or the landmark not the landmark.
 
-**Questions are disabled here** (`questions="none"`): the expected-information-gain policy of
-chapter 5 is not wired into this protocol yet, so π_sem, π_base and π_corr all act at once and learn from
-corrections only; with `r_corr` under `a`, ξ_sem and ξ_base of a correction coincide, so π_sem and π_base
-behave identically.  `questions="fixed"` is a fixed, non-EIG policy that asks "Before that, show me r."
-for r1 and r2 under their own quantifiers once per task — the one place where ξ_sem and ξ_base differ.
+**Questions** (`questions="eig"`, the default): before each attempt π_sem and π_base choose between
+"Before that, show me r_show." (r_show = r1 or r2 under its own quantifier, `a` or `every`) and acting, by
+Q = θ·[I, E[R]] with the thesis's learned θ — I the expected information gain (the act's possible answers
+are the candidate pairs of r1's and r2's referents), E[R] the probability that the plan is right, or minus
+the question's cost.  π_corr never asks and learns from corrections only.  `questions="none"` (no agent asks)
+and `questions="fixed"` (a fixed, non-EIG policy asking r1 and r2 once) are the other readings.
 
-By default the notebook runs a CI-sized configuration with the default priors.  Set `FULL = True` for the
-protocol of Table 6.2 (three prior settings × 3 agents × 5 runs × 60 tasks, about 20–30 minutes on 2 cores).
+By default the notebook runs a CI-sized configuration (well under a minute): synthetic scenes of 4–5
+objects, 2 runs × 4 tasks with the default priors; Table 6.4 is the committed full run.  Set `FULL = True`
+for the protocol of Table 6.2 (MuJoCo scenes, three prior settings × 3 agents × 5 runs × 60 tasks; with the
+exact EIG policy this takes hours on 2 cores) and to rerun all 24 fruit orderings.
 """),
     code("""
 import os
@@ -513,13 +518,16 @@ import tempfile
 from pathlib import Path
 import pandas as pd
 from IPython.display import Image, display
+from itl.experiments import thesis
 from itl.experiments.chapter6 import run_fruit, run_rearrangement
 from itl.experiments.fruit import FruitConfig
 from itl.experiments.rearrangement import RearrangementConfig
 
+pd.options.display.max_colwidth = 100  # whole instructions
 FULL = False
-QUESTIONS = "fixed"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
-config = RearrangementConfig(questions=QUESTIONS) if FULL else RearrangementConfig(runs=2, tasks=5, questions=QUESTIONS)
+QUESTIONS = "eig"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
+config = (RearrangementConfig(questions=QUESTIONS) if FULL
+          else RearrangementConfig(runs=2, tasks=4, objects=(4, 5), scenes="synthetic", questions=QUESTIONS))
 settings = ["default", "optimistic", "pessimistic"] if FULL else ["default"]
 out = Path(tempfile.mkdtemp(prefix="itl-rearrangement-"))
 table = run_rearrangement(config, settings, out, workers=2 if FULL else 1, progress=False)
@@ -532,10 +540,13 @@ results[["priors", "run", "agent", "task", "instruction", "attempts", "reward", 
 display(Image(filename=str(out / f"curves_{settings[0]}.png")))
 display(Image(filename=str(out / "differences_sem-corr.png")))
 """),
-    md("## Table 6.2: paired t-tests on the curves, with the thesis's p-values beside ours"),
+    md("## Table 6.2: paired t-tests on the curves, with the thesis's p-values beside ours\n\n"
+       "Only the prior settings this notebook ran (`table_6_2.csv` in the output folder lists all three)."),
     code("""
-cols = ["setting", "metric", "comparison", "questions", "thesis_p", "p_value", "mean_difference", "finding_matched", "status"]
-table[cols]
+cols = ["setting", "metric", "comparison", "questions", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+compact = thesis.rows_run(table)
+assert len(compact) == len(settings) * 3 * 2  # settings × comparisons × (cR, mF1)
+compact[cols]
 """),
     code("""
 # the per-task rows add up to the curves, and every episode ends correct or after at most 5 corrections
@@ -554,11 +565,22 @@ print((out / "table_6_3.txt").read_text())
 
 Four fixed apple environments, exactly two granny smiths each; the learner's base weight of
 `granny_smith` per apple is a simulated detector score in [0.4, 0.7] (in two environments a bramley
-outscores a granny smith).  A run is one order of the four environments (24 orders in the full run).
+outscores a granny smith).  A run is one order of the four environments, 24 orders in all.  By default
+this shows the committed result of `itl reproduce chapter-6` (`docs/results/chapter6/fruit` in a source
+checkout); with `FULL`, another `QUESTIONS`, or no committed table, it runs the experiment here (one order
+unless `FULL`).
 """),
     code("""
-fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=2, questions=QUESTIONS)
-fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
+import itl
+
+committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chapter6" / "fruit" / "table_6_4.csv"
+fruit_table = pd.read_csv(committed) if committed.is_file() else None
+if FULL or fruit_table is None or set(fruit_table["questions"]) != {QUESTIONS}:
+    fruit = FruitConfig(questions=QUESTIONS) if FULL else FruitConfig(runs=1, questions=QUESTIONS)
+    fruit_table = run_fruit(fruit, out / "fruit", workers=2 if FULL else 1, progress=False)
+else:  # the committed table: the protocol's defaults, every ordering
+    fruit = FruitConfig(questions=QUESTIONS)
+    assert (fruit_table["runs"] == fruit.runs).all()
 assert set(fruit_table["agent"]) == set(fruit.agents)
 fruit_table
 """),
@@ -571,6 +593,8 @@ def main() -> None:
                         ("05_rearrangement.ipynb", NB5)):
         nb = nbf.v4.new_notebook()
         nb.cells = cells
+        for i, cell in enumerate(cells):
+            cell.id = f"cell-{i:02d}"  # stable ids: regenerating an unchanged notebook changes nothing
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
         nbf.write(nb, HERE / name)
 
