@@ -1,6 +1,6 @@
 """pytest-benchmark figures for the inference engine (run: pytest benchmarks --benchmark-enable).
 
-Targets (DESIGN §5, 8 objects × 13 predicates × 4 constraints): marginals after conjoining a new
+Targets (8 objects × 13 predicates × 4 constraints): marginals after conjoining a new
 utterance ≤ 20 ms median, re-evaluation with new weights ≤ 2 ms.  These are figures, not asserts.
 """
 

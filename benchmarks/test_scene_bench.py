@@ -1,5 +1,5 @@
 """pytest-benchmark: one blocks scene (sample, build, top-down render, featurize) — run with
-``pytest benchmarks --benchmark-enable``; DESIGN's target is ≤ 1 s per scene on 2 cores."""
+``pytest benchmarks --benchmark-enable``; the target is ≤ 1 s per scene on 2 cores."""
 
 import os
 

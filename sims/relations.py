@@ -1,4 +1,4 @@
-"""Spatial relations on the top-down image (DESIGN §8) and collision-free placement sampling.
+"""Spatial relations on the top-down image and collision-free placement sampling.
 
 Boxes are pixel boxes [x0, y0, x1, y1] with image y pointing down, i.e. towards the viewer:
 left(a,b) iff a.xmax < b.xmin; right(a,b) iff a.xmin > b.xmax; behind(a,b) iff a.ymax < b.ymin;

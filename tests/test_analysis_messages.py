@@ -1,6 +1,6 @@
 """Task theory, clarification answers and corrections, checked against their meaning by enumeration.
 
-Each analysis is compared with the set of models DESIGN §4 describes, stated directly in terms of
+Each analysis is compared with the set of models docs/method.md, Analyses describes, stated directly in terms of
 the restrictor extensions O'(M) and referents in each model M of a three-object scene.
 """
 

@@ -1,4 +1,4 @@
-"""ξ_base / ξ_sem checked by enumerating every model of small scenes (DESIGN §4).
+"""ξ_base / ξ_sem checked by enumerating every model of small scenes (docs/method.md, Analyses).
 
 What is checked, for a scene of three objects with a fixed random relation ``r`` and every one of
 the 2^6 assignments to the properties p, q:

@@ -1,4 +1,4 @@
-"""Update(b, φ) (DESIGN §6, Algorithm 1) against a brute-force implementation of its text.
+"""Update(b, φ) (docs/method.md, Update: Algorithm 1) against a brute-force implementation of its text.
 
 The reference below enumerates every model over the scene's atoms for CON, applies the support
 rules and prototype / weight formulas entry by entry with numpy, and breaks MAP ties by the stated
@@ -73,7 +73,7 @@ def entropy(ps: list[float]) -> float:
 
 
 class Reference:
-    """DESIGN §6 step by step, on plain lists."""
+    """Algorithm 1 step by step, on plain lists."""
 
     def __init__(self, objects, x, tau, priors, default=0.5):
         self.tau, self.priors, self.default = tau, priors, default

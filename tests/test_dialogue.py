@@ -1,4 +1,4 @@
-"""The dialogue policy (DESIGN §9.2, §10): questions, costs, candidate referents, exact EIG against brute
+"""The dialogue policy (docs/method.md, Dialogue): questions, costs, candidate referents, exact EIG against brute
 force (models enumerated, Algorithm 1 step by step, entropies directly), side-effect freedom, SARSA."""
 
 from __future__ import annotations

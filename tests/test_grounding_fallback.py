@@ -1,4 +1,4 @@
-"""The empty-support-set fallback (DESIGN §6 step 3, §9.1 ``support-fallback``): seeded random among the
+"""The empty-support-set fallback (docs/method.md, Update step 3; Readings ``support-fallback``): seeded random among the
 exact ties vs the first in memory order, against a brute-force scan of the memory."""
 
 from __future__ import annotations

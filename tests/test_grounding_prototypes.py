@@ -1,4 +1,4 @@
-"""Support sets, weighted prototypes and grounded weights against direct numpy formulas (DESIGN §6)."""
+"""Support sets, weighted prototypes and grounded weights against direct numpy formulas (docs/method.md, Update)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from itl.reasoning.entropy import binary_entropy
 
 
 def reference_prototypes(x: np.ndarray, y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
-    """Straight from the text of DESIGN §6 step 3, one symbol and one entry at a time."""
+    """Straight from docs/method.md, Update step 3, one symbol and one entry at a time."""
     n, v = y.shape
     zp, zn = np.zeros((v, x.shape[1])), np.zeros((v, x.shape[1]))
     for j in range(v):

@@ -125,7 +125,7 @@ def build(spec, lexicon):
 
 
 def expected_lf(description, depth=0):
-    """The LF of DESIGN §2/§3, built independently of Description.to_refexpr ("not R" negates R's restrictor)."""
+    """The LF of docs/method.md, Semantics, built independently of Description.to_refexpr ("not R" negates R's restrictor)."""
     var = Var("x" if depth == 0 else f"x{depth}")
     atoms = tuple(Atom(s, (var,)) for s in description.symbols)
     if description.landmark is None:

@@ -1,6 +1,6 @@
 """'not' and 'above'/'below' in the English fragment: exemplars, `itl parse`, messages, LF text.
 
-DESIGN §3 quotes one exemplar of the thesis's Appendix A verbatim ("not a block above a sphere.");
+One exemplar is the thesis's Appendix A verbatim ("not a block above a sphere.");
 the others below are written in the same style (the NAACL 2022 expression shapes) with their LFs in
 thesis notation, typed by hand.
 """
@@ -19,7 +19,7 @@ from itl.logic.notation import to_string
 from itl.logic.quantifiers import Quantifier as Q
 
 EXEMPLARS = [
-    ("not a block above a sphere.", "<_a_q x. neg(_a_q x1.(sphere(x1), block(x) ∧ above(x, x1)))>"),  # DESIGN §3
+    ("not a block above a sphere.", "<_a_q x. neg(_a_q x1.(sphere(x1), block(x) ∧ above(x, x1)))>"),  # thesis Appendix A
     ("the one red cube.", "<_the_1_q x. red(x) ∧ cube(x)>"),
     ("a semicircle below both blue pentagons.",
      "<_a_q x. _both_q x1.(blue(x1) ∧ pentagon(x1), semicircle(x) ∧ below(x, x1))>"),

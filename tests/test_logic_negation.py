@@ -1,7 +1,7 @@
 """Negated referential expressions ("not R") and above / below, against set-theoretic definitions.
 
-The reading of every expression is computed here from sets alone — the quantifier table of DESIGN §2
-written as set comparisons, relations from the boxes by the inequalities of DESIGN §8 / sims.relations,
+The reading of every expression is computed here from sets alone — the quantifier table of docs/method.md, Semantics
+written as set comparisons, relations from the boxes by its inequalities / sims.relations,
 "not R" as the complement (within the scene) of R's satisfiers — and compared with the library's
 truth-conditional semantics, reference semantics, ξ_sem, the formula the belief stores and its CON
 (SDD engine), which are also checked against the brute-force enumerators.
@@ -34,7 +34,7 @@ from itl.reasoning.oracle import Oracle
 
 
 def gq(q: Q, r: frozenset[str], b: frozenset[str]) -> bool:
-    """DESIGN §2's truth conditions as set comparisons."""
+    """The quantifiers' truth conditions as set comparisons."""
     return {
         "a": lambda: bool(r & b),
         "every": lambda: bool(r) and r <= b,
@@ -49,7 +49,7 @@ def gq(q: Q, r: frozenset[str], b: frozenset[str]) -> bool:
 
 
 def is_referent(q: Q, sat: frozenset[str], a: frozenset[str]) -> bool:
-    """DESIGN §2's referent constructor: is A (⊆ O') one of the referent's sets?"""
+    """The quantifiers' referent constructor: is A (⊆ O') one of the referent's sets?"""
     return a <= sat and {
         "a": lambda: len(a) == 1,
         "every": lambda: a == sat and bool(sat),
@@ -64,7 +64,7 @@ def is_referent(q: Q, sat: frozenset[str], a: frozenset[str]) -> bool:
 
 
 def box_relation(rel: str, a, b) -> bool:
-    """DESIGN §8 on pixel boxes (y down); above/below are the image-plane relations (as behind/front)."""
+    """The relations of docs/method.md, Semantics on pixel boxes (y down); above/below are the image-plane relations (as behind/front)."""
     return {"left": a[2] < b[0], "right": a[0] > b[2], "behind": a[3] < b[1], "front": a[1] > b[3],
             "above": a[3] < b[1], "below": a[1] > b[3]}[rel]
 
@@ -72,7 +72,7 @@ def box_relation(rel: str, a, b) -> bool:
 def satisfiers(d, objects, unary, relation) -> frozenset[str]:
     """⟦d⟧: the objects the description d (nested tuples, see ``specs``) is true of.
 
-    With a PP, the LF of DESIGN §2 puts the head's atoms in the landmark quantifier's body,
+    With a PP, the LF puts the head's atoms in the landmark quantifier's body,
     Q' x1.(φ'(x1), φ(x) ∧ rel(x, x1)), so x satisfies it iff Q'(⟦φ'⟧, {y : φ(x) ∧ rel(x, y)}) — for a
     landmark quantifier true of an empty body ("the 0", "at most n") that holds even where φ(x) does not."""
     q, symbols, pp, negated = d
@@ -198,7 +198,7 @@ def test_analysis_of_negated_expressions_is_exact(d, raw, designated, priors):
     relations = relations_from_boxes(OBJ3, boxes)
     observed = sorted(f"{r}({a},{b})" for r, ext in relations.items() for a, b in ext)
     ref = parse_refexpr(generate(description(d)))
-    # DESIGN §4's claim is for designations the quantifier can make (some O' has D as a referent set)
+    # the claim of docs/method.md, Analyses is for designations the quantifier can make (some O' has D as a referent set)
     assume(any(is_referent(ref.quantifier, sat, frozenset(designated)) for sat in subsets(OBJ3)))
     formula = xi_sem(ref, designated, OBJ3)
     related = lambda rel, x, y: x != y and box_relation(rel, boxes[x], boxes[y])  # noqa: E731

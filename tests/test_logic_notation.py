@@ -1,4 +1,4 @@
-"""LF notation: exact round trip in both spellings, the DESIGN examples, and positioned errors."""
+"""LF notation: exact round trip in both spellings, the thesis-style examples, and positioned errors."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Truth conditions and referent constructors against direct set-theoretic definitions (DESIGN §2)."""
+"""Truth conditions and referent constructors against direct set-theoretic definitions (docs/method.md, Semantics)."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def powerset(items):
 
 
 def truth_by_definition(q: Quantifier, r: frozenset, b: frozenset) -> bool:
-    """The truth-condition column of the DESIGN table, transcribed."""
+    """The truth-condition column of the quantifier table, transcribed."""
     rb, n, m = len(r & b), q.n, q.m
     return {
         "a": lambda: rb >= 1,
@@ -41,7 +41,7 @@ def truth_by_definition(q: Quantifier, r: frozenset, b: frozenset) -> bool:
 
 
 def is_referent_by_definition(q: Quantifier, a: frozenset, o: frozenset) -> bool:
-    """The referent column of the DESIGN table: does A ⊆ O' belong to the referent?"""
+    """The referent column of the quantifier table: does A ⊆ O' belong to the referent?"""
     n, m = q.n, q.m
     if not a <= o:
         return False

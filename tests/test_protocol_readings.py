@@ -1,4 +1,4 @@
-"""The chapter-4 readings of DESIGN §9.1: `--a-referent set|member` and `--task-theory stored|hypothetical`.
+"""The chapter-4 readings (docs/method.md, Readings): `--a-referent set|member` and `--task-theory stored|hypothetical`.
 
 Set-valued `a` is checked on hand-made scenes against precision/recall written out here; stored Φ(t)
 against the brute-force Algorithm 1 of tests/test_belief_update.py (enumeration over every model), with

@@ -1,4 +1,4 @@
-"""Rearrangement (DESIGN §9.3): corrections vs enumeration, monitoring vs set theory, undo, fluents, the planner,
+"""Rearrangement (docs/method.md, Protocols): corrections vs enumeration, monitoring vs set theory, undo, fluents, the planner,
 the learner's session, and the protocol's determinism and resume."""
 
 import itertools
@@ -312,7 +312,7 @@ def test_table_6_2_shape_and_turns(tmp_path):
     ran = table[table["setting"] == "priors=default"]
     assert (ran["status"] == "ok").all() and ran["p_value"].notna().all()
     assert table[table["setting"] != "priors=default"]["status"].str.startswith("not run").all()
-    assert ran["thesis_p"].notna().all()  # DESIGN §11 gives every default-priors p-value
+    assert ran["thesis_p"].notna().all()  # the thesis gives every default-priors p-value
     for name in ("results.csv", "turns.csv", "stats.csv", "traces.txt", "table_6_3.txt", "curves_default.png",
                  "differences_sem-base.png"):
         assert (tmp_path / name).exists(), name

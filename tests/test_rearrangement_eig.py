@@ -1,4 +1,4 @@
-"""The EIG question policy of rearrangement (DESIGN §10, §9.3): Q = θ·[I, E[R]] over {act} ∪ questions."""
+"""The EIG question policy of rearrangement (docs/method.md, Dialogue): Q = θ·[I, E[R]] over {act} ∪ questions."""
 
 import itertools
 

@@ -26,7 +26,7 @@ from itl.logic.propositional import condition
 
 
 def _holds(kind: str, n: int | None, restrictor: frozenset, body: frozenset) -> bool:
-    """The quantifiers the sampler uses, straight from DESIGN §2's truth-condition column."""
+    """The quantifiers the sampler uses, straight from the truth-condition column (docs/method.md, Semantics)."""
     both = restrictor & body
     if kind == "a":
         return len(both) >= 1

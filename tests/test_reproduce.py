@@ -1,4 +1,4 @@
-"""The worked example (DESIGN §7): Tables 4.1 and 4.2 and the ``itl reproduce`` command.
+"""The worked example (docs/method.md, Update): Tables 4.1 and 4.2 and the ``itl reproduce`` command.
 
 Expected CON values are derived by hand here, not copied from a run:
 - b1 ("a red cube" → {o2}): Δ = red(o2) ∧ cube(o2); other atoms are untouched: 1/2.

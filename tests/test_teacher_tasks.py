@@ -18,8 +18,8 @@ LABELS = ["red", "blue", "cube", "dotted"]
 
 
 def _truth(kind, n, pointed, sat, reading):
-    """Whether `pointed` is a correct answer, straight from DESIGN §2's referent column; for `a` under
-    the "set" reading (§9.1) the referent {{o} : o ∈ sat} must equal {{o} : o ∈ pointed}."""
+    """Whether `pointed` is a correct answer, straight from the referent column of the quantifier table
+    (docs/method.md, Semantics); for `a` under the "set" reading the referent {{o} : o ∈ sat} must equal {{o} : o ∈ pointed}."""
     if kind == "a" and reading == "set":
         return pointed == sat and len(sat) >= 1
     if kind == "a":

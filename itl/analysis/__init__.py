@@ -1,4 +1,4 @@
-"""Formal semantic analysis (DESIGN §4): teacher messages -> ground formulas true in the scene.
+"""Formal semantic analysis (docs/method.md, Analyses): teacher messages -> ground formulas true in the scene.
 
 Each module handles one kind of message and returns a ground propositional formula (atoms and
 ``Count``) over the scene's objects, ready to be added to the domain theory Δ.

@@ -1,4 +1,4 @@
-"""Answers to the learner's clarification question "is this r?" while pointing at o (DESIGN §4)."""
+"""Answers to the learner's clarification question "is this r?" while pointing at o (docs/method.md, Analyses)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Analysis of a teacher correction "No. This is r_corr." pointing at o (DESIGN §4).
+"""Analysis of a teacher correction "No. This is r_corr." pointing at o (docs/method.md, Analyses).
 
 The first conjunct ξ(r_corr, {o}) is what the correction says; the second is the coherence
 entailment of *when* it is said: right after a pick, o (the picked object) was not one to move —

@@ -1,4 +1,4 @@
-"""The head-only reading of a referential expression: the NAACL 2022 baseline π_head (DESIGN §11).
+"""The head-only reading of a referential expression: the NAACL 2022 baseline π_head (docs/method.md, Agents).
 
 "the one red cube to the left of every dotted cylinder" read as "the one red cube": the expression's
 quantifier over the head's own properties, with every prepositional phrase dropped.  In the LF

@@ -1,4 +1,4 @@
-"""Analysis of a referential expression with the teacher's pointing: ξ_base and ξ_sem (DESIGN §4).
+"""Analysis of a referential expression with the teacher's pointing: ξ_base and ξ_sem (docs/method.md, Analyses).
 
 ξ_base(r, D) says only that the designated objects satisfy φ.  ξ_sem adds what the quantifier
 entails about the rest of the scene, which is where FSA gets its extra evidence ("the one red

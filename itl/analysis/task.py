@@ -1,4 +1,4 @@
-"""The task instruction theory Φ(t) (DESIGN §4).
+"""The task instruction theory Φ(t) (docs/method.md, Analyses).
 
 "Show me the two red cubes" is read as the sentence ``_the_2_q x.(red(x) ∧ cube(x), object(x))``:
 exactly two objects are red cubes.  Rearrangement tasks ("move R1 to the left of R2") add that both

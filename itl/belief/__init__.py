@@ -1,4 +1,4 @@
-"""Belief state and online prototype grounding (DESIGN §6, the thesis's Algorithm 1).
+"""Belief state and online prototype grounding (docs/method.md, Update: the thesis's Algorithm 1).
 
 ``Belief`` holds b = (O, X, V, S, Δ, w_b, w_g); ``update`` / ``hypothetical`` run Update(b, φ);
 ``program`` shows the belief as ProbLog text; ``save`` / ``Belief.load`` persist the lifelong memory.

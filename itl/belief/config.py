@@ -9,14 +9,14 @@ from dataclasses import dataclass, field
 from itl.errors import ItlError
 from itl.grounding.fallback import SupportFallback
 
-DEFAULT_TAU = 0.65  # DESIGN §6: experiments; the worked example uses 0.7
+DEFAULT_TAU = 0.65  # the experiments'; the worked example uses 0.7
 
 
 @dataclass(frozen=True)
 class BeliefConfig:
     """Hyper-parameters that persist with the memory: τ (nats), the base weights (priors) and the tie
-    rule of an empty support set (``support_fallback`` ``first`` as DESIGN §6, or ``random`` drawn from
-    ``fallback_seed``, the thesis's reading, §9.1; see :mod:`itl.grounding.fallback`)."""
+    rule of an empty support set (``support_fallback`` ``first``, or ``random`` drawn from
+    ``fallback_seed``, the thesis's reading (docs/method.md, Readings); see :mod:`itl.grounding.fallback`)."""
 
     tau: float = DEFAULT_TAU
     default_prior: float = 0.5

@@ -1,6 +1,6 @@
 """The belief as a ProbLog program: what is compiled, and what a user reads and extends.
 
-Layout of the text (DESIGN §5/§6):
+Layout of the text (docs/method.md, Inference):
 
 1. ``object/1`` facts and the observed relation facts of the scene (certain);
 2. one probabilistic fact per grounded atom ``p(o)``, p ∈ V, o ∈ O, object-major — shown either in

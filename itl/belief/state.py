@@ -1,4 +1,4 @@
-"""Belief state b = (O, X, V, S, Δ, w_b, w_g) and its online update (DESIGN §6, Algorithm 1).
+"""Belief state b = (O, X, V, S, Δ, w_b, w_g) and its online update (docs/method.md, Update: Algorithm 1).
 
 A :class:`Belief` wraps an immutable snapshot.  ``update`` computes the next snapshot completely
 and only then swaps it in, so a contradiction (or any other error) leaves the belief exactly as it

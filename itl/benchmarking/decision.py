@@ -2,7 +2,7 @@
 13 known symbols, and a sample of its answer probabilities recomputed by ProbLog's own pipeline.
 
 The belief knows all 13 block symbols and holds Φ(t) of "Show me the two red cubes." plus one earlier
-answer; the candidates are the act and every question of DESIGN §9.2 (3 explorations, 2 × |O|
+answer; the candidates are the act and every question of the dialogue protocol (docs/method.md, Protocols; 3 explorations, 2 × |O|
 clarifications).  A decision's time includes MAP_{w_g} for R̂ and every hypothetical update; the
 process CPU time is reported beside the wall time (on a shared machine the wall time is mostly waiting).
 """

@@ -1,6 +1,6 @@
 """Simulation benchmark: scene generation + top-down render + featurizing, and an executed pick-and-place.
 
-The DESIGN target is ≤ 1 s per scene on 2 cores with the default featurizer; the executed move is
+The target is ≤ 1 s per scene on 2 cores with the default featurizer; the executed move is
 reported, not targeted.  The first scene of a process also pays the GL context set-up and is reported
 apart.
 """

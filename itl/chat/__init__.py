@@ -3,7 +3,7 @@
 - :mod:`~itl.chat.teacher` — :class:`HumanTeacher`, the Teacher protocol for a person (or a script);
 - :mod:`~itl.chat.reading` — the person's line → a message (pointing by ids, the English parser);
 - :mod:`~itl.chat.session` — :class:`Session`: tasks, answers, feedback, ``:commands``, memory;
-- :mod:`~itl.chat.policy` — the dialogue policy in the chat (EIG, DESIGN §10; or never ask);
+- :mod:`~itl.chat.policy` — the dialogue policy in the chat (EIG, docs/method.md, Dialogue; or never ask);
 - :mod:`~itl.chat.feedback` — what feedback on an answer adds to Δ;
 - :mod:`~itl.chat.scenes`, :mod:`~itl.chat.pictures` — the scenes and the pictures of pointing;
 - :mod:`~itl.chat.typos` — "did you mean 'yellow'?" before a one-edit typo becomes a new word;

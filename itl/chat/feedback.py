@@ -1,4 +1,4 @@
-"""What the person's feedback on the learner's answer to "Show me r." adds to Δ (DESIGN §4).
+"""What the person's feedback on the learner's answer to "Show me r." adds to Δ (docs/method.md, Analyses).
 
 - "Correct." ⇒ ξ(r, D) with D the learner's own pointing; "No. Here it is." pointing at D ⇒ ξ(r, D)
   (ξ_sem or ξ_base by the agent's switches) — the same analysis :meth:`Agent.observe_reference`
@@ -50,7 +50,7 @@ def feedback_formula(agent: Agent, ref: RefExpr, said: PointAnswer, reply: Messa
 
 def move_correction_formula(agent: Agent, task: Move, said: object, reply: ThisIs) -> Formula | None:
     """ζ of "No. This is r_corr." pointing at o after a pick (o is not r_direct), a place (o is not
-    r_indirect) or "I have finished the task." — what RearrangementSession.observe stores (§9.3)."""
+    r_indirect) or "I have finished the task." — what RearrangementSession.observe stores."""
     b, spec = agent.belief, agent.spec
     if b is None or spec.correction_coherence is None:
         return None

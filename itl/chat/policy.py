@@ -4,7 +4,7 @@ The chat calls ``policy.question(agent, instruction, asked)`` after every "Show 
 after every answer; a message ("Before that, show me R." / "Before that, is this R?" pointing at an
 object) is said to the person, None means act now.
 
-- :class:`EIGQuestions` (the default, ``--questions eig``) is the dialogue policy of DESIGN §10
+- :class:`EIGQuestions` (the default, ``--questions eig``) is the dialogue policy of docs/method.md, Dialogue
   (:mod:`itl.dialogue`): the candidates are exactly the simulated dialogue's —
   :meth:`itl.dialogue.learner.DialogueLearner.candidates`, the act first, then every exploration and
   clarification question of r not yet asked in this task — and :meth:`itl.dialogue.policy.Policy.decide`
@@ -13,7 +13,7 @@ object) is said to the person, None means act now.
   --theta thesis``); ``itl chat --theta FILE`` takes a theta.json of ``itl train dialogue``.
 - :class:`ActDirectly` (``--questions never``) never asks.
 
-The answers are stored with the same analyses the simulated teacher's answers get (DESIGN §9.2):
+The answers are stored with the same analyses the simulated teacher's answers get (docs/method.md, Analyses):
 :func:`itl.dialogue.answers.stored_answer` — "Yes." / "No." to "is this r?" pointing at o ⇒ φ[x/o] /
 ¬φ[x/o]; "Here it is." pointing at D to "show me r" ⇒ ξ(r, D) (ξ_sem or ξ_base by the agent's
 grounding switch) — through :meth:`itl.interaction.agent.Agent.observe_answer`, the experiments' code path.
@@ -53,10 +53,10 @@ class ActDirectly:
 
 
 class EIGQuestions:
-    """The dialogue policy of DESIGN §10 in the chat: the simulated dialogue's candidates, Policy.decide.
+    """The dialogue policy (docs/method.md, Dialogue) in the chat: the simulated dialogue's candidates, Policy.decide.
 
     ``theta`` per decision analysis (sem / base; default the thesis's), ``questions`` the exploration
-    set (code | subsets, §9.2), ``settings`` the remaining readings (entropy, act value, costs, `a`).
+    set (code | subsets, docs/method.md, Readings), ``settings`` the remaining readings (entropy, act value, costs, `a`).
     ``last`` is the last decision (every candidate's I, E[R] and Q), for whoever wants to show it."""
 
     def __init__(self, theta: Mapping[str, Sequence[float]] | None = None, questions: str = "code", *,

@@ -10,7 +10,7 @@ from itl.errors import ItlError
 
 
 def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
-    g = parser.add_argument_group("dialogue policy (DESIGN §9.2, §10; also rearrangement/fruit with --question-policy eig)")
+    g = parser.add_argument_group("dialogue policy (docs/method.md, Dialogue; also rearrangement/fruit with --question-policy eig)")
     g.add_argument("--questions", choices=["code", "subsets"], default="code",
                    help="exploration questions: r, a + r's restrictor, every + r's restrictor (the authors' code, "
                         "default) or also a / every over every subset of r's symbols (thesis §5.2)")

@@ -66,7 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "0.7, pessimistic 0.3); fruit: one setting")
     p.add_argument("--question-policy", choices=["eig", "none", "fixed"], default="eig",
                    help="rearrangement/fruit: π_sem and π_base ask 'Before that, show me r.' when the EIG policy's "
-                        "Q = θ·[I, E[R]] says so (DESIGN §10, default; π_corr never asks), no agent asks, or a "
+                        "Q = θ·[I, E[R]] says so (default; π_corr never asks), no agent asks, or a "
                         "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
     p.add_argument("--orderings", choices=["all", "6"], default="all",
                    help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
@@ -86,7 +86,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="seeded Gaussian noise added to each embedding before normalisation (default 0)")
     p.add_argument("--a-referent", choices=["set", "member"], default="set",
                    help="what 'Show me a φ.' asks for: all satisfiers, correct iff they equal the true ones "
-                        "(the thesis, default) or any one satisfier (DESIGN §9.1)")
+                        "(the thesis, default) or any one satisfier (see docs/method.md, Readings)")
     p.add_argument("--task-theory", choices=["stored", "hypothetical"], default="stored",
                    help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
                         "default) or only conjoined to select the MAP referent")
@@ -196,7 +196,7 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
-QUESTION_POLICY_TEXT = {"eig": "π_sem and π_base decide by the EIG policy (DESIGN §10); π_corr never asks",
+QUESTION_POLICY_TEXT = {"eig": "π_sem and π_base decide by the EIG policy; π_corr never asks",
                         "none": "no agent asks", "fixed": "a fixed non-EIG question policy"}
 
 

@@ -17,7 +17,7 @@ TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "cha
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
 # Exact EIG over a move act's (direct, landmark) referent pairs (hundreds to thousands of hypothetical
 # updates per decision) makes the full rearrangement protocol take about 2 h of CPU here; the committed
-# chapter-6 results use DESIGN §10's Monte Carlo option with this budget (stated in their config.json)
+# chapter-6 results use the Monte Carlo option (docs/method.md, Readings `eig-samples`) with this budget (stated in their config.json)
 REARRANGEMENT_EIG_SAMPLES = 16
 
 
@@ -55,7 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--train-tasks", type=int, default=300, help="chapter 5: SARSA training tasks per agent")
     g.add_argument("--rearrangement-eig-samples", type=int, default=REARRANGEMENT_EIG_SAMPLES, metavar="K",
                    help="chapter 6: Monte Carlo answers per EIG in the rearrangement protocol (default "
-                   f"{REARRANGEMENT_EIG_SAMPLES}; 0 = exact, DESIGN's default, about 2 h CPU on 2 cores here); "
+                   f"{REARRANGEMENT_EIG_SAMPLES}; 0 = exact, the protocol's default, about 2 h CPU on 2 cores here); "
                    "the fruit experiment is always exact")
     add_executor_arguments(p)  # --workers, --executor local|ray, --ray-address
     p.set_defaults(func=run)

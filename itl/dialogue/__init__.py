@@ -1,10 +1,10 @@
-"""Dialogue strategies under unawareness (DESIGN §9.2, §10; thesis ch. 5).
+"""Dialogue strategies under unawareness (docs/method.md, Dialogue; thesis ch. 5).
 
 Before acting on "Show me r." the learner may ask questions; a linear Q over the expected information
 gain and the expected reward of each candidate action picks what to say:
 
 - :mod:`~itl.dialogue.actions` — what the learner can do: :class:`Act` or a question;
-- :mod:`~itl.dialogue.questions` — the candidate questions of a task (§9.2), never one already asked;
+- :mod:`~itl.dialogue.questions` — the candidate questions of a task (docs/method.md, Protocols), never one already asked;
 - :mod:`~itl.dialogue.costs` — the expected cost C̃(q) used in decisions (C(q) is in interaction.scoring);
 - :mod:`~itl.dialogue.referents` — the candidate referents of an expression with non-zero probability,
   enumerated object by object on the circuit (never all 2^|O| subsets);

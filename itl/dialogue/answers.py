@@ -1,4 +1,4 @@
-"""The possible answers of an action, each analysed as the agent *decides* (DESIGN §10, §11).
+"""The possible answers of an action, each analysed as the agent *decides* (docs/method.md, Dialogue).
 
 For a question: one answer per candidate referent of its expression among the scene's objects
 (:mod:`itl.dialogue.referents`), or "Yes." / "No." for a clarification; for the act on "Show me r.": one
@@ -8,7 +8,7 @@ P(φ) = CON_{w_g}(φ | b) normalised over the enumerated answers; answers of pro
 enumerated.  Under ξ_sem the answers of a referential question are the mutually exclusive events "D is
 the referent" and P is the candidate's own probability (for `a` read as a set, where the stored ξ is
 only ∧_{o∈D} φ[x/o], P is still that of the event); under ξ_base (weaker formulas that overlap) P is
-CON(ξ_base) normalised, as DESIGN §10 states it.
+CON(ξ_base) normalised.
 
 :func:`stored_answer` is the formula an agent *stores* after a real answer (its ``grounding`` switch).
 """

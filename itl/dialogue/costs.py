@@ -1,4 +1,4 @@
-"""Expected question costs C̃(q) for decisions (DESIGN §9.2).
+"""Expected question costs C̃(q) for decisions (docs/method.md, Protocols).
 
 The realised cost C(q) = c_point·Obj(q) + c_ref·Sym(q) (Eq. 5.1) is scored from the teacher's answer
 by :func:`itl.interaction.scoring.question_cost`.  Before asking, Obj is not known for `every`: C̃

@@ -1,4 +1,4 @@
-"""The dialogue policy (DESIGN §10): Q(b, a) = θ1·I[b, a] + θ2·E_b[R(a)], π(b) = argmax_a Q(b, a).
+"""The dialogue policy (docs/method.md, Dialogue): Q(b, a) = θ1·I[b, a] + θ2·E_b[R(a)], π(b) = argmax_a Q(b, a).
 
 The policy is protocol-neutral: :meth:`Policy.decide` takes the belief and the candidate actions —
 questions and one :class:`~itl.dialogue.actions.Act` — and, when the act is not "Show me r."'s answer,
@@ -37,7 +37,7 @@ from itl.interaction.tasks import check_a_referent
 from itl.ties import best_index
 
 THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2, 1.0)}  # thesis §5.4
-THETA0: tuple[float, float] = (1.0, 1.0)  # DESIGN §10: not in the thesis
+THETA0: tuple[float, float] = (1.0, 1.0)  # not in the thesis (ours)
 
 ActValue = Callable[[Belief], float]
 ActAnswers = Callable[[Belief], Sequence[PossibleAnswer]]

@@ -1,4 +1,4 @@
-"""Decision quantities of DESIGN §10: the belief's entropy H[b] and the act's expected reward E[R].
+"""Decision quantities (docs/method.md, Dialogue): the belief's entropy H[b] and the act's expected reward E[R].
 
 - H[b] = Σ_A H_B(CON_{w_g}(A | b)) over the grounded atoms, nats (the authors' code, default
   ``"marginals"``) | ``"weights"``: Σ_A H_B(w_g(A)) (thesis Eq. 5.3).

@@ -1,4 +1,4 @@
-"""The candidate questions of a "Show me r." task (DESIGN §9.2).
+"""The candidate questions of a "Show me r." task (docs/method.md, Protocols).
 
 Only symbols of r may appear.  Exploration: "Before that, show me r_exp." with r_exp = r, `a` + r's
 restrictor, `every` + r's restrictor (the authors' code, default ``"code"``); ``"subsets"`` (thesis
@@ -20,7 +20,7 @@ from itl.language.messages import ClarificationQuestion, ExplorationQuestion
 from itl.logic.formula import RefExpr
 from itl.logic.quantifiers import Quantifier
 
-QUESTION_SETS = ("code", "subsets")  # DESIGN §9.2: the authors' code (default) | the thesis text
+QUESTION_SETS = ("code", "subsets")  # docs/method.md, Readings: the authors' code (default) | the thesis text
 
 
 def check_questions(mode: str) -> str:

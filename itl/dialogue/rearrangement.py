@@ -1,11 +1,11 @@
-"""The dialogue policy (DESIGN §10) deciding a rearrangement task (§9.3): "Before that, show me r_show." or act.
+"""The dialogue policy (docs/method.md, Dialogue) deciding a rearrangement task: "Before that, show me r_show." or act.
 
 A rearrangement act — "Okay. Let's try to execute the task." and the plan from M̂ — concerns two
 referents at once, so :meth:`Policy.decide` gets its quantities from here (the questions' are the
 dialogue protocol's, one referent each):
 
 - E[R(act)] = 2·CON_{w_g}(D̂ is r_direct's referent ∧ L̂ is r_indirect's referent | b) − 1 with D̂, L̂
-  the plan's (DESIGN §10, the code: "for rearrangement the conjunction over both referents"); each
+  the plan's (the authors' code: the conjunction over both referents); each
   event is ξ_sem (:func:`~itl.dialogue.answers.referent_formula`) for every agent, as in the dialogue
   protocol, with `a` read as *one* satisfier (``member``: a move task is done by moving any one of
   them, :func:`~itl.interaction.teacher.still_to_move`) | ``model``: 2·CON(Ψ(MAP_{w_g}(b)) | b) − 1;

@@ -1,4 +1,4 @@
-"""Episodic semi-gradient SARSA for θ (DESIGN §10, thesis Algorithm 2).
+"""Episodic semi-gradient SARSA for θ (docs/method.md, Dialogue; thesis Algorithm 2).
 
 Per task: Update(b, Φ(t)); a = greedy(b); then repeatedly (R, φ) = the teacher's reply to a, b' =
 Update(b, φ); if a was the act (|R| = 1, the task ends): δ = R − Q(b, a), θ ← θ + αδ·h(b, a);

@@ -2,12 +2,12 @@
 and the assembly of ``table_4_3.csv``, ``table_4_4.csv``, ``readings.csv`` and the plots from finished
 result folders.
 
-The plan: the default protocol under the thesis reading (DESIGN §9.1 defaults: ``a-referent set``,
+The plan: the default protocol under the thesis reading (docs/method.md, Readings; defaults ``a-referent set``,
 ``task-theory stored``, ``support-fallback random``); under the previous reading (``member``,
 ``hypothetical``, ``first`` — what itl did before issue 10); under the previous reading with each thesis
 choice switched on alone (the way issue 10 measured "store Φ(t)"); under the thesis reading with each
 previous choice switched back alone; and under the thesis reading with harder perception
-(``--feature-noise 0.1``: not a reading of DESIGN §9.1, but the remaining candidate for the thesis's
+(``--feature-noise 0.1``: not a reading of the thesis, but the remaining candidate for the thesis's
 falling cR curves).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
 thesis reading.  A sweep setting equal to the default protocol reuses that reading's default folder.
 """
@@ -39,12 +39,12 @@ SWEEP_VALUES: dict[str, tuple[str, tuple[Any, ...]]] = {
     "quantifier-prob": ("quantifier_prob", (0.5, 0.7, 0.9)),
 }
 SWEEP_HOLDS = ("tasks", "scenes")
-HELD_TASKS, HELD_SCENES = 60, 30  # N = 60 tasks (DESIGN §9.1) or the 30 scenes of the default protocol
+HELD_TASKS, HELD_SCENES = 60, 30  # N = 60 tasks (the thesis) or the 30 scenes of the default protocol
 
 
 @dataclass(frozen=True)
 class Reading:
-    """A named choice of the protocol's readings (DESIGN §9.1)."""
+    """A named choice of the protocol's readings (docs/method.md, Readings)."""
 
     name: str
     options: Mapping[str, Any] = field(default_factory=dict)  # ResolutionConfig fields
@@ -89,7 +89,7 @@ def sweep_overrides(sweep: str, value: Any, holds: str = "tasks", tasks: int = H
                     scenes: int = HELD_SCENES) -> dict[str, Any]:
     """Protocol overrides of one sweep setting.  For tasks per scene, ``holds="tasks"`` keeps N = ``tasks``
     (60: more tasks per scene means fewer scenes), ``holds="scenes"`` keeps ``scenes`` scenes (30: N = 30 ×
-    tasks per scene); the thesis does not say which it held (DESIGN §9.1)."""
+    tasks per scene); the thesis does not say which it held."""
     if sweep not in SWEEP_VALUES:
         raise ItlError(f"unknown sweep {sweep!r}; expected one of {', '.join(SWEEP_VALUES)}")
     if holds not in SWEEP_HOLDS:

@@ -1,7 +1,7 @@
-"""Chapter 5 reproduced: the dialogue protocol at the thesis's parameters (DESIGN §10–§11).
+"""Chapter 5 reproduced: the dialogue protocol at the thesis's parameters.
 
 ``itl reproduce chapter-5 --out DIR`` runs ``itl experiment dialogue`` at its defaults twice:
-``DIR/theta_train`` — the protocol as DESIGN §10 states it (θ learned by SARSA for each agent on V_train,
+``DIR/theta_train`` — the protocol as docs/method.md (Dialogue) states it (θ learned by SARSA for each agent on V_train,
 300 tasks per run, then 5 runs × 60 evaluation tasks on all 13 symbols) — and ``DIR/theta_thesis`` — the
 same evaluation with the thesis's learned values θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0] (mixed agents by
 their decision analysis), which separates what the policy does from what our training learns.  The top

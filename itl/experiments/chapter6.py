@@ -58,7 +58,7 @@ def table_6_3(traces: str, agents: Sequence[str]) -> str:
 
 def table_6_2(by_setting: dict[str, pd.DataFrame], reading: str, pairs: Sequence[tuple[str, str]]) -> pd.DataFrame:
     """Table 6.2's shape: prior setting × comparison × metric (cR, mF1), the thesis's p-value and claim
-    where DESIGN §11 gives one; settings not run are marked "not run"."""
+    where the thesis gives one; settings not run are marked "not run"."""
     findings = {(f.settings, f.comparison, f.metric): f for f in TABLE_6_2}
     rows = []
     for setting in PRIOR_SETTINGS:

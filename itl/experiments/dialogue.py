@@ -1,4 +1,4 @@
-"""The dialogue protocol (thesis ch. 5, DESIGN §9.2, §10, §11): four agents that may ask before acting.
+"""The dialogue protocol (thesis ch. 5; docs/method.md, Protocols): four agents that may ask before acting.
 
 One run: (train phase, with ``theta="train"``) every agent learns θ by SARSA on its own copy of a
 training stream restricted to V_train = {plain, cube, red, green, blue}; then every agent, starting
@@ -46,7 +46,7 @@ from itl.interaction.teacher import SimulatedTeacher
 from itl.language.messages import PointAnswer, render
 from sims.concepts import COLOURS, SHAPES, TEXTURES
 
-V_TRAIN = ("plain", "cube", "red", "green", "blue")  # DESIGN §10: the training vocabulary
+V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
 THETA_SOURCES = ("train", "thesis", "file")
 THESIS_FOR = {"sem": "sem", "base": "base", "mix1": "sem", "mix2": "base"}  # by decision analysis (our choice)
 READING_FIELDS = ("questions", "entropy", "act_value", "eig_samples", "theta")
@@ -62,7 +62,7 @@ TRAJECTORY_COLUMNS = ["run", "agent", "task", "turns", "theta_info", "theta_rewa
 
 @dataclass(frozen=True)
 class DialogueConfig(ConfigCodec):
-    """The protocol's parameters (DESIGN §9.2, §10, §11 defaults)."""
+    """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     runs: int = 5
     tasks: int = 60

@@ -59,7 +59,7 @@ def orderings(which: str) -> list[tuple[int, ...]]:
 class FruitConfig(Chapter6Settings):
     runs: int = 24  # one per ordering
     orderings: str = "all"
-    c_point: float = FRUIT_COSTS.point  # the thesis's fruit costs (DESIGN §9.3)
+    c_point: float = FRUIT_COSTS.point  # the thesis's fruit costs (§6.4)
     c_ref: float = FRUIT_COSTS.ref
 
     @property

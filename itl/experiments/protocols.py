@@ -48,7 +48,7 @@ class Protocol:
     train_units: Callable[[Any], int] = lambda c: 0  # progress units of the train phase per run (``on_task`` calls)
     preflight: Callable[[Any], None] | None = None  # checks that need no output folder (e.g. featurizer)
     title: Callable[[Any], str] = lambda c: ""
-    reading: Callable[[Any], dict[str, str]] = lambda c: {}  # the config's named readings (DESIGN §9.1)
+    reading: Callable[[Any], dict[str, str]] = lambda c: {}  # the config's named readings (docs/method.md, Readings)
     tables: tuple[str, ...] = ()  # extra per-run tables ``run`` returns third; merged into out/<name>.csv
     report: Callable[[Any, Any, pd.DataFrame], None] | None = None  # (out, config, results): extra outputs
 

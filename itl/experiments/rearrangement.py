@@ -1,4 +1,4 @@
-"""The rearrangement protocol (thesis ch. 6, DESIGN §9.3): "Move r1 <rel> r2." with corrections.
+"""The rearrangement protocol (thesis ch. 6; docs/method.md, Protocols): "Move r1 <rel> r2." with corrections.
 
 One run = one stream of move tasks, one task per scene, sampled from (seed, run) alone and played by
 every agent from the same initial scene (the environment puts a world back after each episode).  A
@@ -8,7 +8,7 @@ tidy, one per run × agent × task; the trace prints every turn with its reward 
 
 Readings recorded with every result: ``priors`` (texture base weights: default 0.5, optimistic 0.7,
 pessimistic 0.3, for all agents), ``questions`` (``eig``, the default: π_sem and π_base decide between
-"Before that, show me r_show." and acting by Q = θ·[I, E[R]], DESIGN §10, through
+"Before that, show me r_show." and acting by Q = θ·[I, E[R]] (docs/method.md, Dialogue), through
 :class:`itl.dialogue.rearrangement.EigQuestionPolicy`; ``none``: no agent asks; ``fixed``: a fixed
 non-EIG policy asks r_direct and r_indirect under their own quantifiers once per task,
 :func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory`` and ``support_fallback`` as in
@@ -16,7 +16,7 @@ chapter 4; with ``eig`` also ``theta`` and the dialogue switches ``entropy``, ``
 ``eig_samples``.  π_corr never asks.
 
 θ: ``thesis`` (default: θ_sem = [0.2, 1.5] for an agent deciding with ξ_sem, θ_base = [0.2, 1.0] with
-ξ_base — DESIGN §10's learned values; §11 gives the chapter-6 agents no θ of their own and the thesis
+ξ_base — the thesis's learned values of chapter 5, as it gives the chapter-6 agents no θ of their own and
 trains none for rearrangement) or ``file`` (``theta_values``: agent → θ, e.g. the theta.json of
 ``itl train dialogue``).  c_point / c_ref are both the teacher's realised question costs and the C̃ of
 decisions.
@@ -67,7 +67,7 @@ TURN_COLUMNS = ["run", "agent", "task", "turn", "speaker", "utterance", "reward"
 
 
 def texture_priors(setting: str) -> dict[str, float]:
-    """Base weights of the three textures for a prior setting (DESIGN §11 robustness)."""
+    """Base weights of the three textures for a prior setting (docs/method.md, Readings `priors`)."""
     if setting not in PRIOR_SETTINGS:
         raise ItlError(f"priors must be one of {', '.join(PRIOR_SETTINGS)}, not {setting!r}")
     return dict.fromkeys(TEXTURES, PRIOR_SETTINGS[setting])
@@ -169,7 +169,7 @@ class Chapter6Settings(ConfigCodec):
 
 @dataclass(frozen=True)
 class RearrangementConfig(Chapter6Settings):
-    """The protocol's parameters (DESIGN §9.3/§11 defaults)."""
+    """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     runs: int = 5
     tasks: int = 60

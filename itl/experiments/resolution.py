@@ -4,7 +4,7 @@ A run samples its scenes and tasks from ``seed`` and the run index alone, so eve
 identical stream and the same seed reproduces the same CSV.  Rows are tidy: one per run × agent × task.
 Each agent plays the stream through one :class:`~itl.interaction.env.ConversationEnv`.
 
-The protocol's readings (DESIGN §9.1, defaults = the thesis) are config fields, recorded in every
+The protocol's readings (docs/method.md, Readings; defaults = the thesis) are config fields, recorded in every
 results folder's config.json and printed with the summary: ``a_referent`` (``set``: "Show me a φ."
 asks for all satisfiers; ``member``: for one) travels with each task to the teacher, the scoring and
 the learner; ``task_theory`` (``stored``: Update(b, Φ(t)) at the start of each task; ``hypothetical``:
@@ -35,7 +35,7 @@ from itl.interaction.world import World
 from itl.language.messages import render
 from sims.concepts import COLOURS, SHAPES, TEXTURES
 
-READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the DESIGN §9.1 readings this protocol implements
+READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the readings this protocol implements (docs/method.md, Readings)
 # what a results folder written before a reading existed used (config.json without the field)
 PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
 
@@ -45,7 +45,7 @@ RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", 
 
 @dataclass(frozen=True)
 class ResolutionConfig(ConfigCodec):
-    """The protocol's parameters (DESIGN §9/§11 defaults)."""
+    """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     runs: int = 5
     tasks: int = 60
@@ -59,9 +59,9 @@ class ResolutionConfig(ConfigCodec):
     tau: float = DEFAULT_TAU
     seed: int = 0
     priors: dict[str, float] = field(default_factory=dict)
-    a_referent: str = "set"  # DESIGN §9.1 readings; the thesis's first
+    a_referent: str = "set"  # readings; the thesis's first
     task_theory: str = "stored"
-    support_fallback: str = "random"  # DESIGN §9.1 reading; "first" = memory order
+    support_fallback: str = "random"  # reading; "first" = memory order
     feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
     relational: float = 0.0  # probability that an instruction's expression carries a PP (itl.interaction.tasks)
 
@@ -108,7 +108,7 @@ class ResolutionConfig(ConfigCodec):
         return super().from_dict(d)
 
     def reading(self) -> dict[str, str]:
-        """The protocol's readings (DESIGN §9.1) as field → value, e.g. {"a_referent": "set", ...}."""
+        """The protocol's readings (docs/method.md, Readings) as field → value, e.g. {"a_referent": "set", ...}."""
         return {k: str(getattr(self, k)) for k in READING_FIELDS}
 
 

@@ -1,4 +1,4 @@
-"""Confidence intervals and the paired t-test on learning curves (DESIGN §11)."""
+"""Confidence intervals and the paired t-test on learning curves (docs/method.md, Protocols, Scores)."""
 
 from __future__ import annotations
 

@@ -1,8 +1,8 @@
-"""The thesis's results (DESIGN §11) as data, each finding a checkable predicate, and the tables that set
+"""The thesis's results as data, each finding a checkable predicate, and the tables that set
 ours beside them (``table_4_3.csv``, ``table_4_4.csv``, ``readings.csv``).
 
-A :class:`Finding` states what the thesis reports about one setting × metric — its p-value where DESIGN
-§11 gives one, and a claim: the direction and significance (``greater``: π_a above π_b with p < 0.05 on
+A :class:`Finding` states what the thesis reports about one setting × metric — its p-value where the
+thesis gives one, and a claim: the direction and significance (``greater``: π_a above π_b with p < 0.05 on
 the curve test; ``significant``; ``not_significant``), a final-value claim (``final_below``: π_a's last
 value below π_b's), a per-agent claim (``falls``: the agent's mean cR ends below its start, 0;
 ``ends_positive``), or a trend across the settings of a sweep (``grows``: the mean curve difference
@@ -110,7 +110,7 @@ TABLE_4_4: tuple[Finding, ...] = (
     _f("4.4", QP[2], MF1, "sem-base", "significant final_below", 8e-9,
        "significant on mF1, and π_sem's final mF1 below π_base's"),
 )
-# the settings and metrics of Table 4.4 that DESIGN §11 gives no thesis value for still get a row
+# the settings and metrics of Table 4.4 that the thesis gives no value for still get a row
 TABLE_4_4_SETTINGS: tuple[str, ...] = TPS + OBJ + QP
 
 
@@ -223,7 +223,7 @@ def _row(finding: Finding | None, table: str, reading: str, setting: str, metric
     matched = finding.check(stats) if finding else None
     return {"table": table, "reading": reading, "setting": finding.setting if finding else setting,
             "metric": METRIC_NAMES[metric], "comparison": comparison,
-            "finding": finding.statement if finding else "(no thesis value in DESIGN §11)",
+            "finding": finding.statement if finding else "(no thesis value)",
             "thesis_p": finding.thesis_p if finding and finding.thesis_p is not None else nan,
             "p_value": p, "mean_difference": one.get("mean_difference", nan),
             "p_value_final": one.get("p_value_final", nan), "final_difference": one.get("final_difference", nan),

@@ -1,4 +1,4 @@
-"""The thesis's worked example (§4.3.2; DESIGN §7) and the builders of its Tables 4.1 and 4.2.
+"""The thesis's worked example (§4.3.2; docs/method.md, Update) and the builders of its Tables 4.1 and 4.2.
 
 Four objects with 2-D embeddings, τ = 0.7, all base weights 0.5.  The learner hears English, which is
 parsed to LF, analysed (ξ_sem) with the teacher's pointing and conjoined into its belief:
@@ -65,7 +65,7 @@ def steps(name: str) -> list[Step]:
 
 
 def build_belief(name: str) -> Any:
-    """The belief b1, b2 or b23: a fresh learner updated with the messages of DESIGN §7."""
+    """The belief b1, b2 or b23: a fresh learner updated with the messages of the worked example."""
     from itl.belief import Belief
 
     if name not in BELIEFS:

@@ -1,4 +1,4 @@
-"""Which entry stands in for an empty support set (DESIGN §6 step 3, §9.1 ``support-fallback``).
+"""Which entry stands in for an empty support set (docs/method.md, Update step 3; Readings ``support-fallback``).
 
 When S⁺_p (S⁻_p) is empty the prototype is built from one entry with the largest (smallest) y_p.  Several
 entries often tie exactly — every object the learner has heard nothing about sits at its base weight — and

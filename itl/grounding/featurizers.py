@@ -1,4 +1,4 @@
-"""Featurizers: an object's image patch -> embedding x (DESIGN §8).
+"""Featurizers: an object's image patch -> embedding x (docs/method.md, Update).
 
 Two implementations behind one interface (``dim`` and ``__call__(patches) -> (n, dim)`` float32):
 

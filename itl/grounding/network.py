@@ -1,6 +1,6 @@
 """The prototype network: grounded weights w_g(p(o)) = σ(cos(x_o, z⁺_p) − cos(x_o, z⁻_p)).
 
-DESIGN §6 step 4 (difference-of-cosines form).  The network is a torch module so that it can stand in
+docs/method.md, Update step 4 (difference-of-cosines form).  The network is a torch module so that it can stand in
 a DeepProbLog-style program as ``nn(grounder, [o]) :: p(o).``; its outputs are the probabilities those
 neural facts resolve to before compilation.  It computes in float64: its outputs become exact-inference
 weights, and the tables of the thesis are compared to many digits.

@@ -1,4 +1,4 @@
-"""Weighted prototypes z⁺_p, z⁻_p from the support memory (DESIGN §6 step 3).
+"""Weighted prototypes z⁺_p, z⁻_p from the support memory (docs/method.md, Update step 3).
 
 z⁺_p = mean over S⁺_p of y_p·x and z⁻_p = mean over S⁻_p of (1 − y_p)·x, where
 S⁺_p = {y_p > 0.5, H(y_p) ≤ τ} and S⁻_p = {y_p < 0.5, H(y_p) ≤ τ}.  An empty support set falls back

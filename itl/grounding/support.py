@@ -1,6 +1,6 @@
 """Support memory S: the learner's lifelong store of (embedding x, semantic vector y) pairs.
 
-DESIGN §6: every object ever seen contributes one entry; y_p(o) is the learner's base-weight belief
+docs/method.md, Update: every object ever seen contributes one entry; y_p(o) is the learner's base-weight belief
 CON_{w_b}(p(o) | b) that o is a p.  Entries of earlier scenes are frozen (their labels no longer
 change: Δ was reset); entries of the current scene are replaced at every update.  The memory is a
 *value*: every operation returns a new memory and shares the frozen part, so hypothetical updates of
@@ -62,7 +62,7 @@ def check_embeddings(x: Any, *, names: Sequence[str] | None = None, dim: int | N
 
 
 def support_masks(y: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray]:
-    """Boolean masks of positive / negative support (DESIGN §6 step 3) for a label array."""
+    """Boolean masks of positive / negative support (docs/method.md, Update step 3) for a label array."""
     confident = binary_entropy(y) <= tau + LABEL_EPS
     return (y > 0.5 + LABEL_EPS) & confident, (y < 0.5 - LABEL_EPS) & confident
 

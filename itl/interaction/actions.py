@@ -1,4 +1,4 @@
-"""The learner's physical actions during rearrangement (DESIGN §9.3): not utterances, but the teacher
+"""The learner's physical actions during rearrangement (docs/method.md, Protocols): not utterances, but the teacher
 monitors them.  ``Finished`` ("I have finished the task.") is the language layer's message."""
 
 from __future__ import annotations

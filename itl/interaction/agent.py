@@ -1,9 +1,9 @@
-"""Learner agents as sets of switches (DESIGN §11) and the one agent class that plays any protocol.
+"""Learner agents as sets of switches (docs/method.md, Agents) and the one agent class that plays any protocol.
 
 An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mix2 and π_corr:
 - ``grounding``: what Update stores from the teacher's answers — ``"sem"`` ξ_sem, ``"base"`` ξ_base,
   ``"corrections-only"`` ξ_sem of corrections only (nothing from answers to "Show me" or questions);
-- ``decision``: the analysis of hypothetical answers inside the expected information gain (§10), or
+- ``decision``: the analysis of hypothetical answers inside the expected information gain (docs/method.md, Dialogue), or
   None for an agent that takes no decisions (π_corr);
 - ``asks_questions``: whether the agent may ask (a protocol may allow none);
 - ``correction_coherence``: corrections analysed with the coherence conjunct (True), without it
@@ -18,7 +18,7 @@ An :class:`AgentSpec` names what differs between π_sem, π_base, π_mix1, π_mi
 
 :class:`Agent` answers "Show me r." with the referent of r in its MAP model M̂ of Δ ∧ Φ(t) under the
 grounded weights — the belief's MAP with its tie rule — and updates with the analysis its switches
-select.  Two readings of the protocol (DESIGN §9.1) shape this for every agent alike:
+select.  Two readings of the protocol (docs/method.md, Readings) shape this for every agent alike:
 - ``task_theory``: ``"stored"`` (the thesis, Algorithm 2 line 4) runs Update(b, Φ(t)) when the task
   starts, so Φ(t) enters Δ *and* relabels the support memory; ``"hypothetical"`` only conjoins Φ(t) to
   select M̂ (:meth:`Belief.map_model` with ``given``) and stores nothing;
@@ -64,7 +64,7 @@ from itl.ties import best
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
-TASK_THEORIES = ("stored", "hypothetical")  # DESIGN §9.1 reading `task-theory`, the thesis's first
+TASK_THEORIES = ("stored", "hypothetical")  # docs/method.md, Readings `task-theory`; the thesis's first
 
 
 def check_task_theory(task_theory: str) -> str:
@@ -75,7 +75,7 @@ def check_task_theory(task_theory: str) -> str:
 
 @dataclass(frozen=True)
 class AgentSpec:
-    """One agent = one combination of switches (DESIGN §11's table)."""
+    """One agent = one combination of switches (docs/method.md, Agents)."""
 
     name: str
     grounding: Grounding
@@ -132,7 +132,7 @@ class Agent:
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
     fallback: SupportFallback = field(default_factory=SupportFallback)
-    dialogue: Any = None  # an itl.dialogue.learner.DialogueLearner: asks questions before acting (§9.2)
+    dialogue: Any = None  # an itl.dialogue.learner.DialogueLearner: asks questions before acting
     question_policy: QuestionPolicy = never_ask  # rearrangement: "Before that, show me r." or act (None)
     session: RearrangementSession | None = None  # the current rearrangement task, if any
     instruction_text: str | None = None
@@ -297,7 +297,7 @@ class Agent:
             self.updates += 1
 
     def observe_answer(self, question: Message, reply: Message | None, source: str | None = None) -> None:
-        """Update with the teacher's answer to a question (DESIGN §9.2): ξ(r_exp, D) after "Here it is.",
+        """Update with the teacher's answer to a question (docs/method.md, Protocols): ξ(r_exp, D) after "Here it is.",
         p(o) / ¬p(o) after "Yes." / "No." — analysed as the agent's grounding switch says."""
         if not self.spec.stores_answers or reply is None:
             return

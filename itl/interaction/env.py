@@ -1,4 +1,4 @@
-"""The conversation as an environment, in Gymnasium's style: one episode = one task (DESIGN §9).
+"""The conversation as an environment, in Gymnasium's style: one episode = one task (docs/method.md, Protocols).
 
     env = ConversationEnv(stream, SimulatedTeacher())
     instruction, info = env.reset(seed=0)              # the teacher's "Show me r." / "Move r1 left of r2."
@@ -7,7 +7,7 @@
 ``reset`` moves to the next task of the stream (or ``options={"task": i}``); the teacher's RNG for the
 task is seeded by ``seed`` (default: the task index).  ``info["percept"]`` is what the learner may
 see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` says Δ must reset;
-``info["a_referent"]`` what "Show me a φ." asks for, one satisfier or all, DESIGN §9.1);
+``info["a_referent"]`` what "Show me a φ." asks for, one satisfier or all, docs/method.md, Readings);
 ``info["task"]`` and ``info["truth"]`` are for scoring and logging, never for the learner.
 
 The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol and scores with

@@ -1,7 +1,7 @@
-"""Rearrangement tasks (DESIGN §9.3): "Move r_direct <relation> r_indirect." and the fruit domain's "Put r
+"""Rearrangement tasks (docs/method.md, Protocols): "Move r_direct <relation> r_indirect." and the fruit domain's "Put r
 inside the basket.", sampled from (or fixed on) the ground truth.
 
-A sampled move task satisfies what §9.3 asks of it, checked on the world as built:
+A sampled move task satisfies what the protocol asks of it (docs/method.md, Protocols), checked on the world as built:
 - both referential expressions refer (the same quantifier distribution as "Show me r.", no PPs);
 - the referents do not overlap: no object satisfies both restrictors (so Φ(t)'s disjointness is true);
 - the task is not already done: no true referent set of r_direct stands in the relation to a true
@@ -59,7 +59,7 @@ def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes:
 
 def true_sets(task: RearrangementTask, world: World, predicted: tuple[frozenset[str], frozenset[str]]
               ) -> tuple[frozenset[str], frozenset[str]]:
-    """The true direct and indirect referents to score ``predicted`` against (DESIGN §9.3 F1): a
+    """The true direct and indirect referents to score ``predicted`` against (docs/method.md, Protocols, Scores): a
     predicted set that is a true referent set counts as the truth (`a`: any one satisfier), otherwise
     the first true referent set in object order."""
     out = []

@@ -1,4 +1,4 @@
-"""The rearrangement planner (DESIGN §9.3): from the learner's MAP model M̂ = MAP_{w_g}(b) to pick / place steps.
+"""The rearrangement planner (docs/method.md, Protocols): from the learner's MAP model M̂ = MAP_{w_g}(b) to pick / place steps.
 
 The plan picks each believed direct object o ∈ Φ(r_direct)^{M̂} and places it in the relation to the
 believed landmarks Φ(r_indirect)^{M̂}, then says "I have finished the task.".  One place satisfies the

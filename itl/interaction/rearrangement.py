@@ -1,4 +1,4 @@
-"""The learner's side of a rearrangement task (DESIGN §9.3, §10): deciding, executing, being corrected.
+"""The learner's side of a rearrangement task (docs/method.md, Protocols): deciding, executing, being corrected.
 
 A :class:`RearrangementSession` is what :class:`~itl.interaction.agent.Agent` delegates to for "Move r1
 <rel> r2." and "Put r inside the basket.".  Its states:
@@ -7,12 +7,12 @@ A :class:`RearrangementSession` is what :class:`~itl.interaction.agent.Agent` de
   exploration question "Before that, show me r_show." or None; None means act: the learner says
   "Okay. Let's try to execute the task." and the plan is made from M̂ (:mod:`~itl.interaction.planner`);
 - ``execute``: the plan's pick / place steps, then "I have finished the task." — only these are valid;
-- ``sorry``: after a correction "No. This is r_corr." the learner updates with ζ (§4, the agent's
+- ``sorry``: after a correction "No. This is r_corr." the learner updates with ζ (docs/method.md, Analyses; the agent's
   coherence switch; the environment has undone the move) and says "Sorry. Let's try again.", then
   decides again.
 
 The question policy is pluggable: ``QuestionPolicy = Callable[[RearrangementSession], ExplorationQuestion
-| None]``.  The thesis's is the expected-information-gain policy of §10,
+| None]``.  The thesis's is the expected-information-gain policy (docs/method.md, Dialogue),
 :class:`itl.dialogue.rearrangement.EigQuestionPolicy` (Q = θ·[I, E[R]] over {act} ∪ :meth:`candidates`,
 on :meth:`decision_belief`; E[R] of acting is :meth:`act_value`, C̃ of a question :meth:`expected_cost`).
 :func:`never_ask` (the session's default, π_corr's) always acts; :func:`ask_own_referents` is a fixed,
@@ -74,7 +74,7 @@ def requantify(ref: RefExpr, quantifier: Quantifier) -> RefExpr:
 
 def candidate_questions(target: RefExpr, landmark: RefExpr) -> list[ExplorationQuestion]:
     """"Before that, show me r_show." for r_show = r_direct or r_indirect under its own quantifier, `a`
-    or `every` (DESIGN §9.3), without duplicates, in that order."""
+    or `every` (docs/method.md, Protocols), without duplicates, in that order."""
     out: list[ExplorationQuestion] = []
     for ref in (target, landmark):
         for r in (ref, requantify(ref, Quantifier("a")), requantify(ref, Quantifier("every"))):
@@ -85,7 +85,7 @@ def candidate_questions(target: RefExpr, landmark: RefExpr) -> list[ExplorationQ
 
 
 def expected_cost(question: ExplorationQuestion, n_objects: int, costs: Costs = DEFAULT_COSTS) -> float:
-    """C̃(q) = c_point·Obj + c_ref·Sym (§9.2): Obj = 1 for `a` / `the one`, n for `the n`, (|O| − 1)/2 for
+    """C̃(q) = c_point·Obj + c_ref·Sym (docs/method.md, Protocols): Obj = 1 for `a` / `the one`, n for `the n`, (|O| − 1)/2 for
     `every` (:func:`itl.dialogue.costs.expected_cost`, the one home of C̃)."""
     from itl.dialogue.costs import expected_cost as dialogue_cost
 
@@ -142,7 +142,7 @@ class RearrangementSession:
         return b if self.given is None else b.hypothetical(self.given, source="instruction")
 
     def act_value(self, how: str = "referent") -> float:
-        """E_b[R(act)] = 2·CON_{w_g}(ξ_sem(r_direct, D̂) ∧ ξ_sem(r_indirect, L̂) | b) − 1 (§10, the code's reading
+        """E_b[R(act)] = 2·CON_{w_g}(ξ_sem(r_direct, D̂) ∧ ξ_sem(r_indirect, L̂) | b) − 1 (the authors' code's reading
         for rearrangement; `a` = one satisfier), D̂, L̂ the planned referents | ``model``: the MAP model's
         (:func:`itl.dialogue.rearrangement.move_act_value`)."""
         from itl.dialogue.rearrangement import move_act_value

@@ -1,4 +1,4 @@
-"""Rewards, per-task F1 and the learning curves built from them: the one place that scores (DESIGN §9, §11).
+"""Rewards, per-task F1 and the learning curves built from them: the one place that scores (docs/method.md, Protocols).
 
 Rewards are read off what the teacher *said*, so a human teacher scores the same way as the simulated
 one: "Correct." / "You have executed the task correctly." +1, "No. Here it is." (after an answer) and
@@ -28,7 +28,7 @@ from itl.logic.formula import OBJECT, RefExpr
 
 @dataclass(frozen=True)
 class Costs:
-    """c_point and c_ref of Eq. 5.1 (DESIGN §9.2: 0.1 each; the fruit task uses 0.2 / 0.6)."""
+    """c_point and c_ref of Eq. 5.1 (0.1 each; the fruit task uses 0.2 / 0.6)."""
 
     point: float = 0.1
     ref: float = 0.1
@@ -82,7 +82,7 @@ def reference_f1(ref: RefExpr, pointed: Iterable[str], satisfiers: Iterable[str]
     """Eq. 4.12 for "Show me r.": F1 between the pointed objects and the true satisfiers — except for
     `a` under the ``"member"`` reading, where it is 1 iff exactly one true satisfier was pointed at.
 
-    Under ``"set"`` (the thesis, DESIGN §9.1) `a` r's referent is {{o} : o satisfies φ}, so precision
+    Under ``"set"`` (the thesis; docs/method.md, Readings) `a` r's referent is {{o} : o satisfies φ}, so precision
     and recall compare the predicted with the true satisfier sets, like `every` and `the n`."""
     check_a_referent(a_referent)
     p = frozenset(pointed)
@@ -92,7 +92,7 @@ def reference_f1(ref: RefExpr, pointed: Iterable[str], satisfiers: Iterable[str]
 
 
 def rearrangement_f1(predicted: Sequence[Iterable[str]], truth: Sequence[Iterable[str]]) -> float:
-    """Micro F1 over the objects of both referents (direct, indirect), predicted vs true (DESIGN §9.3)."""
+    """Micro F1 over the objects of both referents (direct, indirect), predicted vs true."""
     tp = fp = fn = 0
     for p, t in zip(predicted, truth, strict=True):
         ps, ts = set(p), set(t)

@@ -1,4 +1,4 @@
-"""Tasks and task streams (DESIGN §9): what the teacher asks, sampled from the ground truth.
+"""Tasks and task streams (docs/method.md, Protocols): what the teacher asks, sampled from the ground truth.
 
 A :class:`Task` is anything with an index, a scene, an instruction message and its text; a
 :class:`Stream` is the scenes and tasks of one run, shared by every agent.  Each protocol samples its
@@ -21,7 +21,7 @@ pointing (the referent of the whole expression: head objects, never the landmark
 :func:`~itl.logic.semantics.candidates` gives.  With P = 0 no random number is drawn for the choice, so
 the stream is the one sampled before the option existed.
 
-What "Show me a φ." asks for is a reading of the protocol (DESIGN §9.1 "Readings"), carried by the
+What "Show me a φ." asks for is a reading of the protocol (docs/method.md, Readings), carried by the
 task so that the teacher, the scoring and the learner agree on it: ``a_referent="set"`` (the thesis)
 reads `a` r's referent as the set of sets {{o} : o satisfies φ}, so the answer must point at *all*
 satisfiers; ``"member"`` accepts any one satisfier.  Other quantifiers read the same either way.
@@ -45,7 +45,7 @@ from itl.logic.model import SPATIAL_RELATIONS, Model
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import candidates, count_referents
 
-A_REFERENTS = ("set", "member")  # DESIGN §9.1 reading `a-referent`, the thesis's first
+A_REFERENTS = ("set", "member")  # docs/method.md, Readings `a-referent`; the thesis's first
 
 
 def check_a_referent(a_referent: str) -> str:
@@ -179,7 +179,7 @@ def sample_task(world: World, index: int, rng: np.random.Generator, quantifier_p
 
 @dataclass(frozen=True)
 class RearrangementTask:
-    """One "Move r_direct <relation> r_indirect." task (DESIGN §9.3)."""
+    """One "Move r_direct <relation> r_indirect." task (docs/method.md, Protocols)."""
 
     index: int
     scene_id: int

@@ -1,4 +1,4 @@
-"""The teacher: a protocol any teacher implements, and the simulated oracle behind it (DESIGN §9).
+"""The teacher: a protocol any teacher implements, and the simulated oracle behind it (docs/method.md, Protocols).
 
 A :class:`Teacher` is told the task (``begin``) and replies to each learner message or action
 (``respond``); ``None`` is silence.  The conversation loop (:class:`itl.interaction.env.ConversationEnv`)
@@ -7,7 +7,7 @@ only talks to this protocol, so a human at the keyboard can replace :class:`Simu
 The simulated teacher knows the ground-truth model of the (possibly changing) world and answers
 truthfully:
 - "Show me r." → "Correct." iff the pointing is r's true referent, else "No. Here it is." pointing at
-  it.  For `a` that depends on the task's ``a_referent`` reading (DESIGN §9.1): ``"set"`` (the
+  it.  For `a` that depends on the task's ``a_referent`` reading (docs/method.md, Readings): ``"set"`` (the
   thesis) compares sets of sets, R̂ = Φ(r)^M, so the pointing must be *all* true satisfiers and the
   teacher points at all of them; ``"member"`` accepts any one true satisfier and points at the first
   in object order.  Other quantifiers: the pointing must be one of the true referent sets, and the
@@ -130,7 +130,7 @@ class Oracle:
 
 
 class SimulatedTeacher:
-    """The truthful oracle of DESIGN §9, judging against the world's *current* ground truth."""
+    """The truthful oracle (docs/method.md, Protocols), judging against the world's *current* ground truth."""
 
     def __init__(self) -> None:
         self.world: World | None = None

@@ -26,7 +26,7 @@ Box = tuple[float, float, float, float]
 
 def relations_from_boxes(objects: tuple[str, ...], boxes: Mapping[str, Box],
                          names: tuple[str, ...] = SPATIAL_RELATIONS) -> dict[str, frozenset[tuple[str, str]]]:
-    """DESIGN §8 on the top-down image, with the simulator's box convention (see sims.relations);
+    """Spatial relations on the top-down image (docs/method.md, Semantics), with the simulator's box convention (see sims.relations);
     ``names`` adds e.g. ``inside`` for the fruit domain's basket."""
     from sims.relations import holds
 

@@ -3,7 +3,7 @@
 A :class:`Description` is what ``[not] Det Mod* Head [PP]`` says: whether it is negated, a
 quantifier, the unary symbols in surface order (head last) and optionally a spatial relation to a
 landmark description (itself a description, so it may be negated too).  It maps one-to-one onto
-the LF shape of DESIGN §2/§3::
+the LF shape of docs/method.md, Semantics::
 
     <Q x. φ(x)>                                       without a PP
     <Q x. Q' x1.(φ'(x1), φ(x) ∧ rel(x, x1))>          with a PP to the landmark <Q' x1. φ'(x1)>

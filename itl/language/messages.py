@@ -1,4 +1,4 @@
-"""Conversation messages of DESIGN §3/§9: dataclasses, rendering to English and parsing back.
+"""Conversation messages (docs/method.md, Protocols): dataclasses, rendering to English and parsing back.
 
 Each message may carry ``pointing``: a tuple of object ids the speaker points at.  Rendered text
 shows it as a suffix, ``"No. This is the one red cube. (points to o3)"``; :func:`parse_message`

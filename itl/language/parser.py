@@ -1,4 +1,4 @@
-"""English -> logical form for referential expressions ``[not] Det Mod* Head [PP]`` (DESIGN §3).
+"""English -> logical form for referential expressions ``[not] Det Mod* Head [PP]`` (docs/method.md, Semantics).
 
 ``PP`` is a spatial preposition followed by a referential expression, which may itself start with
 ``not``.  ``not`` negates the expression it starts (see :mod:`itl.language.description`); it is

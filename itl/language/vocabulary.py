@@ -1,4 +1,4 @@
-"""Closed-class words of the English fragment (DESIGN §3).
+"""Closed-class words of the English fragment (docs/method.md, Semantics).
 
 Everything here is grammar: determiners, number words, negation and spatial prepositions.  Any other word
 is a content word and becomes a predicate symbol, so there is deliberately no list of nouns or

@@ -31,7 +31,7 @@ SPATIAL_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind", "above
 """The spatial relation symbols (one table; sims keeps its geometry keyed by the same names, see
 :mod:`sims.relations` for the definitions on the top-down image)."""
 MOVE_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind")
-"""The relations a sampled "Move r1 <rel> r2." task uses (DESIGN §9.3: left, right, front, behind).
+"""The relations a sampled "Move r1 <rel> r2." task uses (left, right, front, behind).
 ``above`` / ``below`` coincide with ``behind`` / ``front`` on the top-down image; they are not sampled,
 so task streams draw from the same four relations as before they existed."""
 

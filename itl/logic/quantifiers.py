@@ -1,4 +1,4 @@
-"""Generalized quantifiers of DESIGN §2: identity and symbol spelling.
+"""Generalized quantifiers (docs/method.md, Semantics): identity and symbol spelling.
 
 Truth conditions and referent constructors live in :mod:`itl.logic.semantics`; this module only
 says which quantifiers exist and how their symbols (``_the_2_q``, ``_3_of_the_5_q``) are spelt.
@@ -30,7 +30,7 @@ _SYMBOL = re.compile(
 
 
 class UnknownQuantifier(ValueError):
-    """A quantifier symbol that is not in the table of DESIGN §2."""
+    """A quantifier symbol that is not in the quantifier table (docs/method.md, Semantics)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,7 +81,7 @@ class Quantifier:
 
     @property
     def has_consequences(self) -> bool:
-        """Whether full semantic analysis adds facts about non-designated objects (DESIGN §4)."""
+        """Whether full semantic analysis adds facts about non-designated objects (docs/method.md, Analyses)."""
         return self.kind in ("the", "both", "every", "all_but", "of_the")
 
     def __str__(self) -> str:

@@ -1,4 +1,4 @@
-"""Truth-conditional and reference semantics (DESIGN §2).
+"""Truth-conditional and reference semantics (docs/method.md, Semantics).
 
 The quantifier table is written once here, as functions of sets: ``truth_condition`` on
 RSTR = ⟦λx.φ⟧ and BODY = ⟦λx.ψ⟧, and ``referent_sets`` on O' (the objects satisfying φ, i.e. the
@@ -27,7 +27,7 @@ from itl.logic.signature import check_compatible, signature
 
 
 def truth_condition(q: Quantifier, rstr: Set[str], body: Set[str]) -> bool:
-    """Whether ``Q x.(φ, ψ)`` holds given RSTR and BODY extensions (the table of DESIGN §2)."""
+    """Whether ``Q x.(φ, ψ)`` holds given RSTR and BODY extensions (the quantifier table of docs/method.md, Semantics)."""
     r, rb = len(rstr), len(set(rstr) & set(body))
     kind, n, m = q.kind, q.n, q.m
     if kind == "a":

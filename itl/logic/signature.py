@@ -1,4 +1,4 @@
-"""Predicate signatures: each predicate has one arity, and `object` is unary (DESIGN §2).
+"""Predicate signatures: each predicate has one arity, and `object` is unary (docs/method.md, Semantics).
 
 Checked wherever symbols meet (a parsed formula, a scene, a formula against a scene) so that a
 clash is reported as an ArityError naming the predicate instead of silently evaluating to false.

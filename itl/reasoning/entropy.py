@@ -1,4 +1,4 @@
-"""Binary entropy in nats, H(y) = −y ln y − (1−y) ln(1−y) (DESIGN §5), vectorised.
+"""Binary entropy in nats, H(y) = −y ln y − (1−y) ln(1−y) (docs/method.md, Inference), vectorised.
 
 Exact at the ends: H(0) = H(1) = 0 (no 0·log 0 warnings), and values outside (0, 1) — rounding
 of a marginal — count as certain.  Inside (0, 1) it is the plain formula, term by term, so results

@@ -1,7 +1,7 @@
 """Variable order and vtree: object-major, so per-object constraints stay local in the circuit.
 
 Counting constraints and per-object conjunctions (``red(o)∧cube(o)``) then compile to circuits of
-width O(k) per object instead of exploding, which is the whole speed story of DESIGN §5.
+width O(k) per object instead of exploding, which is the whole speed story of the engine.
 """
 
 from __future__ import annotations
