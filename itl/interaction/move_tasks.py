@@ -1,7 +1,7 @@
 """Rearrangement tasks (docs/method.md, Protocols): "Move r_direct <relation> r_indirect." and the fruit domain's "Put r
 inside the basket.", sampled from (or fixed on) the ground truth.
 
-A sampled move task satisfies what the protocol asks of it (docs/method.md, Protocols), checked on the world as built:
+A sampled move task satisfies what the protocol asks of it, checked on the world as built:
 - both referential expressions refer (the same quantifier distribution as "Show me r.", no PPs);
 - the referents do not overlap: no object satisfies both restrictors (so Φ(t)'s disjointness is true);
 - the task is not already done: no true referent set of r_direct stands in the relation to a true
