@@ -25,7 +25,7 @@ def run(args: argparse.Namespace) -> int:
     from itl.reasoning import Theory
 
     text = read_text(args.program, "program")
-    th = Theory.from_problog(text)
+    th = Theory.from_problog(text, source=args.program)
     if args.mpe:
         assign, conditional = th.mpe()
         assign = dict(sorted(assign.items()))

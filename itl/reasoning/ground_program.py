@@ -10,6 +10,8 @@ dictionary look-up (the common case: every atom of a belief program is such a fa
 
 from __future__ import annotations
 
+import os
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -68,12 +70,16 @@ def problog_error(exc: ProbLogError, text: str) -> ItlError:
     return err
 
 
+_PLAIN_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|-?[0-9]+")  # a name or an integer, nothing to parse
+
+
 def parse_term(key: str) -> Term:
-    """A ground atom string such as ``left(o1,o2)`` as a ProbLog term (cheap path for plain names)."""
+    """A ground atom string such as ``left(o1,o2)`` as a ProbLog term (cheap path for plain names;
+    anything else, e.g. a list argument ``[1, 2]``, goes through ProbLog's parser)."""
     if "(" not in key:
         return Term(key)
     functor, args = parse_atom_key(key)
-    if key.endswith(")") and "'" not in key and '"' not in key and not any("(" in a for a in args):
+    if key.endswith(")") and _PLAIN_ARG.fullmatch(functor) and all(_PLAIN_ARG.fullmatch(a) for a in args):
         return Term(functor, *(Constant(int(a)) if a.lstrip("-").isdigit() else Term(a) for a in args))
     return Term.from_string(key)
 
@@ -100,12 +106,20 @@ def _probability(prob: object, atom: object, text: str = "") -> float:
 class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
-    def __init__(self, texts: str | Sequence[str]):
+    def __init__(self, texts: str | Sequence[str], *, source: str | os.PathLike[str] | None = None):
+        """``source``: the file the text was read from, so that ``consult``/``use_module`` resolve
+        relative names against its folder and never load it (or a file already loaded) again, as
+        the ``problog`` command does; without it the text is a string program (names resolve
+        against the working directory)."""
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
         self.engine = DefaultEngine(label_all=True)
         self._resolved: set[int] = set()  # nodes grounded on demand: relevant, as queries are
+        where = {}
+        if source is not None:
+            path = os.path.abspath(os.fspath(source))
+            where = {"source_root": os.path.dirname(path), "source_files": [path]}
         try:
-            self.db = self.engine.prepare(PrologString(self.text))
+            self.db = self.engine.prepare(PrologString(self.text, **where))
             self._ground()
             self._enumerate_fact_predicates()
             skip = self._overweight_predicates()

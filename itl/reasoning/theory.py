@@ -10,6 +10,7 @@ node), so dropping a theory releases its circuit for the next garbage collection
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Mapping, Sequence
 
@@ -91,14 +92,16 @@ class Theory:
 
     # -- construction ----------------------------------------------------------------------
     @classmethod
-    def from_problog(cls, text_or_texts: str | Sequence[str], *, order_key: OrderKey | None = None) -> Theory:
+    def from_problog(cls, text_or_texts: str | Sequence[str], *, order_key: OrderKey | None = None,
+                     source: str | os.PathLike[str] | None = None) -> Theory:
         """Ground the program with ProbLog once and compile it (evidence/1,2 and ADs included).
 
         ``order_key`` maps an atom string to a sort key for the SDD variable order (default:
         object-major, see :mod:`itl.reasoning.vtree`).  Raises ParseError (line, column) on bad
-        syntax and InconsistentEvidence when the program's evidence has no model.
+        syntax and InconsistentEvidence when the program's evidence has no model.  ``source``: the
+        file the text came from (``consult`` resolves against its folder, see :class:`GroundProgram`).
         """
-        core = _Core(GroundProgram(text_or_texts), order_key)
+        core = _Core(GroundProgram(text_or_texts, source=source), order_key)
         comp = core.compiler
         if comp.base.is_false():
             culprit = getattr(comp, "unsat_evidence", None) or "evidence"
