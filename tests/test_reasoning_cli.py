@@ -20,9 +20,10 @@ def test_infer_text_json_mpe(tmp_path, capsys):
     assert set(res) == {"a", "c"} and abs(res["c"] - 0.3) < 1e-12
     assert main(["infer", str(prog), "--mpe"]) == 0
     text = capsys.readouterr().out
-    # as `problog mpe`: the joint P(assignment, evidence) = 0.7 * 0.6; and the conditional 0.7; atoms sorted
+    # as `problog mpe`: the queries in the MPE world (sorted), the joint P(world, evidence) = 0.7 * 0.6
+    # and the conditional 0.7
     lines = text.splitlines()
-    assert lines[:2] == ["a:\tfalse", "b:\ttrue"]
+    assert lines[:2] == ["a:\tfalse", "c:\tfalse"]
     assert lines[2].startswith("probability:\t0.42\t") and lines[3].startswith("conditional:\t0.7\t")
 
 

@@ -106,13 +106,20 @@ def _probability(prob: object, atom: object, text: str = "") -> float:
 class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
-    def __init__(self, texts: str | Sequence[str], *, source: str | os.PathLike[str] | None = None):
+    def __init__(self, texts: str | Sequence[str], *, source: str | os.PathLike[str] | None = None,
+                 relevant_only: bool = False):
         """``source``: the file the text was read from, so that ``consult``/``use_module`` resolve
         relative names against its folder and never load it (or a file already loaded) again, as
         the ``problog`` command does; without it the text is a string program (names resolve
-        against the working directory)."""
+        against the working directory).
+
+        ``relevant_only``: keep only the relevant ground program, the probabilistic atoms that the
+        queries and evidence depend on (and AD groups cut down to those members), as ``problog mpe``
+        does; otherwise every ground fact predicate is enumerated too (a belief's atoms).
+        """
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
         self.engine = DefaultEngine(label_all=True)
+        self.relevant_only = relevant_only
         self._resolved: set[int] = set()  # nodes grounded on demand: relevant, as queries are
         where = {}
         if source is not None:
@@ -121,11 +128,14 @@ class GroundProgram:
         try:
             self.db = self.engine.prepare(PrologString(self.text, **where))
             self._ground()
-            self._enumerate_fact_predicates()
-            skip = self._overweight_predicates()
-            if skip:  # keep their predicates out of the enumeration: grounded on demand, checked then
-                self._ground()
-                self._enumerate_fact_predicates(skip)
+            if relevant_only:
+                self._complete, self._nodes = set(), {}
+            else:
+                self._enumerate_fact_predicates()
+                skip = self._overweight_predicates()
+                if skip:  # keep their predicates out of the enumeration: grounded on demand, checked then
+                    self._ground()
+                    self._enumerate_fact_predicates(skip)
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
         except RecursionError:
@@ -198,8 +208,14 @@ class GroundProgram:
         """
         out = []
         reachable: set[int] | None = None
+        if self.relevant_only:
+            reachable = self._reachable_atoms()
         for c, nodes, total in self._ads():
             extra = c.extra_node or None
+            if self.relevant_only:
+                nodes = [n for n in nodes if n in reachable]
+                if not nodes:
+                    continue
             if total <= 1.0 + 1e-9:
                 out.append((nodes, extra))
                 continue
@@ -318,15 +334,34 @@ class GroundProgram:
             text = str(name)
             if isinstance(index, int) and index > 0 and index not in names and not text.startswith("choice("):
                 names[index] = text
+        if self.relevant_only:  # no enumeration named the alternatives of body-less ADs: name them by head
+            for index, node, kind in self.lf:
+                if kind == "atom" and index not in names and self._is_fact_choice(node.name):
+                    names[index] = str(node.name.args[2])
         return names
+
+    def _is_fact_choice(self, name: object) -> bool:
+        """Whether ``choice(G, I, head)`` is an alternative of an AD without body (a fact, named by
+        its head), not the choice of a probabilistic rule (internal: whether the rule fires)."""
+        if not (isinstance(name, Term) and name.functor == "choice" and name.arity == 3):
+            return False
+        group = name.args[0]
+        if not isinstance(group, Constant) or not isinstance(group.value, int):
+            return False
+        try:
+            body = self.db.get_node(group.value)
+        except (IndexError, KeyError):
+            return False
+        return type(body).__name__ == "call" and body.functor == "true" and not body.args
 
     def atomics(self) -> list[tuple[int, Atomic]]:
         """Every probabilistic atom node of the ground formula, with its metadata."""
         out = []
         seen: dict[str, int] = {}
         known = self._atom_names()
+        live = self._relevant_with_extras() if self.relevant_only else None
         for index, node, kind in self.lf:
-            if kind != "atom":
+            if kind != "atom" or (live is not None and index not in live):
                 continue
             if node.is_extra:
                 prob, name = None, f"{node.name}"
@@ -340,3 +375,11 @@ class GroundProgram:
                 seen[name] = 1
             out.append((index, Atomic(node.identifier, name, node.name, prob, node.group)))
         return out
+
+    def _relevant_with_extras(self) -> set[int]:
+        """The relevant atom nodes and the "none" atom of each AD that has a relevant member."""
+        live = self._reachable_atoms()
+        for c, nodes, _ in self._ads():
+            if c.extra_node and any(n in live for n in nodes):
+                live.add(c.extra_node)
+        return live

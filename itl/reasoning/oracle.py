@@ -166,3 +166,77 @@ class Oracle:
 
     def mpe_value(self) -> Fraction:
         return max(w for _, w, _ in self._models) / self.z
+
+    # -- ProbLog's MPE: over the relevant ground program ----------------------------------------
+    def _relevant_atoms(self) -> set[int]:
+        """Atom nodes the queries and evidence reach in the ground and/or graph (walked here, not
+        taken from the engine, so that the fast path's own notion of relevance is under test)."""
+        lf = self.program.lf
+        stack = [abs(k) for _, k in self.program.queries + self.program.evidence if isinstance(k, int) and k]
+        seen: set[int] = set()
+        atoms: set[int] = set()
+        while stack:
+            i = stack.pop()
+            if i in seen:
+                continue
+            seen.add(i)
+            node = lf.get_node(i)
+            if type(node).__name__ == "atom":
+                atoms.add(i)
+            else:
+                stack.extend(abs(c) for c in node.children if c)
+        return atoms
+
+    def relevant_mpe(self) -> tuple[Fraction, list[dict[str, bool]]]:
+        """``problog mpe`` by brute force: the maximum over total choices of the relevant atoms (an
+        AD keeps its reached members and "none" of the rest) of P(choice, evidence), and every world
+        reaching it as {atom or query: truth} (probabilistic atoms by name, queries by their name).
+
+        Probabilities are taken as the decimals they print as, so that ``0.1::b; 0.45::a`` ties its
+        "none" (0.45) with ``a`` exactly.  Δ formulas are not part of it (a program's MPE); raises
+        ValueError when evidence has no model."""
+        atoms = dict(self.program.atomics())
+        relevant = self._relevant_atoms()
+        groups: list[list[tuple[int | None, Fraction]]] = []
+        grouped: set[int] = set()
+        for c in self.program.lf.constraints():
+            if not c.is_nontrivial():
+                continue
+            members = [m for m in sorted(c.nodes) if m in relevant]
+            if members:
+                alts = [(m, _decimal(atoms[m].probability)) for m in members]
+                alts.append((None, 1 - sum((w for _, w in alts), Fraction(0))))
+                groups.append(alts)
+                grouped.update(c.nodes)
+        single = sorted(i for i in relevant if i not in grouped)
+        choices: list[list[tuple[tuple[int, bool], ...]]] = []
+        for i in single:
+            p = _decimal(atoms[i].probability)
+            choices.append([(((i, True),), p), (((i, False),), 1 - p)])
+        for alts in groups:
+            choices.append([(tuple((m, m == chosen) for m, _ in alts if m is not None), w) for chosen, w in alts])
+        best, worlds = Fraction(-1), []
+        for combo in itertools.product(*choices):
+            w = Fraction(1)
+            truth: dict[int, bool] = {i: False for i in atoms}
+            for lits, p in combo:
+                w *= p
+                truth.update(lits)
+            if not w or w < best:
+                continue
+            val = self._least_model(truth)
+            if not all(self._node_value(k, val) for _, k in self.program.evidence):
+                continue
+            world = {atoms[i].name: truth[i] for i in relevant}
+            world.update({name: self._node_value(k, val) for name, k in self.program.queries})
+            if w > best:
+                best, worlds = w, []
+            worlds.append(world)
+        if best < 0:
+            raise ValueError("the evidence has no model")
+        return best, worlds
+
+
+def _decimal(p: float) -> Fraction:
+    """A float probability as the decimal it prints as (0.1 -> 1/10), for exact ties."""
+    return Fraction(repr(float(p)))

@@ -93,15 +93,16 @@ class Theory:
     # -- construction ----------------------------------------------------------------------
     @classmethod
     def from_problog(cls, text_or_texts: str | Sequence[str], *, order_key: OrderKey | None = None,
-                     source: str | os.PathLike[str] | None = None) -> Theory:
+                     source: str | os.PathLike[str] | None = None, relevant_only: bool = False) -> Theory:
         """Ground the program with ProbLog once and compile it (evidence/1,2 and ADs included).
 
         ``order_key`` maps an atom string to a sort key for the SDD variable order (default:
         object-major, see :mod:`itl.reasoning.vtree`).  Raises ParseError (line, column) on bad
         syntax and InconsistentEvidence when the program's evidence has no model.  ``source``: the
         file the text came from (``consult`` resolves against its folder, see :class:`GroundProgram`).
+        ``relevant_only``: only the atoms the queries and evidence depend on (``problog mpe``'s program).
         """
-        core = _Core(GroundProgram(text_or_texts, source=source), order_key)
+        core = _Core(GroundProgram(text_or_texts, source=source, relevant_only=relevant_only), order_key)
         comp = core.compiler
         if comp.base.is_false():
             culprit = getattr(comp, "unsat_evidence", None) or "evidence"
@@ -422,6 +423,26 @@ class Theory:
             if at.probability is not None
         }
         return out, best
+
+    def query_truth(self, assignment: Mapping[str, bool]) -> dict[str, bool]:
+        """Each query's truth in the world where the probabilistic atoms take ``assignment`` (a
+        complete one, as :meth:`mpe` returns; an AD's hidden "none" atom is true when no member is).
+        This is how the derived atoms of an MPE world are read."""
+        comp = self._comp
+        value = [False] * (len(comp.atomics) + 1)
+        for v, at in enumerate(comp.atomics, start=1):
+            if at.probability is not None:
+                value[v] = bool(assignment[at.name])
+        for members, extra in comp.ad_groups:
+            if extra is not None:
+                value[extra] = not any(value[m] for m in members)
+        pos = [0.0 if x else -math.inf for x in value]
+        neg = [-math.inf if x else 0.0 for x in value]
+        out = {}
+        for name, key in self._core.program.queries:
+            node = comp.lf_node(key)
+            out[name] = node.is_true() or (not node.is_false() and Wmc(node, pos, neg).log_z > -math.inf)
+        return out
 
     def entropy(self, weights: Mapping[str, float] | None = None) -> float:
         """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms (each AD member counted as a
