@@ -18,6 +18,7 @@ it, while genuinely different assignments of a belief differ by whole weight rat
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 TIE_RTOL = 1e-9
@@ -35,3 +36,26 @@ def canonical_mpe(theory: Any, weights: Mapping[str, float], order: Sequence[str
     keys = [k for k in order if k in known]
     assign = theory.mpe_assignment(weights=weights, prefer_false=keys, tol=TIE_RTOL)
     return {k: bool(assign[k]) for k in keys}
+
+
+@dataclass(frozen=True, slots=True)
+class MpeWorld:
+    """The most probable world of a belief, as ProbLog users know it from ``problog mpe``.
+
+    ``assignment``: the grounded atoms (what :meth:`Belief.map_assignment` returns, same tie rule);
+    ``derived``: each derived atom of the user rules, true or false in that world;
+    ``probability``: P(world | Δ) of the whole world (every probabilistic atom of the theory,
+    including members of a user's annotated disjunction, which are maximised over, not reported).
+    """
+
+    assignment: dict[str, bool]
+    derived: dict[str, bool]
+    probability: float
+
+
+def mpe_world(theory: Any, weights: Mapping[str, float], order: Sequence[str]) -> MpeWorld:
+    """The canonical MPE (:func:`canonical_mpe`) with its derived atoms and probability."""
+    known = set(theory.atoms)
+    keys = [k for k in order if k in known]
+    full, probability = theory.mpe(weights=weights, prefer_false=keys, tol=TIE_RTOL)
+    return MpeWorld({k: bool(full[k]) for k in keys}, theory.query_truth(full), probability)

@@ -24,7 +24,7 @@ from typing import Any, Literal
 import numpy as np
 
 from itl.belief.config import DEFAULT_TAU, BeliefConfig
-from itl.belief.mpe import canonical_mpe
+from itl.belief.mpe import MpeWorld, canonical_mpe, mpe_world
 from itl.belief.persistence import MemoryFileError, read_belief, save_belief
 from itl.belief.program import RuleSource, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
@@ -358,6 +358,14 @@ class Belief:
             theory = self._s.theory if given is None else self._given(given)
             cache[key] = canonical_mpe(theory, self.weights(kind), self.atoms())
         return dict(cache[key])
+
+    def mpe(self, kind: WeightKind = "grounded", given: Formula | None = None) -> MpeWorld:
+        """The most probable explanation (ProbLog's MPE; here also called MAP_w(b)) as a
+        :class:`~itl.belief.mpe.MpeWorld`: the assignment of the grounded atoms (equal to
+        :meth:`map_assignment`, same tie rule), the truth of every derived atom of the user rules in
+        that world, and its probability P(world | Δ) (with ``given``: of Δ ∧ given)."""
+        theory = self._s.theory if given is None else self._given(given)
+        return mpe_world(theory, self.weights(kind), self.atoms())
 
     def map_model(self, kind: WeightKind = "grounded", given: Formula | None = None) -> Any:
         """The MAP assignment as an :class:`itl.logic.model.Model` (with the observed relations and

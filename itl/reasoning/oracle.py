@@ -164,6 +164,14 @@ class Oracle:
                 return w / self.z
         return Fraction(0)
 
+    def queries_in(self, assignment: Mapping[str, bool]) -> dict[str, bool]:
+        """Each query's truth in the model of the total choice given by its atoms' values."""
+        index = {name: i for i, name in self.index_name.items()}
+        for t, _, m in self._models:
+            if all(t.get(i, False) == assignment[name] for name, i in index.items() if i not in self.hidden):
+                return {name: self._node_value(k, m) for name, k in self.program.queries}
+        raise KeyError("not a model of the program, evidence and Δ")
+
     def mpe_value(self) -> Fraction:
         return max(w for _, w, _ in self._models) / self.z
 
