@@ -39,7 +39,7 @@ def problog_mpe(text: str) -> tuple[dict[str, bool], float] | None:
 def check_against_oracle(text: str) -> tuple[dict[str, bool], float, list[dict[str, bool]]] | None:
     """itl's MPE is a maximal world of the relevant program with the oracle's joint probability."""
     try:
-        oracle = Oracle(text)
+        oracle = Oracle(text, relevant_only=True)
         best, worlds = oracle.relevant_mpe()
     except (ItlError, ValueError):
         with pytest.raises(ItlError):
@@ -84,7 +84,7 @@ def test_cli_mpe_prints_queries_not_internal_choices(tmp_path, capsys) -> None:
     assert main(["infer", str(prog), "--mpe"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines[0] == "s:\ttrue" and len(lines) == 3 and "choice(" not in "".join(lines)
-    best, _ = Oracle(prog.read_text()).relevant_mpe()
+    best, _ = Oracle(prog.read_text(), relevant_only=True).relevant_mpe()
     assert float(lines[1].split("\t")[1]) == pytest.approx(float(best), rel=RTOL)  # 0.7 * 0.6: p(o2) and f irrelevant
 
 
@@ -133,7 +133,7 @@ def test_seeded_random_programs_print_what_problog_mpe_prints() -> None:
             continue  # several answers are right, or ProbLog's mpe is wrong here
         printed = ref[0]
         assert {k: shown.get(k) for k in printed} == printed, text
-        constant = {name for name, key in Oracle(text).program.queries if key in (None, 0)}
+        constant = {name for name, key in Oracle(text, relevant_only=True).program.queries if key in (None, 0)}
         assert set(shown) - set(printed) <= constant, text  # problog mpe leaves out certain queries
         compared += 1
     assert compared >= 40

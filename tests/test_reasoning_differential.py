@@ -24,7 +24,8 @@ PRELUDE = ":- unknown(fail).\n"  # atoms without clauses are false (as in ProbLo
 
 def problog_answer(text: str) -> dict[str, float] | ProbLogError:
     try:
-        result = get_evaluatable("sdd").create_from(PrologString(text)).evaluate()
+        # as the `problog` command: evidence propagated before the queries are grounded
+        result = get_evaluatable("sdd").create_from(PrologString(text), propagate_evidence=True).evaluate()
     except ProbLogError as exc:
         return exc
     except AssertionError:  # ProbLog 2.3.0 asserts on a TRUE child of an or-node (some cycles)

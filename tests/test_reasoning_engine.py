@@ -8,6 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from problog import get_evaluatable
+from problog.logic import Term
 from problog.program import PrologString
 
 from itl.errors import InconsistentEvidence, ParseError
@@ -141,6 +142,14 @@ def test_weight_swaps_and_incremental_equal_fresh_compile(data):
     fresh = Theory.from_problog(inc.with_weights(new_w).program_text)
     want = fresh.marginals()
     for k in th.atoms:
+        if k.startswith("choice(") and k not in want:
+            # the rendered Δ is evidence, which ProbLog propagates before grounding the queries: the
+            # choice of a probabilistic rule whose body the evidence decides is never grounded (body
+            # false) or is the head's own node (body true, named by the head); the head (a query)
+            # has the same marginal
+            head = str(Term.from_string(k).args[2])
+            assert abs(got[head] - want[head]) <= TOL
+            continue
         assert abs(got[k] - want[k]) <= TOL
         assert abs(once[k] - want[k]) <= TOL
     # the original theory is untouched by all of this

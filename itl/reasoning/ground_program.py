@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from problog.engine import DefaultEngine, UnknownClause
@@ -151,8 +152,66 @@ class GroundProgram:
         self.ad_groups()  # refuse an over-weight AD that queries or evidence reach, as ProbLog does
 
     def _ground(self) -> None:
+        """Ground queries and evidence.  As the ``problog`` command, evidence is propagated first
+        (``problog mpe`` does not: the relevant program keeps its shape): what the evidence
+        determines is fixed before the queries are grounded, which prunes the grounding (a negative
+        cycle or an undefined atom behind a false fact is never reached) and drops query instances
+        the evidence rules out.  The evidence itself stays in the formula, so P(evidence) is kept."""
         self.lf = LogicFormula(label_all=True, database=self.db)
-        self.engine.ground_all(self.db, target=self.lf)
+        propagate = not self.relevant_only and self._has_evidence()
+        self._plain_tables = None
+        self._scanned = 0  # formula nodes _complete_ads has seen
+        self.engine.ground_all(self.db, target=self.lf, propagate_evidence=propagate)
+        self._complete_ads()
+
+    def _complete_ads(self) -> None:
+        """Put every AD member grounded after evidence propagation into its AD's constraint.
+
+        With propagated evidence ProbLog leaves a member out of its constraint when another member
+        is known true (the member's node is created all the same); its pipeline rebuilds the
+        constraints from the atoms' groups before compiling, so the member is false.  We do that
+        rebuilding here."""
+        lf = self.lf
+        if not hasattr(lf, "lookup_evidence"):
+            return
+        with self._unpropagated():
+            for index in range(self._scanned + 1, len(lf) + 1):
+                node = lf.get_node(index)
+                if type(node).__name__ != "atom" or node.group is None or node.is_extra:
+                    continue
+                constraint = lf._constraints_me.get(node.group)
+                if constraint is None or index not in constraint.nodes:
+                    lf._add_constraint_me(node.group, index)
+            self._scanned = len(lf)
+
+    @contextmanager
+    def _unpropagated(self) -> Iterator[None]:
+        """Ground without the evidence shortcut, for the fact enumeration: every fact keeps its atom
+        node and name (the evidence in the formula decides its value all the same)."""
+        lf = self.lf
+        saved = getattr(lf, "lookup_evidence", None)
+        if saved is None:
+            yield
+            return
+        # the engine tables its answers in the formula: those under propagation (an atom the
+        # evidence decides is a constant there) must not answer plain calls, so these get a table
+        # of their own
+        tables = getattr(lf, "_cache", None)
+        del lf.lookup_evidence
+        if self._plain_tables is not None:
+            lf._cache = self._plain_tables
+        elif tables is not None:
+            del lf._cache
+        try:
+            yield
+        finally:
+            self._plain_tables = getattr(lf, "_cache", None)
+            if tables is not None:
+                lf._cache = tables
+            lf.lookup_evidence = saved
+
+    def _has_evidence(self) -> bool:
+        return any(self.db.find(Term("evidence", *[None] * n)) is not None for n in (1, 2))
 
     # -- annotated disjunctions -----------------------------------------------------------------
     def _ads(self) -> list[tuple[object, list[int], float]]:
@@ -239,15 +298,16 @@ class GroundProgram:
         self._complete: set[tuple[str, int]] = set()
         self._nodes: dict[str, int | None] = {}
         db = self.db
-        for _, node in db.enum_nodes():
-            if type(node).__name__ != "define":
-                continue
-            if (node.functor, node.arity) in skip:
-                continue
-            if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
-                term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
-                self.engine.ground(db, term, target=self.lf, label=LABEL)
-                self._complete.add((node.functor, node.arity))
+        with self._unpropagated():
+            for _, node in db.enum_nodes():
+                if type(node).__name__ != "define":
+                    continue
+                if (node.functor, node.arity) in skip:
+                    continue
+                if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
+                    term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
+                    self.engine.ground(db, term, target=self.lf, label=LABEL)
+                    self._complete.add((node.functor, node.arity))
         for name, key in self.lf.get_names(LABEL):
             self._nodes[str(name)] = key
 
@@ -293,6 +353,7 @@ class GroundProgram:
             return None
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
+        self._complete_ads()
         node = self.lf._names.get(LABEL, {}).get(term)
         self._nodes[key] = node
         if isinstance(node, int) and node != 0:
@@ -330,9 +391,14 @@ class GroundProgram:
         for key, index in self._nodes.items():
             if isinstance(index, int) and index > 0:
                 names.setdefault(index, key)
+        # under propagated evidence a rule's head can be its choice atom itself (the body is known
+        # true): that atom keeps its choice name, it is no fact of the head's (weights go by name)
+        propagated = hasattr(self.lf, "lookup_evidence")
         for name, index, _ in self.lf.get_names_with_label():
             text = str(name)
             if isinstance(index, int) and index > 0 and index not in names and not text.startswith("choice("):
+                if propagated and str(self.lf.get_node(index).name).startswith("choice("):
+                    continue
                 names[index] = text
         if self.relevant_only:  # no enumeration named the alternatives of body-less ADs: name them by head
             for index, node, kind in self.lf:

@@ -30,13 +30,17 @@ class Oracle:
     """Enumerates the possible worlds of a ProbLog program conditioned on evidence and Δ."""
 
     def __init__(
-        self, text: str | Iterable[str], formulas: Iterable[Formula] = (), weights: Mapping[str, float] | None = None
+        self, text: str | Iterable[str], formulas: Iterable[Formula] = (), weights: Mapping[str, float] | None = None,
+        *, relevant_only: bool = False,
     ):
-        self.program = GroundProgram(text if isinstance(text, str) else list(text))
+        """``relevant_only``: ground as ``problog mpe`` does (no evidence propagation, no fact
+        enumeration), for :meth:`relevant_mpe` only."""
+        self.program = GroundProgram(text if isinstance(text, str) else list(text), relevant_only=relevant_only)
         self.formulas = list(formulas)
         self.weights = dict(weights or {})
-        self._ground(self.formulas)
-        self._enumerate()
+        if not relevant_only:
+            self._ground(self.formulas)
+            self._enumerate()
 
     def _ground(self, formulas: Iterable[Formula]) -> bool:
         """Ground the formulas' derived atoms; True if that grew the ground program."""
@@ -100,7 +104,8 @@ class Oracle:
         while changed:
             changed = False
             for i, n, t in nodes:
-                kids = [val[abs(c)] if c > 0 else not val[abs(c)] for c in n.children]
+                # a child 0 is ProbLog's TRUE (cycles can leave one in an or-node)
+                kids = [True if c == 0 else val[c] if c > 0 else not val[-c] for c in n.children]
                 v = all(kids) if t == "conj" else any(kids)
                 if v != val[i]:
                     val[i] = v
@@ -202,7 +207,9 @@ class Oracle:
 
         Probabilities are taken as the decimals they print as, so that ``0.1::b; 0.45::a`` ties its
         "none" (0.45) with ``a`` exactly.  Δ formulas are not part of it (a program's MPE); raises
-        ValueError when evidence has no model."""
+        ValueError when evidence has no model.  Build the oracle with ``relevant_only=True``."""
+        if not self.program.relevant_only:
+            raise ValueError("relevant_mpe needs Oracle(..., relevant_only=True): problog mpe's grounding")
         atoms = dict(self.program.atomics())
         relevant = self._relevant_atoms()
         groups: list[list[tuple[int | None, Fraction]]] = []
@@ -223,10 +230,11 @@ class Oracle:
             choices.append([(((i, True),), p), (((i, False),), 1 - p)])
         for alts in groups:
             choices.append([(tuple((m, m == chosen) for m, _ in alts if m is not None), w) for chosen, w in alts])
+        every_atom = [i for i, _, kind in self.program.lf if kind == "atom"]
         best, worlds = Fraction(-1), []
         for combo in itertools.product(*choices):
             w = Fraction(1)
-            truth: dict[int, bool] = {i: False for i in atoms}
+            truth: dict[int, bool] = dict.fromkeys(every_atom, False)  # irrelevant atoms: any value does
             for lits, p in combo:
                 w *= p
                 truth.update(lits)

@@ -261,13 +261,16 @@ class Theory:
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
         out = {}
+        used: dict[str, int | None] = {}
         for v, name, key, simple in plan:
+            used[name] = key
             if simple:
                 out[name] = _clip(wmc.marginal(v))
             else:  # the atom has other clauses too: its probability is not its fact's
                 out[name] = self._query(name, key, lw, wmc)
         for name, key in self._core.program.queries:
-            if name not in out:
+            # a query's own grounding decides (evidence propagation may have made it, e.g., false)
+            if name not in out or used.get(name, key) != key:
                 out[name] = self._query(name, key, lw, wmc)
         return out
 
