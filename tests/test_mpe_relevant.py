@@ -47,8 +47,8 @@ def check_against_oracle(text: str) -> tuple[dict[str, bool], float, list[dict[s
         return None
     shown, joint, conditional = mpe_report(text)
     assert joint == pytest.approx(float(best), rel=RTOL, abs=1e-15), text
-    queries = [name for name, _ in oracle.program.queries]
-    if queries:
+    queries = [name for name, key in oracle.program.queries if key not in (0, None)]  # certain ones: not shown
+    if oracle.program.queries:
         assert set(shown) == set(queries), text
     assert any(all(w.get(k) == v for k, v in shown.items()) for w in worlds), f"{shown} not maximal\n{text}"
     assert all(k in worlds[0] for k in shown), text
@@ -65,6 +65,7 @@ PROGRAMS = [
     "0.3::e. 0.4::k. c :- e; k. evidence(c). 0.6::g. query(g).",
     "0.3::e. 0.4::k. c :- e, k. evidence(c). 0.6::g. query(g). query(c).",
     "0.2::p(k1). 0.7::p(k2). q(X) :- p(X). query(q(X)). evidence(p(k1), false).",
+    "a. 0.4::b. c :- a, b. query(a). query(b). query(c).",  # a is certain: not printed
 ]
 
 
@@ -131,9 +132,6 @@ def test_seeded_random_programs_print_what_problog_mpe_prints() -> None:
         unique = all(w.get(k) == worlds[0].get(k) for w in worlds for k in shown)
         if not unique or ref[1] != pytest.approx(joint, rel=RTOL):
             continue  # several answers are right, or ProbLog's mpe is wrong here
-        printed = ref[0]
-        assert {k: shown.get(k) for k in printed} == printed, text
-        constant = {name for name, key in Oracle(text, relevant_only=True).program.queries if key in (None, 0)}
-        assert set(shown) - set(printed) <= constant, text  # problog mpe leaves out certain queries
+        assert shown == dict(sorted(ref[0].items())), text
         compared += 1
     assert compared >= 40

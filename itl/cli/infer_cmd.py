@@ -12,8 +12,9 @@ import sys
 
 MPE_HELP = ("as `problog mpe`: the most probable explanation of the relevant ground program (the probabilistic "
             "atoms the queries and evidence depend on; other facts and unused rules take no part); prints each "
-            "query's truth in that world (with no queries, the relevant probabilistic facts), sorted, then its "
-            "joint probability P(world, evidence) and the conditional P(world | evidence)")
+            "query's truth in that world (queries true or false outright left out; with no queries, the relevant "
+            "probabilistic facts), sorted, then its joint probability P(world, evidence) and the conditional "
+            "P(world | evidence)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,16 +28,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 def mpe_report(text: str, source: str | None = None) -> tuple[dict[str, bool], float, float]:
     """(what `problog mpe` prints, joint P(world, evidence), conditional P(world | evidence)).
 
-    The world is the MPE of the relevant ground program; what is shown of it: the queries' truth
-    values when the program has queries, otherwise its probabilistic facts and AD alternatives
-    (never the internal ``choice(...)`` atoms of probabilistic rules)."""
+    The world is the MPE of the relevant ground program; what is shown of it: the truth values of
+    the queries whose grounding is not certain when the program has queries, otherwise its
+    probabilistic facts and AD alternatives (never the internal ``choice(...)`` atoms of
+    probabilistic rules)."""
     from itl.reasoning import Theory
 
     th = Theory.from_problog(text, source=source, relevant_only=True)
     world, conditional = th.mpe()
     joint = conditional * th.evidence_probability()
     if th.queries:
-        shown = th.query_truth(world)
+        shown = th.query_truth(world, certain=False)
     else:
         shown = {a: v for a, v in world.items() if not a.startswith("choice(")}
     return dict(sorted(shown.items())), joint, conditional

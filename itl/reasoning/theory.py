@@ -427,10 +427,11 @@ class Theory:
         }
         return out, best
 
-    def query_truth(self, assignment: Mapping[str, bool]) -> dict[str, bool]:
+    def query_truth(self, assignment: Mapping[str, bool], *, certain: bool = True) -> dict[str, bool]:
         """Each query's truth in the world where the probabilistic atoms take ``assignment`` (a
         complete one, as :meth:`mpe` returns; an AD's hidden "none" atom is true when no member is).
-        This is how the derived atoms of an MPE world are read."""
+        This is how the derived atoms of an MPE world are read.  ``certain=False`` leaves out the
+        queries whose grounding is true or false outright (``problog mpe`` does not print them)."""
         comp = self._comp
         value = [False] * (len(comp.atomics) + 1)
         for v, at in enumerate(comp.atomics, start=1):
@@ -443,6 +444,8 @@ class Theory:
         neg = [-math.inf if x else 0.0 for x in value]
         out = {}
         for name, key in self._core.program.queries:
+            if not certain and key in (0, None):
+                continue
             node = comp.lf_node(key)
             out[name] = node.is_true() or (not node.is_false() and Wmc(node, pos, neg).log_z > -math.inf)
         return out
