@@ -10,7 +10,10 @@ dictionary look-up (the common case: every atom of a belief program is such a fa
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+import re
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from problog.engine import DefaultEngine, UnknownClause
@@ -69,12 +72,16 @@ def problog_error(exc: ProbLogError, text: str) -> ItlError:
     return err
 
 
+_PLAIN_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*|-?[0-9]+")  # a name or an integer, nothing to parse
+
+
 def parse_term(key: str) -> Term:
-    """A ground atom string such as ``left(o1,o2)`` as a ProbLog term (cheap path for plain names)."""
+    """A ground atom string such as ``left(o1,o2)`` as a ProbLog term (cheap path for plain names;
+    anything else, e.g. a list argument ``[1, 2]``, goes through ProbLog's parser)."""
     if "(" not in key:
         return Term(key)
     functor, args = parse_atom_key(key)
-    if key.endswith(")") and "'" not in key and '"' not in key and not any("(" in a for a in args):
+    if key.endswith(")") and _PLAIN_ARG.fullmatch(functor) and all(_PLAIN_ARG.fullmatch(a) for a in args):
         return Term(functor, *(Constant(int(a)) if a.lstrip("-").isdigit() else Term(a) for a in args))
     return Term.from_string(key)
 
@@ -101,18 +108,36 @@ def _probability(prob: object, atom: object, text: str = "") -> float:
 class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
-    def __init__(self, texts: str | Sequence[str]):
+    def __init__(self, texts: str | Sequence[str], *, source: str | os.PathLike[str] | None = None,
+                 relevant_only: bool = False):
+        """``source``: the file the text was read from, so that ``consult``/``use_module`` resolve
+        relative names against its folder and never load it (or a file already loaded) again, as
+        the ``problog`` command does; without it the text is a string program (names resolve
+        against the working directory).
+
+        ``relevant_only``: keep only the relevant ground program, the probabilistic atoms that the
+        queries and evidence depend on (and AD groups cut down to those members), as ``problog mpe``
+        does; otherwise every ground fact predicate is enumerated too (a belief's atoms).
+        """
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
         self.engine = DefaultEngine(label_all=True)
+        self.relevant_only = relevant_only
         self._resolved: set[int] = set()  # nodes grounded on demand: relevant, as queries are
+        where = {}
+        if source is not None:
+            path = os.path.abspath(os.fspath(source))
+            where = {"source_root": os.path.dirname(path), "source_files": [path]}
         try:
-            self.db = self.engine.prepare(PrologString(self.text))
+            self.db = self.engine.prepare(PrologString(self.text, **where))
             self._ground()
-            self._enumerate_fact_predicates()
-            skip = self._overweight_predicates()
-            if skip:  # keep their predicates out of the enumeration: grounded on demand, checked then
-                self._ground()
-                self._enumerate_fact_predicates(skip)
+            if relevant_only:
+                self._complete, self._nodes = set(), {}
+            else:
+                self._enumerate_fact_predicates()
+                skip = self._overweight_predicates()
+                if skip:  # keep their predicates out of the enumeration: grounded on demand, checked then
+                    self._ground()
+                    self._enumerate_fact_predicates(skip)
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
         except RecursionError:
@@ -128,8 +153,66 @@ class GroundProgram:
         self.ad_groups()  # refuse an over-weight AD that queries or evidence reach, as ProbLog does
 
     def _ground(self) -> None:
+        """Ground queries and evidence.  As the ``problog`` command, evidence is propagated first
+        (``problog mpe`` does not: the relevant program keeps its shape): what the evidence
+        determines is fixed before the queries are grounded, which prunes the grounding (a negative
+        cycle or an undefined atom behind a false fact is never reached) and drops query instances
+        the evidence rules out.  The evidence itself stays in the formula, so P(evidence) is kept."""
         self.lf = LogicFormula(label_all=True, database=self.db)
-        self.engine.ground_all(self.db, target=self.lf)
+        propagate = not self.relevant_only and self._has_evidence()
+        self._plain_tables = None
+        self._scanned = 0  # formula nodes _complete_ads has seen
+        self.engine.ground_all(self.db, target=self.lf, propagate_evidence=propagate)
+        self._complete_ads()
+
+    def _complete_ads(self) -> None:
+        """Put every AD member grounded after evidence propagation into its AD's constraint.
+
+        With propagated evidence ProbLog leaves a member out of its constraint when another member
+        is known true (the member's node is created all the same); its pipeline rebuilds the
+        constraints from the atoms' groups before compiling, so the member is false.  We do that
+        rebuilding here."""
+        lf = self.lf
+        if not hasattr(lf, "lookup_evidence"):
+            return
+        with self._unpropagated():
+            for index in range(self._scanned + 1, len(lf) + 1):
+                node = lf.get_node(index)
+                if type(node).__name__ != "atom" or node.group is None or node.is_extra:
+                    continue
+                constraint = lf._constraints_me.get(node.group)
+                if constraint is None or index not in constraint.nodes:
+                    lf._add_constraint_me(node.group, index)
+            self._scanned = len(lf)
+
+    @contextmanager
+    def _unpropagated(self) -> Iterator[None]:
+        """Ground without the evidence shortcut, for the fact enumeration: every fact keeps its atom
+        node and name (the evidence in the formula decides its value all the same)."""
+        lf = self.lf
+        saved = getattr(lf, "lookup_evidence", None)
+        if saved is None:
+            yield
+            return
+        # the engine tables its answers in the formula: those under propagation (an atom the
+        # evidence decides is a constant there) must not answer plain calls, so these get a table
+        # of their own
+        tables = getattr(lf, "_cache", None)
+        del lf.lookup_evidence
+        if self._plain_tables is not None:
+            lf._cache = self._plain_tables
+        elif tables is not None:
+            del lf._cache
+        try:
+            yield
+        finally:
+            self._plain_tables = getattr(lf, "_cache", None)
+            if tables is not None:
+                lf._cache = tables
+            lf.lookup_evidence = saved
+
+    def _has_evidence(self) -> bool:
+        return any(self.db.find(Term("evidence", *[None] * n)) is not None for n in (1, 2))
 
     # -- annotated disjunctions -----------------------------------------------------------------
     def _ads(self) -> list[tuple[object, list[int], float]]:
@@ -185,8 +268,14 @@ class GroundProgram:
         """
         out = []
         reachable: set[int] | None = None
+        if self.relevant_only:
+            reachable = self._reachable_atoms()
         for c, nodes, total in self._ads():
             extra = c.extra_node or None
+            if self.relevant_only:
+                nodes = [n for n in nodes if n in reachable]
+                if not nodes:
+                    continue
             if total <= 1.0 + 1e-9:
                 out.append((nodes, extra))
                 continue
@@ -210,15 +299,16 @@ class GroundProgram:
         self._complete: set[tuple[str, int]] = set()
         self._nodes: dict[str, int | None] = {}
         db = self.db
-        for _, node in db.enum_nodes():
-            if type(node).__name__ != "define":
-                continue
-            if (node.functor, node.arity) in skip:
-                continue
-            if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
-                term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
-                self.engine.ground(db, term, target=self.lf, label=LABEL)
-                self._complete.add((node.functor, node.arity))
+        with self._unpropagated():
+            for _, node in db.enum_nodes():
+                if type(node).__name__ != "define":
+                    continue
+                if (node.functor, node.arity) in skip:
+                    continue
+                if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
+                    term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
+                    self.engine.ground(db, term, target=self.lf, label=LABEL)
+                    self._complete.add((node.functor, node.arity))
         for name, key in self.lf.get_names(LABEL):
             self._nodes[str(name)] = key
 
@@ -265,6 +355,7 @@ class GroundProgram:
             return None
         except ProbLogError as exc:
             raise problog_error(exc, self.text) from None
+        self._complete_ads()
         node = self.lf._names.get(LABEL, {}).get(term)
         self._nodes[key] = node
         if isinstance(node, int) and node != 0:
@@ -302,19 +393,43 @@ class GroundProgram:
         for key, index in self._nodes.items():
             if isinstance(index, int) and index > 0:
                 names.setdefault(index, key)
+        # under propagated evidence a rule's head can be its choice atom itself (the body is known
+        # true): that atom keeps its choice name, it is no fact of the head's (weights go by name)
+        propagated = hasattr(self.lf, "lookup_evidence")
         for name, index, _ in self.lf.get_names_with_label():
             text = str(name)
             if isinstance(index, int) and index > 0 and index not in names and not text.startswith("choice("):
+                if propagated and str(self.lf.get_node(index).name).startswith("choice("):
+                    continue
                 names[index] = text
+        if self.relevant_only:  # no enumeration named the alternatives of body-less ADs: name them by head
+            for index, node, kind in self.lf:
+                if kind == "atom" and index not in names and self._is_fact_choice(node.name):
+                    names[index] = str(node.name.args[2])
         return names
+
+    def _is_fact_choice(self, name: object) -> bool:
+        """Whether ``choice(G, I, head)`` is an alternative of an AD without body (a fact, named by
+        its head), not the choice of a probabilistic rule (internal: whether the rule fires)."""
+        if not (isinstance(name, Term) and name.functor == "choice" and name.arity == 3):
+            return False
+        group = name.args[0]
+        if not isinstance(group, Constant) or not isinstance(group.value, int):
+            return False
+        try:
+            body = self.db.get_node(group.value)
+        except (IndexError, KeyError):
+            return False
+        return type(body).__name__ == "call" and body.functor == "true" and not body.args
 
     def atomics(self) -> list[tuple[int, Atomic]]:
         """Every probabilistic atom node of the ground formula, with its metadata."""
         out = []
         seen: dict[str, int] = {}
         known = self._atom_names()
+        live = self._relevant_with_extras() if self.relevant_only else None
         for index, node, kind in self.lf:
-            if kind != "atom":
+            if kind != "atom" or (live is not None and index not in live):
                 continue
             if node.is_extra:
                 prob, name = None, f"{node.name}"
@@ -328,3 +443,11 @@ class GroundProgram:
                 seen[name] = 1
             out.append((index, Atomic(node.identifier, name, node.name, prob, node.group)))
         return out
+
+    def _relevant_with_extras(self) -> set[int]:
+        """The relevant atom nodes and the "none" atom of each AD that has a relevant member."""
+        live = self._reachable_atoms()
+        for c, nodes, _ in self._ads():
+            if c.extra_node and any(n in live for n in nodes):
+                live.add(c.extra_node)
+        return live
