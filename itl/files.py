@@ -19,6 +19,18 @@ def _umask() -> int:
     return mask
 
 
+def _write_target(path: str | os.PathLike[str], name: str) -> Path:
+    """The file a write of ``path`` replaces (a symlink's target); refuses one that exists and is not a
+    regular file (a device node, a FIFO, a folder), naming it ``name``."""
+    target = Path(path)
+    if target.is_symlink():
+        target = Path(os.path.realpath(target))
+    if target.exists() and not target.is_file():
+        kind = "a folder" if target.is_dir() else "not a regular file (a device, FIFO or socket)"
+        raise NotRegularFile(f"cannot write {name}: it is {kind}")
+    return target
+
+
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Replace ``path`` by ``text`` so that an interruption leaves the previous content intact.
 
@@ -28,12 +40,7 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     the link stays); a target that exists but is not a regular file (a device node, a FIFO, a folder) is
     refused rather than replaced.
     """
-    target = Path(path)
-    if target.is_symlink():
-        target = Path(os.path.realpath(target))
-    if target.exists() and not target.is_file():
-        kind = "a folder" if target.is_dir() else "not a regular file (a device, FIFO or socket)"
-        raise NotRegularFile(f"cannot write {path}: it is {kind}")
+    target = _write_target(path, os.fspath(path))
     directory = target.parent if str(target.parent) else Path(".")
     directory.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
@@ -69,13 +76,8 @@ def check_writable(path: str | os.PathLike[str], what: str = "") -> None:
     is not a regular file, or whose folder (the nearest existing one: the rest is created when
     writing) takes no new file; ``what`` names the file in the error ("memory file").  Probed by creating and removing a temporary file, since permission
     bits do not tell (root, read-only or virtual file systems such as /proc)."""
-    target = Path(path)
     name = f"the {what} {os.fspath(path)}" if what else os.fspath(path)
-    if target.is_symlink():
-        target = Path(os.path.realpath(target))
-    if target.exists() and not target.is_file():
-        kind = "a folder" if target.is_dir() else "not a regular file (a device, FIFO or socket)"
-        raise NotRegularFile(f"cannot write {name}: it is {kind}")
+    target = _write_target(path, name)
     folder = target.parent if str(target.parent) else Path(".")
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
