@@ -41,18 +41,14 @@ from itl.language.messages import (
     render,
 )
 from itl.logic.model import model_from_scene
+from tests.chat_scene import SCENE, write_scene
 
-SCENE = {"objects": ["o1", "o2", "o3", "o4", "o5"],
-         "labels": {"o1": ["blue", "cylinder"], "o2": ["red", "cube"], "o3": ["green", "cube"],
-                    "o4": ["red", "cylinder"], "o5": ["blue", "cube"]}}
 MOVE = "Move the one red cube to the left of the one blue cylinder."
 
 
 @pytest.fixture
 def scene(tmp_path: Path) -> Path:
-    path = tmp_path / "scene.json"
-    path.write_text(json.dumps(SCENE))
-    return path
+    return write_scene(tmp_path)
 
 
 def chat(scene: Path, tmp_path: Path, **kw) -> Session:

@@ -7,7 +7,6 @@ The scenes are small logical ones (no simulator), so these tests stay fast.
 from __future__ import annotations
 
 import itertools
-import json
 import random
 from pathlib import Path
 
@@ -20,17 +19,12 @@ from itl.cli import main
 from itl.errors import ItlError
 from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.language.messages import ExplorationQuestion, PointAnswer
-
-SCENE = {"objects": ["o1", "o2", "o3", "o4", "o5"],
-         "labels": {"o1": ["blue", "cylinder"], "o2": ["red", "cube"], "o3": ["green", "cube"],
-                    "o4": ["red", "cylinder"], "o5": ["blue", "cube"]}}
+from tests.chat_scene import SCENE, write_scene
 
 
 @pytest.fixture
 def scene(tmp_path: Path) -> Path:
-    path = tmp_path / "scene.json"
-    path.write_text(json.dumps(SCENE))
-    return path
+    return write_scene(tmp_path)
 
 
 def chat(scene: Path, tmp_path: Path, **kw) -> Session:
