@@ -11,7 +11,6 @@ the learner goes through here instead:
   "Canonically first" is the position in the sequence the caller passes, which must be an order
   that does not depend on float values (the protocol's: the act first, then the questions in their
   generated order; objects in scene order);
-- a ranking is repeated choice: the winner, then the winner of the rest, … (:func:`ranked`).
 
 Ties within a tolerance are not transitive; anchoring every comparison at the best value ``m``
 makes the rule well defined and deterministic.
@@ -152,16 +151,3 @@ def tied_with_best(values: Sequence[float] | np.ndarray, *, lowest: bool = False
     with np.errstate(invalid="ignore"):  # inf - inf
         close = np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), abs(m)), atol)
     return np.flatnonzero((vals == m) | (close & np.isfinite(vals) & bool(np.isfinite(m))))
-
-
-def ranked(items: Sequence[T], score: Callable[[T], float], *, context: str, lowest: bool = False) -> list[T]:
-    """``items`` from best to worst by repeated choice: the winner, then the winner of the rest, …
-    (each step the rule of :func:`best_index`, remaining items kept in canonical order)."""
-    scores = [score(x) for x in items]
-    rest = list(range(len(items)))
-    out: list[T] = []
-    while rest:
-        k = rest.pop(best_index([scores[i] for i in rest], context=context, lowest=lowest))
-        out.append(items[k])
-    return out
-

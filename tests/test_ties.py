@@ -11,7 +11,7 @@ import os
 
 import pytest
 
-from itl.ties import ATOL, RTOL, best, best_index, compared, counts, perturbed, ranked, tie, tied_with_best
+from itl.ties import ATOL, RTOL, best, best_index, compared, counts, perturbed, tie, tied_with_best
 
 # Q of "every blue rectangle" and "every cyan cube" on another machine: equal in exact arithmetic
 ISSUE_QS = [-0.3, 0.04804705386570729, 0.04804705386570762, 0.01]
@@ -49,12 +49,6 @@ def test_the_winner_is_the_first_candidate_tying_with_the_best() -> None:
     assert tied_with_best([0.3, 0.1, 0.3 + 1e-16, 0.2]).tolist() == [0, 2]
     assert tied_with_best([0.0, 1e-13, 2e-12, 0.5], lowest=True).tolist() == [0, 1]
     assert tied_with_best([float("inf"), 1e308, float("inf")]).tolist() == [0, 2]
-
-
-def test_ranked_is_repeated_choice() -> None:
-    scores = {"a": 0.2, "b": 0.5, "c": 0.5 + 1e-16, "d": 0.2 - 1e-16, "e": 0.9}
-    assert ranked(list(scores), scores.__getitem__, context="t") == ["e", "b", "c", "a", "d"]
-    assert ranked(list(scores), scores.__getitem__, context="t", lowest=True) == ["a", "d", "b", "c", "e"]
 
 
 def test_bad_scores_are_refused_naming_the_decision() -> None:
