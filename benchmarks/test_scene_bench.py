@@ -10,8 +10,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 @pytest.fixture(scope="module")
 def env_and_featurizer():
+    from itl_sims.env import TabletopEnv
+
     from itl.grounding.featurizers import get_featurizer
-    from sims.env import TabletopEnv
 
     env = TabletopEnv("blocks")
     yield env, get_featurizer("default")
@@ -19,7 +20,7 @@ def env_and_featurizer():
 
 
 def test_scene_render_featurize(benchmark, env_and_featurizer):
-    from sims.perception import object_patches
+    from itl_sims.perception import object_patches
 
     env, feat = env_and_featurizer
     seeds = iter(range(10**6))

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from sims.errors import SceneError as SimSceneError
-from sims.errors import SimError
+from itl_sims.errors import SceneError as SimSceneError
+from itl_sims.errors import SimError
 
 __all__ = ["ArityError", "InconsistentEvidence", "ItlError", "ParseError", "SceneError", "SimError"]
 
@@ -30,7 +30,7 @@ class ArityError(ItlError, ValueError):
 
 
 class SceneError(ItlError, SimSceneError):
-    """A malformed or empty scene description (also a :class:`sims.errors.SceneError`, so one
+    """A malformed or empty scene description (also a :class:`itl_sims.errors.SceneError`, so one
     ``except`` catches the simulator's and the library's scene errors alike)."""
 
 

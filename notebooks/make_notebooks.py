@@ -41,7 +41,7 @@ from IPython.display import display
 
 from itl.analysis.reference import xi_base, xi_sem
 from itl.belief import Belief
-from itl.experiments import worked_example as we
+from itl.experiments.thesis import worked_example as we
 from itl.language.parser import parse_refexpr
 
 pd.DataFrame(we.EMBEDDINGS, index=list(we.OBJECTS), columns=["x_1", "x_2"])
@@ -195,8 +195,8 @@ from pathlib import Path
 
 import pandas as pd
 
-import kb
-from itl.experiments import worked_example as we
+import itl_kb
+from itl.experiments.thesis import worked_example as we
 
 
 def fresh():
@@ -237,12 +237,12 @@ pd.Series({k: v for k, v in m.items() if k.startswith(("cuboid", "big", "red_cub
     md("## 3. Rules from a `.pl` file\n\n`kb/example_rules.pl` ships with the package: a derived predicate, a "
        "probabilistic rule, an atom without arguments and a hard constraint (no object is both red and blue)."),
     code("""
-print(kb.path("example_rules.pl").read_text())
+print(itl_kb.path("example_rules.pl").read_text())
 """),
     code("""
 b = fresh()
 before = b.marginals()
-b.add_rules(str(kb.path("example_rules.pl")))
+b.add_rules(str(itl_kb.path("example_rules.pl")))
 m = b.marginals()
 assert m["red(o1)"] < before["red(o1)"]
 # the constraint relabels the memory; check it by enumeration over o1's (red, blue, cube) worlds
@@ -314,10 +314,10 @@ import tempfile
 from pathlib import Path
 import pandas as pd
 from IPython.display import Image, display
-from itl.experiments.resolution import ResolutionConfig
-from itl.experiments.runner import run_experiment
-from itl.experiments.plots import METRIC_RANGES, band
-from itl.experiments.statistics import curve_matrix
+from itl.experiments.protocols.resolution import ResolutionConfig
+from itl.experiments.run.runner import run_experiment
+from itl.experiments.report.plots import METRIC_RANGES, band
+from itl.experiments.report.statistics import curve_matrix
 
 FULL = False
 config = ResolutionConfig() if FULL else ResolutionConfig(runs=2, tasks=12)
@@ -357,15 +357,15 @@ if FULL:  # the thesis finding: π_sem above π_base on both curves, p < 0.05
     md("""
 ## Table 4.3 side by side: the thesis's p-values beside ours
 
-`itl.experiments.thesis` holds the thesis's findings as data; `table_4_3` sets a results frame beside
+`itl.experiments.thesis.findings` holds the thesis's findings as data; `table_4_3` sets a results frame beside
 them: our curve test (`p_value`, pairs = run × task) and final-value test (`p_value_final`, pairs = runs),
 whether ours is significant, and whether the thesis's finding (direction and significance) is matched.
 On this CI-sized run the p-values mean little; the full tables below are the committed output of
 `itl reproduce chapter-4 --out docs/results/chapter4`.
 """),
     code("""
-from itl.experiments import thesis
-from itl.experiments.resolution import reading_text
+from itl.experiments.thesis import findings as thesis
+from itl.experiments.protocols.resolution import reading_text
 
 pd.options.display.float_format = "{:.3g}".format
 pd.options.display.max_colwidth = 60
@@ -422,8 +422,8 @@ from itl.analysis.task import task_theory
 from itl.belief import Belief
 from itl.dialogue import Act, DecisionSettings, Policy, candidate_questions
 from itl.dialogue.plots import decision_bars
-from itl.experiments.dialogue import DialogueConfig
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.dialogue import DialogueConfig
+from itl.experiments.run.runner import run_experiment
 from itl.language import parse_refexpr
 from itl.language.messages import PointAnswer
 import numpy as np
@@ -518,10 +518,10 @@ import tempfile
 from pathlib import Path
 import pandas as pd
 from IPython.display import Image, display
-from itl.experiments import thesis
-from itl.experiments.chapter6 import run_fruit, run_rearrangement
-from itl.experiments.fruit import FruitConfig
-from itl.experiments.rearrangement import RearrangementConfig
+from itl.experiments.thesis import findings as thesis
+from itl.experiments.thesis.chapter6 import run_fruit, run_rearrangement
+from itl.experiments.protocols.fruit import FruitConfig
+from itl.experiments.protocols.rearrangement import RearrangementConfig
 
 pd.options.display.max_colwidth = 100  # whole instructions
 FULL = False

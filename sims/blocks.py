@@ -7,18 +7,17 @@ Each block gets exactly one colour, one shape and one texture label; the appeara
 from __future__ import annotations
 
 import numpy as np
-
-from sims.concepts import COLOUR_RANGES, COLOURS, SHAPES, TEXTURES
-from sims.errors import PlacementError
-from sims.relations import sample_placement
-from sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
-from sims.textures import sample_colour
+from itl_sims.concepts import COLOUR_RANGES, COLOURS, SHAPES, TEXTURES
+from itl_sims.errors import PlacementError
+from itl_sims.relations import sample_placement
+from itl_sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
+from itl_sims.textures import sample_colour
 
 MIN_OBJECTS, MAX_OBJECTS = 4, 10
 
 
 def check_count(n: int, lo: int = MIN_OBJECTS, hi: int = MAX_OBJECTS) -> int:
-    from sims.errors import SceneError
+    from itl_sims.errors import SceneError
 
     if not isinstance(n, int | np.integer) or not lo <= n <= hi:
         raise SceneError(f"number of objects must be an integer in [{lo}, {hi}], got {n!r}")

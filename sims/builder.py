@@ -1,4 +1,4 @@
-"""Turn a :class:`~sims.scene.SceneSpec` into an ``MjModel``: Panda + table + cameras + lights + objects.
+"""Turn a :class:`~itl_sims.scene.SceneSpec` into an ``MjModel``: Panda + table + cameras + lights + objects.
 
 The spec is composed at run time with ``mujoco.MjSpec``; procedural textures are generated here from the
 seeds recorded in the scene description, so the same description always yields the same model.
@@ -11,12 +11,11 @@ from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
-
-from sims.blocks import MAX_OBJECTS
-from sims.concepts import TABLE_RGB
-from sims.panda import ARM_JOINTS, PARK_QPOS, panda_spec
-from sims.scene import IMAGE_SIZE, TABLE_CENTRE_Y, TABLE_HALF, TOP_EXTENT_Y, ObjectSpec, SceneSpec, rng_for
-from sims.textures import APPLE_RES, FACE_RES, WEAVE_RES, apple_skin, block_cube_texture, weave
+from itl_sims.blocks import MAX_OBJECTS
+from itl_sims.concepts import TABLE_RGB
+from itl_sims.panda import ARM_JOINTS, PARK_QPOS, panda_spec
+from itl_sims.scene import IMAGE_SIZE, TABLE_CENTRE_Y, TABLE_HALF, TOP_EXTENT_Y, ObjectSpec, SceneSpec, rng_for
+from itl_sims.textures import APPLE_RES, FACE_RES, WEAVE_RES, apple_skin, block_cube_texture, weave
 
 G = mujoco.mjtGeom
 
@@ -148,7 +147,7 @@ def _add_basket(spec: mujoco.MjSpec, o: ObjectSpec) -> None:
 
 def _pad_textures(spec: mujoco.MjSpec, scene: SceneSpec) -> None:
     """Unused textures up to the maximum object count, so every scene of a domain has the same texture
-    layout and the renderer can reuse its GL context (see :mod:`sims.camera`)."""
+    layout and the renderer can reuse its GL context (see :mod:`itl_sims.camera`)."""
     n = sum(o.kind != "basket" for o in scene.objects)
     res = FACE_RES if scene.domain == "blocks" else APPLE_RES
     for i in range(n, MAX_OBJECTS):

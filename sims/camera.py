@@ -12,9 +12,8 @@ import os
 
 import mujoco
 import numpy as np
-
-from sims.panda import ARM_GROUP
-from sims.scene import IMAGE_SIZE
+from itl_sims.panda import ARM_GROUP
+from itl_sims.scene import IMAGE_SIZE
 
 VIEWS = ("top", "side", "bird")
 _GL: mujoco.GLContext | None = None

@@ -21,16 +21,15 @@ from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
-
-from sims.blocks import sample_blocks_scene
-from sims.builder import BuiltScene, build, yaw_of
-from sims.camera import SceneRenderer
-from sims.errors import ManipulationError, PlacementError
-from sims.fruit import sample_fruit_scene
-from sims.manipulation import HOLD_POS, ArmController, check_grasped, execute_pick, execute_place, set_object_pose
-from sims.panda import PARK_QPOS
-from sims.relations import normalise_relation, sample_placement
-from sims.scene import IMAGE_SIZE, ObjectSpec, Pose, SceneSpec, pixel_bbox, rng_for
+from itl_sims.blocks import sample_blocks_scene
+from itl_sims.builder import BuiltScene, build, yaw_of
+from itl_sims.camera import SceneRenderer
+from itl_sims.errors import ManipulationError, PlacementError
+from itl_sims.fruit import sample_fruit_scene
+from itl_sims.manipulation import HOLD_POS, ArmController, check_grasped, execute_pick, execute_place, set_object_pose
+from itl_sims.panda import PARK_QPOS
+from itl_sims.relations import normalise_relation, sample_placement
+from itl_sims.scene import IMAGE_SIZE, ObjectSpec, Pose, SceneSpec, pixel_bbox, rng_for
 
 DOMAINS = ("blocks", "fruit")
 MODES = ("kinematic", "executed")
@@ -63,7 +62,7 @@ class TabletopEnv:
 
     def __init__(self, domain: str = "blocks", n_objects: int | None = None, mode: str = "kinematic",
                  image_size: tuple[int, int] = IMAGE_SIZE):
-        from sims.errors import SceneError
+        from itl_sims.errors import SceneError
 
         if domain not in DOMAINS:
             raise SceneError(f"unknown domain {domain!r}; expected one of {', '.join(DOMAINS)}")
@@ -157,7 +156,7 @@ class TabletopEnv:
 
     def _require(self) -> None:
         if self.scene is None:
-            from sims.errors import SceneError
+            from itl_sims.errors import SceneError
 
             raise SceneError("call reset() before using the environment")
 

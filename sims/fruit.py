@@ -13,13 +13,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-
-from sims.blocks import check_count
-from sims.concepts import BASKET, VARIETIES, VARIETY_RANGES
-from sims.errors import PlacementError
-from sims.relations import sample_placement
-from sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
-from sims.textures import sample_colour
+from itl_sims.blocks import check_count
+from itl_sims.concepts import BASKET, VARIETIES, VARIETY_RANGES
+from itl_sims.errors import PlacementError
+from itl_sims.relations import sample_placement
+from itl_sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
+from itl_sims.textures import sample_colour
 
 # (radius range, height/width ratio range) per variety
 _SIZES = {
@@ -48,7 +47,7 @@ def simulated_detector_score(rng: np.random.Generator, variety: str) -> float:
 def sample_apple(rng: np.random.Generator, obj_id: str, variety: str | None = None) -> ObjectSpec:
     variety = variety or str(rng.choice(VARIETIES))
     if variety not in VARIETY_RANGES:
-        from sims.errors import SceneError
+        from itl_sims.errors import SceneError
 
         raise SceneError(f"unknown apple variety {variety!r}; expected one of {', '.join(VARIETIES)}")
     (r0, r1), (a0, a1) = _SIZES[variety]

@@ -15,10 +15,9 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-
-from sims.errors import ManipulationError
-from sims.panda import ARM_JOINTS, NEUTRAL_CLOSING_YAW, NOMINAL_QPOS, PARK_QPOS, PandaKinematics, grasp_rotation
-from sims.scene import ObjectSpec, Pose
+from itl_sims.errors import ManipulationError
+from itl_sims.panda import ARM_JOINTS, NEUTRAL_CLOSING_YAW, NOMINAL_QPOS, PARK_QPOS, PandaKinematics, grasp_rotation
+from itl_sims.scene import ObjectSpec, Pose
 
 HOLD_POS = (0.0, 0.60, 0.60)  # where a kinematically held object waits, outside every view's workspace
 APPROACH = 0.12  # metres above the grasp point

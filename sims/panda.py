@@ -14,8 +14,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-
-from sims.errors import SceneError
+from itl_sims.errors import SceneError
 
 BASE_POS: tuple[float, float, float] = (0.0, 0.42, 0.0)  # behind the workspace, out of the top view
 BASE_YAW = -math.pi / 2  # the arm's +x (its reach direction) points at the viewer (-y)
@@ -116,7 +115,7 @@ class PandaKinematics:
         else:
             x, r = self.forward(q)
             if np.linalg.norm(pos - x) > 5e-3:
-                from sims.errors import ManipulationError
+                from itl_sims.errors import ManipulationError
 
                 raise ManipulationError(f"target {np.round(pos, 3).tolist()} is out of the arm's reach")
         return q

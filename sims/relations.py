@@ -17,9 +17,8 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 import numpy as np
-
-from sims.errors import PlacementError
-from sims.scene import GAP, WORKSPACE, ObjectSpec, Pose, boxes_overlap, pixel_bbox
+from itl_sims.errors import PlacementError
+from itl_sims.scene import GAP, WORKSPACE, ObjectSpec, Pose, boxes_overlap, pixel_bbox
 
 DIRECTIONS: tuple[str, ...] = ("left", "right", "front", "behind", "above", "below")
 """The directional relations; the same names as ``itl.logic.model.SPATIAL_RELATIONS`` (a test checks)."""

@@ -1,7 +1,7 @@
 """Scene description, independent of physics: object records, table layout and the top-down image geometry.
 
 A :class:`SceneSpec` is everything needed to rebuild a scene (the builder turns it into an ``MjModel``); it
-is sampled from a seed by :mod:`sims.blocks` or :mod:`sims.fruit`.  Bounding boxes are computed analytically
+is sampled from a seed by :mod:`itl_sims.blocks` or :mod:`itl_sims.fruit`.  Bounding boxes are computed analytically
 from the orthographic top-down camera, so placement sampling can test a relation without rendering.
 """
 

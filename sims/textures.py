@@ -11,8 +11,7 @@ import colorsys
 
 import cv2
 import numpy as np
-
-from sims.concepts import HSVRange
+from itl_sims.concepts import HSVRange
 
 FACE_RES = 96  # texels per face side; a 4 cm cube is ~40 px wide in the top view
 APPLE_RES = 64

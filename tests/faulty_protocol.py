@@ -20,9 +20,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from itl.experiments import resolution
-from itl.experiments.protocols import Protocol, register
-from itl.experiments.resolution import ResolutionConfig
+from itl.experiments.protocols import resolution
+from itl.experiments.protocols.registry import Protocol, register
+from itl.experiments.protocols.resolution import ResolutionConfig
 
 NAME = "faulty-resolution"
 

@@ -51,8 +51,8 @@ CHATS: dict[str, tuple[str, list[str]]] = {
 
 def experiment(name: str, out: Path) -> Path:
     """Run the experiment ``name`` into ``out``."""
-    from itl.experiments.protocols import get_protocol
-    from itl.experiments.runner import run_experiment
+    from itl.experiments.protocols.registry import get_protocol
+    from itl.experiments.run.runner import run_experiment
 
     protocol, settings = EXPERIMENTS[name]
     run_experiment(get_protocol(protocol).config(**settings), out, progress=False)

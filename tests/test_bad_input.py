@@ -245,8 +245,8 @@ def test_experiment_arguments_refused_up_front(capsys, tmp_path, argv: list[str]
 
 
 def _experiment(tmp_path: Path):
-    from itl.experiments.resolution import ResolutionConfig
-    from itl.experiments.runner import run_experiment
+    from itl.experiments.protocols.resolution import ResolutionConfig
+    from itl.experiments.run.runner import run_experiment
 
     config = ResolutionConfig(runs=2, tasks=3, tasks_per_scene=1, objects=(3, 4), scenes="synthetic", seed=5)
     out = tmp_path / "exp"
@@ -255,7 +255,7 @@ def _experiment(tmp_path: Path):
 
 @pytest.mark.parametrize("damage", ["empty csv", "truncated csv", "damaged txt", "incomplete config"])
 def test_resume_redoes_damaged_runs(tmp_path, damage: str) -> None:
-    from itl.experiments.runner import run_experiment
+    from itl.experiments.run.runner import run_experiment
 
     config, out, first = _experiment(tmp_path)
     csv, txt = out / "runs" / "run_001.csv", out / "runs" / "run_001.txt"
@@ -276,7 +276,7 @@ def test_resume_redoes_damaged_runs(tmp_path, damage: str) -> None:
 def test_resume_redoes_runs_edited_after_they_finished(tmp_path, capsys) -> None:
     """A digit edited in runs/run_000.csv keeps the file well-formed; its checksum shows the change, so
     the run is redone (a warning names the file) and results.csv keeps its bytes."""
-    from itl.experiments.runner import run_experiment
+    from itl.experiments.run.runner import run_experiment
 
     config, out, first = _experiment(tmp_path)
     results = (out / "results.csv").read_bytes()

@@ -6,7 +6,7 @@ import pytest
 
 from itl.belief import Belief
 from itl.errors import ItlError, ParseError
-from itl.experiments import worked_example as we
+from itl.experiments.thesis import worked_example as we
 from itl.logic.formula import Atom, Const, Not
 from itl.reasoning import Theory
 

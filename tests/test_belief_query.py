@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from itl.belief import Belief
 from itl.cli import main
 from itl.errors import InconsistentEvidence, ItlError, ParseError, SceneError
-from itl.experiments import worked_example as we
+from itl.experiments.thesis import worked_example as we
 from itl.logic.formula import Atom, Const, Not, Or, conj
 from itl.logic.lf_parser import parse_formula
 from itl.reasoning import Theory

@@ -11,9 +11,9 @@ import pytest
 
 from itl.cli import main
 from itl.errors import ItlError
-from itl.experiments import chapter4 as c4
-from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.resolution import RESULT_COLUMNS, ResolutionConfig
+from itl.experiments.run.runner import run_experiment
+from itl.experiments.thesis import chapter4 as c4
 
 
 def test_sweep_holds_maps_to_tasks_and_scenes() -> None:
@@ -135,7 +135,7 @@ def test_execute_runs_every_folder_once_and_assembles(tmp_path) -> None:
 
 
 def test_execute_with_the_real_runner(tmp_path) -> None:
-    from itl.experiments.executors import SerialExecutor
+    from itl.experiments.run.executors import SerialExecutor
 
     base = ResolutionConfig(runs=1, tasks=2, objects=(4, 4), scenes="synthetic")
     runs = c4.plan([c4.PREVIOUS], sweeps=(), sweep_readings=())

@@ -296,7 +296,7 @@ class Relay(HumanTeacher):
 
 
 def test_human_teacher_replaces_the_oracle_in_the_experiment_loop():
-    from itl.experiments.resolution import ResolutionConfig, make_stream, run_agent
+    from itl.experiments.protocols.resolution import ResolutionConfig, make_stream, run_agent
 
     config = ResolutionConfig(runs=1, tasks=6, scenes="synthetic", seed=5)
     stream = make_stream(config, 0)

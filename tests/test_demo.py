@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from itl.cli import demo_cmd, main
-from itl.experiments import resolution
+from itl.experiments.protocols import resolution
 from itl.files import check_output_folder
 
 PREFIX = 5  # the default stream's first tasks: the first difference is within them, and they run in seconds

@@ -7,11 +7,11 @@ import pytest
 
 from itl.cli import main
 from itl.errors import ItlError
-from itl.experiments.executors import Failure, Job, LocalProcessExecutor, SerialExecutor, execute
-from itl.experiments.protocols import get_protocol, protocol_names, protocol_of
-from itl.experiments.resolution import RESULT_COLUMNS, ResolutionConfig
-from itl.experiments.runner import run_experiment
-from itl.experiments.sweeps import parse_sweep, run_sweep
+from itl.experiments.protocols.registry import get_protocol, protocol_names, protocol_of
+from itl.experiments.protocols.resolution import RESULT_COLUMNS, ResolutionConfig
+from itl.experiments.run.executors import Failure, Job, LocalProcessExecutor, SerialExecutor, execute
+from itl.experiments.run.runner import run_experiment
+from itl.experiments.run.sweeps import parse_sweep, run_sweep
 
 CFG = ResolutionConfig(runs=2, tasks=4, tasks_per_scene=2, objects=(4, 5), scenes="synthetic", seed=2)
 

@@ -5,11 +5,11 @@ import json
 import pandas as pd
 import pytest
 
-import itl.experiments.resolution as resolution
+import itl.experiments.protocols.resolution as resolution
 from itl.cli import main
 from itl.errors import ItlError
-from itl.experiments.resolution import ResolutionConfig
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.resolution import ResolutionConfig
+from itl.experiments.run.runner import run_experiment
 
 CFG = ResolutionConfig(runs=3, tasks=6, tasks_per_scene=2, objects=(4, 5), scenes="synthetic", seed=11)
 

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from itl.experiments.resolution import ResolutionConfig, make_stream
-from itl.experiments.separability import Blocks, nearest_prototype_accuracy, separability
+from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
+from itl.experiments.thesis.separability import Blocks, nearest_prototype_accuracy, separability
 from itl.grounding.featurizers import NOISE_STREAM, FeaturizerError, NoisyFeaturizer, feature_noise
 
 
@@ -76,7 +76,8 @@ def test_separability_on_known_geometry() -> None:
 
 
 def test_simulated_worlds_get_the_noise_of_their_scene_seed_and_object_index() -> None:
-    import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
+    import itl_sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
+
     from itl.interaction.scenes import simulated_world_factory
 
     clean = simulated_world_factory()(0, 123, 4)

@@ -2,19 +2,19 @@
 
 from __future__ import annotations
 
+import itl_sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
 import numpy as np
 import pytest
+from itl_sims.concepts import CONCEPT_GROUPS
 
-import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from itl.experiments.separability import nearest_prototype_accuracy
+from itl.experiments.thesis.separability import nearest_prototype_accuracy
 from itl.grounding.featurizers import Featurizer, FeaturizerError, HandcraftedFeaturizer, get_featurizer
-from sims.concepts import CONCEPT_GROUPS
 
 
 @pytest.fixture(scope="module")
 def dataset() -> tuple[list[np.ndarray], list[tuple[str, ...]]]:
-    from sims.env import TabletopEnv
-    from sims.perception import object_patches
+    from itl_sims.env import TabletopEnv
+    from itl_sims.perception import object_patches
 
     env = TabletopEnv("blocks", n_objects=10)
     patches, labels = [], []

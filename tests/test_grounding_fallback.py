@@ -13,7 +13,7 @@ import pytest
 from itl.belief import Belief
 from itl.belief.config import BeliefConfig
 from itl.errors import ItlError
-from itl.experiments import worked_example as we
+from itl.experiments.thesis import worked_example as we
 from itl.grounding.fallback import SupportFallback, derive_seed
 from itl.grounding.prototypes import compute_prototypes
 from itl.grounding.support import SupportMemory

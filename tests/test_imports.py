@@ -1,4 +1,4 @@
-"""The module import graph of itl, sims and kb is acyclic, and sims never imports itl.
+"""The module import graph of itl, itl_sims and itl_kb is acyclic, and itl_sims never imports itl.
 
 Rule: every ``import`` / ``from ... import`` in a module counts, at top level or inside a function
 (a function-local import only postpones a cycle, it does not remove it), except under
@@ -14,14 +14,14 @@ from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("itl", "sims", "kb")
+PACKAGES = {"itl": "itl", "sims": "itl_sims", "kb": "itl_kb"}  # folder -> import name
 
 
 def module_files() -> dict[str, Path]:
     out = {}
-    for pkg in PACKAGES:
-        for path in (ROOT / pkg).rglob("*.py"):
-            parts = path.relative_to(ROOT).with_suffix("").parts
+    for folder, pkg in PACKAGES.items():
+        for path in (ROOT / folder).rglob("*.py"):
+            parts = (pkg, *path.relative_to(ROOT / folder).with_suffix("").parts)
             name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
             out[name] = path
     return out
@@ -71,7 +71,7 @@ def graph() -> dict[str, set[str]]:
 
 def test_every_package_is_seen() -> None:
     g = graph()
-    assert {"itl.logic.formula", "itl.belief.state", "sims.env", "kb"} <= set(g)
+    assert {"itl.logic.formula", "itl.belief.state", "itl_sims.env", "itl_kb"} <= set(g)
 
 
 def test_import_graph_is_acyclic() -> None:
@@ -83,7 +83,7 @@ def test_import_graph_is_acyclic() -> None:
 
 def test_sims_imports_nothing_from_itl() -> None:
     offenders = {m: sorted(t for t in deps if t.split(".")[0] == "itl")
-                 for m, deps in graph().items() if m.split(".")[0] == "sims"}
+                 for m, deps in graph().items() if m.split(".")[0] == "itl_sims"}
     assert {m: d for m, d in offenders.items() if d} == {}
 
 
@@ -97,9 +97,10 @@ def test_the_cycle_detector_detects_cycles() -> None:
 
 
 def test_sims_relation_names_agree_with_itl() -> None:
-    """sims may not import itl, so it keeps its geometry keyed by name; the names must be itl's."""
+    """itl_sims may not import itl, so it keeps its geometry keyed by name; the names must be itl's."""
+    from itl_sims.relations import DIRECTIONS
+
     from itl.language.vocabulary import RELATION_PHRASES
     from itl.logic.model import SPATIAL_RELATIONS
-    from sims.relations import DIRECTIONS
 
     assert DIRECTIONS == SPATIAL_RELATIONS == tuple(RELATION_PHRASES)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from itl.errors import ItlError
-from itl.experiments.resolution import ResolutionConfig, make_stream
+from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.interaction import (
     PRESETS,
     Agent,

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from itl.experiments.statistics import comparison_table, mean_ci, paired_test
+from itl.experiments.report.statistics import comparison_table, mean_ci, paired_test
 from itl.interaction.scoring import cumulative_reward, running_mean, set_f1
 
 

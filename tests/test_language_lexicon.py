@@ -1,14 +1,14 @@
 """Domain lexicon files in kb/."""
 
+import itl_kb
 import pytest
 
-import kb
 from itl.errors import ParseError
 from itl.language import Lexicon
 
 
 def test_fruit_lexicon():
-    lexicon = Lexicon.from_file(kb.path("lexicon_fruit.pl"))
+    lexicon = Lexicon.from_file(itl_kb.path("lexicon_fruit.pl"))
     assert lexicon.spelling("granny_smith") == ("granny", "smith")
     assert lexicon.spelling("granny_smith", plural=True) == ("granny", "smiths")
     assert lexicon.spelling("red_delicious", plural=True) == ("red", "delicious")

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import itertools
 
+from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
+
 from itl.language import describe, order_labels
-from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 
 def test_texture_colour_shape_for_every_block() -> None:

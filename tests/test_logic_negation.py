@@ -1,7 +1,7 @@
 """Negated referential expressions ("not R") and above / below, against set-theoretic definitions.
 
 The reading of every expression is computed here from sets alone — the quantifier table of docs/method.md, Semantics
-written as set comparisons, relations from the boxes by its inequalities / sims.relations,
+written as set comparisons, relations from the boxes by its inequalities / itl_sims.relations,
 "not R" as the complement (within the scene) of R's satisfiers — and compared with the library's
 truth-conditional semantics, reference semantics, ξ_sem, the formula the belief stores and its CON
 (SDD engine), which are also checked against the brute-force enumerators.

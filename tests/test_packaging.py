@@ -1,4 +1,5 @@
-"""The wheel holds the three packages and nothing a run leaves beside them (itl-demo/, itl-chat/, ...)."""
+"""The wheel holds itl, itl_sims and itl_kb (the repository's sims/ and kb/ under names of this project) and
+nothing a run leaves beside them (itl-demo/, itl-chat/, ...); the package list in pyproject.toml is the folders'."""
 
 from __future__ import annotations
 
@@ -11,7 +12,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("itl", "sims", "kb")
+FOLDERS = ("itl", "sims", "kb")  # copied into the build
+PACKAGES = ("itl", "itl_sims", "itl_kb")  # what the wheel installs
 # folders the commands write by default, and look-alikes a prefix pattern would match
 OUTPUT_FOLDERS = ("itl-demo", "itl-chat", "itl_runs", "sims-out", "kb_backup")
 
@@ -21,7 +23,7 @@ def wheel(tmp_path_factory) -> zipfile.ZipFile:
     """Build the wheel offline from a copy of the project with output folders lying in it."""
     src = tmp_path_factory.mktemp("src")
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.egg-info")
-    for name in PACKAGES:
+    for name in FOLDERS:
         shutil.copytree(ROOT / name, src / name, ignore=ignore)
     for name in ("pyproject.toml", "README.md", "LICENSE"):
         shutil.copy2(ROOT / name, src / name)
@@ -53,7 +55,7 @@ def test_wheel_holds_only_the_packages_and_its_metadata(wheel):
     dist_info = {t for t in tops if t.endswith(".dist-info")}
     assert tops - dist_info == set(PACKAGES)
     assert not [n for n in wheel.namelist() if n.split("/")[0] in OUTPUT_FOLDERS]
-    for data in ("kb/counting.pl", "kb/lexicon_blocks.pl", "itl/__init__.py", "sims/scene.py"):
+    for data in ("itl_kb/counting.pl", "itl_kb/lexicon_blocks.pl", "itl/__init__.py", "itl_sims/scene.py"):
         assert data in wheel.namelist()
 
 
@@ -67,3 +69,17 @@ def test_wheel_carries_the_licence(wheel):
 def test_default_output_folders_are_ignored_by_git():
     ignored = (ROOT / ".gitignore").read_text().split()
     assert {"itl-demo/", "itl-chat/"} <= set(ignored)
+
+
+def test_the_package_list_is_the_folders():
+    """pyproject.toml lists every package (a new subpackage of itl left out would be missing from the wheel)."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    folders = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "itl").rglob("__init__.py")}
+    assert listed == folders | {"itl_sims", "itl_kb"}
+
+
+def test_the_wheel_does_not_claim_the_generic_names(wheel):
+    tops = {n.split("/")[0] for n in wheel.namelist()}
+    assert not {"sims", "kb"} & tops

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from itl.experiments import plots
+from itl.experiments.report import plots
 from itl.figure_text import chars_across, fit_title, wrap_words
 
 TASKS = 6

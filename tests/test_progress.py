@@ -15,7 +15,7 @@ import IPython
 sys.modules.setdefault("ipykernel.zmqshell", types.ModuleType("ipykernel.zmqshell"))
 with warnings.catch_warnings(record=True) as caught:
     warnings.simplefilter("always")
-    import itl.experiments.runner
+    import itl.experiments.run.runner
     from itl.progress import progress_bar, widgets_available
     bar = progress_bar(total=3, disable=True)
     bar.update(3)

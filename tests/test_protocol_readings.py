@@ -20,8 +20,8 @@ from itl.analysis.reference import xi
 from itl.analysis.task import task_sentence, task_theory
 from itl.cli import main
 from itl.errors import ItlError
-from itl.experiments.resolution import ResolutionConfig, make_stream, run_agent
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.resolution import ResolutionConfig, make_stream, run_agent
+from itl.experiments.run.runner import run_experiment
 from itl.interaction import Agent, ConversationEnv, Oracle, SimulatedTeacher, Stream, World
 from itl.interaction.scoring import reference_f1
 from itl.interaction.tasks import ReferenceTask

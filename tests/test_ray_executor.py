@@ -19,12 +19,12 @@ import pytest
 from itl.cli import main
 from itl.cli.executor_options import EXECUTOR_CHOICES
 from itl.errors import ItlError
-from itl.experiments import runner
-from itl.experiments.executor_factory import EXECUTORS, make_executor
-from itl.experiments.executors import Job, units
-from itl.experiments.protocols import _REGISTRY, register
-from itl.experiments.resolution import ResolutionConfig
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.registry import _REGISTRY, register
+from itl.experiments.protocols.resolution import ResolutionConfig
+from itl.experiments.run import runner
+from itl.experiments.run.executor_factory import EXECUTORS, make_executor
+from itl.experiments.run.executors import Job, units
+from itl.experiments.run.runner import run_experiment
 
 pytestmark = pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="needs the itl[ray] extra")
 
@@ -51,7 +51,7 @@ def _ray_processes(root: psutil.Process) -> list[psutil.Process]:
 @pytest.fixture(scope="module")
 def session():
     """A local Ray instance, started and shut down by a RayExecutor; no Ray process outlives it."""
-    from itl.experiments.ray_executor import RayExecutor
+    from itl.experiments.run.ray_executor import RayExecutor
 
     with RayExecutor(2) as executor:  # imports ray: a local instance on the loopback address
         executor.start()

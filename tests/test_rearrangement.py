@@ -10,8 +10,8 @@ from itl.analysis.correction import correction
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief import Belief
-from itl.experiments.rearrangement import RearrangementConfig, make_stream, turns_from_trace
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.rearrangement import RearrangementConfig, make_stream, turns_from_trace
+from itl.experiments.run.runner import run_experiment
 from itl.interaction import Agent, ConversationEnv, Pick, Place, SimulatedTeacher, Stream, World
 from itl.interaction.move_tasks import extreme_landmark, sample_move_task
 from itl.interaction.planner import make_plan
@@ -145,7 +145,7 @@ def test_undo_restores_positions_exactly(sim_world):
 
 
 def test_planner_placements_satisfy_the_relation_and_collide_with_nothing(sim_world):
-    from sims.scene import boxes_overlap
+    from itl_sims.scene import boxes_overlap
 
     w = sim_world
     for seed in range(4):
@@ -304,7 +304,7 @@ def test_short_run_is_deterministic_and_resumable(tmp_path):
 
 
 def test_table_6_2_shape_and_turns(tmp_path):
-    from itl.experiments.chapter6 import run_rearrangement
+    from itl.experiments.thesis.chapter6 import run_rearrangement
 
     table = run_rearrangement(CFG, ["default"], tmp_path, progress=False)
     assert len(table) == 3 * 3 * 2  # prior settings × comparisons × metrics
@@ -319,7 +319,7 @@ def test_table_6_2_shape_and_turns(tmp_path):
 
 
 def test_fruit_orderings_detector_priors_and_put_task():
-    from itl.experiments.fruit import ENVIRONMENTS, FruitConfig, make_stream, orderings
+    from itl.experiments.protocols.fruit import ENVIRONMENTS, FruitConfig, make_stream, orderings
     from itl.interaction.move_tasks import PutTask
 
     assert len(orderings("all")) == 24 and len(set(orderings("all"))) == 24
@@ -345,7 +345,7 @@ def test_fruit_orderings_detector_priors_and_put_task():
 def test_episode_writes_captioned_gif(tmp_path):
     import imageio.v3 as iio
 
-    from itl.experiments.episode import run_episode
+    from itl.experiments.report.episode import run_episode
 
     summary = run_episode("fruit", 0, tmp_path, executed=False)
     gif = iio.imread(tmp_path / "episode.gif", index=None)

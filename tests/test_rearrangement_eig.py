@@ -10,8 +10,8 @@ from itl.dialogue.answers import question_answers, referent_formula
 from itl.dialogue.costs import expected_cost
 from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
 from itl.dialogue.rearrangement import EigQuestionPolicy, move_act_answers
-from itl.experiments.rearrangement import RearrangementConfig, question_policy, texture_priors
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.rearrangement import RearrangementConfig, question_policy, texture_priors
+from itl.experiments.run.runner import run_experiment
 from itl.interaction import Agent, ConversationEnv, SimulatedTeacher, Stream
 from itl.interaction.move_tasks import sample_move_task
 from itl.interaction.rearrangement import never_ask

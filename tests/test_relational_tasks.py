@@ -10,8 +10,8 @@ from itl.analysis.head import head_only
 from itl.analysis.reference import xi_sem
 from itl.analysis.task import task_theory
 from itl.errors import InconsistentEvidence, ItlError
-from itl.experiments.resolution import ResolutionConfig, make_stream
-from itl.experiments.sweeps import parse_sweep
+from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
+from itl.experiments.run.sweeps import parse_sweep
 from itl.interaction.agent import Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.scenes import synthetic_world

@@ -1,15 +1,15 @@
-"""above / below: image-plane relations on the top-down picture (sims.relations), wherever relations are listed."""
+"""above / below: image-plane relations on the top-down picture (itl_sims.relations), wherever relations are listed."""
 
 from __future__ import annotations
 
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
+from itl_sims.relations import RELATIONS, geometry, holds
 
 from itl.interaction.move_tasks import extreme_landmark
 from itl.interaction.world import World, relations_from_boxes
 from itl.logic.model import MOVE_RELATIONS, SPATIAL_RELATIONS, Model, model_from_scene
-from sims.relations import RELATIONS, geometry, holds
 
 boxes = st.tuples(st.integers(0, 300), st.integers(0, 300), st.integers(1, 80), st.integers(1, 80)).map(
     lambda b: (b[0], b[1], b[0] + b[2], b[1] + b[3]))

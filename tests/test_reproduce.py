@@ -21,7 +21,7 @@ import pandas as pd
 import pytest
 
 from itl.cli import main
-from itl.experiments import worked_example as we
+from itl.experiments.thesis import worked_example as we
 
 HALF, THIRD = F(1, 2), F(1, 3)
 EXPECTED_CON = {

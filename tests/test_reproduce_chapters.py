@@ -12,10 +12,10 @@ import pandas as pd
 import pytest
 
 from itl.cli import main
-from itl.experiments import chapter5, chapter6
-from itl.experiments.dialogue import DialogueConfig
-from itl.experiments.fruit import FruitConfig
-from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+from itl.experiments.protocols.dialogue import DialogueConfig
+from itl.experiments.protocols.fruit import FruitConfig
+from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+from itl.experiments.thesis import chapter5, chapter6
 
 
 def test_chapter_5_is_the_dialogue_experiment_at_its_defaults_under_both_thetas(tmp_path) -> None:
@@ -61,8 +61,8 @@ def test_cli_errors_are_one_line(argv, message, capsys) -> None:
 
 
 def test_relational_is_chapter_4_with_pps_and_the_head_agent(tmp_path) -> None:
-    from itl.experiments import relational
-    from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.protocols.resolution import ResolutionConfig
+    from itl.experiments.thesis import relational
 
     cfg = relational.config()
     assert cfg == dataclasses.replace(ResolutionConfig(), relational=0.5, agents=("sem", "base", "head"))

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import math
 
+import itl_sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
 import numpy as np
 import pytest
-
-import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from sims.env import TabletopEnv, upright
-from sims.errors import SceneError
-from sims.relations import holds
+from itl_sims.env import TabletopEnv, upright
+from itl_sims.errors import SceneError
+from itl_sims.relations import holds
 
 
 def _box(env: TabletopEnv, obj_id: str) -> list[int]:

@@ -5,16 +5,15 @@ from __future__ import annotations
 import colorsys
 import json
 
+import itl_sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
 import numpy as np
 import pytest
-
-import sims  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from sims.blocks import sample_blocks_scene
-from sims.concepts import BLOCK_CONCEPTS, COLOUR_RANGES, COLOURS, SHAPES, TEXTURES, VARIETIES
-from sims.env import TabletopEnv
-from sims.errors import SceneError
-from sims.fruit import sample_fruit_scene
-from sims.scene import boxes_overlap
+from itl_sims.blocks import sample_blocks_scene
+from itl_sims.concepts import BLOCK_CONCEPTS, COLOUR_RANGES, COLOURS, SHAPES, TEXTURES, VARIETIES
+from itl_sims.env import TabletopEnv
+from itl_sims.errors import SceneError
+from itl_sims.fruit import sample_fruit_scene
+from itl_sims.scene import boxes_overlap
 
 
 @pytest.fixture(scope="module")

@@ -5,14 +5,14 @@ from dataclasses import replace
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from itl_sims.concepts import COLOURS, SHAPES
 
-from itl.experiments.resolution import ResolutionConfig, make_stream
+from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import sample_task
 from itl.interaction.teacher import Oracle
 from itl.language.messages import Correct, HereItIs
 from itl.language.parser import parse_refexpr
-from sims.concepts import COLOURS, SHAPES
 
 LABELS = ["red", "blue", "cube", "dotted"]
 

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from itl.experiments import thesis
+from itl.experiments.thesis import findings as thesis
 
 RUNS, TASKS = 4, 10
 
@@ -111,7 +111,7 @@ def test_table_4_4_grid_claims_and_trends() -> None:
 
 
 def test_rows_run_keeps_only_the_settings_that_ran() -> None:
-    from itl.experiments.chapter6 import table_6_2
+    from itl.experiments.thesis.chapter6 import table_6_2
 
     default = curves(gap=1.0, seed=3)
     full = table_6_2({"priors=default": default}, "questions=eig", [("sem", "base")])

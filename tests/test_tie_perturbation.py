@@ -14,11 +14,11 @@ import pytest
 
 from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
 from itl.dialogue.rearrangement import EigQuestionPolicy
-from itl.experiments.dialogue import DialogueConfig
-from itl.experiments.fruit import FruitConfig
-from itl.experiments.rearrangement import RearrangementConfig
-from itl.experiments.resolution import ResolutionConfig
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.dialogue import DialogueConfig
+from itl.experiments.protocols.fruit import FruitConfig
+from itl.experiments.protocols.rearrangement import RearrangementConfig
+from itl.experiments.protocols.resolution import ResolutionConfig
+from itl.experiments.run.runner import run_experiment
 from itl.ties import best_index, counts, perturbed, tie
 from tests.test_chat_dialogue import chat, oracle_env, show_me, typed, world
 from tests.test_chat_dialogue import scene as scene  # noqa: F401 - the fixture

@@ -14,6 +14,7 @@ import statistics
 import time
 
 import numpy as np
+from itl_sims.concepts import BLOCK_CONCEPTS
 
 from itl.belief import Belief
 from itl.dialogue.actions import Act
@@ -24,7 +25,6 @@ from itl.language import parse_refexpr
 from itl.language.messages import PointAnswer
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates
-from sims.concepts import BLOCK_CONCEPTS
 
 TASK = "the two red cubes"
 

@@ -14,9 +14,10 @@ import time
 
 def bench_scenes(n_scenes: int = 20, n_objects: int = 8, seed: int = 0, featurizer: str = "default") -> dict:
     """Median / 90th percentile seconds per scene (sample, build, render top-down, crop, featurize)."""
+    from itl_sims.env import TabletopEnv
+    from itl_sims.perception import object_patches
+
     from itl.grounding.featurizers import get_featurizer
-    from sims.env import TabletopEnv
-    from sims.perception import object_patches
 
     feat = get_featurizer(featurizer)
     env = TabletopEnv("blocks")
@@ -37,7 +38,7 @@ def bench_scenes(n_scenes: int = 20, n_objects: int = 8, seed: int = 0, featuriz
 
 def bench_pick_place(seed: int = 1, moves: int = 3) -> dict:
     """Wall time and placement error of executed (Panda-driven) pick-and-place moves."""
-    from sims.env import TabletopEnv
+    from itl_sims.env import TabletopEnv
 
     env = TabletopEnv("blocks", n_objects=5, mode="executed")
     env.reset(seed=seed)

@@ -108,6 +108,7 @@ def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utt
     """The relational workload: ``n_constraints - 1`` analyses in the base Δ, ``n_utterances`` more as
     alternative new utterances (``symbols``: restrict the vocabulary, e.g. for brute-force checks)."""
     import numpy as np
+    from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
     from itl.analysis.reference import xi_sem
     from itl.analysis.task import task_theory
@@ -115,7 +116,6 @@ def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utt
     from itl.interaction.tasks import sample_relational_refexpr
     from itl.interaction.teacher import Oracle
     from itl.logic.propositional import condition
-    from sims.concepts import COLOURS, SHAPES, TEXTURES
 
     world = synthetic_world(0, seed, n_objects)
     model, objs = world.model, list(world.objects)

@@ -38,15 +38,15 @@ class SimScenes:
         self._env = None
 
     @property
-    def env(self):  # noqa: ANN201 - sims.env.TabletopEnv, imported lazily (MuJoCo)
+    def env(self):  # noqa: ANN201 - itl_sims.env.TabletopEnv, imported lazily (MuJoCo)
         if self._env is None:
-            from sims.env import TabletopEnv
+            from itl_sims.env import TabletopEnv
 
             self._env = TabletopEnv(self.domain, n_objects=self.n_objects)
         return self._env
 
     def world(self, scene_id: int, seed: int, n_objects: int | None = None) -> World:
-        from sims.perception import object_patches
+        from itl_sims.perception import object_patches
 
         env = self.env
         options = {"n_objects": n_objects} if n_objects is not None else {}

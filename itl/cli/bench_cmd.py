@@ -82,7 +82,7 @@ def _scene(args: argparse.Namespace) -> int:
 
 def _separability(args: argparse.Namespace) -> int:
     from itl.errors import ItlError
-    from itl.experiments import separability as sep
+    from itl.experiments.thesis import separability as sep
 
     try:
         sigmas = [float(v) for v in args.feature_noise.split(",") if v.strip()]
@@ -94,7 +94,7 @@ def _separability(args: argparse.Namespace) -> int:
         raise ItlError("--feature-noise needs non-negative values, --draws a positive count, --scene-seeds seeds")
     table = sep.separability(sep.render_blocks(seeds), sigmas, draws=args.draws)
     if args.out:
-        from itl.experiments.io import atomic_write_csv
+        from itl.experiments.run.io import atomic_write_csv
 
         atomic_write_csv(args.out, table)
     if args.format == "json":

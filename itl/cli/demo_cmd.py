@@ -36,7 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def demo_config(tasks: int = DEMO_TASKS, seed: int = 0, scenes: str = "sim"):
     """The demo's protocol settings (one run, π_sem and π_base, the thesis's reading)."""
-    from itl.experiments.resolution import ResolutionConfig
+    from itl.experiments.protocols.resolution import ResolutionConfig
 
     return ResolutionConfig(runs=1, tasks=tasks, seed=seed, scenes=scenes,
                             tasks_per_scene=DEMO_TASKS_PER_SCENE, quantifier_prob=DEMO_QUANTIFIER_PROB)
@@ -76,10 +76,10 @@ def run(args: argparse.Namespace) -> int:
 
     import pandas as pd
 
-    from itl.experiments.io import atomic_write_csv, atomic_write_text
-    from itl.experiments.pictures import mark_referents
-    from itl.experiments.plots import learning_curves
-    from itl.experiments.resolution import RESULT_COLUMNS, make_stream, reading_text, run_agent
+    from itl.experiments.protocols.resolution import RESULT_COLUMNS, make_stream, reading_text, run_agent
+    from itl.experiments.report.pictures import mark_referents
+    from itl.experiments.report.plots import learning_curves
+    from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 
     config = demo_config(args.tasks, args.seed, args.scenes)
     print(f"itl demo: {args.tasks} 'Show me …' tasks, {config.tasks_per_scene} per scene, "

@@ -22,9 +22,9 @@ from typing import TYPE_CHECKING
 from itl.errors import ItlError
 
 if TYPE_CHECKING:
-    from itl.experiments.executors import Executor
+    from itl.experiments.run.executors import Executor
 
-EXECUTOR_CHOICES = ("local", "ray")  # = itl.experiments.executor_factory.EXECUTORS (kept here: no pandas at parse time)
+EXECUTOR_CHOICES = ("local", "ray")  # = itl.experiments.run.executor_factory.EXECUTORS (kept here: no pandas at parse time)
 
 
 def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
@@ -43,7 +43,7 @@ def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
 @contextmanager
 def executor_from_args(args: argparse.Namespace) -> Iterator[Executor]:
     """The executor the options ask for; closed (a local Ray instance shut down) on leaving."""
-    from itl.experiments.executor_factory import make_executor
+    from itl.experiments.run.executor_factory import make_executor
 
     if args.workers < 1:
         raise ItlError(f"--workers must be at least 1, got {args.workers}")

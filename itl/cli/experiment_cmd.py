@@ -111,7 +111,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.run.shutdown import signals_interrupt
 
     if not args.out.strip():
         raise ItlError("--out is empty: name an output folder")
@@ -129,8 +129,8 @@ def theta_source(text: str) -> tuple[str, dict]:
 def _dialogue(args: argparse.Namespace) -> int:
     from itl.belief import DEFAULT_TAU
     from itl.cli.dialogue_options import dialogue_fields
-    from itl.experiments.dialogue import DialogueConfig, reading_text
-    from itl.experiments.runner import run_experiment
+    from itl.experiments.protocols.dialogue import DialogueConfig, reading_text
+    from itl.experiments.run.runner import run_experiment
 
     if args.sweep:
         raise ItlError("--sweep is not available for the dialogue protocol")
@@ -167,9 +167,9 @@ def _run(args: argparse.Namespace) -> int:
         return _dialogue(args)
     args.agents = ("sem", "base") if args.agents is None else args.agents
     from itl.belief import DEFAULT_TAU
-    from itl.experiments.resolution import ResolutionConfig, reading_text
-    from itl.experiments.runner import run_experiment
-    from itl.experiments.sweeps import run_sweep
+    from itl.experiments.protocols.resolution import ResolutionConfig, reading_text
+    from itl.experiments.run.runner import run_experiment
+    from itl.experiments.run.sweeps import run_sweep
 
     config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
                               objects=args.objects, quantifier_prob=args.quantifier_prob,
@@ -204,7 +204,7 @@ def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
     """The EIG question policy's config fields for rearrangement / fruit: θ (thesis unless a file is
     given; SARSA training belongs to the dialogue protocol), the dialogue switches, the costs (the
     protocol's own defaults unless --c-point / --c-ref are given)."""
-    from itl.experiments.fruit import FRUIT_COSTS
+    from itl.experiments.protocols.fruit import FRUIT_COSTS
     from itl.interaction.scoring import DEFAULT_COSTS
 
     if args.theta == "train":
@@ -219,9 +219,9 @@ def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
 
 def _run_chapter6(args: argparse.Namespace) -> int:
     from itl.belief import DEFAULT_TAU
-    from itl.experiments.chapter6 import run_fruit, run_rearrangement
-    from itl.experiments.fruit import FruitConfig
-    from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+    from itl.experiments.protocols.fruit import FruitConfig
+    from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+    from itl.experiments.thesis.chapter6 import run_fruit, run_rearrangement
 
     settings = [s.strip() for s in args.priors.split(",") if s.strip()]
     bad = [s for s in settings if s not in PRIOR_SETTINGS]
@@ -235,7 +235,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
         if args.protocol == "fruit":
             if len(settings) > 1 and args.priors != "default,optimistic,pessimistic":
                 raise ItlError("--priors: the fruit experiment takes one setting")
-            from itl.experiments.fruit import orderings
+            from itl.experiments.protocols.fruit import orderings
 
             config = FruitConfig(runs=len(orderings(args.orderings)) if args.runs is None else args.runs, orderings=args.orderings,
                                  priors=settings[0] if len(settings) == 1 else "default", **common)

@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
         return _chapter_5(args)
     if args.table == "chapter-6":
         return _chapter_6(args)
-    from itl.experiments import worked_example as we
+    from itl.experiments.thesis import worked_example as we
 
     beliefs = we.build_beliefs()
     if args.table == "table-4.1":
@@ -107,9 +107,9 @@ def _names(text: str, by_name: dict) -> list[str]:
 def _chapter_4(args: argparse.Namespace) -> int:
     import time
 
-    from itl.experiments import chapter4 as c4
-    from itl.experiments.resolution import ResolutionConfig
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.protocols.resolution import ResolutionConfig
+    from itl.experiments.run.shutdown import signals_interrupt
+    from itl.experiments.thesis import chapter4 as c4
 
     by_name = {r.name: r for r in c4.READINGS}
     names, sweep_names = _names(args.readings, by_name), _names(args.sweep_readings, by_name)
@@ -135,8 +135,8 @@ def _chapter_4(args: argparse.Namespace) -> int:
 def _chapter_5(args: argparse.Namespace) -> int:
     import time
 
-    from itl.experiments import chapter5
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.run.shutdown import signals_interrupt
+    from itl.experiments.thesis import chapter5
 
     started = time.perf_counter()
     cfg = chapter5.config(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
@@ -155,10 +155,10 @@ def _chapter_5(args: argparse.Namespace) -> int:
 def _chapter_6(args: argparse.Namespace) -> int:
     import time
 
-    from itl.experiments import chapter6
-    from itl.experiments.fruit import FruitConfig
-    from itl.experiments.rearrangement import RearrangementConfig
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.protocols.fruit import FruitConfig
+    from itl.experiments.protocols.rearrangement import RearrangementConfig
+    from itl.experiments.run.shutdown import signals_interrupt
+    from itl.experiments.thesis import chapter6
 
     started = time.perf_counter()
     rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
@@ -179,9 +179,9 @@ def _chapter_6(args: argparse.Namespace) -> int:
 def _relational(args: argparse.Namespace) -> int:
     import time
 
-    from itl.experiments import relational
-    from itl.experiments.resolution import ResolutionConfig
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.protocols.resolution import ResolutionConfig
+    from itl.experiments.run.shutdown import signals_interrupt
+    from itl.experiments.thesis import relational
 
     started = time.perf_counter()
     cfg = relational.config(ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, seed=args.seed))

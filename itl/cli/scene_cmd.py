@@ -31,10 +31,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import cv2
     import numpy as np
-
-    from sims.env import TabletopEnv
-    from sims.perception import crop
-    from sims.scene import rng_for
+    from itl_sims.env import TabletopEnv
+    from itl_sims.perception import crop
+    from itl_sims.scene import rng_for
 
     if args.seed < 0:
         raise SceneError(f"--seed must be a non-negative integer, got {args.seed}")

@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from itl.experiments.shutdown import signals_interrupt
+    from itl.experiments.run.shutdown import signals_interrupt
 
     with signals_interrupt():
         return _run(args)
@@ -38,9 +38,9 @@ def _run(args: argparse.Namespace) -> int:
 
     from itl.cli.experiment_cmd import _range
     from itl.dialogue.plots import theta_trajectory_plot
-    from itl.experiments.dialogue import V_TRAIN, DialogueConfig, TrainConfig
-    from itl.experiments.executors import Job
-    from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
+    from itl.experiments.protocols.dialogue import V_TRAIN, DialogueConfig, TrainConfig
+    from itl.experiments.run.executors import Job
+    from itl.experiments.run.io import atomic_write_csv, atomic_write_json, atomic_write_text
     from itl.progress import progress_bar
 
     if not args.out.strip():

@@ -64,7 +64,7 @@ class HandcraftedFeaturizer:
     """Deterministic colour / shape / texture features (68-d) of an object patch with a table border.
 
     The object mask is found by colour distance to the patch border (the table); patches are expected to
-    contain one object with a few pixels of background around it, as :func:`sims.perception.crop` makes.
+    contain one object with a few pixels of background around it, as :func:`itl_sims.perception.crop` makes.
     """
 
     HUE_BINS = 24

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from itl_sims.errors import PlacementError
 
 from itl.interaction.actions import Pick, Place
 from itl.interaction.scoring import DEFAULT_COSTS, Costs, reference_f1, reward
@@ -34,7 +35,6 @@ from itl.interaction.tasks import ReferenceTask, Stream, Task
 from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import ClarificationQuestion, ExplorationQuestion, Message, PointAnswer, TaskCorrect, ThisIs
-from sims.errors import PlacementError
 
 
 @dataclass(frozen=True)

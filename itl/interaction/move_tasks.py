@@ -47,7 +47,7 @@ def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes:
     tolerance of docs/method.md (Decisions and ties): the first id in sorted order)."""
     if not landmarks:
         raise ValueError("no landmark")
-    from sims.relations import geometry
+    from itl_sims.relations import geometry
 
     relation = geometry(relation)
     key = {"left": lambda o: boxes[o][0], "right": lambda o: -boxes[o][2],

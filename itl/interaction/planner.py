@@ -5,7 +5,7 @@ believed landmarks Φ(r_indirect)^{M̂}, then says "I have finished the task.". 
 relation to every landmark at once when it is made relative to the *extreme* landmark
 (:func:`~itl.interaction.move_tasks.extreme_landmark`: left of the leftmost one is left of all); the
 pose itself is sampled collision-free inside the relation's region by the world (the simulator's
-:func:`sims.relations.sample_placement`: kinematic, or executed by the Panda with IK).  A direct object
+:func:`itl_sims.relations.sample_placement`: kinematic, or executed by the Panda with IK).  A direct object
 the learner already sees in the relation (observed relations) is not moved again.
 
 When a quantifier admits several referent sets in M̂ (`a`), the plan takes the set whose members have

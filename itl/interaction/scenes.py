@@ -14,10 +14,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
 from itl.interaction.world import World, relations_from_boxes
 from itl.logic.model import Model
-from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 WorldFactory = Callable[[int, int, int], World]  # (scene_id, seed, n_objects) -> World
 
@@ -65,7 +65,7 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
 
     ``feature_noise`` σ > 0 adds seeded Gaussian noise to each embedding (keyed by the scene's seed and
     the object's index, see :func:`itl.grounding.featurizers.feature_noise`); ``mode="executed"`` makes
-    the Panda carry out every move by IK under physics (:class:`sims.env.TabletopEnv`)."""
+    the Panda carry out every move by IK under physics (:class:`itl_sims.env.TabletopEnv`)."""
     from itl.grounding.featurizers import NoisyFeaturizer, get_featurizer
 
     feat = get_featurizer(featurizer, **featurizer_args)
@@ -75,8 +75,8 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
 
     def make(scene_id: int, seed: int, n_objects: int) -> World:
         nonlocal env
-        from sims.env import TabletopEnv
-        from sims.perception import object_patches
+        from itl_sims.env import TabletopEnv
+        from itl_sims.perception import object_patches
 
         if env is None:  # one GL context per process, reused across scenes
             env = TabletopEnv("blocks", mode=mode)
@@ -114,11 +114,12 @@ def fruit_world(scene_id: int, seed: int, varieties: tuple[str, ...], featurizer
     featurized.  The basket is an object of the scene like the apples (its patch featurized too); the
     learner's per-atom base weights (``world.detector``) are the simulated detector's: ``granny_smith``
     per apple its score in [0.4, 0.7] (the basket 0.4), ``basket`` 0.95 for the basket, 0.05 for apples."""
+    from itl_sims.env import TabletopEnv
+    from itl_sims.fruit import sample_fruit_scene
+    from itl_sims.perception import object_patches
+    from itl_sims.relations import RELATIONS
+
     from itl.grounding.featurizers import get_featurizer
-    from sims.env import TabletopEnv
-    from sims.fruit import sample_fruit_scene
-    from sims.perception import object_patches
-    from sims.relations import RELATIONS
 
     env = env or TabletopEnv("fruit", mode=mode)
     obs, _ = env.reset(options={"scene": sample_fruit_scene(seed, varieties=list(varieties))})

@@ -2,7 +2,7 @@
 
 A :class:`Task` is anything with an index, a scene, an instruction message and its text; a
 :class:`Stream` is the scenes and tasks of one run, shared by every agent.  Each protocol samples its
-own stream (resolution: :func:`itl.experiments.resolution.make_stream`).
+own stream (resolution: :func:`itl.experiments.protocols.resolution.make_stream`).
 
 Reference-resolution tasks "Show me r.":
 

@@ -5,7 +5,7 @@ task stream, agents — only sees this record, so experiments can also run on ha
 
 A world can change: ``pick`` / ``place`` / ``move`` / ``undo`` move objects kinematically and update
 the ground-truth spatial relations (and the picture).  A world made by the simulator holds a handle
-on its :class:`sims.env.TabletopEnv` and moves the objects there; a world without one (synthetic or
+on its :class:`itl_sims.env.TabletopEnv` and moves the objects there; a world without one (synthetic or
 hand-made) moves its pixel boxes directly, next to the landmark, without a collision check.  Object
 properties and the learner's embeddings do not change with a move.
 """
@@ -26,9 +26,9 @@ Box = tuple[float, float, float, float]
 
 def relations_from_boxes(objects: tuple[str, ...], boxes: Mapping[str, Box],
                          names: tuple[str, ...] = SPATIAL_RELATIONS) -> dict[str, frozenset[tuple[str, str]]]:
-    """Spatial relations on the top-down image (docs/method.md, Semantics), with the simulator's box convention (see sims.relations);
+    """Spatial relations on the top-down image (docs/method.md, Semantics), with the simulator's box convention (see itl_sims.relations);
     ``names`` adds e.g. ``inside`` for the fruit domain's basket."""
-    from sims.relations import holds
+    from itl_sims.relations import holds
 
     out = {r: frozenset((a, b) for a in objects for b in objects if a != b and holds(r, boxes[a], boxes[b]))
            for r in names}
@@ -90,7 +90,7 @@ class World:
 
     @property
     def simulator(self) -> Any:
-        """The :class:`sims.env.TabletopEnv` this world lives in (None for a synthetic world)."""
+        """The :class:`itl_sims.env.TabletopEnv` this world lives in (None for a synthetic world)."""
         return self._env
 
     @property
@@ -182,7 +182,7 @@ class World:
         self._check(landmark)
         if not self._live():
             return True
-        from sims.errors import PlacementError
+        from itl_sims.errors import PlacementError
 
         try:
             self._env.sample_target(obj, relation, landmark)
@@ -215,7 +215,7 @@ class World:
 
 def _beside(box: Box, landmark: Box, relation: str, gap: float = 4.0) -> Box:
     """``box`` moved next to ``landmark`` so that ``relation(box, landmark)`` holds (pixel boxes)."""
-    from sims.relations import geometry
+    from itl_sims.relations import geometry
 
     relation = geometry(relation)
     w, h = box[2] - box[0], box[3] - box[1]

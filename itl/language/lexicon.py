@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
-import kb
+import itl_kb
+
 from itl.errors import ParseError
 from itl.language.morphology import plural
 from itl.language.vocabulary import WORD, is_content_word
@@ -151,4 +152,4 @@ def _atom_or_string(term: object, path: Path, clause: object) -> str:
 
 @cache
 def _default(domain: str) -> Lexicon:
-    return Lexicon.from_file(kb.path(f"lexicon_{domain}.pl"))
+    return Lexicon.from_file(itl_kb.path(f"lexicon_{domain}.pl"))

@@ -29,7 +29,7 @@ NAME_RULE = "start with a lower-case letter and hold only letters, digits and un
 """Object, label and relation names: ProbLog constants (an upper-case or ``_`` start is a ProbLog variable)."""
 SPATIAL_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind", "above", "below")
 """The spatial relation symbols (one table; sims keeps its geometry keyed by the same names, see
-:mod:`sims.relations` for the definitions on the top-down image)."""
+:mod:`itl_sims.relations` for the definitions on the top-down image)."""
 MOVE_RELATIONS: tuple[str, ...] = ("left", "right", "front", "behind")
 """The relations a sampled "Move r1 <rel> r2." task uses (left, right, front, behind).
 ``above`` / ``below`` coincide with ``behind`` / ``front`` on the top-down image; they are not sampled,
@@ -144,7 +144,7 @@ def _check_box(box: list, where: str) -> None:
 def _from_records(data: dict) -> dict:
     """The ``itl scene`` format (``{"domain", "seed", "objects": [{"id", "labels", "bbox", ...}]}``) as the
     logical one: labels from the records, spatial relations from the top-down boxes (as the experiments do)."""
-    from sims.relations import holds
+    from itl_sims.relations import holds
 
     unknown = sorted(set(data) - {"domain", "seed", "objects"})
     if unknown:

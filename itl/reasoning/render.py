@@ -40,7 +40,7 @@ def atom_text(atom: Atom) -> str:
 @cache
 def counting_prelude() -> str:
     """Text of ``kb/counting.pl``; a program using rendered Count formulas must include it once."""
-    from kb import path
+    from itl_kb import path
 
     return path("counting.pl").read_text()
 

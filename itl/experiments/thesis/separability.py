@@ -39,10 +39,11 @@ class Blocks:
 def render_blocks(seeds: Sequence[int] = SCENE_SEEDS, n_objects: int = N_OBJECTS, featurizer: str = "default",
                   **featurizer_args: object) -> Blocks:
     """Render the scenes, crop and embed every block (no noise)."""
+    from itl_sims.concepts import CONCEPT_GROUPS
+    from itl_sims.env import TabletopEnv
+    from itl_sims.perception import object_patches
+
     from itl.grounding.featurizers import get_featurizer
-    from sims.concepts import CONCEPT_GROUPS
-    from sims.env import TabletopEnv
-    from sims.perception import object_patches
 
     feat = get_featurizer(featurizer, **featurizer_args)
     env = TabletopEnv("blocks")

@@ -14,11 +14,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from itl.experiments import thesis
-from itl.experiments.executors import Executor
-from itl.experiments.io import atomic_write_csv
-from itl.experiments.resolution import ResolutionConfig, reading_text
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.resolution import ResolutionConfig, reading_text
+from itl.experiments.run.executors import Executor
+from itl.experiments.run.io import atomic_write_csv
+from itl.experiments.run.runner import run_experiment
+from itl.experiments.thesis import findings as thesis
 
 RELATIONAL = 0.5
 AGENTS = ("sem", "base", "head")

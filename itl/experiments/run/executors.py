@@ -6,7 +6,7 @@ a pure top-level function of it, so a job can be shipped to another process or m
 calling process*: the driver, not the worker, writes files.  A job that raises an ``Exception`` is
 returned as a :class:`Failure` (the other jobs still run); ``KeyboardInterrupt`` stops everything.
 
-To add an executor (as :mod:`itl.experiments.ray_executor` does), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
+To add an executor (as :mod:`itl.experiments.run.ray_executor` does), implement ``run(jobs, on_done, on_progress=None) -> list[Failure]``
 calling :func:`execute` remotely; results must be the same bytes as :class:`SerialExecutor`'s.
 """
 
@@ -22,7 +22,7 @@ from typing import Any, Protocol
 
 import pandas as pd
 
-from itl.experiments.shutdown import exit_with_parent, workers_stopped_on_error
+from itl.experiments.run.shutdown import exit_with_parent, workers_stopped_on_error
 
 
 @dataclass(frozen=True)
@@ -59,7 +59,7 @@ OnProgress = Callable[[int], None]
 
 def execute(job: Job, on_task: Callable[[], None] | None = None) -> RunOutput:
     """Compute one job: the protocol's optional train phase, then its evaluation run."""
-    from itl.experiments.protocols import get_protocol
+    from itl.experiments.protocols.registry import get_protocol
 
     proto = get_protocol(job.protocol)
     config = proto.make_config(job.config)
@@ -70,7 +70,7 @@ def execute(job: Job, on_task: Callable[[], None] | None = None) -> RunOutput:
 
 def units(job: Job) -> int:
     """Progress units (agent-tasks, training tasks included) of a job."""
-    from itl.experiments.protocols import get_protocol
+    from itl.experiments.protocols.registry import get_protocol
 
     proto = get_protocol(job.protocol)
     config = proto.make_config(job.config)

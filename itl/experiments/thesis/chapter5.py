@@ -16,10 +16,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from itl.experiments.dialogue import DialogueConfig
-from itl.experiments.executors import Executor
-from itl.experiments.io import atomic_write_csv
-from itl.experiments.runner import run_experiment
+from itl.experiments.protocols.dialogue import DialogueConfig
+from itl.experiments.run.executors import Executor
+from itl.experiments.run.io import atomic_write_csv
+from itl.experiments.run.runner import run_experiment
 
 THETA_READINGS = ("train", "thesis")
 

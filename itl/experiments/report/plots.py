@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from itl.experiments.statistics import curve_matrix, mean_ci  # noqa: E402
+from itl.experiments.report.statistics import curve_matrix, mean_ci  # noqa: E402
 from itl.figure_text import fit_title  # noqa: E402
 
 METRIC_LABELS = {"cum_reward": "cumulative reward (cR)", "mean_f1": "running mean F1 (mF1)"}

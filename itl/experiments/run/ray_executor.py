@@ -1,12 +1,12 @@
 """The runs of an experiment as Ray tasks: a local Ray instance, or a cluster (``ray start --head``).
 
-Each job is :func:`~itl.experiments.executors.execute` run as a remote task (one CPU each); the
+Each job is :func:`~itl.experiments.run.executors.execute` run as a remote task (one CPU each); the
 driver receives every :class:`RunOutput` and writes it, so results are the same bytes as with the
 local executors.  A task that raises (or whose worker dies) is retried once by Ray, then returned as
 a :class:`Failure` carrying its job (and so its run index) while the other runs still land.
 
 The protocol registered in the driver travels with the jobs (its functions pickle by reference), so
-a protocol defined outside :data:`~itl.experiments.protocols.BUILTIN` runs on workers that can import
+a protocol defined outside :data:`~itl.experiments.protocols.registry.BUILTIN` runs on workers that can import
 its module.  Ray is imported lazily: the default install does not need it (extra ``itl[ray]``).
 
 Lifetime: with no ``address`` the executor starts a local instance (``num_cpus=workers``, no
@@ -27,7 +27,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from itl.errors import ItlError
-from itl.experiments.executors import Failure, Job, OnDone, OnProgress, RunOutput, execute, units
+from itl.experiments.run.executors import Failure, Job, OnDone, OnProgress, RunOutput, execute, units
 
 INSTALL_HINT = "pip install 'itl[ray]'"
 RETRIES = 1  # attempts after the first one, for exceptions and for lost workers alike
@@ -60,7 +60,7 @@ def import_ray(loopback: bool = False) -> Any:
 
 def _execute_task(job: Job, protocol: Any) -> RunOutput:
     """The remote side: make the driver's protocol known to this worker, then compute the job."""
-    from itl.experiments.protocols import register
+    from itl.experiments.protocols.registry import register
 
     register(protocol)  # by name: a builtin is replaced by its own copy
     return execute(job)
@@ -156,7 +156,7 @@ class RayExecutor:
         failures: list[Failure] = []
         if not jobs:
             return failures
-        from itl.experiments.protocols import get_protocol
+        from itl.experiments.protocols.registry import get_protocol
 
         ray = self._ray
         self.start()

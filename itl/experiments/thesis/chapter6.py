@@ -18,13 +18,13 @@ from pathlib import Path
 
 import pandas as pd
 
-from itl.experiments.executors import Executor
-from itl.experiments.io import atomic_write_csv, atomic_write_text
-from itl.experiments.plots import difference_curves
-from itl.experiments.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
-from itl.experiments.runner import agent_pairs, run_experiment
-from itl.experiments.statistics import comparison_table
-from itl.experiments.thesis import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
+from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
+from itl.experiments.report.plots import difference_curves
+from itl.experiments.report.statistics import comparison_table
+from itl.experiments.run.executors import Executor
+from itl.experiments.run.io import atomic_write_csv, atomic_write_text
+from itl.experiments.run.runner import agent_pairs, run_experiment
+from itl.experiments.thesis.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
 
 
 def write_turns(out: Path) -> pd.DataFrame:
@@ -107,7 +107,7 @@ def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out:
 
 def run_fruit(config: object, out: str | Path, workers: int = 1, progress: bool = True,
               executor: Executor | None = None) -> pd.DataFrame:
-    from itl.experiments.fruit import table_6_4
+    from itl.experiments.protocols.fruit import table_6_4
 
     out = Path(out)
     results = run_experiment(config, out, workers=workers, progress=progress, executor=executor)

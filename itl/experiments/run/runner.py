@@ -7,7 +7,7 @@ warning naming the file, so an edited value never reaches the merged results); t
 the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents, beside the
 protocol's readings), ``curves.png`` and
 ``traces.txt``; ``timing.json`` holds the wall time of the last invocation (kept out of the CSV, which
-depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.executors` executor.
+depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.run.executors` executor.
 """
 
 from __future__ import annotations
@@ -22,13 +22,13 @@ from typing import Any
 import pandas as pd
 
 from itl.errors import ItlError
-from itl.experiments.executor_factory import make_executor
-from itl.experiments.executors import Executor, Job, RunOutput
-from itl.experiments.io import atomic_write_csv, atomic_write_json, atomic_write_text
-from itl.experiments.plots import learning_curves
-from itl.experiments.protocols import Protocol, protocol_of
-from itl.experiments.resume import changed_file, check_config, run_finished, write_checksums
-from itl.experiments.statistics import comparison_table
+from itl.experiments.protocols.registry import Protocol, protocol_of
+from itl.experiments.report.plots import learning_curves
+from itl.experiments.report.statistics import comparison_table
+from itl.experiments.run.executor_factory import make_executor
+from itl.experiments.run.executors import Executor, Job, RunOutput
+from itl.experiments.run.io import atomic_write_csv, atomic_write_json, atomic_write_text
+from itl.experiments.run.resume import changed_file, check_config, run_finished, write_checksums
 from itl.inputs import check_counts
 from itl.progress import progress_bar
 
@@ -58,7 +58,7 @@ def write_run(out: Path, run: int, output: RunOutput) -> None:
 
 
 def _unchanged(out: Path, run: int) -> bool:
-    """Whether run ``run``'s files still match their checksums (see :mod:`itl.experiments.resume`)."""
+    """Whether run ``run``'s files still match their checksums (see :mod:`itl.experiments.run.resume`)."""
     changed = changed_file(_checksum_path(out, run))
     if changed is None:
         return True

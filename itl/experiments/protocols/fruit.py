@@ -20,8 +20,7 @@ from dataclasses import dataclass
 import pandas as pd
 
 from itl.errors import ItlError
-from itl.experiments.protocols import Protocol, agent_tasks, register
-from itl.experiments.rearrangement import (
+from itl.experiments.protocols.rearrangement import (
     RESULT_COLUMNS,
     Chapter6Settings,
     check_common,
@@ -29,8 +28,9 @@ from itl.experiments.rearrangement import (
     reading_of,
     reading_text,
 )
-from itl.experiments.statistics import mean_ci
-from itl.experiments.thesis import METRIC_NAMES, TABLE_6_4
+from itl.experiments.protocols.registry import Protocol, agent_tasks, register
+from itl.experiments.report.statistics import mean_ci
+from itl.experiments.thesis.findings import METRIC_NAMES, TABLE_6_4
 from itl.interaction.move_tasks import PutTask
 from itl.interaction.scoring import Costs
 from itl.interaction.tasks import Stream
@@ -86,8 +86,9 @@ def put_granny_smiths() -> object:
 
 def make_stream(config: FruitConfig, run: int) -> Stream:
     """Run ``run``'s ordering of the four environments, one "Put ..." task each."""
+    from itl_sims.env import TabletopEnv
+
     from itl.interaction.scenes import fruit_world
-    from sims.env import TabletopEnv
 
     lexicon = Lexicon.default("fruit")
     env = TabletopEnv("fruit")

@@ -27,7 +27,7 @@ WIDTH = 320
 class Recorder:
     """Frames with the conversation as captions."""
 
-    env: object  # sims.env.TabletopEnv
+    env: object  # itl_sims.env.TabletopEnv
     view: str = "bird"
     frame_every: float = 0.5
     width: int = WIDTH
@@ -93,7 +93,7 @@ def blocks_stream(seed: int, mode: str) -> Stream:
 
 
 def fruit_stream(seed: int, mode: str) -> Stream:
-    from itl.experiments.fruit import ENVIRONMENTS, put_granny_smiths
+    from itl.experiments.protocols.fruit import ENVIRONMENTS, put_granny_smiths
     from itl.interaction.move_tasks import PutTask
     from itl.interaction.scenes import fruit_world
     from itl.language.lexicon import Lexicon
@@ -106,8 +106,8 @@ def fruit_stream(seed: int, mode: str) -> Stream:
 def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, agent_name: str = "sem",
                 view: str = "bird", questions: str = "eig") -> dict:
     """Play one task and write the recording; returns a summary (task, reward, frames, GIF path)."""
-    from itl.experiments.fruit import FruitConfig
-    from itl.experiments.rearrangement import RearrangementConfig, play, question_policy, texture_priors
+    from itl.experiments.protocols.fruit import FruitConfig
+    from itl.experiments.protocols.rearrangement import RearrangementConfig, play, question_policy, texture_priors
     from itl.interaction.agent import Agent
     from itl.interaction.env import ConversationEnv
     from itl.interaction.scoring import Costs

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
@@ -34,9 +35,9 @@ from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.questions import QUESTION_SETS
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
 from itl.errors import ItlError
-from itl.experiments.config_codec import ConfigCodec
-from itl.experiments.io import atomic_write_csv, atomic_write_text
-from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.run.config_codec import ConfigCodec
+from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
@@ -44,7 +45,6 @@ from itl.interaction.scoring import Costs, cumulative_reward, running_mean
 from itl.interaction.tasks import A_REFERENTS, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.language.messages import PointAnswer, render
-from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
 THETA_SOURCES = ("train", "thesis", "file")
@@ -167,7 +167,7 @@ def _env(config: DialogueConfig, stream: Stream) -> ConversationEnv:
 def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | None = None,
                 on_task: Callable[[], None] | None = None) -> tuple[list[float], pd.DataFrame]:
     """SARSA (Algorithm 2) for one agent on run ``run``'s training stream: (θ, trajectory rows)."""
-    from itl.experiments.resolution import make_stream
+    from itl.experiments.protocols.resolution import make_stream
 
     stream = stream or make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
     agent = make_agent(config, run, name, THETA0, config.epsilon, salt=1)
@@ -187,7 +187,7 @@ def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | No
 def _train(config: DialogueConfig, run: int, on_task: Callable[[], None] | None = None) -> dict | None:
     if config.theta != "train":
         return None
-    from itl.experiments.resolution import make_stream
+    from itl.experiments.protocols.resolution import make_stream
 
     stream = make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
     out = {}
@@ -229,7 +229,7 @@ def turn_rows(run: int, agent: str, task: int, turns: list[Turn]) -> list[dict]:
 def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
               on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[dict], list[str]]:
     """One agent on the evaluation stream: result rows, turn rows, trace lines."""
-    from itl.experiments.resolution import describe_labels
+    from itl.experiments.protocols.resolution import describe_labels
 
     agent = make_agent(config, run, name, theta)
     env = _env(config, stream)
@@ -269,7 +269,7 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
 
 def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
              on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str, dict[str, pd.DataFrame]]:
-    from itl.experiments.resolution import make_stream
+    from itl.experiments.protocols.resolution import make_stream
 
     stream = make_stream(config, run)
     rows, turns, trace, thetas = [], [], [], []
@@ -296,7 +296,7 @@ def _run(config: DialogueConfig, run: int, trained: object, on_task: Callable[[]
 
 def table_5_1(results: pd.DataFrame, config: DialogueConfig) -> pd.DataFrame:
     """Table 5.1's comparisons (and Fig. 5.2's cR > 0 claims) among the agents that ran, thesis p beside ours."""
-    from itl.experiments.thesis import MAIN, TABLE_5_1, findings_table
+    from itl.experiments.thesis.findings import MAIN, TABLE_5_1, findings_table
 
     ran = set(config.agents)
     findings = [f for f in TABLE_5_1 if set(f.comparison.split("-")) <= ran]

@@ -27,9 +27,9 @@ import pandas as pd
 
 from itl.errors import ItlError
 
-BUILTIN: dict[str, str] = {"resolution": "itl.experiments.resolution", "dialogue": "itl.experiments.dialogue",
-                           "dialogue-train": "itl.experiments.dialogue",
-                           "rearrangement": "itl.experiments.rearrangement", "fruit": "itl.experiments.fruit"}
+BUILTIN: dict[str, str] = {"resolution": "itl.experiments.protocols.resolution", "dialogue": "itl.experiments.protocols.dialogue",
+                           "dialogue-train": "itl.experiments.protocols.dialogue",
+                           "rearrangement": "itl.experiments.protocols.rearrangement", "fruit": "itl.experiments.protocols.fruit"}
 
 RunFn = Callable[[Any, int, Any, Callable[[], None] | None], tuple[pd.DataFrame, str]]
 TrainFn = Callable[[Any, int, Callable[[], None] | None], Any]

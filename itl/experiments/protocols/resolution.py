@@ -19,11 +19,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
-from itl.experiments.config_codec import ConfigCodec
-from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
 from itl.interaction.env import ConversationEnv
@@ -33,7 +34,6 @@ from itl.interaction.tasks import A_REFERENTS, ReferenceTask, Stream, sample_tas
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import render
-from sims.concepts import COLOURS, SHAPES, TEXTURES
 
 READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the readings this protocol implements (docs/method.md, Readings)
 # what a results folder written before a reading existed used (config.json without the field)

@@ -17,12 +17,12 @@ from typing import Any
 import pandas as pd
 
 from itl.errors import ItlError
-from itl.experiments.executors import Executor
-from itl.experiments.io import atomic_write_csv
-from itl.experiments.plots import difference_curves
-from itl.experiments.protocols import protocol_of
-from itl.experiments.runner import agent_pairs, run_experiment
-from itl.experiments.statistics import final_paired_test, paired_test
+from itl.experiments.protocols.registry import protocol_of
+from itl.experiments.report.plots import difference_curves
+from itl.experiments.report.statistics import final_paired_test, paired_test
+from itl.experiments.run.executors import Executor
+from itl.experiments.run.io import atomic_write_csv
+from itl.experiments.run.runner import agent_pairs, run_experiment
 from itl.inputs import check_counts
 
 SWEEPS: dict[str, tuple[str, list]] = {

@@ -20,7 +20,7 @@ from typing import Any
 
 import pandas as pd
 
-from itl.experiments.statistics import curve_matrix, final_paired_test, paired_test
+from itl.experiments.report.statistics import curve_matrix, final_paired_test, paired_test
 
 ALPHA = 0.05
 METRICS = ("cum_reward", "mean_f1")

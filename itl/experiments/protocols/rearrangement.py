@@ -31,14 +31,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
+from itl_sims.concepts import TEXTURES
 
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
-from itl.experiments.config_codec import ConfigCodec
-from itl.experiments.protocols import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
 from itl.interaction.env import ConversationEnv
@@ -51,7 +52,6 @@ from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import render
-from sims.concepts import TEXTURES
 
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}
 FIXED_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
@@ -226,7 +226,7 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
 
 
 def describe_world(world: World) -> str:
-    from itl.experiments.resolution import describe_labels
+    from itl.experiments.protocols.resolution import describe_labels
 
     return "; ".join(f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects)
 

@@ -1,0 +1,1 @@
+"""Reports of a results folder: statistics, plots, pictures and the episode video."""

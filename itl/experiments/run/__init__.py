@@ -1,0 +1,1 @@
+"""Running an experiment: the runner, its executors, resume, shutdown, atomic files, sweeps."""
