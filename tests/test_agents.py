@@ -3,10 +3,10 @@
 import numpy as np
 
 from itl.interaction.agent import Agent
-from itl.interaction.scoring import content_symbols
 from itl.interaction.world import World
 from itl.language.messages import Correct, HereItIs
 from itl.language.parser import parse_refexpr
+from itl.logic.formula import content_symbols
 from itl.logic.model import Model
 
 

@@ -19,7 +19,7 @@ from itl.dialogue.policy import CandidateScore, Decision, DecisionSettings, Poli
 from itl.dialogue.questions import candidate_questions, clarification_questions, exploration_questions
 from itl.dialogue.referents import satisfier_sets, single_satisfiers
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer, sarsa_update
-from itl.interaction.scoring import content_symbols, question_cost
+from itl.interaction.scoring import question_cost
 from itl.language import parse_refexpr
 from itl.language.messages import (
     Answer,
@@ -30,6 +30,7 @@ from itl.language.messages import (
     parse_message,
     render,
 )
+from itl.logic.formula import content_symbols
 from itl.logic.propositional import instantiate_ref
 from itl.logic.simplify import mk_and, mk_not
 from tests.test_belief_update import Reference, con, entropy, holds, models

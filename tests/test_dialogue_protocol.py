@@ -9,7 +9,7 @@ from itl.cli import main
 from itl.experiments.protocols.dialogue import V_TRAIN, DialogueConfig, make_agent, train_agent
 from itl.experiments.protocols.resolution import make_stream
 from itl.experiments.run.runner import run_experiment
-from itl.interaction.scoring import content_symbols
+from itl.logic.formula import content_symbols
 
 FILES = ("results.csv", "turns.csv", "theta.csv", "theta_trajectory.csv", "stats.csv", "traces.txt", "table_5_2.txt")
 

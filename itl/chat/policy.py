@@ -26,12 +26,12 @@ from typing import Protocol
 
 from itl.dialogue.actions import is_question, message_of
 from itl.dialogue.answers import stored_answer
+from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.dialogue.learner import DialogueLearner
 from itl.dialogue.policy import THESIS_THETA, Decision, DecisionSettings, Policy
 from itl.dialogue.questions import check_questions
 from itl.errors import ItlError
 from itl.interaction.agent import Agent
-from itl.interaction.scoring import DEFAULT_COSTS, Costs
 from itl.language.messages import Message, ShowMe
 from itl.logic.formula import Formula
 

@@ -204,8 +204,8 @@ def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
     """The EIG question policy's config fields for rearrangement / fruit: θ (thesis unless a file is
     given; SARSA training belongs to the dialogue protocol), the dialogue switches, the costs (the
     protocol's own defaults unless --c-point / --c-ref are given)."""
+    from itl.dialogue.costs import DEFAULT_COSTS
     from itl.experiments.protocols.fruit import FRUIT_COSTS
-    from itl.interaction.scoring import DEFAULT_COSTS
 
     if args.theta == "train":
         raise ItlError(f"--theta train: the {protocol} protocol learns no θ; use thesis (default) or the "

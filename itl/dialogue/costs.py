@@ -7,9 +7,22 @@ replaces it by (|O| − 1)/2; `a` and a clarification point at one object, `the 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from itl.errors import ItlError
-from itl.interaction.scoring import DEFAULT_COSTS, Costs, content_symbols
 from itl.language.messages import ClarificationQuestion, ExplorationQuestion, Message
+from itl.logic.formula import content_symbols
+
+
+@dataclass(frozen=True)
+class Costs:
+    """c_point and c_ref of Eq. 5.1 (0.1 each; the fruit task uses 0.2 / 0.6)."""
+
+    point: float = 0.1
+    ref: float = 0.1
+
+
+DEFAULT_COSTS = Costs()
 
 
 def expected_objects(question: Message, n_objects: int) -> float:

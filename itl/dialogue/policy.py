@@ -24,16 +24,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from itl.analysis.readings import check_a_referent
 from itl.belief.state import Belief
 from itl.dialogue.actions import Act, Action, action_text, is_question
 from itl.dialogue.answers import PossibleAnswer, act_answers, question_answers
-from itl.dialogue.costs import expected_cost
+from itl.dialogue.costs import DEFAULT_COSTS, Costs, expected_cost
 from itl.dialogue.eig import HypotheticalEntropies, expected_information_gain
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES, belief_entropy, check_choice
 from itl.dialogue.quantities import act_value as reference_act_value
 from itl.errors import ItlError
-from itl.interaction.scoring import DEFAULT_COSTS, Costs
-from itl.interaction.tasks import check_a_referent
 from itl.ties import best_index
 
 THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2, 1.0)}  # thesis §5.4

@@ -13,11 +13,10 @@ from collections.abc import Collection, Iterable, Sequence
 from itertools import combinations
 
 from itl.errors import ItlError
-from itl.interaction.scoring import content_symbols
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon
 from itl.language.messages import ClarificationQuestion, ExplorationQuestion
-from itl.logic.formula import RefExpr
+from itl.logic.formula import RefExpr, content_symbols
 from itl.logic.quantifiers import Quantifier
 
 QUESTION_SETS = ("code", "subsets")  # docs/method.md, Readings: the authors' code (default) | the thesis text

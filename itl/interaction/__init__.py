@@ -13,10 +13,11 @@
 - :mod:`~itl.interaction.scoring` — rewards, F1, learning curves.
 """
 
+from itl.dialogue.costs import Costs
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import PRESETS, Agent, AgentSpec, agent_spec
 from itl.interaction.env import ConversationEnv, Percept
-from itl.interaction.scoring import Costs, reward
+from itl.interaction.scoring import reward
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream, Task
 from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
 from itl.interaction.world import World

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from itl.analysis.head import without_pps
+from itl.analysis.readings import check_a_referent, check_task_theory
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief import DEFAULT_TAU
@@ -44,8 +45,6 @@ from itl.belief.state import Belief
 from itl.errors import InconsistentEvidence, ItlError
 from itl.grounding.fallback import SupportFallback
 from itl.interaction.rearrangement import QuestionPolicy, RearrangementSession, never_ask
-from itl.interaction.scoring import content_symbols
-from itl.interaction.tasks import check_a_referent
 from itl.language.messages import (
     ClarificationQuestion,
     Correct,
@@ -57,20 +56,13 @@ from itl.language.messages import (
     ShowMe,
     render,
 )
-from itl.logic.formula import RefExpr
+from itl.logic.formula import RefExpr, content_symbols
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates, count_referents, referents
 from itl.ties import best
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
-TASK_THEORIES = ("stored", "hypothetical")  # docs/method.md, Readings `task-theory`; the thesis's first
-
-
-def check_task_theory(task_theory: str) -> str:
-    if task_theory not in TASK_THEORIES:
-        raise ItlError(f"task-theory must be one of {', '.join(TASK_THEORIES)}, not {task_theory!r}")
-    return task_theory
 
 
 @dataclass(frozen=True)

@@ -29,8 +29,9 @@ from typing import Any
 import numpy as np
 from itl_sims.errors import PlacementError
 
+from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.interaction.actions import Pick, Place
-from itl.interaction.scoring import DEFAULT_COSTS, Costs, reference_f1, reward
+from itl.interaction.scoring import reference_f1, reward
 from itl.interaction.tasks import ReferenceTask, Stream, Task
 from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
 from itl.interaction.world import World

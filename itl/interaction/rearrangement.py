@@ -29,9 +29,9 @@ from itl.analysis.correction import correction
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief.state import Belief
+from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.interaction.actions import Pick, Place
 from itl.interaction.planner import Plan, Step, make_plan
-from itl.interaction.scoring import DEFAULT_COSTS, Costs, content_symbols
 from itl.language.messages import (
     Execute,
     ExplorationQuestion,
@@ -45,7 +45,7 @@ from itl.language.messages import (
     TaskCorrect,
     ThisIs,
 )
-from itl.logic.formula import Formula, RefExpr
+from itl.logic.formula import Formula, RefExpr, content_symbols
 from itl.logic.quantifiers import Quantifier
 
 if TYPE_CHECKING:

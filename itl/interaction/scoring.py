@@ -9,11 +9,11 @@ the ground truth and is only known when the teacher knows the truth.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
-from itl.interaction.tasks import check_a_referent
+from itl.analysis.readings import check_a_referent
+from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.language.messages import (
     ClarificationQuestion,
     Correct,
@@ -23,27 +23,7 @@ from itl.language.messages import (
     TaskCorrect,
     ThisIs,
 )
-from itl.logic.formula import OBJECT, RefExpr
-
-
-@dataclass(frozen=True)
-class Costs:
-    """c_point and c_ref of Eq. 5.1 (0.1 each; the fruit task uses 0.2 / 0.6)."""
-
-    point: float = 0.1
-    ref: float = 0.1
-
-
-DEFAULT_COSTS = Costs()
-
-
-def content_symbols(ref: RefExpr) -> list[str]:
-    """Unary content symbols of an expression, in order of first occurrence (not `object`)."""
-    seen: list[str] = []
-    for a in ref.rstr.atoms():
-        if len(a.args) == 1 and a.pred != OBJECT and a.pred not in seen:
-            seen.append(a.pred)
-    return seen
+from itl.logic.formula import RefExpr, content_symbols
 
 
 def question_cost(question: Message, answer: Message, costs: Costs = DEFAULT_COSTS) -> float:

@@ -35,7 +35,7 @@ from typing import Protocol
 
 import numpy as np
 
-from itl.errors import ItlError
+from itl.analysis.readings import check_a_referent
 from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon
@@ -44,14 +44,6 @@ from itl.logic.formula import RefExpr
 from itl.logic.model import SPATIAL_RELATIONS, Model
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import candidates, count_referents
-
-A_REFERENTS = ("set", "member")  # docs/method.md, Readings `a-referent`; the thesis's first
-
-
-def check_a_referent(a_referent: str) -> str:
-    if a_referent not in A_REFERENTS:
-        raise ItlError(f"a-referent must be one of {', '.join(A_REFERENTS)}, not {a_referent!r}")
-    return a_referent
 
 
 class Task(Protocol):

@@ -30,8 +30,9 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from itl.analysis.readings import check_a_referent
 from itl.interaction.actions import Pick, Place
-from itl.interaction.tasks import RearrangementTask, ReferenceTask, Task, check_a_referent
+from itl.interaction.tasks import RearrangementTask, ReferenceTask, Task
 from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.messages import (

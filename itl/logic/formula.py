@@ -386,3 +386,12 @@ def disj(*args: Formula) -> Formula:
     if not flat:
         return FALSE
     return flat[0] if len(flat) == 1 else Or(tuple(flat))
+
+
+def content_symbols(ref: RefExpr) -> list[str]:
+    """Unary content symbols of an expression, in order of first occurrence (not `object`)."""
+    seen: list[str] = []
+    for a in ref.rstr.atoms():
+        if len(a.args) == 1 and a.pred != OBJECT and a.pred not in seen:
+            seen.append(a.pred)
+    return seen

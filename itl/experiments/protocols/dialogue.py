@@ -26,8 +26,10 @@ import numpy as np
 import pandas as pd
 from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
+from itl.analysis.readings import A_REFERENTS
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
+from itl.dialogue.costs import Costs
 from itl.dialogue.episode import Turn, play_task
 from itl.dialogue.learner import DialogueLearner
 from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy, theta_problems
@@ -41,8 +43,8 @@ from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
-from itl.interaction.scoring import Costs, cumulative_reward, running_mean
-from itl.interaction.tasks import A_REFERENTS, Stream
+from itl.interaction.scoring import cumulative_reward, running_mean
+from itl.interaction.tasks import Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.language.messages import PointAnswer, render
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from itl.dialogue.costs import Costs
 from itl.errors import ItlError
 from itl.experiments.protocols.rearrangement import (
     RESULT_COLUMNS,
@@ -32,7 +33,6 @@ from itl.experiments.protocols.registry import Protocol, agent_tasks, register
 from itl.experiments.report.statistics import mean_ci
 from itl.experiments.thesis.findings import METRIC_NAMES, TABLE_6_4
 from itl.interaction.move_tasks import PutTask
-from itl.interaction.scoring import Costs
 from itl.interaction.tasks import Stream
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon

@@ -33,7 +33,9 @@ import numpy as np
 import pandas as pd
 from itl_sims.concepts import TEXTURES
 
+from itl.analysis.readings import TASK_THEORIES
 from itl.belief import DEFAULT_TAU
+from itl.dialogue.costs import Costs
 from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.rearrangement import EigQuestionPolicy
@@ -41,12 +43,12 @@ from itl.errors import ItlError
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
 from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
-from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
+from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.move_tasks import sample_move_task, true_sets
 from itl.interaction.rearrangement import QuestionPolicy, ask_own_referents, never_ask
 from itl.interaction.scenes import WorldFactory, world_factory
-from itl.interaction.scoring import Costs, cumulative_reward, rearrangement_f1, running_mean
+from itl.interaction.scoring import cumulative_reward, rearrangement_f1, running_mean
 from itl.interaction.tasks import RearrangementTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World

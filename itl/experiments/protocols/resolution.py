@@ -21,16 +21,17 @@ import numpy as np
 import pandas as pd
 from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
+from itl.analysis.readings import A_REFERENTS, TASK_THEORIES
 from itl.belief import DEFAULT_TAU
 from itl.errors import ItlError
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
 from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
-from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
+from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.scenes import WorldFactory, world_factory
 from itl.interaction.scoring import cumulative_reward, running_mean
-from itl.interaction.tasks import A_REFERENTS, ReferenceTask, Stream, sample_task
+from itl.interaction.tasks import ReferenceTask, Stream, sample_task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import render

@@ -106,11 +106,11 @@ def fruit_stream(seed: int, mode: str) -> Stream:
 def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, agent_name: str = "sem",
                 view: str = "bird", questions: str = "eig") -> dict:
     """Play one task and write the recording; returns a summary (task, reward, frames, GIF path)."""
+    from itl.dialogue.costs import Costs
     from itl.experiments.protocols.fruit import FruitConfig
     from itl.experiments.protocols.rearrangement import RearrangementConfig, play, question_policy, texture_priors
     from itl.interaction.agent import Agent
     from itl.interaction.env import ConversationEnv
-    from itl.interaction.scoring import Costs
     from itl.interaction.teacher import SimulatedTeacher
     from itl.language.lexicon import Lexicon
 
