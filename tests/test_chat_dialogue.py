@@ -25,9 +25,9 @@ from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
 from itl.dialogue.questions import candidate_questions
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
-from itl.interaction.env import ConversationEnv
+from itl.interaction.env import ConversationEnv, make_env
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream
-from itl.interaction.teacher import Oracle, SimulatedTeacher
+from itl.interaction.teacher import GroundTruth, SimulatedTeacher
 from itl.language.messages import (
     ClarificationQuestion,
     Execute,
@@ -79,12 +79,12 @@ def dialogue_agent() -> Agent:
 
 
 def oracle_env(w, tasks) -> ConversationEnv:
-    return ConversationEnv(Stream({0: w}, tasks), SimulatedTeacher(), restore=False)
+    return make_env(Stream({0: w}, tasks), SimulatedTeacher(), restore=False)
 
 
 def show_me(index: int, w, text: str) -> ReferenceTask:
     ref = parse_message(text).ref
-    return ReferenceTask(index, 0, ref, text, Oracle(w.model).satisfiers(ref))
+    return ReferenceTask(index, 0, ref, text, GroundTruth(w.model).satisfiers(ref))
 
 
 # ---- 1. the learner asks: the EIG policy of itl.dialogue ------------------------------------------------

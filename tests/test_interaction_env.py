@@ -10,8 +10,7 @@ from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.interaction import (
     PRESETS,
     Agent,
-    ConversationEnv,
-    Oracle,
+    GroundTruth,
     Pick,
     Place,
     RearrangementTask,
@@ -21,6 +20,7 @@ from itl.interaction import (
     World,
     agent_spec,
 )
+from itl.interaction.env import make_env
 from itl.interaction.scoring import reference_f1
 from itl.interaction.world import relations_from_boxes
 from itl.language.messages import (
@@ -44,14 +44,14 @@ CFG = ResolutionConfig(runs=1, tasks=6, tasks_per_scene=2, objects=(4, 5), scene
 
 def test_reset_step_termination_and_reward():
     stream = make_stream(CFG, 0)
-    env = ConversationEnv(stream, SimulatedTeacher())
+    env = make_env(stream, SimulatedTeacher())
     scenes = []
     for task in stream.tasks:
         instruction, info = env.reset()
         assert instruction == ShowMe(task.ref) and info["task"] is task
         assert info["percept"].objects == stream.worlds[task.scene_id].objects
         scenes.append(info["new_scene"])
-        oracle = Oracle(stream.worlds[task.scene_id].model)
+        oracle = GroundTruth(stream.worlds[task.scene_id].model)
         truth = oracle.shown(task.ref, task.a_referent)
         wrong = tuple(o for o in info["percept"].objects if o not in truth)[:1] or truth
         for pointing, expect in ((tuple(sorted(truth)), 1.0), (wrong, -1.0 if set(wrong) != set(truth) else 1.0)):
@@ -70,10 +70,10 @@ def test_reset_step_termination_and_reward():
 
 def test_questions_cost_and_do_not_terminate():
     stream = make_stream(CFG, 0)
-    env = ConversationEnv(stream)
+    env = make_env(stream)
     _, info = env.reset()
     task, world = info["task"], stream.worlds[info["task"].scene_id]
-    sat = Oracle(world.model).satisfiers(task.ref)
+    sat = GroundTruth(world.model).satisfiers(task.ref)
     o = world.objects[0]
     reply, reward, terminated, truncated, _ = env.step(ClarificationQuestion(task.ref, pointing=(o,)))
     assert reply == Answer(yes=o in sat) and not terminated and not truncated
@@ -97,12 +97,12 @@ class ScriptedTeacher:
 def test_any_teacher_protocol_plugs_in():
     assert isinstance(ScriptedTeacher(), Teacher) and isinstance(SimulatedTeacher(), Teacher)
     stream = make_stream(CFG, 0)
-    env = ConversationEnv(stream, ScriptedTeacher())
+    env = make_env(stream, ScriptedTeacher())
     env.reset()
     _, reward, terminated, _, _ = env.step(PointAnswer(pointing=("o1",)))
     assert reward == 1.0 and terminated
     with pytest.raises(TypeError, match="Teacher protocol"):
-        ConversationEnv(stream, object())
+        make_env(stream, object())
 
 
 def _blocks():
@@ -116,7 +116,7 @@ def _blocks():
 def test_rearrangement_monitoring_corrections_undo_and_success():
     world = _blocks()
     task = RearrangementTask.make(0, 0, parse_refexpr("every red cube"), "behind", parse_refexpr("the one blue cube"))
-    env = ConversationEnv(Stream({0: world}, [task]), max_attempts=4)
+    env = make_env(Stream({0: world}, [task]), max_attempts=4)
     instruction, _ = env.reset()
     assert instruction == task.instruction
     before = world.relation_atoms()
@@ -142,7 +142,7 @@ def test_perform_carries_a_move_out_before_the_teacher_is_asked():
     def run(performed: bool) -> list:
         world = _blocks()
         task = RearrangementTask.make(0, 0, parse_refexpr("every red cube"), "behind", parse_refexpr("the one blue cube"))
-        env = ConversationEnv(Stream({0: world}, [task]), restore=False)
+        env = make_env(Stream({0: world}, [task]), restore=False)
         env.reset()
         out = []
         for action in (Pick("o1"), Place("behind", "o3"), Pick("o1"), Place("behind", "o2")):
@@ -159,7 +159,7 @@ def test_perform_carries_a_move_out_before_the_teacher_is_asked():
 def test_attempts_are_bounded():
     world = _blocks()
     task = RearrangementTask.make(0, 0, parse_refexpr("every red cube"), "behind", parse_refexpr("the one blue cube"))
-    env = ConversationEnv(Stream({0: world}, [task]), max_attempts=2)
+    env = make_env(Stream({0: world}, [task]), max_attempts=2)
     env.reset()
     assert env.step(Pick("o2"))[3] is False
     _, _, terminated, truncated, info = env.step(Pick("o3"))

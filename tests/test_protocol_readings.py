@@ -22,7 +22,8 @@ from itl.cli import main
 from itl.errors import ItlError
 from itl.experiments.protocols.resolution import ResolutionConfig, make_stream, run_agent
 from itl.experiments.run.runner import run_experiment
-from itl.interaction import Agent, ConversationEnv, Oracle, SimulatedTeacher, Stream, World
+from itl.interaction import Agent, GroundTruth, SimulatedTeacher, Stream, World
+from itl.interaction.env import make_env
 from itl.interaction.scoring import reference_f1
 from itl.interaction.tasks import ReferenceTask
 from itl.language.messages import Correct, HereItIs, PointAnswer, ShowMe, render
@@ -65,7 +66,7 @@ def test_set_valued_a_correctness_f1_and_the_teachers_pointing(pointed, correct)
     """Truth {o1, o3}: only pointing at both is correct; F1 is precision/recall over the satisfier sets;
     "No. Here it is." points at every true satisfier; the reward follows the teacher's word."""
     world = _world()
-    env = ConversationEnv(Stream({0: world}, [_task(A_RED, "set")]), SimulatedTeacher())
+    env = make_env(Stream({0: world}, [_task(A_RED, "set")]), SimulatedTeacher())
     _, info = env.reset()
     assert info["a_referent"] == "set"
     said = PointAnswer(pointing=tuple(o for o in OBJECTS if o in pointed))
@@ -73,7 +74,7 @@ def test_set_valued_a_correctness_f1_and_the_teachers_pointing(pointed, correct)
     assert terminated and step["correct"] == correct and reward == (1.0 if correct else -1.0)
     assert step["f1"] == pytest.approx(_f1(pointed, set(RED)), abs=1e-12)
     assert reply == (Correct() if correct else HereItIs(pointing=("o1", "o3")))
-    assert Oracle(world.model).is_correct(A_RED, pointed, "set") == correct
+    assert GroundTruth(world.model).is_correct(A_RED, pointed, "set") == correct
 
 
 def test_hand_made_f1_values():
@@ -95,7 +96,7 @@ def test_hand_made_f1_values():
     (("o3",), Correct(), 1.0), (("o2",), HereItIs(pointing=("o1",)), 0.0),
     (("o1", "o3"), HereItIs(pointing=("o1",)), 0.0)])
 def test_member_reading_is_the_previous_behaviour(pointed, reply, f1):
-    env = ConversationEnv(Stream({0: _world()}, [_task(A_RED, "member")]), SimulatedTeacher())
+    env = make_env(Stream({0: _world()}, [_task(A_RED, "member")]), SimulatedTeacher())
     _, info = env.reset()
     assert info["a_referent"] == "member"
     got, reward, _, _, step = env.step(PointAnswer(pointing=pointed))
@@ -123,7 +124,7 @@ def test_learner_points_at_all_its_satisfiers_and_sem_base_store_the_same(task_t
         again = World(1, world.model, world.embeddings)  # scene 1: the same objects, Δ reset, red known
         every = parse_refexpr("every red object")
         tasks = [_task(every, "set"), ReferenceTask(1, 1, A_RED, render(ShowMe(A_RED)), RED, "set")]
-        env = ConversationEnv(Stream({0: world, 1: again}, tasks), SimulatedTeacher())
+        env = make_env(Stream({0: world, 1: again}, tasks), SimulatedTeacher())
         agent = Agent.make(name, task_theory=task_theory_reading)
         instruction, info = env.reset()
         agent.begin(instruction, info)
@@ -182,7 +183,7 @@ def test_stored_task_theory_is_update_with_phi_t(seed):
         for k in range(2):
             text = rng.choice(["a red object", "every red object", "a red cube", "every cube"])
             ref = parse_refexpr(text)
-            if not Oracle(model).referent(ref):
+            if not GroundTruth(model).referent(ref):
                 text = "a red object"
                 ref = parse_refexpr(text)
             n = len(candidates(ref, model))
@@ -201,7 +202,7 @@ def test_stored_task_theory_is_update_with_phi_t(seed):
             assert agent.belief.delta == ((() if k == 0 else before) + ((phi_t, render(ShowMe(ref))),))
             check_against(agent.belief, reference)
             # the teacher's (truthful) answer, analysed as the agent's switches say
-            shown = Oracle(model).shown(ref, "set")
+            shown = GroundTruth(model).shown(ref, "set")
             agent.observe_reference(ref, (), HereItIs(pointing=tuple(sorted(shown))), source="answer")
             reference.update(xi(ref, sorted(shown), objects, semantic=agent.spec.semantic))
             check_against(agent.belief, reference)
@@ -233,7 +234,7 @@ def test_truthful_teacher_keeps_the_ground_truth_a_model_of_delta(reading):
     stream = make_stream(cfg, 0)
     for name in ("sem", "base"):
         agent = Agent.make(name, task_theory=theory, a_referent=a_referent)
-        env = ConversationEnv(stream, SimulatedTeacher())
+        env = make_env(stream, SimulatedTeacher())
         for _ in stream.tasks:
             instruction, info = env.reset()
             agent.begin(instruction, info)

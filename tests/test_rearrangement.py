@@ -12,7 +12,8 @@ from itl.analysis.task import task_theory
 from itl.belief import Belief
 from itl.experiments.protocols.rearrangement import RearrangementConfig, make_stream, turns_from_trace
 from itl.experiments.run.runner import run_experiment
-from itl.interaction import Agent, ConversationEnv, Pick, Place, SimulatedTeacher, Stream, World
+from itl.interaction import Agent, Pick, Place, SimulatedTeacher, Stream, World
+from itl.interaction.env import make_env
 from itl.interaction.move_tasks import extreme_landmark, sample_move_task
 from itl.interaction.planner import make_plan
 from itl.interaction.rearrangement import RearrangementSession, ask_own_referents, candidate_questions
@@ -202,7 +203,7 @@ def test_session_states_candidates_and_act_value_by_enumeration():
     task = sample_move_task(world, 0, np.random.default_rng(2), 0.7)
     stream = Stream({0: world}, [task])
     agent = Agent.make("sem", question_policy=ask_own_referents)
-    env = ConversationEnv(stream, SimulatedTeacher())
+    env = make_env(stream, SimulatedTeacher())
     instruction, info = env.reset()
     agent.begin(instruction, info)
     s = agent.session
@@ -253,7 +254,7 @@ def test_corrections_update_with_zeta_per_switch():
 
         agent = Agent.make("sem")
         agent.spec = dataclasses.replace(agent.spec, correction_coherence=coherence)
-        env = ConversationEnv(Stream({0: world}, [task]), SimulatedTeacher())
+        env = make_env(Stream({0: world}, [task]), SimulatedTeacher())
         instruction, info = env.reset()
         agent.begin(instruction, info)
         n = len(agent.belief.delta)
@@ -330,7 +331,7 @@ def test_fruit_orderings_detector_priors_and_put_task():
     assert isinstance(task, PutTask) and task.text == "Put the two granny smiths inside the basket."
     world = stream.worlds[0]
     agent = Agent.make("sem", priors={})
-    env = ConversationEnv(stream, SimulatedTeacher())
+    env = make_env(stream, SimulatedTeacher())
     instruction, info = env.reset()
     agent.begin(instruction, info)
     w_b = agent.belief.base_weights

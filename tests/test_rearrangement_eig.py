@@ -12,7 +12,8 @@ from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
 from itl.dialogue.rearrangement import EigQuestionPolicy, move_act_answers
 from itl.experiments.protocols.rearrangement import RearrangementConfig, question_policy, texture_priors
 from itl.experiments.run.runner import run_experiment
-from itl.interaction import Agent, ConversationEnv, SimulatedTeacher, Stream
+from itl.interaction import Agent, SimulatedTeacher, Stream
+from itl.interaction.env import make_env
 from itl.interaction.move_tasks import sample_move_task
 from itl.interaction.rearrangement import never_ask
 from itl.interaction.scenes import synthetic_world
@@ -32,7 +33,7 @@ def session_for(seed: int, agent_name: str = "sem", n_objects: int = 4, policy=N
         if task is not None:
             break
     agent = Agent.make(agent_name, priors=texture_priors("default"), question_policy=policy or never_ask)
-    env = ConversationEnv(Stream({0: world}, [task]), SimulatedTeacher())
+    env = make_env(Stream({0: world}, [task]), SimulatedTeacher())
     instruction, info = env.reset()
     agent.begin(instruction, info)
     return agent, env, task

@@ -13,10 +13,10 @@ from itl.errors import InconsistentEvidence, ItlError
 from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.experiments.run.sweeps import parse_sweep
 from itl.interaction.agent import Agent
-from itl.interaction.env import ConversationEnv
+from itl.interaction.env import make_env
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import ReferenceTask, Stream, sample_refexpr, sample_task
-from itl.interaction.teacher import Oracle
+from itl.interaction.teacher import GroundTruth
 from itl.interaction.world import World
 from itl.language.description import Description
 from itl.language.messages import HereItIs, PointAnswer, ShowMe, render
@@ -68,7 +68,7 @@ def test_relational_tasks_refer_and_the_teacher_points_at_the_heads_objects():
         q = d.quantifier
         assert heads and (q.kind != "the" or len(heads) == q.n), task.text  # refers in the ground truth
         assert task.satisfiers == heads
-        oracle = Oracle(world.model)
+        oracle = GroundTruth(world.model)
         assert oracle.shown(task.ref, "set") == heads
         wrong = tuple(o for o in world.objects if o not in heads)[:1]
         feedback = oracle.feedback(task.ref, wrong, "set")
@@ -112,7 +112,7 @@ def test_relational_option_validated_and_sweepable():
 
 
 def _play(agent: Agent, stream: Stream) -> list[tuple]:
-    env = ConversationEnv(stream)
+    env = make_env(stream)
     stored = []
     for _ in stream.tasks:
         instruction, info = env.reset()
@@ -163,7 +163,7 @@ def test_head_agent_skips_a_misreading_that_contradicts_its_belief():
     world = _contradiction_world()
     first = parse_refexpr("the one red cube to the left of every dotted cylinder")
     second = parse_refexpr("the two red cubes")
-    tasks = [ReferenceTask(i, 0, r, render(ShowMe(r)), Oracle(world.model).satisfiers(r)) for i, r in
+    tasks = [ReferenceTask(i, 0, r, render(ShowMe(r)), GroundTruth(world.model).satisfiers(r)) for i, r in
              enumerate((first, second))]
     assert tasks[0].satisfiers == {"o1"} and tasks[1].satisfiers == {"o1", "o2"}
     stream = Stream({0: world}, tasks)

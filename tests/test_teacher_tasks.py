@@ -10,7 +10,7 @@ from itl_sims.concepts import COLOURS, SHAPES
 from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import sample_task
-from itl.interaction.teacher import Oracle
+from itl.interaction.teacher import GroundTruth
 from itl.language.messages import Correct, HereItIs
 from itl.language.parser import parse_refexpr
 
@@ -50,7 +50,7 @@ def test_teacher_agrees_with_set_theoretic_referents(case):
     ref = parse_refexpr(f"{det} {words.strip()}{'s' if plural else ''}")
     sat = frozenset(o for o in objects if all(o in unary[s] for s in symbols))
     pointed = frozenset(objects[i] for i in pointed_idx)
-    teacher = Oracle(model)
+    teacher = GroundTruth(model)
     truth = _truth(kind, count, pointed, sat, reading)
     assert teacher.is_correct(ref, pointed, reading) == truth
     if not teacher.referent(ref):  # referential failure: nothing to point at
@@ -74,7 +74,7 @@ def test_sampled_tasks_refer_and_follow_quantifier_probability():
     for i in range(300):
         world = synthetic_world(i, i, 7)
         task = sample_task(world, i, rng, 0.7)
-        teacher = Oracle(world.model)
+        teacher = GroundTruth(world.model)
         assert teacher.referent(task.ref), task.text
         assert task.satisfiers == teacher.satisfiers(task.ref)
         assert parse_refexpr(task.text.removeprefix("Show me ").rstrip(".")) == task.ref

@@ -114,7 +114,7 @@ def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utt
     from itl.analysis.task import task_theory
     from itl.interaction.scenes import synthetic_world
     from itl.interaction.tasks import sample_relational_refexpr
-    from itl.interaction.teacher import Oracle
+    from itl.interaction.teacher import GroundTruth
     from itl.logic.propositional import condition
 
     world = synthetic_world(0, seed, n_objects)
@@ -134,7 +134,7 @@ def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utt
         ref = sample_relational_refexpr(world, rng, 0.7, symbols=preds)
         if ref is None:
             continue
-        shown = Oracle(model).shown(ref)
+        shown = GroundTruth(model).shown(ref)
         f = condition(conj(task_theory(ref, objs), xi_sem(ref, sorted(shown), objs)), known)
         if f not in analyses:
             analyses.append(f)

@@ -49,7 +49,7 @@ from itl.files import NotRegularFile, check_writable
 from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
-from itl.interaction.env import ConversationEnv, Percept
+from itl.interaction.env import Percept, make_env
 from itl.interaction.tasks import Stream
 from itl.interaction.world import World
 from itl.language.generator import generate
@@ -194,7 +194,7 @@ class Session:
         self._worlds: dict[int, World] = {}
         self._tasks: list[HumanTask] = []
         # a rearranged scene stays as the learner left it: the person sees the result and goes on from there
-        self.env = ConversationEnv(Stream(self._worlds, self._tasks), self.teacher, restore=False)
+        self.env = make_env(Stream(self._worlds, self._tasks), self.teacher, restore=False)
         self._sim = SimScenes(domain, objects)
         self.display = _in_notebook() if display is None else display
         self.world: World | None = None

@@ -18,30 +18,17 @@ from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from itl.errors import ItlError
 from itl.interaction.actions import Pick, Place
+from itl.interaction.turns import REARRANGEMENT, REFERENCE, ReplyError, TaskRules, rules_for  # noqa: F401 (the chat catches ReplyError)
 from itl.interaction.world import World
 from itl.language.messages import (
-    Answer,
-    ClarificationQuestion,
-    Correct,
     Execute,
-    ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
-    PointAnswer,
     ShowMe,
-    Shown,
     Sorry,
-    TaskCorrect,
-    ThisIs,
 )
 from itl.logic.formula import RefExpr
-
-
-class ReplyError(ItlError):
-    """The person's words are not a reply to what the learner last said (one line, nothing updated)."""
 
 
 @dataclass(frozen=True)
@@ -63,38 +50,20 @@ class HumanTask:
         return self.message.ref if isinstance(self.message, ShowMe) else None
 
 
-# what the learner said -> the replies that answer it, with how to say them (for the hint)
-_REPLIES: list[tuple[type, tuple[type, ...], str]] = [
-    (PointAnswer, (Correct, HereItIs, ThisIs), "'Correct.', 'No. Here it is. o2 o5' or 'No. This is R. o4'"),
-    (ExplorationQuestion, (Shown, HereItIs), "'Here it is. o3 o5'"),
-    (ClarificationQuestion, (Answer,), "'Yes.' or 'No.'"),
-    (Finished, (TaskCorrect, ThisIs), "'You have executed the task correctly.' (or 'Correct.') or 'No. This is R. o4'"),
-]
+def rules_of(said: Message | Pick | Place) -> TaskRules:
+    """The turn rules a learner move belongs to (a move, an announcement or "I have finished the task." is a
+    rearrangement's; an answer or a question a reference task's, whose answers a rearrangement shares)."""
+    return REARRANGEMENT if isinstance(said, Pick | Place | Execute | Sorry | Finished) else REFERENCE
 
 
 def expected_replies(said: Message | Pick | Place) -> str:
     """How the person may answer ``said`` (for one-line hints)."""
-    if isinstance(said, Pick | Place):
-        return "silence (an empty line) if that is right, or 'No. This is R. o4'"
-    for kind, _, text in _REPLIES:
-        if isinstance(said, kind):
-            return text
-    return "nothing"
+    return rules_of(said).expected(said)
 
 
 def check_reply(said: Message | Pick | Place, reply: Message | None) -> None:
-    """ReplyError unless ``reply`` is a reply the protocol allows to ``said`` (None: silence)."""
-    if isinstance(said, Pick | Place):
-        if reply is None or isinstance(reply, ThisIs):
-            return
-    elif isinstance(said, Execute | Sorry):  # the learner announcing what it does next: nothing to judge
-        if reply is None:
-            return
-    else:
-        for kind, allowed, _ in _REPLIES:
-            if isinstance(said, kind) and isinstance(reply, allowed):
-                return
-    raise ReplyError(f"that does not answer the learner's last message; answer with {expected_replies(said)}")
+    """ReplyError unless ``reply`` is a reply the turn rules allow to ``said`` (None: silence)."""
+    rules_of(said).check_reply(said, reply)
 
 
 class HumanTeacher:
@@ -107,6 +76,7 @@ class HumanTeacher:
         self._queue: deque[Message | None] = deque(replies)
         self.world: World | None = None
         self.task: object | None = None
+        self.rules: TaskRules | None = None
 
     def hear(self, reply: Message | None) -> None:
         """The person's next reply (None: they stay silent)."""
@@ -119,12 +89,13 @@ class HumanTeacher:
 
     def begin(self, world: World, task: object, *, seed: int | None = None) -> Message:
         self.world, self.task = world, task
+        self.rules = rules_for(task.instruction)  # type: ignore[attr-defined]
         return task.instruction  # type: ignore[attr-defined]
 
     def respond(self, message: Message | Pick | Place) -> Message | None:
         if not self._queue:
             raise RuntimeError("HumanTeacher: the person has not replied yet (hear() their words first)")
         reply = self._queue[0]
-        check_reply(message, reply)
+        (self.rules or rules_of(message)).check_reply(message, reply)
         self._queue.popleft()
         return reply

@@ -16,19 +16,22 @@
 from itl.dialogue.costs import Costs
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import PRESETS, Agent, AgentSpec, agent_spec
-from itl.interaction.env import ConversationEnv, Percept
+from itl.interaction.env import AttemptLimit, ConversationEnv, Percept, TurnLimit, make_env
 from itl.interaction.scoring import reward
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream, Task
-from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
+from itl.interaction.teacher import GroundTruth, SimulatedTeacher, Teacher
 from itl.interaction.world import World
 
 __all__ = [
     "PRESETS",
     "Agent",
     "AgentSpec",
+    "AttemptLimit",
     "ConversationEnv",
+    "TurnLimit",
+    "make_env",
     "Costs",
-    "Oracle",
+    "GroundTruth",
     "Percept",
     "Pick",
     "Place",

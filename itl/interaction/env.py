@@ -14,10 +14,13 @@ The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol an
 :mod:`itl.interaction.scoring`, so a human teacher replaces the simulated one without touching it.
 A task that carries no ground truth (:class:`itl.chat.HumanTask`: the person's own words) is judged by
 the teacher's reply alone: ``info["correct"]`` is the person's "Correct.", ``truth`` and ``f1`` are None.
-An episode ends (``terminated``) after the learner's answer to "Show me r." or after "You have
-executed the task correctly."; it is ``truncated`` after ``max_attempts`` corrections or ``max_turns``
-steps.  During rearrangement the environment performs the learner's pick / place in the world, and
-undoes the move after a correction.  A person judging a move must see it first: :meth:`perform`
+Which replies are valid, when an episode ends (``terminated``: after the learner's answer to "Show me
+r.", or after "You have executed the task correctly."), the reward and what follows a correction are the
+task kind's turn rules (:mod:`itl.interaction.turns`); the environment only applies them.  Limits are
+wrappers, as Gymnasium's ``TimeLimit``: :class:`AttemptLimit` truncates an episode after ``max_attempts``
+corrections, :class:`TurnLimit` after ``max_turns`` steps; :func:`make_env` builds the environment with
+both (5 and 200, the protocols' limits).  During rearrangement the environment performs the learner's
+pick / place in the world, and undoes the move after a correction.  A person judging a move must see it first: :meth:`perform`
 carries the pick / place out before the ``step`` that asks the teacher.
 """
 
@@ -31,11 +34,11 @@ from itl_sims.errors import PlacementError
 
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.interaction.actions import Pick, Place
-from itl.interaction.scoring import reference_f1, reward
 from itl.interaction.tasks import ReferenceTask, Stream, Task
-from itl.interaction.teacher import Oracle, SimulatedTeacher, Teacher
+from itl.interaction.teacher import SimulatedTeacher, Teacher
+from itl.interaction.turns import TaskRules, rules_for
 from itl.interaction.world import World
-from itl.language.messages import ClarificationQuestion, ExplorationQuestion, Message, PointAnswer, TaskCorrect, ThisIs
+from itl.language.messages import Message
 
 
 @dataclass(frozen=True)
@@ -60,16 +63,17 @@ class ConversationEnv:
     """Episodes of teacher–learner conversation over a task stream; see the module docstring."""
 
     def __init__(self, stream: Stream, teacher: Teacher | None = None, *, costs: Costs = DEFAULT_COSTS,
-                 max_attempts: int = 5, max_turns: int = 200, restore: bool = True):
+                 restore: bool = True):
         if not isinstance(teacher or SimulatedTeacher(), Teacher):
             raise TypeError(f"{teacher!r} does not implement the Teacher protocol (begin, respond)")
         self.stream = stream
         self.teacher: Teacher = teacher if teacher is not None else SimulatedTeacher()
-        self.costs, self.max_attempts, self.max_turns = costs, max_attempts, max_turns
+        self.costs = costs
         self.restore = restore  # put a rearranged world back when its episode ends (every agent starts alike)
         self._next = 0
         self._scene: int | None = None
         self.task: Task | None = None
+        self.rules: TaskRules | None = None
         self.world: World | None = None
         self.turns = self.attempts = 0
         self.done = True
@@ -90,6 +94,7 @@ class ConversationEnv:
         self.done = False
         self._performed = None
         instruction = self.teacher.begin(self.world, self.task, seed=seed)
+        self.rules = rules_for(instruction)
         info = {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
         if isinstance(self.task, ReferenceTask):  # what "Show me a φ." asks for: the learner may know it
             info["a_referent"] = self.task.a_referent
@@ -135,33 +140,84 @@ class ConversationEnv:
             failed = self._carry_out(message)
         self._performed = None
         reply = self.teacher.respond(message)
-        r = reward(message, reply, self.costs)
+        rules = self.rules
+        assert rules is not None
+        rules.check_reply(message, reply)
+        r = rules.reward(message, reply, self.costs)
         info: dict[str, Any] = {"task": task}
-        terminated = False
-        if isinstance(message, PointAnswer) and isinstance(task, ReferenceTask):
-            truth = Oracle(world.model).satisfiers(task.ref)
-            info.update(truth=truth, correct=r > 0,
-                        f1=reference_f1(task.ref, message.pointing, truth, task.a_referent))
-            terminated = True
-        elif isinstance(message, PointAnswer):  # a task without ground truth (a person teaches): they judge
-            info.update(truth=None, correct=r > 0, f1=None)
-            terminated = True
-        elif isinstance(reply, TaskCorrect):
-            info["correct"] = True
-            terminated = True
-        elif isinstance(reply, ThisIs) and not isinstance(message, ExplorationQuestion | ClarificationQuestion):
+        terminated = rules.ends(message, reply)
+        if terminated:
+            info.update(rules.outcome(task, world, message, reply, r))
+        elif rules.is_correction(message, reply):
             self.attempts += 1
-            if isinstance(message, Pick):
-                world.undo()
-            elif isinstance(message, Place) and failed is None:
-                world.undo_move()
+            rules.after_correction(world, message, failed)
         self.turns += 1
-        truncated = not terminated and (self.attempts >= self.max_attempts or self.turns >= self.max_turns)
-        self.done = terminated or truncated
         info["percept"] = Percept.of(world)
         info["attempts"] = self.attempts
+        info["turns"] = self.turns
         if failed is not None:
             info["placement_failed"] = failed
-        if self.done and self.restore:
-            world.restore()
+        if terminated:
+            self.end()
+        truncated = False
         return reply, r, terminated, truncated, info
+
+    def end(self) -> None:
+        """End the episode now (it terminated, or a limit truncated it): a rearranged world is put back."""
+        self.done = True
+        if self.restore and self.world is not None:
+            self.world.restore()
+
+    @property
+    def unwrapped(self) -> ConversationEnv:
+        return self
+
+
+class EnvWrapper:
+    """A wrapper in Gymnasium's style: everything not overridden is the wrapped environment's."""
+
+    def __init__(self, env: Any):
+        self.env = env
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.env, name)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Message, dict]:
+        return self.env.reset(seed=seed, options=options)
+
+    def step(self, message: Message | Pick | Place) -> tuple[Message | None, float, bool, bool, dict]:
+        return self.env.step(message)
+
+
+class _Limit(EnvWrapper):
+    key = ""
+
+    def __init__(self, env: Any, limit: int):
+        super().__init__(env)
+        self.limit = limit
+
+    def step(self, message: Message | Pick | Place) -> tuple[Message | None, float, bool, bool, dict]:
+        reply, r, terminated, truncated, info = self.env.step(message)
+        if not terminated and not truncated and info[self.key] >= self.limit:
+            truncated = True
+            self.env.unwrapped.end()
+        return reply, r, terminated, truncated, info
+
+
+class AttemptLimit(_Limit):
+    """Truncate an episode after ``limit`` corrections (the protocols allow 5 attempts)."""
+
+    key = "attempts"
+
+
+class TurnLimit(_Limit):
+    """Truncate an episode after ``limit`` steps (a guard against a learner that never finishes)."""
+
+    key = "turns"
+
+
+def make_env(stream: Stream, teacher: Teacher | None = None, *, costs: Costs = DEFAULT_COSTS, max_attempts: int = 5,
+             max_turns: int = 200, restore: bool = True) -> TurnLimit:
+    """The conversation environment with its limits: ``max_attempts`` corrections, ``max_turns`` steps."""
+    return TurnLimit(AttemptLimit(ConversationEnv(stream, teacher, costs=costs, restore=restore), max_attempts),
+                     max_turns)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from itl.interaction.tasks import RearrangementTask, sample_refexpr
-from itl.interaction.teacher import Oracle, still_to_move
+from itl.interaction.teacher import GroundTruth, still_to_move
 from itl.interaction.world import Box, World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import THE_BASKET, Move, Put, render
@@ -93,7 +93,7 @@ def sample_move_task(world: World, index: int, rng: np.random.Generator, quantif
         if candidates(target, model) & candidates(landmark, model):
             continue
         task = RearrangementTask(index, world.scene_id, target, relation, landmark, "")
-        if still_to_move(task, Oracle(model)) is None or not feasible(world, target, relation, landmark):
+        if still_to_move(task, GroundTruth(model)) is None or not feasible(world, target, relation, landmark):
             continue
         return RearrangementTask(index, world.scene_id, target, relation, landmark,
                                  render(Move(target, relation, landmark), lexicon))

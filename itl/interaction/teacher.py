@@ -1,4 +1,4 @@
-"""The teacher: a protocol any teacher implements, and the simulated oracle behind it (docs/method.md, Protocols).
+"""The teacher: a protocol any teacher implements, and the simulated teacher who knows the ground truth (docs/method.md, Protocols).
 
 A :class:`Teacher` is told the task (``begin``) and replies to each learner message or action
 (``respond``); ``None`` is silence.  The conversation loop (:class:`itl.interaction.env.ConversationEnv`)
@@ -69,7 +69,7 @@ class Teacher(Protocol):
         ...
 
 
-class Oracle:
+class GroundTruth:
     """Ground-truth readings of referential expressions in a model (what the simulated teacher knows)."""
 
     def __init__(self, model: Model):
@@ -131,7 +131,7 @@ class Oracle:
 
 
 class SimulatedTeacher:
-    """The truthful oracle (docs/method.md, Protocols), judging against the world's *current* ground truth."""
+    """The truthful simulated teacher (docs/method.md, Protocols), judging against the world's *current* ground truth."""
 
     def __init__(self) -> None:
         self.world: World | None = None
@@ -139,10 +139,10 @@ class SimulatedTeacher:
         self._rng = np.random.default_rng(0)
 
     @property
-    def oracle(self) -> Oracle:
+    def ground_truth(self) -> GroundTruth:
         if self.world is None:
             raise RuntimeError("SimulatedTeacher: begin() a task first")
-        return Oracle(self.world.model)
+        return GroundTruth(self.world.model)
 
     def begin(self, world: World, task: Task, *, seed: int | None = None) -> Message:
         self.world, self.task = world, task
@@ -150,52 +150,52 @@ class SimulatedTeacher:
         return task.instruction
 
     def respond(self, message: Message | Pick | Place) -> Message | None:
-        oracle, task = self.oracle, self.task
+        truth, task = self.ground_truth, self.task
         match message:
             case PointAnswer() if isinstance(task, ReferenceTask):
-                return oracle.feedback(task.ref, message.pointing, task.a_referent)
+                return truth.feedback(task.ref, message.pointing, task.a_referent)
             case ExplorationQuestion():
                 return Shown(pointing=self._exploration_answer(message.ref))
             case ClarificationQuestion():
                 (obj,) = message.pointing
-                return Answer(yes=obj in oracle.satisfiers(message.ref))
+                return Answer(yes=obj in truth.satisfiers(message.ref))
             case Pick() if isinstance(task, RearrangementTask):
-                ok = message.object in oracle.satisfiers(task.target)
+                ok = message.object in truth.satisfiers(task.target)
                 return None if ok else self._correction(message.object)
             case Place() if isinstance(task, RearrangementTask):
-                ok = message.landmark in oracle.satisfiers(task.landmark)
+                ok = message.landmark in truth.satisfiers(task.landmark)
                 return None if ok else self._correction(message.landmark)
             case Execute() | Sorry():
                 return None  # the learner announcing what it does next: nothing to judge
             case Finished() if isinstance(task, RearrangementTask):
-                left = still_to_move(task, oracle)
+                left = still_to_move(task, truth)
                 return TaskCorrect() if left is None else self._correction(left)
         raise ValueError(f"the teacher cannot answer {message!r} during {type(task).__name__}")
 
     def _exploration_answer(self, ref: RefExpr) -> tuple[str, ...]:
-        oracle = self.oracle
+        truth = self.ground_truth
         if ref.quantifier.kind == "a":
-            sat = oracle.ordered(oracle.satisfiers(ref))
+            sat = truth.ordered(truth.satisfiers(ref))
             if not sat:
                 raise ValueError(f"'{ref}' does not refer in the ground-truth scene")
             return (sat[int(self._rng.integers(len(sat)))],)
-        return oracle.ordered(oracle.designation(ref))
+        return truth.ordered(truth.designation(ref))
 
     def _correction(self, obj: str) -> ThisIs:
-        return ThisIs(self.oracle.full_description(obj), pointing=(obj,))
+        return ThisIs(self.ground_truth.full_description(obj), pointing=(obj,))
 
 
-def in_place(task: RearrangementTask, obj: str, oracle: Oracle) -> bool:
+def in_place(task: RearrangementTask, obj: str, truth: GroundTruth) -> bool:
     """``obj`` stands in the task's relation to every member of some true referent set of the landmark."""
-    rel = oracle.model.binary.get(task.relation, frozenset())
-    return any(all((obj, lm) in rel for lm in s) for s in oracle.referent(task.landmark))
+    rel = truth.model.binary.get(task.relation, frozenset())
+    return any(all((obj, lm) in rel for lm in s) for s in truth.referent(task.landmark))
 
 
-def still_to_move(task: RearrangementTask, oracle: Oracle) -> str | None:
+def still_to_move(task: RearrangementTask, truth: GroundTruth) -> str | None:
     """None if the task is done (some true referent set of the target is wholly in place), else the
     first true direct object (object order) that is not yet in place."""
-    sets = oracle.referent(task.target)
-    if any(all(in_place(task, o, oracle) for o in s) for s in sets):
+    sets = truth.referent(task.target)
+    if any(all(in_place(task, o, truth) for o in s) for s in sets):
         return None
-    pending = [o for o in oracle.ordered(oracle.satisfiers(task.target)) if not in_place(task, o, oracle)]
-    return pending[0] if pending else oracle.ordered(oracle.satisfiers(task.target))[0]
+    pending = [o for o in truth.ordered(truth.satisfiers(task.target)) if not in_place(task, o, truth)]
+    return pending[0] if pending else truth.ordered(truth.satisfiers(task.target))[0]

@@ -42,7 +42,7 @@ from itl.experiments.run.config_codec import ConfigCodec
 from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
-from itl.interaction.env import ConversationEnv
+from itl.interaction.env import ConversationEnv, make_env
 from itl.interaction.scoring import cumulative_reward, running_mean
 from itl.interaction.tasks import Stream
 from itl.interaction.teacher import SimulatedTeacher
@@ -161,7 +161,7 @@ def make_agent(config: DialogueConfig, run: int, name: str, theta, epsilon: floa
 
 
 def _env(config: DialogueConfig, stream: Stream) -> ConversationEnv:
-    return ConversationEnv(stream, SimulatedTeacher(), costs=Costs(config.c_point, config.c_ref))
+    return make_env(stream, SimulatedTeacher(), costs=Costs(config.c_point, config.c_ref))
 
 
 # ---- training --------------------------------------------------------------------------------------

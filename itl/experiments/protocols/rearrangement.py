@@ -44,7 +44,7 @@ from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scen
 from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
-from itl.interaction.env import ConversationEnv
+from itl.interaction.env import ConversationEnv, make_env
 from itl.interaction.move_tasks import sample_move_task, true_sets
 from itl.interaction.rearrangement import QuestionPolicy, ask_own_referents, never_ask
 from itl.interaction.scenes import WorldFactory, world_factory
@@ -318,7 +318,7 @@ class AgentRunner:
                                 priors=texture_priors(config.priors) if priors is None else priors,
                                 task_theory=config.task_theory, fallback=fallback,
                                 question_policy=question_policy(config, run, agent_name))
-        self.env = ConversationEnv(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
+        self.env = make_env(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
         self.rows: list[dict] = []
         self.trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]

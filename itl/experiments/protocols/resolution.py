@@ -28,7 +28,7 @@ from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scen
 from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
-from itl.interaction.env import ConversationEnv
+from itl.interaction.env import make_env
 from itl.interaction.scenes import WorldFactory, world_factory
 from itl.interaction.scoring import cumulative_reward, running_mean
 from itl.interaction.tasks import ReferenceTask, Stream, sample_task
@@ -159,7 +159,7 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
     fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))  # same for every agent
     agent = Agent.make(agent_name, tau=config.tau, priors=config.priors, task_theory=config.task_theory,
                        a_referent=config.a_referent, fallback=fallback)
-    env = ConversationEnv(stream, teacher if teacher is not None else SimulatedTeacher())
+    env = make_env(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
     for _ in stream.tasks:

@@ -110,7 +110,7 @@ def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, 
     from itl.experiments.protocols.fruit import FruitConfig
     from itl.experiments.protocols.rearrangement import RearrangementConfig, play, question_policy, texture_priors
     from itl.interaction.agent import Agent
-    from itl.interaction.env import ConversationEnv
+    from itl.interaction.env import make_env
     from itl.interaction.teacher import SimulatedTeacher
     from itl.language.lexicon import Lexicon
 
@@ -127,7 +127,7 @@ def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, 
     costs = Costs(config.c_point, config.c_ref)
     agent = Agent.make(agent_name, priors=texture_priors("default") if domain == "blocks" else {},
                        question_policy=question_policy(config, 0, agent_name))
-    env = ConversationEnv(stream, SimulatedTeacher(), costs=costs, restore=False)
+    env = make_env(stream, SimulatedTeacher(), costs=costs, restore=False)
     lexicon = Lexicon.default(domain)
     try:
         scores, _, _ = play(agent, env, lexicon, on_turn=recorder.on_turn)
