@@ -4,7 +4,7 @@ import numpy as np
 
 from itl.interaction.agent import Agent
 from itl.interaction.world import World
-from itl.language.messages import Correct, HereItIs
+from itl.language.messages import Correct, HereItIs, PointAnswer, ShowMe
 from itl.language.parser import parse_refexpr
 from itl.logic.formula import content_symbols
 from itl.logic.model import Model
@@ -23,7 +23,8 @@ def test_sem_stores_consequences_base_does_not():
     for name in ("sem", "base"):
         agent = Agent.make(name)
         agent.start_scene(_world())
-        agent.observe_reference(ref, (), HereItIs(pointing=("o2",)))
+        agent.instruction = ShowMe(ref)  # the task the reply answers
+        agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o2",)), {})
         labels[name] = agent.belief.labels()
         assert abs(labels[name]["red(o2)"] - 1) < 1e-12 and abs(labels[name]["cube(o2)"] - 1) < 1e-12
     # ξ_sem: ¬(red ∧ cube) for o1, o3 ⇒ P(red | ·) = (1/4)/(3/4) = 1/3 under base weights 0.5
@@ -48,7 +49,8 @@ def test_correct_keeps_own_pointing_and_priors_apply():
             assert len(pointed) == 1 and pointed <= in_map
         else:  # every satisfier of the MAP model
             assert pointed == in_map and len(pointed) >= 1
-        agent.observe_reference(ref, tuple(pointed), Correct())
+        agent.instruction = ShowMe(ref)  # the task the reply answers
+        agent.observe(PointAnswer(pointing=tuple(pointed)), Correct(), {})
         for o in pointed:
             assert abs(agent.belief.labels()[f"red({o})"] - 1.0) < 1e-12
         assert agent.updates == 1

@@ -62,7 +62,7 @@ def test_training_uses_v_train_and_matches_itl_train(tmp_path) -> None:
     assert json.loads((out / "theta.json").read_text())["theta"]["sem"] == pytest.approx(theta, abs=0)
     assert (out / "trajectory.png").is_file()
     agent = make_agent(cfg, 0, "mix1", theta)
-    assert agent.spec.decision == "sem" and agent.dialogue.policy.settings.analysis == "sem"
+    assert agent.spec.decision == "sem" and agent.questions.policy.settings.analysis == "sem"
 
 
 def test_cli_bad_theta_file_is_one_line(tmp_path, capsys) -> None:

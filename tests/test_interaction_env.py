@@ -190,7 +190,8 @@ def test_grounding_switch_decides_what_is_stored():
     for name in PRESETS:
         agent = Agent.make(name)
         agent.start_scene(world)
-        agent.observe_reference(ref, (), HereItIs(pointing=("o2",)))
+        agent.instruction = ShowMe(ref)  # the task the reply answers
+        agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o2",)), {})
         labels[name] = agent.belief.labels()
     for name in ("sem", "mix2"):  # ξ_sem: o1, o3 are not red
         assert labels[name]["red(o1)"] == pytest.approx(0.0, abs=1e-12)

@@ -203,7 +203,8 @@ def test_stored_task_theory_is_update_with_phi_t(seed):
             check_against(agent.belief, reference)
             # the teacher's (truthful) answer, analysed as the agent's switches say
             shown = GroundTruth(model).shown(ref, "set")
-            agent.observe_reference(ref, (), HereItIs(pointing=tuple(sorted(shown))), source="answer")
+            agent.instruction = ShowMe(ref)  # the task the reply answers
+            agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=tuple(sorted(shown))), {}, source="answer")
             reference.update(xi(ref, sorted(shown), objects, semantic=agent.spec.semantic))
             check_against(agent.belief, reference)
 
@@ -213,7 +214,8 @@ def test_hypothetical_task_theory_leaves_delta_unchanged():
     world = _world()
     agent.begin(ShowMe(A_RED), {"new_scene": True, "percept": world, "a_referent": "set"})
     assert agent.belief.delta == ()
-    agent.observe_reference(A_RED, (), HereItIs(pointing=("o1", "o3")), source="answer")
+    agent.instruction = ShowMe(A_RED)  # the task the reply answers
+    agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o1", "o3")), {}, source="answer")
     delta, labels = agent.belief.delta, agent.belief.labels()
     agent.begin(ShowMe(parse_refexpr("the two blue objects")), {"new_scene": False, "percept": world})
     assert agent.belief.delta == delta and agent.belief.labels() == labels

@@ -14,9 +14,10 @@ from itl.experiments.protocols.rearrangement import RearrangementConfig, make_st
 from itl.experiments.run.runner import run_experiment
 from itl.interaction import Agent, Pick, Place, SimulatedTeacher, Stream, World
 from itl.interaction.env import make_env
+from itl.interaction.move_session import MoveSession, move_questions
 from itl.interaction.move_tasks import extreme_landmark, sample_move_task
 from itl.interaction.planner import make_plan
-from itl.interaction.rearrangement import RearrangementSession, ask_own_referents, candidate_questions
+from itl.interaction.question_policy import FixedQuestions
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.world import relations_from_boxes
 from itl.language.messages import Execute, ExplorationQuestion, Finished, Move, Sorry, TaskCorrect, ThisIs
@@ -202,13 +203,13 @@ def test_session_states_candidates_and_act_value_by_enumeration():
     world = synthetic_world(0, 2, 4)
     task = sample_move_task(world, 0, np.random.default_rng(2), 0.7)
     stream = Stream({0: world}, [task])
-    agent = Agent.make("sem", question_policy=ask_own_referents)
+    agent = Agent.make("sem", questions=FixedQuestions())
     env = make_env(stream, SimulatedTeacher())
     instruction, info = env.reset()
     agent.begin(instruction, info)
     s = agent.session
-    assert isinstance(s, RearrangementSession)
-    qs = candidate_questions(task.target, task.landmark)
+    assert isinstance(s, MoveSession)
+    qs = move_questions(task.target, task.landmark)
     assert ExplorationQuestion(task.target) in qs and ExplorationQuestion(task.landmark) in qs
     assert {q.ref.quantifier.kind for q in qs} <= {"a", "every", task.target.quantifier.kind,
                                                    task.landmark.quantifier.kind}

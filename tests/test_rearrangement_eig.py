@@ -1,3 +1,4 @@
+
 """The EIG question policy of rearrangement (docs/method.md, Dialogue): Q = θ·[I, E[R]] over {act} ∪ questions."""
 
 import itertools
@@ -6,16 +7,17 @@ import numpy as np
 import pytest
 
 from itl.analysis.reference import xi
+from itl.dialogue.actions import Act
 from itl.dialogue.answers import question_answers, referent_formula
 from itl.dialogue.costs import expected_cost
+from itl.dialogue.move_values import move_act_answers
 from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
-from itl.dialogue.rearrangement import EigQuestionPolicy, move_act_answers
 from itl.experiments.protocols.rearrangement import RearrangementConfig, question_policy, texture_priors
 from itl.experiments.run.runner import run_experiment
 from itl.interaction import Agent, SimulatedTeacher, Stream
 from itl.interaction.env import make_env
 from itl.interaction.move_tasks import sample_move_task
-from itl.interaction.rearrangement import never_ask
+from itl.interaction.question_policy import EigQuestions, NeverAsk
 from itl.interaction.scenes import synthetic_world
 from itl.language.messages import ExplorationQuestion
 from itl.logic.enumeration import probability
@@ -32,11 +34,17 @@ def session_for(seed: int, agent_name: str = "sem", n_objects: int = 4, policy=N
         task = sample_move_task(world, 0, np.random.default_rng(s), 0.7)
         if task is not None:
             break
-    agent = Agent.make(agent_name, priors=texture_priors("default"), question_policy=policy or never_ask)
+    agent = Agent.make(agent_name, priors=texture_priors("default"), questions=policy or NeverAsk())
     env = make_env(Stream({0: world}, [task]), SimulatedTeacher())
     instruction, info = env.reset()
     agent.begin(instruction, info)
     return agent, env, task
+
+
+def choose(session, policy):
+    """The policy's choice in the session's decide state: a question, or None for the act."""
+    action = policy.choose(session.situation(session.candidates()))
+    return None if isinstance(action, Act) else action
 
 
 def designations(ref, objects):
@@ -89,11 +97,11 @@ def independent_q(belief, session, theta, analysis):
 def test_eig_policy_asks_what_q_ranks_highest(seed, name):
     analysis = "sem" if name == "sem" else "base"
     theta = THESIS_THETA[analysis]
-    policy = EigQuestionPolicy(Policy(theta, DecisionSettings(analysis)))
+    policy = EigQuestions(Policy(theta, DecisionSettings(analysis)))
     agent, env, task = session_for(seed, name, policy=policy)
     session = agent.session
     expected = independent_q(session.decision_belief(), session, theta, analysis)
-    chosen = policy(session)
+    chosen = choose(session, policy)
     decision = policy.last
     assert decision is not None and policy.decisions == 1
     got = {None if i == 0 else c.action: c.q for i, c in enumerate(decision.candidates)}
@@ -122,7 +130,7 @@ def test_act_answers_are_the_referent_pairs_by_brute_force(analysis):
 
 
 def test_hypothetical_answers_leave_the_belief_unchanged():
-    policy = EigQuestionPolicy(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
+    policy = EigQuestions(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
     agent, _, _ = session_for(0, policy=policy)
     b = agent.belief
     def snapshot():
@@ -131,7 +139,7 @@ def test_hypothetical_answers_leave_the_belief_unchanged():
                 m.symbols, m.past_x.tobytes(), m.past_y.tobytes(), m.scene_y.tobytes())
 
     before = snapshot()
-    policy(agent.session)
+    choose(agent.session, policy)
     assert policy.last is not None and policy.last.updates > 0
     assert snapshot() == before
     assert agent.belief is b and agent.session.asked == []
@@ -139,9 +147,9 @@ def test_hypothetical_answers_leave_the_belief_unchanged():
 
 def test_corr_never_asks_even_given_an_eig_policy():
     config = RearrangementConfig(scenes="synthetic")
-    assert question_policy(config, 0, "corr") is never_ask
-    assert isinstance(question_policy(config, 0, "sem"), EigQuestionPolicy)
-    policy = EigQuestionPolicy(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
+    assert isinstance(question_policy(config, 0, "corr"), NeverAsk)
+    assert isinstance(question_policy(config, 0, "sem"), EigQuestions)
+    policy = EigQuestions(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
     agent, env, _ = session_for(0, "corr", policy=policy)
     said = []
     done = False

@@ -13,24 +13,24 @@ from pathlib import Path
 import pytest
 
 from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
-from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.experiments.protocols.dialogue import DialogueConfig
 from itl.experiments.protocols.fruit import FruitConfig
 from itl.experiments.protocols.rearrangement import RearrangementConfig
 from itl.experiments.protocols.resolution import ResolutionConfig
 from itl.experiments.run.runner import run_experiment
+from itl.interaction.question_policy import EigQuestions
 from itl.ties import best_index, counts, perturbed, tie
 from tests.test_chat_dialogue import chat, oracle_env, show_me, typed, world
 from tests.test_chat_dialogue import scene as scene  # noqa: F401 - the fixture
-from tests.test_rearrangement_eig import session_for
+from tests.test_rearrangement_eig import choose, session_for
 from tests.test_ties import naive_argmax
 
 
 def test_the_hook_flips_a_naive_argmax_on_a_protocol_decision() -> None:
     """The rearrangement session of the issue: two questions with equal answers and costs."""
-    policy = EigQuestionPolicy(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
+    policy = EigQuestions(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
     agent, _, _ = session_for(3, "sem", policy=policy)
-    policy(agent.session)
+    choose(agent.session, policy)
     qs = [c.q for c in policy.last.candidates]
     m = max(qs)
     assert sum(tie(q, m) for q in qs) >= 2  # a tie in exact arithmetic

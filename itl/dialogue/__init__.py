@@ -1,7 +1,8 @@
-"""Dialogue strategies under unawareness (docs/method.md, Dialogue; thesis ch. 5).
+"""The decision mathematics of dialogue under unawareness (docs/method.md, Dialogue; thesis ch. 5).
 
-Before acting on "Show me r." the learner may ask questions; a linear Q over the expected information
-gain and the expected reward of each candidate action picks what to say:
+Before acting the learner may ask questions; a linear Q over the expected information gain and the expected
+reward of each candidate action picks what to say.  This package only computes (it imports nothing from the
+conversation layer); the agent's question policy (:mod:`itl.interaction.question_policy`) uses it:
 
 - :mod:`~itl.dialogue.actions` — what the learner can do: :class:`Act` or a question;
 - :mod:`~itl.dialogue.questions` — the candidate questions of a task (docs/method.md, Protocols), never one already asked;
@@ -12,9 +13,8 @@ gain and the expected reward of each candidate action picks what to say:
 - :mod:`~itl.dialogue.quantities` — H[b] and the act's expected reward E[R];
 - :mod:`~itl.dialogue.eig` — the expected information gain I[b, a] (exact or Monte Carlo);
 - :mod:`~itl.dialogue.policy` — Q(b, a) = θ·h(b, a) and the greedy / ε-greedy choice;
-- :mod:`~itl.dialogue.sarsa` — episodic semi-gradient SARSA (Algorithm 2);
-- :mod:`~itl.dialogue.learner` — the agent's side of a dialogue task (asks, stores answers);
-- :mod:`~itl.dialogue.episode` — one task played (and optionally learned from) through a ConversationEnv.
+- :mod:`~itl.dialogue.move_values` — E[R] and the outcomes of a rearrangement's act (two referents at once);
+- :mod:`~itl.dialogue.sarsa` — episodic semi-gradient SARSA (Algorithm 2).
 """
 
 from itl.dialogue.actions import Act, Action, is_question

@@ -94,7 +94,7 @@ def question_answers(belief: Belief, question: Message, analysis: str) -> list[P
 
 def act_answers(belief: Belief, ref: RefExpr, analysis: str, a_referent: str = "set") -> list[PossibleAnswer]:
     """The possible outcomes of acting on "Show me r.": one per candidate referent R of r, the learner
-    then adding ξ(r, R) (as :meth:`itl.interaction.agent.Agent.observe_reference` does)."""
+    then adding ξ(r, R) (as :meth:`itl.interaction.agent.Agent.analyse` does)."""
     return _referent_answers(belief, ref, _semantic(analysis), referent_candidates(belief, ref, a_referent),
                              HereItIs)
 

@@ -4,12 +4,16 @@
 - :mod:`~itl.interaction.scenes` — world factories (MuJoCo or synthetic);
 - :mod:`~itl.interaction.tasks` — tasks and task streams;
 - :mod:`~itl.interaction.move_tasks` — rearrangement tasks ("Move r1 <rel> r2.", "Put r inside the basket.");
-- :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol and the simulated oracle;
+- :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol, the simulated teacher and its ``GroundTruth``;
 - :mod:`~itl.interaction.actions` — the learner's pick / place actions;
-- :mod:`~itl.interaction.env` — ``ConversationEnv``, the one episode loop (Gymnasium style);
-- :mod:`~itl.interaction.agent` — agents as switch sets (π_sem, π_base, π_mix1, π_mix2, π_corr);
-- :mod:`~itl.interaction.rearrangement` — the learner's side of a rearrangement task (pluggable question
-  policy, the act value, ζ after corrections); :mod:`~itl.interaction.planner` — pick / place from M̂;
+- :mod:`~itl.interaction.turns` — the turn rules of each task kind (valid replies, the end, corrections);
+- :mod:`~itl.interaction.env` — ``ConversationEnv`` (Gymnasium style) and its attempt / turn limits;
+- :mod:`~itl.interaction.rollout` — the one loop every protocol and the chat play a task through;
+- :mod:`~itl.interaction.agent` — agents as switch sets (π_sem, π_base, π_mix1, π_mix2, π_corr), and
+  ``Agent.analyse``, the one place that decides what a reply adds to Δ;
+- :mod:`~itl.interaction.question_policy` — the one question policy (eig | never | fixed);
+- :mod:`~itl.interaction.move_session` — the learner's side of a rearrangement task (its states, the act
+  value); :mod:`~itl.interaction.planner` — pick / place from M̂;
 - :mod:`~itl.interaction.scoring` — rewards, F1, learning curves.
 """
 

@@ -24,41 +24,52 @@ select.  Two readings of the protocol (docs/method.md, Readings) shape this for 
   select M̂ (:meth:`Belief.map_model` with ``given``) and stores nothing;
 - ``a_referent`` (told by the environment with the task): under ``"set"`` the answer to "Show me a φ."
   points at every satisfier of φ in M̂; under ``"member"`` at the one with the highest posterior of φ.
-"Move r1 <rel> r2." and "Put r inside the basket." are played by a
-:class:`~itl.interaction.rearrangement.RearrangementSession` (questions through the pluggable
-``question_policy``, the plan from M̂, ζ after corrections).
+Before acting the agent asks its one question policy (:mod:`itl.interaction.question_policy`: eig, never
+or fixed) whether to ask first.  "Move r1 <rel> r2." and "Put r inside the basket." are played by a
+:class:`~itl.interaction.move_session.MoveSession` (the plan from M̂, its states).  What a reply adds
+to Δ is decided in one place, :meth:`Agent.analyse`; :meth:`Agent.observe` stores it.
 A truthful teacher never makes Δ inconsistent: every stored Φ(t) and answer is true in the ground truth.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from itl.analysis.correction import correction
 from itl.analysis.head import without_pps
 from itl.analysis.readings import check_a_referent, check_task_theory
 from itl.analysis.reference import xi
 from itl.analysis.task import task_theory
 from itl.belief import DEFAULT_TAU
 from itl.belief.state import Belief
+from itl.dialogue.actions import Act, is_question, message_of
+from itl.dialogue.answers import stored_answer
+from itl.dialogue.questions import candidate_questions, check_questions
 from itl.errors import InconsistentEvidence, ItlError
 from itl.grounding.fallback import SupportFallback
-from itl.interaction.rearrangement import QuestionPolicy, RearrangementSession, never_ask
+from itl.interaction.actions import Pick, Place
+from itl.interaction.move_session import MoveSession
+from itl.interaction.question_policy import NeverAsk, QuestionPolicy, Situation
 from itl.language.messages import (
     ClarificationQuestion,
     Correct,
     ExplorationQuestion,
+    Finished,
+    HereItIs,
     Message,
     Move,
     PointAnswer,
     Put,
     ShowMe,
+    ThisIs,
     render,
 )
-from itl.logic.formula import RefExpr, content_symbols
+from itl.logic.formula import Formula, RefExpr, content_symbols
 from itl.logic.propositional import instantiate_ref
 from itl.logic.semantics import candidates, count_referents, referents
+from itl.logic.simplify import mk_and, mk_not
 from itl.ties import best
 
 Grounding = Literal["sem", "base", "corrections-only"]
@@ -124,22 +135,26 @@ class Agent:
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
     fallback: SupportFallback = field(default_factory=SupportFallback)
-    dialogue: Any = None  # an itl.dialogue.learner.DialogueLearner: asks questions before acting
-    question_policy: QuestionPolicy = never_ask  # rearrangement: "Before that, show me r." or act (None)
-    session: RearrangementSession | None = None  # the current rearrangement task, if any
+    questions: QuestionPolicy = field(default_factory=NeverAsk)  # ask before acting (eig | never | fixed)
+    question_set: str = "code"  # the exploration questions of "Show me r." (docs/method.md, Readings)
+    session: MoveSession | None = None  # the current rearrangement task, if any
+    asked: list[Message] = field(default_factory=list)  # this task's questions
+    decided: int = 0  # this task's decisions
     instruction_text: str | None = None
     _stored: RefExpr | None = field(default=None, repr=False)  # the r whose Φ(t) is in this scene's Δ
 
     def __post_init__(self) -> None:
         check_task_theory(self.task_theory)
         check_a_referent(self.a_referent)
+        check_questions(self.question_set)
 
     @classmethod
     def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None,
              task_theory: str = "stored", a_referent: str = "set", fallback: SupportFallback | None = None,
-             question_policy: QuestionPolicy = never_ask) -> Agent:
+             questions: QuestionPolicy | None = None, question_set: str = "code") -> Agent:
         return cls(agent_spec(name), tau, dict(priors or {}), task_theory=task_theory, a_referent=a_referent,
-                   fallback=fallback or SupportFallback(), question_policy=question_policy)
+                   fallback=fallback or SupportFallback(), questions=questions or NeverAsk(),
+                   question_set=question_set)
 
     @property
     def name(self) -> str:
@@ -183,11 +198,10 @@ class Agent:
         self.instruction_text = (getattr(info["task"], "text", None) if "task" in info else None) or source or render(instruction)
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
             self.store_task(instruction.ref, source=source if source is not None else render(instruction))
-        if self.dialogue is not None:
-            self.dialogue.begin_task()
+        self.asked, self.decided = [], 0
         if isinstance(instruction, Move | Put):  # Φ(t) is stored (or not) by the session
-            self.session = RearrangementSession(self, instruction, self.question_policy)
-            self.session.observe(instruction, None, info)
+            self.session = MoveSession(self, instruction)
+            self.session.see(info)
 
     def store_task(self, ref: RefExpr, source: str | None = None) -> None:
         """Update(b, Φ(t)) for "Show me r.": Φ(t) enters Δ and relabels the support (Algorithm 1)."""
@@ -209,29 +223,99 @@ class Agent:
             return False
         return True
 
-    def act(self) -> Message:
-        """The learner's next message for the current task."""
+    def act(self) -> Message | Pick | Place:
+        """The learner's next message for the current task: a question its policy chooses, or the act."""
         match self.instruction:
             case ShowMe():
-                if self.dialogue is not None:  # the dialogue policy picks the act or a question
-                    return self.dialogue.act(self)
-                return self.answer(self.instruction.ref)
+                ref = self.instruction.ref
+                if not self.questions.asks:
+                    return self.answer(ref)
+                act = Act(self.answer(ref), ref)
+                questions = (candidate_questions(ref, self._require().objects, self.asked, self.question_set)
+                             if self.spec.asks_questions else [])
+                return self.ask_or(Situation(self._require(), act, questions, own=(ref,), first=not self.decided))
             case Move() | Put() if self.session is not None:
                 return self.session.act()
         raise ItlError(f"agent {self.name}: cannot act on {type(self.instruction).__name__}")
 
-    def observe(self, said: Message, reply: Message | None, info: Mapping[str, Any], source: str | None = None) -> None:
-        """Update the belief with the teacher's reply to what the learner said (and with the relations
-        now observed, if a move changed them)."""
+    def ask_or(self, situation: Situation) -> Message:
+        """The policy's choice in ``situation``: a question (remembered as asked) or the act's message."""
+        action = self.questions.choose(situation)
+        self.decided += 1
+        if is_question(action):
+            self.asked.append(action)  # type: ignore[arg-type]
+        return message_of(action)
+
+    def analyse(self, said: Message | Pick | Place, reply: Message | None) -> Formula | None:
+        """What the teacher's ``reply`` to what the learner ``said`` adds to Δ, by this agent's switches (None:
+        nothing) — the one place that decides it (docs/method.md, Analyses):
+
+        - an answer to a question: ξ(r_exp, D) after "Here it is.", φ[x/o] / ¬φ[x/o] after "Yes." / "No."
+          (:func:`~itl.dialogue.answers.stored_answer`), if the agent stores answers;
+        - feedback on "I think you are asking for this." (pointing at P): "Correct." ⇒ ξ(r, P), "No. Here it
+          is." pointing at D ⇒ ξ(r, D), if the agent stores answers; "No. This is r_corr." pointing at D (a
+          person may correct by naming what the learner pointed at) ⇒ ξ(r_corr, D) ∧ ¬φ_r[x/o] for every o ∈ D
+          ∩ P (the coherence entailment; without it ξ(r_corr, D); nothing without an analysis of corrections);
+        - "No. This is r_corr." pointing at o after a pick, a place or "I have finished the task." ⇒ ζ:
+          ξ(r_corr, {o}) ∧ ¬φ_direct[x/o] / ¬φ_indirect[x/o] / nothing more (the coherence switch)."""
+        b, spec = self._require(), self.spec
+        if reply is None:
+            return None
+        if isinstance(said, ExplorationQuestion | ClarificationQuestion):
+            return stored_answer(said, reply, b.objects, semantic=spec.semantic) if spec.stores_answers else None
+        if isinstance(said, PointAnswer) and isinstance(self.instruction, ShowMe):
+            ref = self.instruction.ref
+            if isinstance(reply, Correct | HereItIs):
+                if not spec.stores_answers:
+                    return None
+                designated = said.pointing if isinstance(reply, Correct) else reply.pointing
+                return xi(ref, designated, b.objects, semantic=spec.semantic)
+            if isinstance(reply, ThisIs) and spec.correction_coherence is not None:
+                named = xi(reply.ref, reply.pointing, b.objects, semantic=spec.semantic)
+                if not spec.correction_coherence:
+                    return named
+                return mk_and(named, *(mk_not(instantiate_ref(ref, o, b.objects)) for o in reply.pointing
+                                       if o in said.pointing))
+            return None
+        if isinstance(said, Pick | Place | Finished) and isinstance(reply, ThisIs) and self.session is not None:
+            if spec.correction_coherence is None:
+                return None
+            (obj,) = reply.pointing
+            s = self.session
+            wrong = s.target if isinstance(said, Pick) else s.landmark if isinstance(said, Place) else None
+            return correction(reply.ref, obj, b.objects, wrong, semantic=spec.semantic,
+                              with_coherence=spec.correction_coherence)
+        return None
+
+    def check(self, said: Message | Pick | Place, reply: Message | None, source: str | None = None) -> None:
+        """InconsistentEvidence if what ``reply`` adds to Δ contradicts it (nothing is changed either way): a
+        person's contradicting reply is refused before the world or the belief moves."""
+        formula = self.analyse(said, reply)
+        if formula is not None:
+            self._require().hypothetical(formula, source=source)
+
+    def check_task(self, instruction: Message, source: str | None = None) -> None:
+        """InconsistentEvidence if the task's Φ(t) contradicts Δ (nothing is changed either way)."""
+        b = self._require()
+        if isinstance(instruction, Move | Put):
+            landmark = instruction.landmark if isinstance(instruction, Move) else instruction.container
+            b.hypothetical(task_theory(instruction.target, b.objects, landmark), source=source)
+        elif isinstance(instruction, ShowMe):
+            b.hypothetical(task_theory(instruction.ref, b.objects), source=source)
+
+    def observe(self, said: Message | Pick | Place, reply: Message | None, info: Mapping[str, Any],
+                source: str | None = None) -> None:
+        """Update the belief with what :meth:`analyse` makes of the teacher's reply (and with the relations
+        now observed, if a move changed them); a rearrangement moves on to its next state."""
         if "percept" in info:
             self._sync_relations(info["percept"])
-        match self.instruction, said:
-            case ShowMe(), PointAnswer():
-                self.observe_reference(self.instruction.ref, said.pointing, reply, source=source)
-            case Move() | Put(), _ if self.session is not None:
-                self.session.observe(said, reply, info, source=source)
-            case _, ExplorationQuestion() | ClarificationQuestion():
-                self.observe_answer(said, reply, source=source)
+        if self.session is not None:
+            self.session.see(info)
+        formula = self.analyse(said, reply)
+        if formula is not None and self._store(formula, source):
+            self.updates += 1
+        if self.session is not None:
+            self.session.after(said, reply)
 
     def _sync_relations(self, percept: Any) -> None:
         relations = percept.relations if hasattr(percept, "relations") else percept.relation_atoms()
@@ -276,25 +360,3 @@ class Agent:
             post = self._require().posteriors_of(ref)
             pointed = frozenset({best(objects, post.__getitem__, context="agent: posterior of φ, no referent")})
         return PointAnswer(pointing=tuple(sorted(pointed, key=objects.index)))
-
-    def observe_reference(self, ref: RefExpr, pointed: Sequence[str], feedback: Message | None,
-                          source: str | None = None) -> None:
-        """Update with ξ(r, D), D = the learner's own pointing after "Correct.", else the teacher's
-        (for `a` under ``"set"``: every satisfier, so ξ_base = ξ_sem = ∧_{o∈D} φ[x/o])."""
-        if not self.spec.stores_answers:
-            return
-        b = self._require()
-        designated = list(pointed) if isinstance(feedback, Correct) else list(feedback.pointing)
-        if self._store(xi(ref, designated, b.objects, semantic=self.spec.semantic), source):
-            self.updates += 1
-
-    def observe_answer(self, question: Message, reply: Message | None, source: str | None = None) -> None:
-        """Update with the teacher's answer to a question (docs/method.md, Protocols): ξ(r_exp, D) after "Here it is.",
-        p(o) / ¬p(o) after "Yes." / "No." — analysed as the agent's grounding switch says."""
-        if not self.spec.stores_answers or reply is None:
-            return
-        from itl.dialogue.answers import stored_answer
-
-        b = self._require()
-        if self._store(stored_answer(question, reply, b.objects, semantic=self.spec.semantic), source):
-            self.updates += 1

@@ -30,9 +30,7 @@ from itl.analysis.readings import A_REFERENTS
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
 from itl.dialogue.costs import Costs
-from itl.dialogue.episode import Turn, play_task
-from itl.dialogue.learner import DialogueLearner
-from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy, theta_problems
+from itl.dialogue.policy import THESIS_THETA, THETA0, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
 from itl.dialogue.questions import QUESTION_SETS
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
@@ -43,6 +41,8 @@ from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv, make_env
+from itl.interaction.question_policy import make_question_policy
+from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
 from itl.interaction.scoring import cumulative_reward, running_mean
 from itl.interaction.tasks import Stream
 from itl.interaction.teacher import SimulatedTeacher
@@ -134,12 +134,6 @@ class DialogueConfig(ConfigCodec):
     def reading(self) -> dict[str, str]:
         return {k: str(getattr(self, k)) for k in READING_FIELDS}
 
-    def settings(self, agent: str) -> DecisionSettings:
-        decision = PRESETS[agent].decision
-        assert decision is not None
-        return DecisionSettings(decision, self.entropy, self.act_value, self.eig_samples,
-                                Costs(self.c_point, self.c_ref), self.a_referent)
-
 
 def reading_text(config: DialogueConfig) -> str:
     return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
@@ -151,13 +145,19 @@ def teacher_seed(config: DialogueConfig, run: int, task: int, salt: tuple[int, .
 
 
 def make_agent(config: DialogueConfig, run: int, name: str, theta, epsilon: float = 0.0, salt: int = 0) -> Agent:
-    """A fresh, unaware agent of preset ``name`` with a dialogue policy of θ."""
+    """A fresh, unaware agent of preset ``name`` with the EIG question policy of θ."""
     fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))
-    agent = Agent.make(name, tau=config.tau, priors=config.priors, task_theory="stored",
-                       a_referent=config.a_referent, fallback=fallback)
-    policy = Policy(theta, config.settings(name), seed=derive_seed(config.seed, run * 100 + salt))
-    agent.dialogue = DialogueLearner(policy, config.questions, epsilon)
-    return agent
+    questions = make_question_policy("eig", PRESETS[name], theta=theta, entropy=config.entropy,
+                                     act_value=config.act_value, eig_samples=config.eig_samples,
+                                     costs=Costs(config.c_point, config.c_ref), a_referent=config.a_referent,
+                                     seed=derive_seed(config.seed, run * 100 + salt), epsilon=epsilon)
+    return Agent.make(name, tau=config.tau, priors=config.priors, task_theory="stored", a_referent=config.a_referent,
+                      fallback=fallback, questions=questions, question_set=config.questions)
+
+
+def play_task(agent: Agent, env: object, seed: int, trainer: SarsaTrainer | None = None) -> list[Turn]:
+    """One task of the dialogue protocol (learning θ by SARSA with ``trainer``); the exchange is Δ's source."""
+    return Episode(agent, env, [Sarsa(trainer)] if trainer is not None else [], source=exchange_text).play(seed=seed)
 
 
 def _env(config: DialogueConfig, stream: Stream) -> ConversationEnv:
@@ -173,11 +173,11 @@ def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | No
 
     stream = stream or make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
     agent = make_agent(config, run, name, THETA0, config.epsilon, salt=1)
-    trainer = SarsaTrainer(agent.dialogue.policy, SarsaParams(config.alpha, config.gamma, config.epsilon))
+    trainer = SarsaTrainer(agent.questions.policy, SarsaParams(config.alpha, config.gamma, config.epsilon))
     env = _env(config, stream)
     rows = []
     for task in stream.tasks:
-        turns, _ = play_task(agent, env, seed=teacher_seed(config, run, task.index, TRAIN_SALT), trainer=trainer)
+        turns = play_task(agent, env, teacher_seed(config, run, task.index, TRAIN_SALT), trainer)
         t = trainer.policy.theta
         rows.append({"run": run, "agent": name, "task": task.index, "turns": len(turns),
                      "theta_info": float(t[0]), "theta_reward": float(t[1])})
@@ -242,7 +242,8 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
         if task.index == 0 or stream.tasks[task.index - 1].scene_id != task.scene_id:
             trace.append(f"--- scene {task.scene_id}: " + "; ".join(
                 f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
-        turns, step = play_task(agent, env, seed=teacher_seed(config, run, task.index))
+        turns = play_task(agent, env, teacher_seed(config, run, task.index))
+        step = turns[-1].info
         trace.append(f"Teacher: {task.text}")
         for t in turns:
             c = t.decision.chosen

@@ -9,9 +9,9 @@ tidy, one per run × agent × task; the trace prints every turn with its reward 
 Readings recorded with every result: ``priors`` (texture base weights: default 0.5, optimistic 0.7,
 pessimistic 0.3, for all agents), ``questions`` (``eig``, the default: π_sem and π_base decide between
 "Before that, show me r_show." and acting by Q = θ·[I, E[R]] (docs/method.md, Dialogue), through
-:class:`itl.dialogue.rearrangement.EigQuestionPolicy`; ``none``: no agent asks; ``fixed``: a fixed
+:mod:`itl.interaction.question_policy`; ``none`` (the policy ``never``): no agent asks; ``fixed``: a fixed
 non-EIG policy asks r_direct and r_indirect under their own quantifiers once per task,
-:func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory`` and ``support_fallback`` as in
+:class:`~itl.interaction.question_policy.FixedQuestions`), ``task_theory`` and ``support_fallback`` as in
 chapter 4; with ``eig`` also ``theta`` and the dialogue switches ``entropy``, ``act_value``,
 ``eig_samples``.  π_corr never asks.
 
@@ -36,28 +36,27 @@ from itl_sims.concepts import TEXTURES
 from itl.analysis.readings import TASK_THEORIES
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.costs import Costs
-from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy, theta_problems
+from itl.dialogue.policy import CandidateScore, Decision, theta_problems
 from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
-from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
 from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
-from itl.interaction.env import ConversationEnv, make_env
+from itl.interaction.env import make_env
 from itl.interaction.move_tasks import sample_move_task, true_sets
-from itl.interaction.rearrangement import QuestionPolicy, ask_own_referents, never_ask
+from itl.interaction.question_policy import QuestionPolicy, make_question_policy
+from itl.interaction.rollout import Episode, Hook, Turn
 from itl.interaction.scenes import WorldFactory, world_factory
 from itl.interaction.scoring import cumulative_reward, rearrangement_f1, running_mean
 from itl.interaction.tasks import RearrangementTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.lexicon import Lexicon
-from itl.language.messages import render
+from itl.language.messages import Message, render
 
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}
-FIXED_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
-QUESTION_POLICIES = ("eig", *FIXED_POLICIES)
+QUESTION_POLICIES = ("eig", "none", "fixed")  # "none" is the question policy `never`
 THETA_SOURCES = ("thesis", "file")
 READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
 EIG_READING_FIELDS = ("theta", "entropy", "act_value", "eig_samples")
@@ -121,24 +120,12 @@ def asks(agent: str) -> bool:
     return spec.asks_questions and spec.decision is not None
 
 
-def theta_of(config: object, agent: str) -> tuple[float, float]:
-    """The agent's θ: the thesis's for its decision analysis, or the file's."""
-    if config.theta == "file":
-        t = config.theta_values[agent]
-        return float(t[0]), float(t[1])
-    return THESIS_THETA[PRESETS[agent].decision]  # type: ignore[index]
-
-
 def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
-    """The agent's question policy under ``config.questions`` (a fresh EIG policy per run and agent)."""
-    if config.questions != "eig":
-        return FIXED_POLICIES[config.questions]
-    if not asks(agent):
-        return never_ask
-    spec = PRESETS[agent]
-    settings = DecisionSettings(spec.decision, config.entropy, config.act_value, config.eig_samples,  # type: ignore[arg-type]
-                                Costs(config.c_point, config.c_ref))
-    return EigQuestionPolicy(Policy(theta_of(config, agent), settings, seed=derive_seed(config.seed, run * 100)))
+    """The agent's question policy under ``config.questions`` (a fresh one per run and agent)."""
+    theta = config.theta_values[agent] if config.theta == "file" and config.questions == "eig" and asks(agent) else None
+    return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
+                                act_value=config.act_value, eig_samples=config.eig_samples,
+                                costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100))
 
 
 def reading_of(config: object, fields: tuple[str, ...]) -> dict[str, str]:
@@ -233,54 +220,61 @@ def describe_world(world: World) -> str:
     return "; ".join(f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects)
 
 
-def play(agent: Agent, env: ConversationEnv, lexicon: Lexicon | None = None,
+class MoveTrace(Hook):
+    """The protocol's trace of one episode: every utterance with its reward (``[r=...]``) and every EIG
+    decision's candidates; ``turns`` as (speaker, text, reward); ``on_turn`` (speaker, text, reward, info)
+    sees each utterance as it happens (the episode recorder draws frames)."""
+
+    def __init__(self, lexicon: Lexicon | None = None, on_turn: Callable[[str, str, float, dict], None] | None = None):
+        self.lexicon, self.notify = lexicon, on_turn
+        self.lines: list[str] = []
+        self.turns: list[tuple] = []
+
+    def _say(self, speaker: str, text: str, reward: float, info: dict) -> None:
+        self.turns.append((speaker, text, reward))
+        if self.notify:
+            self.notify(speaker, text, 0.0 if speaker == "learner" else reward, info)
+
+    def on_begin(self, episode: Episode, instruction: Message, info: dict) -> None:
+        text = render(instruction, self.lexicon)
+        self.lines.append(f"Teacher: {text}")
+        self._say("teacher", text, 0.0, info)
+
+    def on_move(self, episode: Episode, said: object, decision: Decision | None) -> None:
+        if decision is not None:
+            self.lines.append(decision_text(decision, self.lexicon))
+
+    def on_turn(self, episode: Episode, turn: Turn) -> None:
+        said_text = _say(turn.said, self.lexicon)
+        if "placement_failed" in turn.info:
+            said_text += "  (no collision-free place: put back)"
+        silent = turn.reply is None
+        self.lines.append(f"Learner: {said_text}" + (f"  [r={turn.reward:g}]" if silent and turn.reward else ""))
+        self._say("learner", said_text, turn.reward if silent else 0.0, turn.info)
+        if not silent:
+            reply_text = render(turn.reply, self.lexicon)
+            self.lines.append(f"Teacher: {reply_text}  [r={turn.reward:g}]")
+            self._say("teacher", reply_text, turn.reward, turn.info)
+
+
+def play(agent: Agent, env: object, lexicon: Lexicon | None = None,
          on_turn: Callable[[str, str, float, dict], None] | None = None) -> tuple[dict, list[str], list[tuple]]:
-    """One episode: ``env.reset()`` to its next task, then turns until the teacher ends it.  ``on_turn``
+    """One episode: the environment's next task, played until the teacher ends it.  ``on_turn``
     (speaker, text, reward, info) sees every utterance as it happens (the episode recorder draws frames).
     Returns (the task's scores, trace lines, turns as (speaker, text, reward))."""
-    instruction, info = env.reset()
-    task, world = info["task"], env.world
-    agent.begin(instruction, info)
-    text = render(instruction, lexicon)
-    lines = [f"Teacher: {text}"]
-    turns: list[tuple] = [("teacher", text, 0.0)]
-    if on_turn:
-        on_turn("teacher", text, 0.0, info)
-    total = 0.0
-    terminated = truncated = False
-    step: dict = {}
-    policy = agent.question_policy
-    decided = getattr(policy, "decisions", 0)
-    while not (terminated or truncated):
-        said = agent.act()
-        if getattr(policy, "decisions", 0) != decided:
-            decided = policy.decisions  # type: ignore[attr-defined]
-            lines.append(decision_text(policy.last, lexicon))  # type: ignore[attr-defined]
-        reply, reward, terminated, truncated, step = env.step(said)
-        total += reward
-        said_text = _say(said, lexicon)
-        reply_text = "" if reply is None else render(reply, lexicon)
-        if "placement_failed" in step:
-            said_text += "  (no collision-free place: put back)"
-        lines.append(f"Learner: {said_text}" + (f"  [r={reward:g}]" if reply is None and reward else ""))
-        turns.append(("learner", said_text, 0.0 if reply is not None else reward))
-        if on_turn:
-            on_turn("learner", said_text, 0.0, step)
-        if reply is not None:
-            lines.append(f"Teacher: {reply_text}  [r={reward:g}]")
-            turns.append(("teacher", reply_text, reward))
-            if on_turn:
-                on_turn("teacher", reply_text, reward, step)
-        agent.observe(said, reply, step, source=task.text)
+    trace = MoveTrace(lexicon, on_turn)
+    episode = Episode(agent, env, [trace])
+    turns = episode.play()
+    task, world = episode.task, env.world
     session = agent.session
     plan = session.plan if session is not None else None
     predicted = (plan.direct, plan.landmarks) if plan is not None else (frozenset(), frozenset())
     truth = true_sets(task, world, predicted)
-    scores = {"predicted": predicted, "truth": truth, "reward": total,
-              "correct": int(bool(step.get("correct", False))), "f1": rearrangement_f1(predicted, truth),
-              "attempts": session.attempts if session else 0, "questions": len(session.asked) if session else 0,
+    scores = {"predicted": predicted, "truth": truth, "reward": sum(t.reward for t in turns),
+              "correct": int(bool(turns[-1].info.get("correct", False))), "f1": rearrangement_f1(predicted, truth),
+              "attempts": session.attempts if session else 0, "questions": len(agent.asked) if session else 0,
               "plans": session.plans if session else 0}
-    return scores, lines, turns
+    return scores, trace.lines, trace.turns
 
 
 def decision_text(decision: Decision, lexicon: Lexicon | None = None) -> str:
@@ -317,7 +311,7 @@ class AgentRunner:
         self.agent = Agent.make(agent_name, tau=config.tau,
                                 priors=texture_priors(config.priors) if priors is None else priors,
                                 task_theory=config.task_theory, fallback=fallback,
-                                question_policy=question_policy(config, run, agent_name))
+                                questions=question_policy(config, run, agent_name))
         self.env = make_env(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
         self.rows: list[dict] = []

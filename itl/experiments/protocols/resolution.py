@@ -29,12 +29,13 @@ from itl.experiments.run.config_codec import ConfigCodec
 from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import make_env
+from itl.interaction.rollout import Episode, Hook, Turn
 from itl.interaction.scenes import WorldFactory, world_factory
 from itl.interaction.scoring import cumulative_reward, running_mean
 from itl.interaction.tasks import ReferenceTask, Stream, sample_task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
-from itl.language.messages import render
+from itl.language.messages import Message, render
 
 READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the readings this protocol implements (docs/method.md, Readings)
 # what a results folder written before a reading existed used (config.json without the field)
@@ -153,6 +154,29 @@ def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
     return " ".join(sorted(items, key=objects.index))
 
 
+class ResolutionTrace(Hook):
+    """The protocol's trace: each new scene's labels, then every exchange as spoken."""
+
+    def __init__(self, lines: list[str], stream: Stream):
+        self.lines, self.stream = lines, stream
+        self.rejected = 0
+
+    def on_begin(self, episode: Episode, instruction: Message, info: dict) -> None:
+        task = info["task"]
+        world = self.stream.worlds[task.scene_id]
+        if info["new_scene"]:
+            self.lines.append(f"--- scene {task.scene_id}: " + "; ".join(
+                f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
+        self.lines.append(f"Teacher: {render(instruction)}")
+        self.rejected = episode.agent.rejected
+
+    def on_turn(self, episode: Episode, turn: Turn) -> None:
+        self.lines += [f"Learner: {render(turn.said)}", f"Teacher: {render(turn.reply)}"]
+        if turn.ends and episode.agent.rejected > self.rejected:  # only a head-only agent misreads into a contradiction
+            self.lines.append(f"(head-only reading: {episode.agent.rejected - self.rejected} of this task's analyses "
+                              "contradicted Δ, not stored)")
+
+
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
               on_task: Callable[[], None] | None = None, teacher: Teacher | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
@@ -162,28 +186,16 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
     env = make_env(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
+    hooks = [ResolutionTrace(trace, stream)]
     for _ in stream.tasks:
-        instruction, info = env.reset()
-        task, world = info["task"], stream.worlds[info["task"].scene_id]
-        if info["new_scene"]:
-            trace.append(f"--- scene {task.scene_id}: " + "; ".join(
-                f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
-        agent.begin(instruction, info)
-        trace.append(f"Teacher: {render(instruction)}")
-        terminated = truncated = False
-        rejected = agent.rejected
-        while not (terminated or truncated):
-            said = agent.act()
-            reply, reward, terminated, truncated, step = env.step(said)
-            trace += [f"Learner: {render(said)}", f"Teacher: {render(reply)}"]
-            agent.observe(said, reply, step, source=task.text)
-        if agent.rejected > rejected:  # only a head-only agent misreads the teacher into a contradiction
-            trace.append(f"(head-only reading: {agent.rejected - rejected} of this task's analyses contradicted Δ, not stored)")
-        pointed = frozenset(said.pointing)
+        episode = Episode(agent, env, hooks)
+        last = episode.play()[-1]
+        task, world = episode.task, stream.worlds[episode.task.scene_id]
         rows.append({"run": run, "agent": agent_name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
-                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, step["truth"]),
-                     "correct": int(step["correct"]), "reward": int(reward), "f1": step["f1"],
+                     "predicted": _ids(world.objects, frozenset(last.said.pointing)),
+                     "truth": _ids(world.objects, last.info["truth"]), "correct": int(last.info["correct"]),
+                     "reward": int(last.reward), "f1": last.info["f1"],
                      "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
         if on_task:
             on_task()

@@ -126,7 +126,7 @@ def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, 
     config = (FruitConfig if domain == "fruit" else RearrangementConfig)(agents=(agent_name,), questions=questions)
     costs = Costs(config.c_point, config.c_ref)
     agent = Agent.make(agent_name, priors=texture_priors("default") if domain == "blocks" else {},
-                       question_policy=question_policy(config, 0, agent_name))
+                       questions=question_policy(config, 0, agent_name))
     env = make_env(stream, SimulatedTeacher(), costs=costs, restore=False)
     lexicon = Lexicon.default(domain)
     try:

@@ -16,31 +16,21 @@ dialogue protocol's, one referent each):
   for one referent (:mod:`itl.dialogue.answers`: the joint event's probability under ξ_sem, the
   formula's own CON under ξ_base).
 
-:class:`EigQuestionPolicy` is a :data:`~itl.interaction.rearrangement.QuestionPolicy`: it asks the
-question with the largest Q, or returns None (act) when the act's Q is largest (ties within the
-tolerance of docs/method.md (Decisions and ties): the act, then the questions in the session's order)
-or no question is left (A = {act}, nothing computed).
+The question policy (:mod:`itl.interaction.question_policy`) weighs the act by these quantities against
+the questions "Before that, show me r_show." of :class:`~itl.interaction.move_session.MoveSession`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 from itl.analysis.reference import xi
 from itl.belief.state import Belief
-from itl.dialogue.actions import Act
 from itl.dialogue.answers import PossibleAnswer, _normalised, referent_candidates, referent_formula
-from itl.dialogue.policy import Decision, Policy
 from itl.dialogue.quantities import check_choice, model_value
-from itl.language.messages import Execute, ExplorationQuestion, HereItIs
+from itl.language.messages import HereItIs
 from itl.logic.formula import RefExpr
 from itl.logic.simplify import mk_and
-
-if TYPE_CHECKING:
-    from itl.interaction.planner import Plan
-    from itl.interaction.rearrangement import RearrangementSession
 
 MOVE_A_REFERENT = "member"  # "move a red cube ...": any one red cube will do
 
@@ -70,33 +60,3 @@ def move_act_answers(belief: Belief, target: RefExpr, landmark: RefExpr, analysi
             items.append((HereItIs(pointing=(*d.objects, *lm.objects)), f,
                           lm.probability if semantic else belief.con(f)))
     return _normalised(items)
-
-
-@dataclass
-class EigQuestionPolicy:
-    """π(b) = argmax_a θ·h(b, a) over {act} ∪ the session's valid questions (greedy, the Policy's settings).
-
-    ``last`` is the latest :class:`~itl.dialogue.policy.Decision` and ``decisions`` how many were taken
-    (the trace prints them)."""
-
-    policy: Policy
-    last: Decision | None = field(default=None, init=False)
-    decisions: int = field(default=0, init=False)
-
-    def __call__(self, session: RearrangementSession) -> ExplorationQuestion | None:
-        questions = session.candidates()
-        if not questions:
-            return None
-        self.last = self.decide(session, questions)
-        self.decisions += 1
-        action = self.last.action
-        return None if isinstance(action, Act) else action  # type: ignore[return-value]
-
-    def decide(self, session: RearrangementSession, questions: Sequence[ExplorationQuestion]) -> Decision:
-        s = self.policy.settings
-        plan: Plan = session.make_plan()
-        target, landmark = session.target, session.landmark
-        return self.policy.decide(
-            session.decision_belief(), [Act(Execute()), *questions],
-            act_value=lambda b: move_act_value(b, target, landmark, plan.direct, plan.landmarks, s.act_value),
-            act_answers=lambda b: move_act_answers(b, target, landmark, s.analysis))
