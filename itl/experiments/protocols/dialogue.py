@@ -17,32 +17,59 @@ for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
-from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
 from itl.dialogue.episode import Turn, play_task
 from itl.dialogue.learner import DialogueLearner
-from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy, theta_problems
-from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
-from itl.dialogue.questions import QUESTION_SETS
+from itl.dialogue.policy import THESIS_THETA, THETA0, DecisionSettings, Policy
 from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
 from itl.errors import ItlError
+from itl.experiments.protocols.base import (
+    A_REFERENT,
+    ACT_VALUE,
+    AGENTS,
+    C_POINT,
+    C_REF,
+    EIG_SAMPLES,
+    ENTROPY,
+    FEATURE_NOISE,
+    FEATURIZER,
+    FEATURIZER_DIR,
+    OBJECTS,
+    QUANTIFIER_PROB,
+    QUESTION_SET,
+    RUNS,
+    SCENES,
+    SEED,
+    SUPPORT_FALLBACK,
+    SYMBOL_PRIORS,
+    TASKS,
+    TASKS_PER_SCENE,
+    TAU,
+    THETA,
+    THETA_VALUES,
+    TRAIN_TASKS,
+    Choices,
+    ProtocolConfig,
+    finish_rows,
+    ids,
+    reading_text,
+)
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
-from itl.experiments.run.config_codec import ConfigCodec
 from itl.experiments.run.io import atomic_write_csv, atomic_write_text
-from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
+from itl.grounding.fallback import SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
-from itl.interaction.scoring import Costs, cumulative_reward, running_mean
-from itl.interaction.tasks import A_REFERENTS, Stream
+from itl.interaction.scoring import Costs
+from itl.interaction.tasks import Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.language.messages import PointAnswer, render
 
@@ -60,87 +87,56 @@ THETA_COLUMNS = ["run", "agent", "source", "theta_info", "theta_reward"]
 TRAJECTORY_COLUMNS = ["run", "agent", "task", "turns", "theta_info", "theta_reward"]
 
 
+def _dialogue_agents() -> tuple[str, ...]:
+    return tuple(a for a in PRESETS if a != "corr")
+
+
 @dataclass(frozen=True)
-class DialogueConfig(ConfigCodec):
+class DialogueConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
-    runs: int = 5
-    tasks: int = 60
-    tasks_per_scene: int = 2
-    objects: tuple[int, int] = (6, 8)
-    quantifier_prob: float = 0.7
-    agents: tuple[str, ...] = ("sem", "base", "mix1", "mix2")
-    featurizer: str = "default"
-    featurizer_dir: str | None = None
-    scenes: str = "sim"
-    tau: float = DEFAULT_TAU
-    seed: int = 0
-    priors: dict[str, float] = field(default_factory=dict)
-    support_fallback: str = "random"
-    feature_noise: float = 0.0
-    a_referent: str = "set"
-    theta: str = "train"
-    theta_values: dict[str, list[float]] = field(default_factory=dict)
-    train_tasks: int = 300
-    questions: str = "code"
-    entropy: str = "marginals"
-    act_value: str = "referent"
-    eig_samples: int = 0
-    c_point: float = 0.1
-    c_ref: float = 0.1
-    alpha: float = 0.1
+    reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+
+    runs: int = RUNS.field()
+    tasks: int = TASKS.field()
+    tasks_per_scene: int = TASKS_PER_SCENE.field()
+    objects: tuple[int, int] = OBJECTS.field()
+    quantifier_prob: float = QUANTIFIER_PROB.field()
+    agents: tuple[str, ...] = AGENTS.field(("sem", "base", "mix1", "mix2"), choices=Choices(_dialogue_agents))
+    featurizer: str = FEATURIZER.field()
+    featurizer_dir: str | None = FEATURIZER_DIR.field()
+    scenes: str = SCENES.field()
+    tau: float = TAU.field(DEFAULT_TAU)
+    seed: int = SEED.field()
+    priors: dict[str, float] = SYMBOL_PRIORS.field()
+    support_fallback: str = SUPPORT_FALLBACK.field()
+    feature_noise: float = FEATURE_NOISE.field()
+    a_referent: str = A_REFERENT.field()
+    theta: str = THETA.field("train", choices=THETA_SOURCES)
+    theta_values: dict[str, list[float]] = THETA_VALUES.field()
+    train_tasks: int = TRAIN_TASKS.field()
+    questions: str = QUESTION_SET.field()
+    entropy: str = ENTROPY.field()
+    act_value: str = ACT_VALUE.field()
+    eig_samples: int = EIG_SAMPLES.field()
+    c_point: float = C_POINT.field()
+    c_ref: float = C_REF.field()
+    alpha: float = 0.1  # SARSA (checked together by SarsaParams)
     gamma: float = 0.99
     epsilon: float = 0.1
 
-    def __post_init__(self) -> None:
-        problems = []
-        lo, hi = self.objects
-        for name, value, choices in (("questions", self.questions, QUESTION_SETS), ("entropy", self.entropy, ENTROPIES),
-                                     ("act-value", self.act_value, ACT_VALUES), ("theta", self.theta, THETA_SOURCES),
-                                     ("a-referent", self.a_referent, A_REFERENTS),
-                                     ("support fallback", self.support_fallback, FALLBACK_RULES)):
-            if value not in choices:
-                problems.append(f"{name} {value!r} is not one of {', '.join(choices)}")
-        if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1 or self.train_tasks < 1:
-            problems.append("runs, tasks, tasks per scene and training tasks must be positive")
-        if not 1 <= lo <= hi:
-            problems.append(f"objects range {lo}-{hi} is empty or not positive")
-        if not 0.0 <= self.quantifier_prob <= 1.0:
-            problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
-        unknown = [a for a in self.agents if a not in PRESETS or a == "corr"]
-        if unknown or not self.agents or len(set(self.agents)) != len(self.agents):
-            problems.append(f"agents must be distinct, some of sem, base, mix1, mix2; got {list(self.agents)}")
-        if not isinstance(self.seed, int) or self.seed < 0:
-            problems.append(f"seed must be a non-negative integer, got {self.seed}")
-        if not isinstance(self.eig_samples, int) or self.eig_samples < 0:
-            problems.append(f"eig-samples must be a non-negative integer (0: exact), got {self.eig_samples}")
-        for name, v in (("c-point", self.c_point), ("c-ref", self.c_ref), ("feature noise", self.feature_noise)):
-            if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
-                problems.append(f"{name} {v!r} must be a non-negative number")
-        if self.theta == "file":
-            problems += theta_problems(self.theta_values, self.agents)
-        unused = sorted(set(self.priors) - set(COLOURS + SHAPES + TEXTURES))
-        if unused:
-            problems.append(f"priors for {', '.join(unused)}: no task of this protocol uses them")
+    def problems(self) -> list[str]:
         try:
             SarsaParams(self.alpha, self.gamma, self.epsilon)
         except ItlError as exc:
-            problems.append(str(exc))
-        if problems:
-            raise ItlError("; ".join(problems))
-
-    def reading(self) -> dict[str, str]:
-        return {k: str(getattr(self, k)) for k in READING_FIELDS}
+            return [str(exc)]
+        return []
 
     def settings(self, agent: str) -> DecisionSettings:
         decision = PRESETS[agent].decision
         assert decision is not None
         return DecisionSettings(decision, self.entropy, self.act_value, self.eig_samples,
                                 Costs(self.c_point, self.c_ref), self.a_referent)
-
-
-def reading_text(config: DialogueConfig) -> str:
-    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
 
 
 def teacher_seed(config: DialogueConfig, run: int, task: int, salt: tuple[int, ...] = ()) -> int:
@@ -209,10 +205,6 @@ def theta_for(config: DialogueConfig, name: str, trained: dict | None) -> list[f
 
 # ---- evaluation ------------------------------------------------------------------------------------
 
-def _ids(objects: tuple[str, ...], items) -> str:
-    return " ".join(sorted(items, key=objects.index))
-
-
 def turn_rows(run: int, agent: str, task: int, turns: list[Turn]) -> list[dict]:
     rows = []
     for t in turns:
@@ -253,7 +245,7 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
         pointed = last.said.pointing if isinstance(last.said, PointAnswer) else ()
         rows.append({"run": run, "agent": name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
-                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, task.satisfiers),
+                     "predicted": ids(world.objects, pointed), "truth": ids(world.objects, task.satisfiers),
                      "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
                      "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
                      "reward": sum(t.reward for t in turns), "f1": float(step.get("f1", 0.0)),
@@ -261,10 +253,7 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
         turn_table += turn_rows(run, name, task.index, turns)
         if on_task:
             on_task()
-    for r, c, m in zip(rows, cumulative_reward([r["reward"] for r in rows]), running_mean([r["f1"] for r in rows]),
-                       strict=True):
-        r["cum_reward"], r["mean_f1"] = float(c), float(m)
-    return rows, turn_table, trace
+    return finish_rows(rows), turn_table, trace
 
 
 def run_once(config: DialogueConfig, run: int, trained: dict | None = None,

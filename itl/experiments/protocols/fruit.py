@@ -16,18 +16,12 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import ClassVar
 
 import pandas as pd
 
-from itl.errors import ItlError
-from itl.experiments.protocols.rearrangement import (
-    RESULT_COLUMNS,
-    Chapter6Settings,
-    check_common,
-    play_stream,
-    reading_of,
-    reading_text,
-)
+from itl.experiments.protocols.base import C_POINT, C_REF, RUNS, Setting, one_of, reading_text
+from itl.experiments.protocols.rearrangement import RESULT_COLUMNS, Chapter6Settings, play_stream
 from itl.experiments.protocols.registry import Protocol, agent_tasks, register
 from itl.experiments.report.statistics import mean_ci
 from itl.experiments.thesis.findings import METRIC_NAMES, TABLE_6_4
@@ -55,29 +49,25 @@ def orderings(which: str) -> list[tuple[int, ...]]:
     return perms if which == "all" else [p for p in perms if p[0] == 0]
 
 
+ORDERINGS_SETTING = Setting("orderings", one_of, default="all", choices=ORDERINGS)
+
+
 @dataclass(frozen=True)
 class FruitConfig(Chapter6Settings):
-    runs: int = 24  # one per ordering
-    orderings: str = "all"
-    c_point: float = FRUIT_COSTS.point  # the thesis's fruit costs (§6.4)
-    c_ref: float = FRUIT_COSTS.ref
+    reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+
+    runs: int = RUNS.field(24)  # one per ordering
+    orderings: str = ORDERINGS_SETTING.field()
+    c_point: float = C_POINT.field(FRUIT_COSTS.point)  # the thesis's fruit costs (§6.4)
+    c_ref: float = C_REF.field(FRUIT_COSTS.ref)
 
     @property
     def tasks(self) -> int:
         return len(ENVIRONMENTS)
 
-    def __post_init__(self) -> None:
-        problems: list[str] = []
-        check_common(self, problems)
-        if self.orderings not in ORDERINGS:
-            problems.append(f"orderings {self.orderings!r} is not one of {', '.join(ORDERINGS)}")
-        elif self.runs > len(orderings(self.orderings)):
-            problems.append(f"{self.runs} runs but only {len(orderings(self.orderings))} orderings")
-        if problems:
-            raise ItlError("; ".join(problems))
-
-    def reading(self) -> dict[str, str]:
-        return reading_of(self, READING_FIELDS)
+    def problems(self) -> list[str]:
+        n = len(orderings(self.orderings)) if self.orderings in ORDERINGS else None
+        return [f"{self.runs} runs but only {n} orderings"] if n is not None and self.runs > n else []
 
 
 def put_granny_smiths() -> object:

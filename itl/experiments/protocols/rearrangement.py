@@ -9,7 +9,7 @@ tidy, one per run × agent × task; the trace prints every turn with its reward 
 Readings recorded with every result: ``priors`` (texture base weights: default 0.5, optimistic 0.7,
 pessimistic 0.3, for all agents), ``questions`` (``eig``, the default: π_sem and π_base decide between
 "Before that, show me r_show." and acting by Q = θ·[I, E[R]] (docs/method.md, Dialogue), through
-:class:`itl.dialogue.rearrangement.EigQuestionPolicy`; ``none``: no agent asks; ``fixed``: a fixed
+:class:`itl.dialogue.rearrangement.EigQuestionPolicy`; ``never`` (formerly ``none``): no agent asks; ``fixed``: a fixed
 non-EIG policy asks r_direct and r_indirect under their own quantifiers once per task,
 :func:`itl.interaction.rearrangement.ask_own_referents`), ``task_theory`` and ``support_fallback`` as in
 chapter 4; with ``eig`` also ``theta`` and the dialogue switches ``entropy``, ``act_value``,
@@ -24,39 +24,65 @@ decisions.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
 from itl_sims.concepts import TEXTURES
 
 from itl.belief import DEFAULT_TAU
-from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy, theta_problems
-from itl.dialogue.quantities import ACT_VALUES, ENTROPIES
+from itl.dialogue.policy import THESIS_THETA, CandidateScore, Decision, DecisionSettings, Policy
 from itl.dialogue.rearrangement import EigQuestionPolicy
 from itl.errors import ItlError
+from itl.experiments.protocols.base import (
+    ACT_VALUE,
+    AGENTS,
+    C_POINT,
+    C_REF,
+    EIG_SAMPLES,
+    ENTROPY,
+    FEATURIZER,
+    FEATURIZER_DIR,
+    MAX_ATTEMPTS,
+    OBJECTS,
+    PRIOR_SETTING,
+    PRIOR_SETTINGS,
+    QUANTIFIER_PROB,
+    QUESTION_POLICY,
+    RUNS,
+    SCENES,
+    SEED,
+    SUPPORT_FALLBACK,
+    TASK_THEORY,
+    TASKS,
+    TAU,
+    THETA,
+    THETA_VALUES,
+    ProtocolConfig,
+    finish_rows,
+    ids,
+    reading_text,
+)
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
-from itl.experiments.run.config_codec import ConfigCodec
-from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
-from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
+from itl.grounding.fallback import SupportFallback, derive_seed
+from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.move_tasks import sample_move_task, true_sets
 from itl.interaction.rearrangement import QuestionPolicy, ask_own_referents, never_ask
 from itl.interaction.scenes import WorldFactory, world_factory
-from itl.interaction.scoring import Costs, cumulative_reward, rearrangement_f1, running_mean
+from itl.interaction.scoring import Costs, rearrangement_f1
 from itl.interaction.tasks import RearrangementTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import render
 
-PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}
-FIXED_POLICIES: dict[str, QuestionPolicy] = {"none": never_ask, "fixed": ask_own_referents}
-QUESTION_POLICIES = ("eig", *FIXED_POLICIES)
+FIXED_POLICIES: dict[str, QuestionPolicy] = {"never": never_ask, "fixed": ask_own_referents}
 THETA_SOURCES = ("thesis", "file")
+TRAIN_HINT = " (θ is learned by `itl train dialogue`; pass its theta.json)"
 READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
 EIG_READING_FIELDS = ("theta", "entropy", "act_value", "eig_samples")
 
@@ -71,46 +97,6 @@ def texture_priors(setting: str) -> dict[str, float]:
     if setting not in PRIOR_SETTINGS:
         raise ItlError(f"priors must be one of {', '.join(PRIOR_SETTINGS)}, not {setting!r}")
     return dict.fromkeys(TEXTURES, PRIOR_SETTINGS[setting])
-
-
-def check_common(config: object, problems: list[str]) -> None:
-    """Checks shared by the rearrangement and fruit configs."""
-    c = config
-    if c.priors not in PRIOR_SETTINGS:
-        problems.append(f"priors {c.priors!r} is not one of {', '.join(PRIOR_SETTINGS)}")
-    if c.questions not in QUESTION_POLICIES:
-        problems.append(f"questions {c.questions!r} is not one of {', '.join(QUESTION_POLICIES)}")
-    if c.task_theory not in TASK_THEORIES:
-        problems.append(f"task-theory {c.task_theory!r} is not one of {', '.join(TASK_THEORIES)}")
-    if c.support_fallback not in FALLBACK_RULES:
-        problems.append(f"support fallback {c.support_fallback!r} is not one of {', '.join(FALLBACK_RULES)}")
-    if c.runs < 1 or c.max_attempts < 1:
-        problems.append("runs and attempts must be positive")
-    unknown = [a for a in c.agents if a not in PRESETS]
-    if unknown or not c.agents:
-        problems.append(f"unknown agents {unknown}; expected some of {', '.join(PRESETS)}")
-    if len(set(c.agents)) != len(c.agents):
-        problems.append("an agent is named more than once")
-    if not isinstance(c.seed, int) or c.seed < 0:
-        problems.append(f"seed must be a non-negative integer, got {c.seed}")
-    check_decisions(c, problems)
-
-
-def check_decisions(config: object, problems: list[str]) -> None:
-    """The EIG policy's settings: θ source and values, the dialogue switches, the costs."""
-    c = config
-    for name, value, choices in (("theta", c.theta, THETA_SOURCES), ("entropy", c.entropy, ENTROPIES),
-                                 ("act-value", c.act_value, ACT_VALUES)):
-        if value not in choices:
-            hint = " (θ is learned by `itl train dialogue`; pass its theta.json)" if value == "train" else ""
-            problems.append(f"{name} {value!r} is not one of {', '.join(choices)}{hint}")
-    if not isinstance(c.eig_samples, int) or isinstance(c.eig_samples, bool) or c.eig_samples < 0:
-        problems.append(f"eig-samples must be a non-negative integer (0: exact), got {c.eig_samples!r}")
-    for name, v in (("c-point", c.c_point), ("c-ref", c.c_ref)):
-        if not (isinstance(v, int | float) and math.isfinite(v) and v >= 0):
-            problems.append(f"{name} {v!r} must be a non-negative number")
-    needed = [a for a in c.agents if a in PRESETS and asks(a)] if c.theta == "file" and c.questions == "eig" else []
-    problems += theta_problems(c.theta_values, needed)
 
 
 def asks(agent: str) -> bool:
@@ -139,64 +125,48 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     return EigQuestionPolicy(Policy(theta_of(config, agent), settings, seed=derive_seed(config.seed, run * 100)))
 
 
-def reading_of(config: object, fields: tuple[str, ...]) -> dict[str, str]:
-    names = fields + (EIG_READING_FIELDS if config.questions == "eig" else ())
-    return {k: str(getattr(config, k)) for k in names}
-
-
 @dataclass(frozen=True)
-class Chapter6Settings(ConfigCodec):
+class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
-    question policy's readings (validated by :func:`check_common`)."""
+    question policy's readings."""
 
-    agents: tuple[str, ...] = ("sem", "base", "corr")
-    featurizer: str = "default"
-    tau: float = DEFAULT_TAU
-    seed: int = 0
-    priors: str = "default"
-    questions: str = "eig"
-    task_theory: str = "stored"
-    support_fallback: str = "random"
-    max_attempts: int = 5
-    theta: str = "thesis"
-    theta_values: dict[str, list[float]] = field(default_factory=dict)
-    entropy: str = "marginals"
-    act_value: str = "referent"
-    eig_samples: int = 0
-    c_point: float = 0.1
-    c_ref: float = 0.1
+    agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
+    featurizer: str = FEATURIZER.field()
+    tau: float = TAU.field(DEFAULT_TAU)
+    seed: int = SEED.field()
+    priors: str = PRIOR_SETTING.field()
+    questions: str = QUESTION_POLICY.field()
+    task_theory: str = TASK_THEORY.field()
+    support_fallback: str = SUPPORT_FALLBACK.field()
+    max_attempts: int = MAX_ATTEMPTS.field()
+    theta: str = THETA.field("thesis", choices=THETA_SOURCES, hints={"train": TRAIN_HINT})
+    theta_values: dict[str, list[float]] = THETA_VALUES.field()
+    entropy: str = ENTROPY.field()
+    act_value: str = ACT_VALUE.field()
+    eig_samples: int = EIG_SAMPLES.field()
+    c_point: float = C_POINT.field()
+    c_ref: float = C_REF.field()
+
+    def theta_agents(self) -> list[str]:
+        """Only the agents that decide by the EIG policy need a θ."""
+        return [a for a in self.agents if a in PRESETS and asks(a)] if self.questions == "eig" else []
+
+    def reading_names(self) -> tuple[str, ...]:
+        return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ())
 
 
 @dataclass(frozen=True)
 class RearrangementConfig(Chapter6Settings):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
-    runs: int = 5
-    tasks: int = 60
-    objects: tuple[int, int] = (6, 8)
-    quantifier_prob: float = 0.7
-    featurizer_dir: str | None = None
-    scenes: str = "sim"
+    reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
 
-    def __post_init__(self) -> None:
-        problems: list[str] = []
-        check_common(self, problems)
-        lo, hi = self.objects
-        if self.tasks < 1:
-            problems.append("tasks must be positive")
-        if not 2 <= lo <= hi:
-            problems.append(f"objects range {lo}-{hi} is empty or below 2")
-        if not 0.0 <= self.quantifier_prob <= 1.0:
-            problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
-        if problems:
-            raise ItlError("; ".join(problems))
-
-    def reading(self) -> dict[str, str]:
-        return reading_of(self, READING_FIELDS)
-
-
-def reading_text(config: object) -> str:
-    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
+    runs: int = RUNS.field()
+    tasks: int = TASKS.field()
+    objects: tuple[int, int] = OBJECTS.field(least=2)
+    quantifier_prob: float = QUANTIFIER_PROB.field()
+    featurizer_dir: str | None = FEATURIZER_DIR.field()
+    scenes: str = SCENES.field()
 
 
 def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | None = None) -> Stream:
@@ -219,10 +189,6 @@ def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | N
         worlds[scene_id] = world
         tasks.append(task)
     return Stream(worlds, tasks)
-
-
-def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
-    return " ".join(sorted(items, key=objects.index))
 
 
 def describe_world(world: World) -> str:
@@ -331,19 +297,15 @@ class AgentRunner:
         self.rows.append({
             "run": self.run, "agent": self.name, "task": task.index, "scene": task.scene_id,
             "instruction": task.text, "relation": task.relation,
-            "predicted_direct": _ids(objs, scores["predicted"][0]),
-            "predicted_landmarks": _ids(objs, scores["predicted"][1]),
-            "truth_direct": _ids(objs, scores["truth"][0]), "truth_landmarks": _ids(objs, scores["truth"][1]),
+            "predicted_direct": ids(objs, scores["predicted"][0]),
+            "predicted_landmarks": ids(objs, scores["predicted"][1]),
+            "truth_direct": ids(objs, scores["truth"][0]), "truth_landmarks": ids(objs, scores["truth"][1]),
             "attempts": scores["attempts"], "questions": scores["questions"], "plans": scores["plans"],
             "correct": scores["correct"], "reward": round(scores["reward"], 10), "f1": scores["f1"],
             "vocabulary": len(self.agent.belief.vocabulary) if self.agent.belief else 0})
 
     def finish(self) -> list[dict]:
-        rows = self.rows
-        for r, c, m in zip(rows, cumulative_reward([r["reward"] for r in rows]),
-                           running_mean([r["f1"] for r in rows]), strict=True):
-            r["cum_reward"], r["mean_f1"] = round(float(c), 10), float(m)
-        return rows
+        return finish_rows(self.rows, digits=10)
 
 
 def play_stream(config: object, run: int, stream: Stream, costs: Costs, on_task: Callable[[], None] | None = None,

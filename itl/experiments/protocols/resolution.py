@@ -14,23 +14,44 @@ the learner; ``task_theory`` (``stored``: Update(b, Φ(t)) at the start of each 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection
-from dataclasses import dataclass, field
+from collections.abc import Callable, Collection, Mapping
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pandas as pd
 from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
 from itl.belief import DEFAULT_TAU
-from itl.errors import ItlError
+from itl.experiments.protocols.base import (
+    A_REFERENT,
+    AGENTS,
+    FEATURE_NOISE,
+    FEATURIZER,
+    FEATURIZER_DIR,
+    OBJECTS,
+    QUANTIFIER_PROB,
+    RELATIONAL,
+    RUNS,
+    SCENES,
+    SEED,
+    SUPPORT_FALLBACK,
+    SYMBOL_PRIORS,
+    TASK_THEORY,
+    TASKS,
+    TASKS_PER_SCENE,
+    TAU,
+    ProtocolConfig,
+    finish_rows,
+    ids,
+    reading_text,
+)
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
-from itl.experiments.run.config_codec import ConfigCodec
-from itl.grounding.fallback import FALLBACK_RULES, SupportFallback, derive_seed
-from itl.interaction.agent import PRESETS, TASK_THEORIES, Agent
+from itl.grounding.fallback import SupportFallback, derive_seed
+from itl.interaction.agent import Agent
 from itl.interaction.env import ConversationEnv
 from itl.interaction.scenes import WorldFactory, world_factory
-from itl.interaction.scoring import cumulative_reward, running_mean
-from itl.interaction.tasks import A_REFERENTS, ReferenceTask, Stream, sample_task
+from itl.interaction.tasks import ReferenceTask, Stream, sample_task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
 from itl.language.messages import render
@@ -44,77 +65,29 @@ RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", 
 
 
 @dataclass(frozen=True)
-class ResolutionConfig(ConfigCodec):
+class ResolutionConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
-    runs: int = 5
-    tasks: int = 60
-    tasks_per_scene: int = 2
-    objects: tuple[int, int] = (6, 8)
-    quantifier_prob: float = 0.7
-    agents: tuple[str, ...] = ("sem", "base")
-    featurizer: str = "default"
-    featurizer_dir: str | None = None
-    scenes: str = "sim"
-    tau: float = DEFAULT_TAU
-    seed: int = 0
-    priors: dict[str, float] = field(default_factory=dict)
-    a_referent: str = "set"  # readings; the thesis's first
-    task_theory: str = "stored"
-    support_fallback: str = "random"  # reading; "first" = memory order
-    feature_noise: float = 0.0  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
-    relational: float = 0.0  # probability that an instruction's expression carries a PP (itl.interaction.tasks)
+    reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[Mapping[str, str]] = PREVIOUS_READING
 
-    def __post_init__(self) -> None:
-        lo, hi = self.objects
-        problems = []
-        if self.a_referent not in A_REFERENTS:
-            problems.append(f"a-referent {self.a_referent!r} is not one of {', '.join(A_REFERENTS)}")
-        if self.task_theory not in TASK_THEORIES:
-            problems.append(f"task-theory {self.task_theory!r} is not one of {', '.join(TASK_THEORIES)}")
-        if self.support_fallback not in FALLBACK_RULES:
-            problems.append(f"support fallback {self.support_fallback!r} is not one of {', '.join(FALLBACK_RULES)}")
-        if not (isinstance(self.feature_noise, int | float) and math.isfinite(self.feature_noise)
-                and self.feature_noise >= 0):
-            problems.append(f"feature noise {self.feature_noise!r} must be a non-negative number")
-        if self.runs < 1 or self.tasks < 1 or self.tasks_per_scene < 1:
-            problems.append("runs, tasks and tasks per scene must be positive")
-        if not 1 <= lo <= hi:
-            problems.append(f"objects range {lo}-{hi} is empty or not positive")
-        if not 0.0 <= self.quantifier_prob <= 1.0:
-            problems.append(f"quantifier probability {self.quantifier_prob} is not in [0, 1]")
-        if not (isinstance(self.relational, int | float) and 0.0 <= self.relational <= 1.0):
-            problems.append(f"relational probability {self.relational!r} is not in [0, 1]")
-        unknown = [a for a in self.agents if a not in PRESETS]
-        if unknown or not self.agents:
-            problems.append(f"unknown agents {unknown}; expected some of {', '.join(PRESETS)}")
-        twice = sorted({a for a in self.agents if self.agents.count(a) > 1})
-        if twice:
-            problems.append(f"agents {', '.join(twice)} named more than once")
-        if not isinstance(self.seed, int) or self.seed < 0:
-            problems.append(f"seed must be a non-negative integer, got {self.seed}")
-        unused = sorted(set(self.priors) - set(COLOURS + SHAPES + TEXTURES))
-        if unused:  # a misspelt symbol would otherwise leave its prior at the default, silently
-            problems.append(f"priors for {', '.join(unused)}: no task of this protocol uses "
-                            f"{'it' if len(unused) == 1 else 'them'} (its symbols: {', '.join(COLOURS + SHAPES + TEXTURES)})")
-        if problems:
-            raise ItlError("; ".join(problems))
-
-    @classmethod
-    def from_dict(cls, d: dict) -> ResolutionConfig:
-        d = dict(d)
-        for k, v in PREVIOUS_READING.items():  # folders written before the option: what the code did then
-            d.setdefault(k, v)
-        return super().from_dict(d)
-
-    def reading(self) -> dict[str, str]:
-        """The protocol's readings (docs/method.md, Readings) as field → value, e.g. {"a_referent": "set", ...}."""
-        return {k: str(getattr(self, k)) for k in READING_FIELDS}
-
-
-def reading_text(config: ResolutionConfig) -> str:
-    """``a-referent=set, task-theory=stored``: the reading a results folder was made with (as CLI options)."""
-    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items())
+    runs: int = RUNS.field()
+    tasks: int = TASKS.field()
+    tasks_per_scene: int = TASKS_PER_SCENE.field()
+    objects: tuple[int, int] = OBJECTS.field()
+    quantifier_prob: float = QUANTIFIER_PROB.field()
+    agents: tuple[str, ...] = AGENTS.field(("sem", "base"))
+    featurizer: str = FEATURIZER.field()
+    featurizer_dir: str | None = FEATURIZER_DIR.field()
+    scenes: str = SCENES.field()
+    tau: float = TAU.field(DEFAULT_TAU)
+    seed: int = SEED.field()
+    priors: dict[str, float] = SYMBOL_PRIORS.field()
+    a_referent: str = A_REFERENT.field()  # readings; the thesis's first
+    task_theory: str = TASK_THEORY.field()
+    support_fallback: str = SUPPORT_FALLBACK.field()  # reading; "first" = memory order
+    feature_noise: float = FEATURE_NOISE.field()  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
+    relational: float = RELATIONAL.field()  # probability that an instruction's expression carries a PP (itl.interaction.tasks)
 
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None, *,
@@ -148,10 +121,6 @@ def describe_labels(world: World, obj: str) -> list[str]:
     return sorted(labels, key=lambda p: (rank.get(p, len(rank)), p))
 
 
-def _ids(objects: tuple[str, ...], items: frozenset[str]) -> str:
-    return " ".join(sorted(items, key=objects.index))
-
-
 def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Stream,
               on_task: Callable[[], None] | None = None, teacher: Teacher | None = None) -> tuple[list[dict], list[str]]:
     """Play one agent through the stream; returns result rows and trace lines."""
@@ -181,16 +150,12 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
         pointed = frozenset(said.pointing)
         rows.append({"run": run, "agent": agent_name, "task": task.index, "scene": task.scene_id,
                      "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
-                     "predicted": _ids(world.objects, pointed), "truth": _ids(world.objects, step["truth"]),
+                     "predicted": ids(world.objects, pointed), "truth": ids(world.objects, step["truth"]),
                      "correct": int(step["correct"]), "reward": int(reward), "f1": step["f1"],
                      "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
         if on_task:
             on_task()
-    cr = cumulative_reward([r["reward"] for r in rows])
-    mf = running_mean([r["f1"] for r in rows])
-    for r, c, m in zip(rows, cr, mf, strict=True):
-        r["cum_reward"], r["mean_f1"] = float(c), float(m)
-    return rows, trace
+    return finish_rows(rows), trace
 
 
 def run_once(config: ResolutionConfig, run: int, factory: WorldFactory | None = None,
