@@ -4,7 +4,7 @@ Renders a scene (the top-down view with the object ids drawn on it, written to a
 printed), then reads your lines: tasks ("Show me the two dotted cubes."), answers to the learner's
 questions ("Yes." / "No." / "Here it is. o3 o5"), feedback ("Correct." / "No. Here it is. o2" /
 "No. This is a red cube. o4") and commands (:belief, :why o3 red, :program, :scene, :save, :quit,
-:help).  The learner asks before acting when its dialogue policy says so (--questions eig, θ from
+:help).  The learner asks before acting when its dialogue policy says so (--question-policy eig, θ from
 --theta or the thesis's) and plays move tasks ("Move the one red cube to the left of the one blue
 cylinder."): after each pick or place, an empty line is silence, or correct it ("No. This is a red cube. o4").  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved
 to it when you leave (Ctrl-D, Ctrl-C or :quit; atomic write); a FILE that cannot be written is refused
@@ -14,7 +14,7 @@ A new word one letter away from a word the chat knows ("yelow") is asked about f
 'yellow'?"; answer yes or no (in a script, the next line answers it).
 
 --script FILE: your lines from a file.  A script is a fixed sequence of replies, so write it for
---questions never: with eig the learner may ask where the script expected it to act (or act where it
+--question-policy never: with eig the learner may ask where the script expected it to act (or act where it
 expected a question); the script then stops at the first line that answers a move the learner did not
 make, naming the file, the line and what the learner said.
 """
@@ -22,6 +22,11 @@ make, naming the file, the line and what the learner said.
 from __future__ import annotations
 
 import argparse
+
+from itl.cli.config_options import add_deprecated
+from itl.experiments.protocols.base import QUESTION_POLICIES
+
+CHAT_QUESTION_POLICIES = QUESTION_POLICIES[:2]  # eig, never: a chat has no fixed policy (= itl.chat.policy.QUESTION_MODES)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -36,16 +41,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--agent", default="sem", metavar="NAME", help="learner preset: sem, base, mix1, mix2, corr (default sem)")
     p.add_argument("--a-referent", choices=("set", "member"), default="set",
                    help="'Show me a φ.': point at every satisfier (set, the thesis) or at one (member)")
-    p.add_argument("--questions", choices=("eig", "never"), default="eig",
-                   help="the learner asks before acting when the dialogue policy says so (eig, default) or never "
-                        "asks (never: use it for a --script of fixed replies)")
+    policy = p.add_argument("--question-policy", dest="questions", choices=CHAT_QUESTION_POLICIES, default="eig",
+                            help="the learner asks before acting when the dialogue policy says so (eig, default) or "
+                                 "never asks (never: use it for a --script of fixed replies)")
+    add_deprecated(p, "--questions", policy)
     p.add_argument("--theta", default=None, metavar="FILE",
                    help="θ of the dialogue policy from a theta.json (itl train dialogue); default the thesis's "
                         "θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]")
     p.add_argument("--view", choices=("top", "bird"), default="top", help="bird also writes each scene's bird's-eye view")
     p.add_argument("--out", default="itl-chat", metavar="DIR", help="folder of the pictures (default itl-chat)")
     p.add_argument("--script", default=None, metavar="FILE",
-                   help="read your lines from FILE instead of the keyboard (write it for --questions never; a line "
+                   help="read your lines from FILE instead of the keyboard (write it for --question-policy never; a line "
                         "that answers a move the learner did not make stops the script)")
     p.set_defaults(func=run)
 
@@ -68,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         from itl.cli.dialogue_options import read_theta_file
 
         if args.questions == "never":
-            raise ItlError("--theta is the dialogue policy's; it does nothing with --questions never")
+            raise ItlError("--theta is the dialogue policy's; it does nothing with --question-policy never")
         theta = theta_from_file(read_theta_file(args.theta), args.agent)
     if args.script is not None:
         from itl.inputs import read_text

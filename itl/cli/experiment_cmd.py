@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import argparse
 
+from itl.cli.config_options import add_setting, given, question_policy
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
+from itl.experiments.protocols.base import PRIOR_SETTINGS, Choices
 from itl.inputs import MAX_EXPERIMENT_OBJECTS, SIM_OBJECTS
+
+ALL_PRIORS = ",".join(PRIOR_SETTINGS)  # --priors: one rearrangement experiment per setting
 
 
 def _range(text: str) -> tuple[int, int]:
@@ -43,54 +47,68 @@ def _pairs(text: str) -> list[tuple[str, str]]:
     return out
 
 
+def _orderings() -> tuple[str, ...]:
+    from itl.experiments.protocols.fruit import ORDERINGS
+
+    return ORDERINGS
+
+
 def register(sub: argparse._SubParsersAction) -> None:
+    from itl.experiments.protocols import base as s
+
     p = sub.add_parser("experiment", help="run an experiment protocol and write CSV, plots and traces")
     p.add_argument("protocol", choices=["resolution", "dialogue", "rearrangement", "fruit"],
                    help="which experiment (the registered protocols)")
-    p.add_argument("--runs", type=int, default=None, help="runs (default 5; fruit: one per ordering, 24)")
-    p.add_argument("--tasks", type=int, default=60)
-    p.add_argument("--tasks-per-scene", type=int, default=2)
-    p.add_argument("--objects", type=_range, default=(6, 8),
+    p.add_argument("--runs", type=int, default=None,
+                   help=f"runs (default {s.RUNS.default}; fruit: one per ordering, 24)")
+    p.add_argument("--tasks", type=int, default=None)
+    p.add_argument("--tasks-per-scene", type=int, default=None)
+    p.add_argument("--objects", type=_range, default=None,
                    help=f"objects per scene, e.g. 6-8 (MuJoCo scenes: {SIM_OBJECTS[0]}-{SIM_OBJECTS[1]}; synthetic: "
                         f"at most {MAX_EXPERIMENT_OBJECTS})")
-    p.add_argument("--quantifier-prob", type=float, default=0.7,
+    p.add_argument("--quantifier-prob", type=float, default=None,
                    help="probability of a consequence-bearing quantifier (every / the n)")
-    p.add_argument("--relational", type=float, default=0.0, metavar="P",
+    p.add_argument("--relational", type=float, default=None, metavar="P",
                    help="resolution: probability that an instruction's expression carries a prepositional phrase "
-                        "with its own quantifier ('the one red cube to the left of every dotted cylinder'; default 0)")
+                        f"with its own quantifier ('the one red cube to the left of every dotted cylinder'; default "
+                        f"{s.RELATIONAL.default:g})")
     p.add_argument("--agents", type=_agents, default=None,
                    help="default: sem,base (resolution); sem,base,mix1,mix2 (dialogue); sem,base,corr "
                         "(rearrangement, fruit)")
-    p.add_argument("--priors", default="default,optimistic,pessimistic", metavar="SETTING,...",
-                   help="rearrangement: texture base weights, one experiment per setting (default 0.5, optimistic "
-                        "0.7, pessimistic 0.3); fruit: one setting")
-    p.add_argument("--question-policy", choices=["eig", "none", "fixed"], default="eig",
-                   help="rearrangement/fruit: π_sem and π_base ask 'Before that, show me r.' when the EIG policy's "
-                        "Q = θ·[I, E[R]] says so (default; π_corr never asks), no agent asks, or a "
-                        "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
-    p.add_argument("--orderings", choices=["all", "6"], default="all",
-                   help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
-    p.add_argument("--max-attempts", type=int, default=5, help="rearrangement/fruit: corrections per task")
-    p.add_argument("--featurizer", default="default", help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
+    weights = ", ".join(f"{k} {v:g}" for k, v in s.PRIOR_SETTINGS.items())
+    p.add_argument("--priors", default=ALL_PRIORS, metavar="SETTING,...",
+                   help=f"rearrangement: texture base weights, one experiment per setting ({weights}); "
+                        "fruit: one setting")
+    add_setting(p, "--question-policy", choices=s.QUESTION_POLICIES,
+                type=question_policy(s.QUESTION_POLICY_ALIASES),
+                help="rearrangement/fruit: π_sem and π_base ask 'Before that, show me r.' when the EIG policy's "
+                     "Q = θ·[I, E[R]] says so (default; π_corr never asks), no agent asks, or a "
+                     "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
+    add_setting(p, "--orderings", choices=Choices(_orderings),
+                help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
+    p.add_argument("--max-attempts", type=int, default=None,
+                   help="rearrangement/fruit: corrections per task")
+    p.add_argument("--featurizer", default=None, help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
     p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
-    p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim",
-                   help="MuJoCo scenes (default) or the synthetic stand-in used by fast tests")
+    add_setting(p, "--scenes", choices=s.SCENE_SOURCES,
+                help="MuJoCo scenes (default) or the synthetic stand-in used by fast tests")
     p.add_argument("--tau", type=float, default=None,
                    help="entropy threshold of the support sets in nats (default: itl.belief.DEFAULT_TAU, 0.65)")
     p.add_argument("--prior", type=_prior, action="append", default=[], metavar="SYMBOL=W",
                    help="base weight of a symbol (default 0.5), e.g. --prior dotted=0.7; repeatable")
-    p.add_argument("--support-fallback", choices=["random", "first"], default="random",
-                   help="empty support set: a seeded random entry among the extreme ties (thesis, default) "
-                   "or the first in memory order")
-    p.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA",
-                   help="seeded Gaussian noise added to each embedding before normalisation (default 0)")
-    p.add_argument("--a-referent", choices=["set", "member"], default="set",
-                   help="what 'Show me a φ.' asks for: all satisfiers, correct iff they equal the true ones "
-                        "(the thesis, default) or any one satisfier (see docs/method.md, Readings)")
-    p.add_argument("--task-theory", choices=["stored", "hypothetical"], default="stored",
-                   help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
-                        "default) or only conjoined to select the MAP referent")
-    p.add_argument("--seed", type=int, default=0)
+    add_setting(p, "--support-fallback", choices=s.FALLBACK_RULES,
+                help="empty support set: a seeded random entry among the extreme ties (thesis, default) "
+                     "or the first in memory order")
+    p.add_argument("--feature-noise", type=float, default=None, metavar="SIGMA",
+                   help="seeded Gaussian noise added to each embedding before normalisation "
+                        f"(default {s.FEATURE_NOISE.default:g})")
+    add_setting(p, "--a-referent", choices=s.A_REFERENTS,
+                help="what 'Show me a φ.' asks for: all satisfiers, correct iff they equal the true ones "
+                     "(the thesis, default) or any one satisfier (see docs/method.md, Readings)")
+    add_setting(p, "--task-theory", choices=s.TASK_THEORIES,
+                help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
+                     "default) or only conjoined to select the MAP referent")
+    p.add_argument("--seed", type=int, default=None)
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
                    help="sensitivity analysis over one setting: tasks-per-scene, objects, quantifier-prob, "
                         "or any config field with its values, e.g. tau=0.5,0.65,0.8")
@@ -102,7 +120,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="θ of each agent — dialogue: learned by SARSA in each run's train phase (default), the "
                         "thesis's θ_sem/θ_base, or a JSON file (agent -> [θ1, θ2], e.g. itl train's theta.json); "
                         "rearrangement/fruit (--question-policy eig): thesis (default) or FILE")
-    p.add_argument("--train-tasks", type=int, default=300, help="dialogue: SARSA training tasks per agent and run")
+    p.add_argument("--train-tasks", type=int, default=None,
+                   help="dialogue: SARSA training tasks per agent and run")
     from itl.cli.dialogue_options import add_dialogue_arguments
 
     add_dialogue_arguments(p)
@@ -127,7 +146,6 @@ def theta_source(text: str) -> tuple[str, dict]:
 
 
 def _dialogue(args: argparse.Namespace) -> int:
-    from itl.belief import DEFAULT_TAU
     from itl.cli.dialogue_options import dialogue_fields
     from itl.experiments.protocols.dialogue import DialogueConfig, reading_text
     from itl.experiments.run.runner import run_experiment
@@ -135,14 +153,10 @@ def _dialogue(args: argparse.Namespace) -> int:
     if args.sweep:
         raise ItlError("--sweep is not available for the dialogue protocol")
     theta, values = theta_source(args.theta or "train")
-    config = DialogueConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
-                            objects=args.objects, quantifier_prob=args.quantifier_prob,
-                            agents=args.agents or ("sem", "base", "mix1", "mix2"), featurizer=args.featurizer,
-                            featurizer_dir=args.featurizer_dir, scenes=args.scenes,
-                            tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed, priors=dict(args.prior),
-                            support_fallback=args.support_fallback, feature_noise=args.feature_noise,
-                            a_referent=args.a_referent, theta=theta, theta_values=values,
-                            train_tasks=args.train_tasks, **dialogue_fields(args))
+    config = DialogueConfig(**_scene_fields(args), priors=dict(args.prior), theta=theta, theta_values=values,
+                            **given(support_fallback=args.support_fallback, feature_noise=args.feature_noise,
+                                    a_referent=args.a_referent, train_tasks=args.train_tasks),
+                            **dialogue_fields(args))
     with executor_from_args(args) as executor:
         results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
                                  pairs=args.compare, executor=executor)
@@ -157,28 +171,28 @@ def _dialogue(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scene_fields(args: argparse.Namespace) -> dict:
+    """The fields of the scene-based protocols (resolution, dialogue) their options set."""
+    return given(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene, objects=args.objects,
+                 quantifier_prob=args.quantifier_prob, agents=args.agents or None, featurizer=args.featurizer,
+                 featurizer_dir=args.featurizer_dir, scenes=args.scenes, tau=args.tau, seed=args.seed)
+
+
 def _run(args: argparse.Namespace) -> int:
     if args.relational and args.protocol != "resolution":
         raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
-    args.runs = 5 if args.runs is None else args.runs
     if args.protocol == "dialogue":
         return _dialogue(args)
-    args.agents = ("sem", "base") if args.agents is None else args.agents
-    from itl.belief import DEFAULT_TAU
     from itl.experiments.protocols.resolution import ResolutionConfig, reading_text
     from itl.experiments.run.runner import run_experiment
     from itl.experiments.run.sweeps import run_sweep
 
-    config = ResolutionConfig(runs=args.runs, tasks=args.tasks, tasks_per_scene=args.tasks_per_scene,
-                              objects=args.objects, quantifier_prob=args.quantifier_prob,
-                              agents=args.agents or ("sem", "base"),
-                              featurizer=args.featurizer, featurizer_dir=args.featurizer_dir,
-                              scenes=args.scenes, tau=DEFAULT_TAU if args.tau is None else args.tau, seed=args.seed,
-                              priors=dict(args.prior), a_referent=args.a_referent, task_theory=args.task_theory,
-                              support_fallback=args.support_fallback, feature_noise=args.feature_noise,
-                              relational=args.relational)
+    config = ResolutionConfig(**_scene_fields(args), priors=dict(args.prior),
+                              **given(a_referent=args.a_referent, task_theory=args.task_theory,
+                                      support_fallback=args.support_fallback, feature_noise=args.feature_noise,
+                                      relational=args.relational))
     with executor_from_args(args) as executor:
         if args.sweep:
             table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
@@ -197,60 +211,56 @@ def _run(args: argparse.Namespace) -> int:
 
 
 QUESTION_POLICY_TEXT = {"eig": "π_sem and π_base decide by the EIG policy; π_corr never asks",
-                        "none": "no agent asks", "fixed": "a fixed non-EIG question policy"}
+                        "never": "no agent asks", "fixed": "a fixed non-EIG question policy"}
 
 
 def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
     """The EIG question policy's config fields for rearrangement / fruit: θ (thesis unless a file is
     given; SARSA training belongs to the dialogue protocol), the dialogue switches, the costs (the
     protocol's own defaults unless --c-point / --c-ref are given)."""
-    from itl.experiments.protocols.fruit import FRUIT_COSTS
-    from itl.interaction.scoring import DEFAULT_COSTS
-
     if args.theta == "train":
         raise ItlError(f"--theta train: the {protocol} protocol learns no θ; use thesis (default) or the "
                        "theta.json of `itl train dialogue`")
     theta, values = theta_source(args.theta or "thesis")
-    costs = FRUIT_COSTS if protocol == "fruit" else DEFAULT_COSTS
-    return {"theta": theta, "theta_values": values, "entropy": args.entropy, "act_value": args.act_value,
-            "eig_samples": args.eig_samples, "c_point": costs.point if args.c_point is None else args.c_point,
-            "c_ref": costs.ref if args.c_ref is None else args.c_ref}
+    return {"theta": theta, "theta_values": values,
+            **given(entropy=args.entropy, act_value=args.act_value, eig_samples=args.eig_samples,
+                    c_point=args.c_point, c_ref=args.c_ref)}
 
 
 def _run_chapter6(args: argparse.Namespace) -> int:
-    from itl.belief import DEFAULT_TAU
     from itl.experiments.protocols.fruit import FruitConfig
-    from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig
+    from itl.experiments.protocols.rearrangement import RearrangementConfig
     from itl.experiments.thesis.chapter6 import run_fruit, run_rearrangement
 
     settings = [s.strip() for s in args.priors.split(",") if s.strip()]
     bad = [s for s in settings if s not in PRIOR_SETTINGS]
     if bad or not settings:
         raise ItlError(f"--priors: {', '.join(bad) or 'nothing'} is not among {', '.join(PRIOR_SETTINGS)}")
-    common = {"agents": args.agents or ("sem", "base", "corr"), "featurizer": args.featurizer,
-              "tau": DEFAULT_TAU if args.tau is None else args.tau, "seed": args.seed, "questions": args.question_policy,
-              "task_theory": args.task_theory, "support_fallback": args.support_fallback,
-              "max_attempts": args.max_attempts, **decision_fields(args, args.protocol)}
+    common = {**given(agents=args.agents or None, featurizer=args.featurizer, tau=args.tau, seed=args.seed,
+                      questions=args.question_policy, task_theory=args.task_theory,
+                      support_fallback=args.support_fallback, max_attempts=args.max_attempts),
+              **decision_fields(args, args.protocol)}
     with executor_from_args(args) as executor:
         if args.protocol == "fruit":
-            if len(settings) > 1 and args.priors != "default,optimistic,pessimistic":
+            if len(settings) > 1 and args.priors != ALL_PRIORS:
                 raise ItlError("--priors: the fruit experiment takes one setting")
             from itl.experiments.protocols.fruit import orderings
 
-            config = FruitConfig(runs=len(orderings(args.orderings)) if args.runs is None else args.runs, orderings=args.orderings,
+            config = FruitConfig(**given(runs=len(orderings(args.orderings or "all")) if args.runs is None else args.runs,
+                                         orderings=args.orderings),
                                  priors=settings[0] if len(settings) == 1 else "default", **common)
             table = run_fruit(config, args.out, workers=args.workers, progress=not args.no_progress, executor=executor)
             print(table.to_string(index=False))
             print(f"wrote {args.out}/results.csv, turns.csv, stats.csv, curves.png, traces.txt, table_6_4.csv")
             return 0
-        config = RearrangementConfig(runs=5 if args.runs is None else args.runs, tasks=args.tasks, objects=args.objects,
-                                     quantifier_prob=args.quantifier_prob, featurizer_dir=args.featurizer_dir,
-                                     scenes=args.scenes, **common)
+        config = RearrangementConfig(**given(runs=args.runs, tasks=args.tasks, objects=args.objects,
+                                             quantifier_prob=args.quantifier_prob, featurizer_dir=args.featurizer_dir,
+                                             scenes=args.scenes), **common)
         table = run_rearrangement(config, settings, args.out, workers=args.workers, progress=not args.no_progress,
                                   executor=executor)
     cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[cols].to_string(index=False))
-    print(f"question-policy={args.question_policy}: " + QUESTION_POLICY_TEXT[args.question_policy])
+    print(f"question-policy={config.questions}: " + QUESTION_POLICY_TEXT[config.questions])
     print(f"wrote {args.out}/table_6_2.csv, table_6_3.txt, results.csv, turns.csv, stats.csv, curves_*.png, "
           "differences_*.png, traces.txt")
     return 0

@@ -4,19 +4,22 @@ from __future__ import annotations
 
 import argparse
 
+from itl.cli.config_options import add_setting, given
 from itl.cli.dialogue_options import add_dialogue_arguments, dialogue_fields
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
+from itl.experiments.protocols.base import SCENE_SOURCES, TRAIN_TASKS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("train", help="learn the dialogue policy's θ (SARSA) and write theta.json")
     p.add_argument("what", choices=["dialogue"])
     p.add_argument("--agent", default="sem", help="sem, base, mix1 or mix2 (or several, comma-separated)")
-    p.add_argument("--tasks", type=int, default=300, help="training tasks over V_train (default 300)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--objects", default="6-8", help="objects per scene, e.g. 6-8")
-    p.add_argument("--scenes", choices=["sim", "synthetic"], default="sim")
+    p.add_argument("--tasks", type=int, default=None,
+                   help=f"training tasks over V_train (default {TRAIN_TASKS.default})")
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--objects", default=None, help="objects per scene, e.g. 6-8")
+    add_setting(p, "--scenes", choices=SCENE_SOURCES)
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--out", required=True, help="output folder: theta.json, trajectory.csv, trajectory.png")
     add_dialogue_arguments(p)
@@ -47,17 +50,17 @@ def _run(args: argparse.Namespace) -> int:
         raise ItlError("--out is empty: name an output folder")
     agents = tuple(a.strip() for a in args.agent.split(",") if a.strip())
     try:
-        objects = _range(args.objects)
+        objects = None if args.objects is None else _range(args.objects)
     except argparse.ArgumentTypeError as exc:
         raise ItlError(f"--objects: {exc}") from None
-    config = DialogueConfig(runs=1, agents=agents, train_tasks=args.tasks, seed=args.seed, objects=objects,
-                            scenes=args.scenes, **dialogue_fields(args))
+    config = DialogueConfig(runs=1, agents=agents, **given(train_tasks=args.tasks, seed=args.seed, objects=objects,
+                                                           scenes=args.scenes), **dialogue_fields(args))
     job_config = TrainConfig(config.to_dict(), agents)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     jobs = [Job("dialogue-train", job_config.to_dict(), i) for i in range(len(agents))]
     done: dict[int, tuple[pd.DataFrame, str]] = {}
-    bar = progress_bar(total=len(agents) * args.tasks, unit="task", desc=f"train → {out.name}",
+    bar = progress_bar(total=len(agents) * config.train_tasks, unit="task", desc=f"train → {out.name}",
                        disable=args.no_progress)
     with executor_from_args(args) as executor:
         try:
