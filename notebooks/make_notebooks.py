@@ -503,7 +503,7 @@ picked object was not one to move, or the landmark not the landmark.
 "Before that, show me r_show." (r_show = r1 or r2 under its own quantifier, `a` or `every`) and acting, by
 Q = θ·[I, E[R]] with the thesis's learned θ — I the expected information gain (the act's possible answers
 are the candidate pairs of r1's and r2's referents), E[R] the probability that the plan is right, or minus
-the question's cost.  π_corr never asks and learns from corrections only.  `questions="none"` (no agent asks)
+the question's cost.  π_corr never asks and learns from corrections only.  `questions="never"` (no agent asks)
 and `questions="fixed"` (a fixed, non-EIG policy asking r1 and r2 once) are the other readings.
 
 By default the notebook runs a CI-sized configuration (well under a minute): synthetic scenes of 4–5
@@ -525,7 +525,7 @@ from itl.experiments.protocols.rearrangement import RearrangementConfig
 
 pd.options.display.max_colwidth = 100  # whole instructions
 FULL = False
-QUESTIONS = "eig"  # "none": no agent asks; "fixed": the fixed non-EIG policy described above
+QUESTIONS = "eig"  # "never": no agent asks; "fixed": the fixed non-EIG policy described above
 config = (RearrangementConfig(questions=QUESTIONS) if FULL
           else RearrangementConfig(runs=2, tasks=4, objects=(4, 5), scenes="synthetic", questions=QUESTIONS))
 settings = ["default", "optimistic", "pessimistic"] if FULL else ["default"]

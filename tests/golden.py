@@ -37,15 +37,15 @@ CHATS: dict[str, tuple[str, list[str]]] = {
     "chat-eig": ("\n".join(["Show me the one red cube.", "Here it is. o2", "Correct.", "Show me every cube.",
                             "Here it is. o2 o3 o5", "Correct.", "Show me a blue object.", "Here it is. o1 o5",
                             "Correct.", "Show me the two red objects.", "Correct.", "Show me the one red cube.",
-                            "Correct.", ":belief"]) + "\n", ["--questions", "eig"]),
+                            "Correct.", ":belief"]) + "\n", ["--question-policy", "eig"]),
     "chat-move": ("\n".join(["Show me the one green cube.", "No. Here it is. o3", "Show me every red object.",
                              "No. This is a red cube. o2",
                              "Move the one red cube to the left of the one blue cylinder.", "", "", "",
                              "You have executed the task correctly.", "Show me the one blue cube.", "Correct.",
-                             "Yes.", ":belief", ":why o1 cube"]) + "\n", ["--questions", "never"]),
+                             "Yes.", ":belief", ":why o1 cube"]) + "\n", ["--question-policy", "never"]),
     "chat-sim": ("\n".join(["Show me the one cyan cube.", "No. Here it is. o3", "Show me the one cyan cube.",
                             "Correct.", "Show me the two dotted cylinders.", "No. Here it is. o2 o4",
-                            ":belief"]) + "\n", ["--seed", "3", "--objects", "6", "--questions", "never"]),
+                            ":belief"]) + "\n", ["--seed", "3", "--objects", "6", "--question-policy", "never"]),
 }
 
 

@@ -477,8 +477,8 @@ def test_save_writes_through_symlinks_and_refuses_devices(tmp_path) -> None:
 @pytest.mark.parametrize("argv, message", [
     (["bench", "decision", "--objects", "abc"], "--objects: expected comma-separated positive whole numbers, got 'abc'"),
     (["bench", "map", "--objects", "0"], "--objects: expected comma-separated positive whole numbers, got '0'"),
-    (["experiment", "fruit", "--runs", "0"], "runs and attempts must be positive"),
-    (["experiment", "rearrangement", "--runs", "0"], "runs and attempts must be positive"),
+    (["experiment", "fruit", "--runs", "0"], "runs must be positive"),
+    (["experiment", "rearrangement", "--runs", "0"], "runs must be positive"),
     (["experiment", "rearrangement", "--theta", "train"],
      "use thesis (default) or the theta.json of `itl train dialogue`"),
     (["experiment", "fruit", "--eig-samples", "-1"], "eig-samples must be a non-negative integer (0: exact), got -1"),

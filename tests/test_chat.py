@@ -328,7 +328,7 @@ def test_script_conversation_and_memory_file(tmp_path, capsys):
     script, memory = tmp_path / "lesson.txt", tmp_path / "memory.json"
     script.write_text(SCRIPT)
     code = main(["chat", "--seed", str(SEED), "--objects", str(N), "--script", str(script), "--memory", str(memory),
-                 "--out", str(tmp_path / "pics"), "--questions", "never"])
+                 "--out", str(tmp_path / "pics"), "--question-policy", "never"])
     captured = capsys.readouterr()
     assert code == 1 and "1 line of" in captured.err and "(line 6)" in captured.err  # "Yes." with nothing pending
     assert f"{script}:6: the learner has not asked" in captured.out
@@ -392,7 +392,7 @@ class Child:
 
 
 def test_interactive_under_a_pseudo_terminal(tmp_path):
-    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--questions", "never")
+    child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--question-policy", "never")
     child.expect("you> ")
     assert "scene-1.png" in child.out
     mark = child.type("Show me the one cyan cube.")
@@ -406,7 +406,7 @@ def test_ctrl_c_saves_the_memory_and_the_next_session_has_the_same_grounded_weig
     memory = tmp_path / "memory.json"
     lines = ["Show me the one cyan cube.", "No. Here it is. o3"]
     child = Child("--seed", str(SEED), "--objects", str(N), "--out", str(tmp_path), "--memory", str(memory),
-                  "--questions", "never")
+                  "--question-policy", "never")
     child.expect("you> ")
     for line in lines:
         child.expect("you> ", since=child.type(line))

@@ -170,9 +170,9 @@ def test_script_where_the_learner_asks_and_where_it_does_not(scene, tmp_path, ca
     assert learner[1] == f"learner: {render(reference.act())}"
     saved = Belief.load(memory)
     assert formulas(saved)[:2] == formulas(reference.belief)  # Φ(t) and the stored answer
-    # --questions never: the same first line is answered at once
+    # --question-policy never: the same first line is answered at once
     (tmp_path / "act.txt").write_text("Show me the one red cube.\n")
-    assert main(["chat", "--scene", str(scene), "--script", str(tmp_path / "act.txt"), "--questions", "never",
+    assert main(["chat", "--scene", str(scene), "--script", str(tmp_path / "act.txt"), "--question-policy", "never",
                  "--out", str(tmp_path / "pics")]) == 0
     out = capsys.readouterr().out
     assert "learner: I think you are asking for this." in out and "Before that" not in out
@@ -186,8 +186,8 @@ def test_script_where_the_learner_asks_and_where_it_does_not(scene, tmp_path, ca
 @pytest.mark.parametrize("args, why", [
     (["--theta", "missing.json"], "no such file"),
     (["--theta", "{theta}", "--agent", "base"], "no θ for agent base"),
-    (["--theta", "{theta}", "--questions", "never"], "does nothing with --questions never"),
-    (["--questions", "sometimes"], "invalid choice"),
+    (["--theta", "{theta}", "--question-policy", "never"], "does nothing with --question-policy never"),
+    (["--question-policy", "sometimes"], "invalid choice"),
 ])
 def test_bad_policy_options_are_one_line(scene, tmp_path, capsys, args, why):
     (tmp_path / "theta.json").write_text(json.dumps({"theta": {"sem": [0.2, 1.5]}}))
@@ -301,7 +301,7 @@ def test_script_of_a_move_task_with_silence_and_corrections(scene, tmp_path, cap
     script, memory = tmp_path / "move.txt", tmp_path / "memory.json"
     script.write_text("# a move task\n" + "\n".join(person) + "\n")
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--memory", str(memory),
-                 "--out", str(tmp_path / "pics"), "--questions", "never"]) == 0
+                 "--out", str(tmp_path / "pics"), "--question-policy", "never"]) == 0
     out = capsys.readouterr().out
     said = [line[len("learner: "):] for line in out.splitlines() if line.startswith("learner: ")]
     assert said == [step_text(x) for x in steps]
@@ -404,7 +404,7 @@ def test_silence_at_the_keyboard(scene, tmp_path):
     """Under a pseudo-terminal an empty line (Enter) is silence after a pick: the learner places."""
     from tests.test_chat import Child
 
-    child = Child("--scene", str(scene), "--out", str(tmp_path), "--questions", "never")
+    child = Child("--scene", str(scene), "--out", str(tmp_path), "--question-policy", "never")
     child.expect("you> ")
     child.expect("learner: I have finished the task.", since=child.type(MOVE))  # the unaware learner's plan
     child.expect("! the learner has finished the task", since=child.type(""))  # Enter is no judgement

@@ -43,7 +43,7 @@ def test_a_script_line_answering_a_question_the_learner_did_not_ask_stops_the_sc
     script = tmp_path / "lesson.txt"
     script.write_text("Show me the one red cube.\nHere it is. o2\nShow me the one blue cube.\nCorrect.\n")
     code = main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"])
+                 "--question-policy", "never"])
     captured = capsys.readouterr()
     assert code == 1
     assert (f"script {script} line 2 answers a question ('Here it is.') but the learner acted: "
@@ -67,7 +67,7 @@ def test_with_questions_eig_a_script_of_fixed_replies_stops_where_the_learner_as
     assert "--questions never" in out and "is dropped" not in out and "you> Show me the one blue cube." not in out
     # the same script written for --questions never plays through
     code = main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"])
+                 "--question-policy", "never"])
     out = capsys.readouterr().out
     assert code == 0 and out.count("belief updated") + out.count("task over") >= 1 and "stops" not in out
 
@@ -76,7 +76,7 @@ def test_a_new_task_while_the_learner_waits_stops_a_script_instead_of_dropping(s
     script = tmp_path / "lesson.txt"
     script.write_text("Show me the one red cube.\nShow me the one blue cube.\n")
     code = main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"])
+                 "--question-policy", "never"])
     out = capsys.readouterr().out
     assert code == 1 and "is dropped" not in out
     assert f"script {script} line 2 gives a new task but the learner acted: 'I think you are asking for this." in out
@@ -86,7 +86,7 @@ def test_the_end_of_a_script_says_what_is_left_unanswered(scene, tmp_path, capsy
     script = tmp_path / "lesson.txt"
     script.write_text("Show me the one red cube.\n")
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"]) == 0
+                 "--question-policy", "never"]) == 0
     assert "(the script ends while the chat waits for a reply to 'I think you are asking for this." in \
         capsys.readouterr().out
 
@@ -161,12 +161,12 @@ def test_a_script_answers_the_typo_question_on_the_next_line(scene, tmp_path, ca
     script.write_text("Show me the one yelow cube.\nyes\nNo. Here it is. o2\n")
     memory = tmp_path / "memory.json"
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never", "--memory", str(memory)]) == 0
+                 "--question-policy", "never", "--memory", str(memory)]) == 0
     assert "did you mean 'yellow'?" in capsys.readouterr().out
     assert "yellow" in Belief.load(memory).vocabulary and "yelow" not in Belief.load(memory).vocabulary
     script.write_text("Show me the one yelow cube.\nNo. Here it is. o2\n")
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"]) == 1
+                 "--question-policy", "never"]) == 1
     assert f"script {script} line 2 does not answer the chat's question" in capsys.readouterr().out
 
 
@@ -285,7 +285,7 @@ def test_a_line_above_the_input_limit_is_one_short_line_and_the_session_goes_on(
     script = tmp_path / "long.txt"
     script.write_text(huge + "\nShow me the one red cube.\n")
     assert main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
-                 "--questions", "never"]) == 1
+                 "--question-policy", "never"]) == 1
     out = capsys.readouterr().out
     assert max(len(line) for line in out.splitlines()) < 300  # the echo and the refusal, each one short line
     assert "! " in out and "learner: I think you are asking for this." in out
