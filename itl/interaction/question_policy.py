@@ -23,16 +23,13 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+from itl.analysis.readings import check_question_policy
 from itl.belief.state import Belief
 from itl.dialogue.actions import Act, Action
 from itl.dialogue.answers import PossibleAnswer
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.dialogue.policy import THESIS_THETA, Decision, DecisionSettings, Policy
-from itl.errors import ItlError
 from itl.logic.formula import RefExpr
-
-QUESTION_POLICIES = ("eig", "never", "fixed")  # the question policies, the thesis's first
-ALIASES = {"none": "never"}  # an older name of ``never`` (results folders written with it still load)
 
 
 @dataclass(frozen=True)
@@ -125,14 +122,6 @@ class EigQuestions:
         self.last = decision
         self.decisions += 1
         return decision.action
-
-
-def check_question_policy(name: str) -> str:
-    """The canonical name of a question policy (``none`` is read as ``never``)."""
-    name = ALIASES.get(name, name)
-    if name not in QUESTION_POLICIES:
-        raise ItlError(f"question policy must be one of {', '.join(QUESTION_POLICIES)}, not {name!r}")
-    return name
 
 
 def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None = None, entropy: str = "marginals",
