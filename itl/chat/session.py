@@ -21,35 +21,34 @@ Input the session cannot use (unknown object, ungrammatical English, pointing mi
 belongs, an answer when the learner asked nothing, a reply that contradicts what was said before)
 gets one line saying why and what is accepted, and changes nothing: the belief, the conversation
 state and the files stay as they were.
+
+The session owns its helpers: the scenes and pictures (:mod:`~itl.chat.stage`), the memory file
+(:mod:`~itl.chat.memory`), the ``:commands`` (:mod:`~itl.chat.commands`) and how it shows itself
+(:mod:`~itl.chat.summary`); here are the turns of the conversation.
 """
 
 from __future__ import annotations
 
-import html
-import tempfile
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
-
-import numpy as np
 
 from itl.analysis.task import task_theory
-from itl.belief.persistence import read_belief
 from itl.belief.state import Belief
+from itl.chat.commands import run_command
 from itl.chat.feedback import feedback_formula, move_correction_formula
-from itl.chat.pictures import scene_picture, write_png
+from itl.chat.memory import Memory
 from itl.chat.policy import QuestionPolicy, answer_formula, default_policy
 from itl.chat.reading import FORMS, ChatInputError, read_message, split_pointing
-from itl.chat.scenes import SimScenes, check_same_scene, logical_world, read_scene_file
+from itl.chat.reply import Reply, SessionClosed, first_line, refused
+from itl.chat.stage import Stage, check_options, present_opening
+from itl.chat.summary import summary, summary_html, summary_text
 from itl.chat.teacher import HumanTask, HumanTeacher, ReplyError, check_reply, expected_replies
 from itl.chat.typos import Typo, find_typo, known_words, message_symbols, yes_or_no
-from itl.errors import InconsistentEvidence, ItlError
-from itl.files import NotRegularFile, check_writable
+from itl.errors import InconsistentEvidence
 from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent
-from itl.interaction.env import ConversationEnv, Percept
+from itl.interaction.env import ConversationEnv
 from itl.interaction.tasks import Stream
 from itl.interaction.world import World
 from itl.language.generator import generate
@@ -73,78 +72,11 @@ from itl.language.messages import (
     render,
 )
 from itl.language.vocabulary import RELATION_PHRASES
-from itl.logic.model import model_from_scene
 from itl.logic.semantics import is_referent_set
 
-DOMAINS = ("blocks", "fruit")
+__all__ = ["Reply", "Session", "SessionClosed"]
+
 SILENCE = "(silence)"  # what an empty line means after a pick or a place (also accepted typed)
-VIEWS = ("top", "bird")
-
-HELP = """\
-Teach the learner in English; point by writing object ids after the sentence.
-  tasks      Show me the two dotted cubes. · Show me every cube to the left of the one red cylinder.
-             Move the one red cube to the left of the one blue cylinder.
-  answers    Yes. · No. · Here it is. o3 o5            (to the learner's questions)
-  feedback   Correct. · No. Here it is. o2 · No. This is a red cube. o4
-  moves      after each pick / place: an empty line (silence) if it is right, else No. This is a red cube. o4
-             after 'I have finished the task.': You have executed the task correctly. · No. This is R. o4
-  commands   :belief              marginals CON_w_g(p(o)) of every atom (* = true in the MAP model)
-             :why o3 red          where the numbers of red(o3) come from (Belief.explain)
-             :program             the belief as a ProbLog program
-             :scene [SEED]        a new scene (the memory persists, Δ resets)
-             :picture             draw the current scene again
-             :save [FILE]         write the memory (atomic); also on :quit, Ctrl-D, Ctrl-C with --memory
-             :quit                leave (also Ctrl-D, Ctrl-C)"""
-
-
-@dataclass
-class Reply:
-    """What the session answers to one line: the text lines, the learner's message (if it spoke), the
-    picture of its pointing (if any), whether the line was accepted, and whether the person left."""
-
-    lines: list[str] = field(default_factory=list)
-    said: Message | Pick | Place | None = None
-    picture: Path | None = None
-    accepted: bool = True
-    quit: bool = False
-
-    @property
-    def text(self) -> str:
-        return "\n".join(self.lines)
-
-    def __str__(self) -> str:
-        return self.text
-
-    def __repr__(self) -> str:
-        return self.text
-
-    def _repr_pretty_(self, p: Any, cycle: bool) -> None:
-        p.text(self.text)
-
-
-class SessionClosed(ItlError):
-    """``say`` on a session that was closed (its simulator is released, its memory saved)."""
-
-
-def _refused(line: str) -> Reply:
-    return Reply([line], accepted=False)
-
-
-def _can_display() -> bool:
-    try:
-        import IPython.display  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def _in_notebook() -> bool:
-    try:
-        from IPython import get_ipython
-    except ImportError:
-        return False
-    shell = get_ipython()
-    return shell is not None and hasattr(shell, "kernel")
 
 
 class Session:
@@ -171,51 +103,33 @@ class Session:
                  view: str = "top", out: str | Path | None = None, policy: QuestionPolicy | None = None,
                  a_referent: str = "set", display: bool | None = None, questions: str = "eig",
                  theta: Mapping[str, Sequence[float]] | None = None):
-        if domain not in DOMAINS:
-            raise ItlError(f"unknown domain {domain!r}; expected one of {', '.join(DOMAINS)}")
-        if view not in VIEWS:
-            raise ItlError(f"unknown view {view!r}; expected one of {', '.join(VIEWS)}")
-        if seed < 0:
-            raise ItlError(f"the seed must be a non-negative integer, got {seed}")
-        if objects is not None and not 1 <= objects <= 10:
-            raise ItlError(f"objects must be between 1 and 10, got {objects}")
-        self.domain, self.view, self.seed = domain, view, seed
-        self.memory_path = Path(memory) if memory is not None else None
-        if self.memory_path is not None:
-            check_writable(self.memory_path, "memory file")  # refused now, not after the lesson when it is saved
-        self.out = Path(out) if out is not None else Path(tempfile.mkdtemp(prefix="itl-chat-"))
-        self.lexicon = Lexicon.default(domain)
+        check_options(domain, view, seed, objects)
+        self.memory = Memory(memory)  # a file that cannot be written is refused before anything starts
+        self.stage = Stage(domain, objects, seed, view, out, display)
         self.agent = Agent.make(agent, a_referent=a_referent)
         self.policy: QuestionPolicy = policy if policy is not None else default_policy(questions, theta)
         move_policy = getattr(self.policy, "move_policy", None)  # move tasks decide by the same policy
         if move_policy is not None:
             self.agent.question_policy = move_policy(self.agent)
         self.teacher = HumanTeacher()
-        self._worlds: dict[int, World] = {}
         self._tasks: list[HumanTask] = []
         # a rearranged scene stays as the learner left it: the person sees the result and goes on from there
-        self.env = ConversationEnv(Stream(self._worlds, self._tasks), self.teacher, restore=False)
-        self._sim = SimScenes(domain, objects)
-        self.display = _in_notebook() if display is None else display
-        self.world: World | None = None
+        self.env = ConversationEnv(Stream(self.stage.worlds, self._tasks), self.teacher, restore=False)
         self.task: HumanTask | None = None
         self.pending: Message | Pick | Place | None = None  # the learner's last message, awaiting a reply
         self.asked: list[Message] = []  # this task's questions
         self.turn = 0
         self.judged = self.correct = 0
         self.reward = 0.0
-        self.last_picture: Path | None = None
         self._hinted = False
         self.typo: Typo | None = None  # a line held back by "did you mean …?", until yes or no
         self._new_words: set[str] = set()  # words the person confirmed are new (not asked again)
         self.closed = False
-        self._memory_failed = False  # the last save to memory_path failed
-        self._quit_saved = False  # :quit saved the memory already
-        self.save_failed = False  # close() could not write the memory file
-        self._logical = False  # started from a logical-form scene: no simulated scenes follow
-        self.opening = self._first_scene(scene)
-        if self.display:
-            self._present_opening()
+        world, lines = self.stage.first_scene(scene)
+        self.lexicon = Lexicon.default(self.stage.domain)  # the scene file's domain, if it gives one
+        self.opening = self.stage.scene_picture(lines + self.memory.start_belief(self.agent, world))
+        if self.stage.display:
+            present_opening(self.opening, self._show)
 
     # ---- the state ------------------------------------------------------------------------------
     @property
@@ -226,6 +140,25 @@ class Session:
     @property
     def objects(self) -> tuple[str, ...]:
         return self.belief.objects
+
+    @property
+    def world(self) -> World | None:
+        """The scene on the table."""
+        return self.stage.world
+
+    @property
+    def last_picture(self) -> Path | None:
+        return self.stage.last_picture
+
+    @property
+    def memory_path(self) -> Path | None:
+        """The memory file (``:save FILE`` makes FILE it after the memory file could not be written)."""
+        return self.memory.path
+
+    @property
+    def save_failed(self) -> bool:
+        """close() could not write the memory file (the memory went to the pictures' folder)."""
+        return self.memory.save_failed
 
     # ---- one line from the person ---------------------------------------------------------------
     def say(self, text: str) -> Reply:
@@ -240,39 +173,44 @@ class Session:
             raise SessionClosed("this session is closed (its memory saved, its simulator released); "
                                 "start a new Session to go on teaching")
         if len(text) > MAX_EXPRESSION_CHARS:
-            return _refused(f"the line has {len(text):,} characters, above the input limit of "
-                            f"{MAX_EXPRESSION_CHARS:,}; nothing was read")
-        self._quit_saved = False  # a line after :quit changes the lesson again: close() saves it
+            return refused(f"the line has {len(text):,} characters, above the input limit of "
+                           f"{MAX_EXPRESSION_CHARS:,}; nothing was read")
+        self.memory.quit_saved = False  # a line after :quit changes the lesson again: close() saves it
         line = text.strip()
         if self.typo is not None and not line.startswith(":"):
             answer = yes_or_no(line)
             if answer is None:
-                return _refused(f"first answer yes or no: {self.typo.question}")
+                return refused(f"first answer yes or no: {self.typo.question}")
             typo, self.typo = self.typo, None
             if not answer:
                 self._new_words.add(typo.word.lower())
             line = typo.corrected if answer else typo.line
         if not line and isinstance(self.pending, Finished):
-            return _refused(f"the learner has finished the task; answer with {expected_replies(self.pending)}")
+            return refused(f"the learner has finished the task; answer with {expected_replies(self.pending)}")
         if not line or line.lower() == SILENCE:
             if self.awaits_silence:
                 line = ""
             else:
-                return Reply() if not line else _refused("the learner is not waiting for silence; "
-                                                         "silence answers a pick or a place")
+                return Reply() if not line else refused("the learner is not waiting for silence; "
+                                                        "silence answers a pick or a place")
         try:
             if not line:
                 reply = self._move_reply(None)
             else:
-                reply = self._command(line) if line.startswith(":") else self._message(line)
+                reply = run_command(self, line) if line.startswith(":") else self._message(line)
         except (ChatInputError, ReplyError) as exc:
-            return _refused(str(exc))
+            return refused(str(exc))
         except InconsistentEvidence as exc:
-            return _refused(f"that contradicts what you said before in this scene ({_first(exc)}); nothing was updated")
-        if reply.picture is not None and self.display and self._show(reply.picture):
+            return refused(f"that contradicts what you said before in this scene ({first_line(exc)}); "
+                           "nothing was updated")
+        if reply.picture is not None and self.stage.display and self._show(reply.picture):
             shown = f"picture: {reply.picture}"  # the image is inline: its path is not repeated under it
             reply.lines = [ln for ln in reply.lines if ln.strip() != shown]
         return reply
+
+    def _show(self, path: Path) -> bool:
+        """Show the picture inline (in a notebook); whether it was shown."""
+        return self.stage.show(path)
 
     @property
     def awaits_silence(self) -> bool:
@@ -369,7 +307,7 @@ class Session:
         lines = [f"learner: {render(said, self.lexicon)}"]
         picture = None
         if said.pointing:
-            picture = self._picture(f"turn-{self.turn:03d}.png", said.pointing, f"learner: {render(said, self.lexicon)}")
+            picture = self.stage.picture(f"turn-{self.turn:03d}.png", said.pointing, f"learner: {render(said, self.lexicon)}")
             lines.append(f"         picture: {picture}")
         return Reply(lines, said=said, picture=picture)
 
@@ -403,7 +341,7 @@ class Session:
             self.pending = said
             if isinstance(said, ExplorationQuestion):
                 self.asked.append(said)
-            picture = self._picture(f"turn-{self.turn:03d}.png", pointed, f"learner: {text}")
+            picture = self.stage.picture(f"turn-{self.turn:03d}.png", pointed, f"learner: {text}")
             lines += [f"learner: {text}", f"         picture: {picture}"]
             if isinstance(said, Pick | Place) and not self._hinted:
                 self._hinted = True  # once a session: how to stay silent
@@ -534,233 +472,17 @@ class Session:
         return (f"({what} · words: {words} · |Δ| = {len(b.delta)} · you judged {self.correct} of "
                 f"{self.judged} tasks correct · reward {self.reward:+.1f})")
 
-    # ---- commands -------------------------------------------------------------------------------
-    def _command(self, line: str) -> Reply:
-        name, _, rest = line[1:].partition(" ")
-        name, rest = name.lower(), rest.strip()
-        commands: dict[str, Callable[[str], Reply]] = {
-            "help": lambda r: Reply(HELP.splitlines()), "belief": self._belief_table, "why": self._why,
-            "program": lambda r: Reply(self.belief.program().rstrip("\n").splitlines()),
-            "scene": self._scene_command, "picture": lambda r: self._scene_picture(),
-            "save": self._save_command, "quit": self._quit, "exit": self._quit, "q": self._quit,
-        }
-        if name not in commands:
-            raise ChatInputError(f"unknown command ':{name}'; commands: :belief, :why o3 red, :program, :scene, "
-                                 ":picture, :save, :quit, :help")
-        if rest and name in ("help", "belief", "program", "picture", "quit", "exit", "q"):
-            raise ChatInputError(f":{name} takes no argument")
-        return commands[name](rest)
-
-    def _belief_table(self, rest: str) -> Reply:
-        return Reply(belief_table(self.belief))
-
-    def _why(self, rest: str) -> Reply:
-        words = rest.replace("(", " ").replace(")", " ").replace(",", " ").split()
-        if len(words) < 2:
-            raise ChatInputError("say which atom: ':why o3 red' (or ':why red(o3)')")
-        obj = next((w for w in words if w in self.objects), None)
-        if obj is None:
-            raise ChatInputError(f"no object among {' '.join(words)!r}: the scene has {', '.join(self.objects)}")
-        symbol = "_".join(w.lower() for w in words if w != obj)
-        if symbol not in self.belief.vocabulary:
-            known = ", ".join(self.belief.vocabulary) or "none yet"
-            raise ChatInputError(f"the learner does not know the word {symbol!r} (it knows: {known})")
-        return Reply(str(self.belief.explain(f"{symbol}({obj})")).splitlines())
-
-    def _scene_command(self, rest: str) -> Reply:
-        if rest and not rest.isdigit():
-            raise ChatInputError(f":scene takes a non-negative integer seed, not {rest!r}")
-        if self._logical:
-            raise ChatInputError(":scene draws simulated scenes, but this chat started from a logical scene file, "
-                                 "whose objects the learner sees as label codes, not the simulator's features; "
-                                 "start a new chat (without --scene, or with a file of `itl scene`) for other scenes")
-        seed = int(rest) if rest else self._next_seed
-        world = self._sim.world(self.world.scene_id + 1, seed)  # type: ignore[union-attr]
-        dim = self.belief.memory.dim
-        if world.embeddings.shape[1] != dim:  # e.g. a memory file of another featurizer: refuse before changing
-            raise ChatInputError(f":scene: the new scene's features have dimension {world.embeddings.shape[1]}, "
-                                 f"the learner's memory {dim}; the scene is not changed")
-        self.scene_seed = seed
-        self._next_seed = seed + 1
-        lines = [] if self.pending is None else [f"(the unfinished task '{self.task.text}' is dropped)"]  # type: ignore[union-attr]
-        self._enter(world)
-        self.agent.start_scene(Percept.of(world))  # Δ resets; vocabulary and support memory persist
-        reply = self._scene_picture()
-        reply.lines[:0] = lines + [f"new scene (seed {seed}): {len(world.objects)} objects "
-                                   f"{', '.join(world.objects)}; Δ is empty, the memory is kept"]
-        return reply
-
-    def _save_command(self, rest: str) -> Reply:
-        path = Path(rest) if rest else self.memory_path
-        if path is None:
-            raise ChatInputError("no memory file: start with --memory FILE or say ':save FILE'")
-        problem = self._write_memory(path)
-        if problem is not None:
-            if path == self.memory_path:
-                self._memory_failed = True
-            return _refused(f"{problem}; nothing was written and the session goes on: save elsewhere with "
-                            f"':save FILE' (e.g. ':save {self._fallback_path()}')")
-        lines = [f"saved the memory to {path}"]
-        if self._memory_failed and path != self.memory_path:
-            lines.append(f"(the memory file is now {path}: :quit saves there)")
-            self.memory_path, self._memory_failed = path, False
-        elif path == self.memory_path:
-            self._memory_failed = False
-        return Reply(lines)
-
-    def _quit(self, rest: str) -> Reply:
-        if self.memory_path is None:
-            return Reply(quit=True)
-        problem = self._write_memory(self.memory_path)
-        if problem is not None:  # leaving now would lose the lesson
-            self._memory_failed = True
-            return _refused(f"{problem}; the session stays open so that the lesson is not lost: ':save FILE' "
-                            f"(e.g. ':save {self._fallback_path()}') saves it there and makes it the memory "
-                            f"file, then ':quit'")
-        self._quit_saved = True
-        return Reply([f"saved the memory to {self.memory_path}"], quit=True)
-
-    def _write_memory(self, path: Path) -> str | None:
-        """Save the memory to ``path``; None, or one line saying why it could not (the OS's reason)."""
-        try:
-            self.belief.save(path)
-        except NotRegularFile as exc:
-            return f"cannot save the memory to {path}: {str(exc).split(': ', 1)[-1]}"
-        except OSError as exc:
-            return f"cannot save the memory to {path}: {exc.strerror or exc}"
-        return None
-
-    def _fallback_path(self) -> Path:
-        """Where else the memory can go: the pictures' folder, which the chat already writes to."""
-        return self.out / "memory.json"
-
-    # ---- scenes and pictures --------------------------------------------------------------------
-    def _first_scene(self, scene: str | Path | None) -> Reply:
-        lines = []
-        if scene is None:
-            world = self._sim.world(0, self.seed)
-            lines.append(f"scene: {self.domain}, seed {self.seed}, {len(world.objects)} objects {', '.join(world.objects)}")
-        else:
-            kind, data = read_scene_file(scene)
-            if kind == "sim":
-                if data["domain"] != self.domain:
-                    self.domain = data["domain"]
-                    self.lexicon = Lexicon.default(self.domain)
-                    self._sim = SimScenes(self.domain)
-                movable = [r for r in data["objects"] if isinstance(r, dict) and r.get("kind", "block") != "basket"]
-                world = self._sim.world(0, data["seed"], len(movable))
-                check_same_scene(scene, world, data["objects"])
-                self.seed = data["seed"]
-            else:
-                world = logical_world(0, model_from_scene(data), self.seed)
-                self._logical = True
-            lines.append(f"scene: {scene}, {len(world.objects)} objects {', '.join(world.objects)}")
-        self._next_seed = self.seed + 1
-        self.scene_seed = self.seed  # the seed of the scene on the table (for how the session shows itself)
-        self._enter(world)
-        lines += self._start_belief(world)
-        reply = self._scene_picture()
-        reply.lines[:0] = lines
-        return reply
-
-    def _enter(self, world: World) -> None:
-        self._worlds[world.scene_id] = world
-        self.world, self.task, self.pending, self.asked = world, None, None, []
-
-    def _start_belief(self, world: World) -> list[str]:
-        path = self.memory_path
-        if path is None or not path.exists():
-            self.agent.start_scene(Percept.of(world))
-            return [f"memory: {path} (new file, written when you leave)"] if path is not None else []
-        saved = read_belief(path)
-        relations = sorted(world.relation_atoms())
-        same = (saved.scene is not None and tuple(saved.memory.scene_objects) == world.objects
-                and np.array_equal(saved.memory.scene_x, world.embeddings)
-                and sorted(saved.scene.relations) == relations)
-        if same:
-            self.agent.belief = Belief.load(path)  # the saved scene exactly, its Δ included
-            how = f"this scene continues (|Δ| = {len(self.agent.belief.delta)})"
-        else:
-            self.agent.belief = Belief.load(path, world.objects, world.embeddings, relations=relations)
-            how = "continued in a new scene (Δ is empty)"
-        b = self.agent.belief
-        return [f"memory: {path} — {len(b.vocabulary)} words ({', '.join(b.vocabulary) or 'none'}), "
-                f"{len(b.memory)} support entries; {how}"]
-
-    def _scene_picture(self) -> Reply:
-        world = self.world
-        assert world is not None
-        path = self._picture(f"scene-{world.scene_id + 1}.png", (), "")
-        lines = [f"picture: {path}"]
-        if self.view == "bird" and world.image is not None:
-            bird = write_png(self._sim.render("bird"), self.out / f"scene-{world.scene_id + 1}-bird.png")
-            lines.append(f"bird's-eye view: {bird}")
-        return Reply(lines, picture=path)
-
-    def _picture(self, name: str, pointed: Sequence[str], caption: str) -> Path:
-        assert self.world is not None
-        path = write_png(scene_picture(self.world, pointed, caption), self.out / name)
-        self.last_picture = path
-        return path
-
-    def _show(self, path: Path) -> bool:
-        """Show the picture inline (in a notebook); whether it was shown."""
-        try:
-            from IPython.display import Image, display
-        except ImportError:
-            return False
-        display(Image(filename=str(path)))
-        return True
-
-    def _present_opening(self) -> None:
-        """In a notebook the session's first output is its scene: the description, then the picture."""
-        picture, lines = self.opening.picture, self.opening.lines
-        inline = picture is not None and _can_display()
-        if inline:
-            lines = [ln for ln in lines if ln.strip() != f"picture: {picture}"]
-        print("\n".join(lines))
-        if inline:
-            self._show(picture)  # type: ignore[arg-type]
-
-    # ---- how a session shows itself ------------------------------------------------------------
+    # ---- how a session shows itself, leaving -----------------------------------------------------
     def summary(self) -> list[tuple[str, str]]:
         """(what, value) rows: the scene, the vocabulary, Δ, the tasks, the memory, what is awaited."""
-        b = self.agent.belief
-        world = self.world
-        scene = "none"
-        if world is not None:
-            ids = ", ".join(world.objects)
-            where = f"{self.domain} seed {self.scene_seed}" if not self._logical else "logical scene"
-            scene = f"{where}, scene {world.scene_id + 1}: {len(world.objects)} objects ({ids})"
-        waiting = "a task"
-        if self.typo is not None:
-            waiting = f"yes or no: did you mean '{self.typo.suggestion}'?"
-        elif self.pending is not None:
-            waiting = f"a reply to '{self._say_text(self.pending)}'"
-        rows = [("scene", scene),
-                ("words", ", ".join(b.vocabulary) if b is not None and b.vocabulary else "none"),
-                ("|Δ|", str(len(b.delta)) if b is not None else "0"),
-                ("tasks", f"{len(self._tasks)} given, {self.correct} of {self.judged} judged correct"),
-                ("reward", f"{self.reward:+.1f}"),
-                ("memory", str(self.memory_path) if self.memory_path is not None else "none"),
-                ("waiting for", "nothing (closed)" if self.closed else waiting)]
-        return rows
+        return summary(self)
 
     def __repr__(self) -> str:
-        return "<Session " + " · ".join(f"{k}: {v}" for k, v in self.summary()) + ">"
+        return summary_text(self)
 
     def _repr_html_(self) -> str:
-        rows = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
-                       f"{html.escape(v)}</td></tr>" for k, v in self.summary())
-        picture = ""
-        if self.last_picture is not None and self.last_picture.exists():
-            import base64
+        return summary_html(self)
 
-            data = base64.b64encode(self.last_picture.read_bytes()).decode("ascii")
-            picture = f"<img src='data:image/png;base64,{data}' style='max-width:480px'/>"
-        return f"<div><b>itl.chat.Session</b><table>{rows}</table>{picture}</div>"
-
-    # ---- leaving ---------------------------------------------------------------------------------
     def close(self) -> list[str]:
         """Save the memory (when a memory file was given) and release the simulator; returns what it did.
 
@@ -768,39 +490,7 @@ class Session:
         (``memory.json`` there), so the lesson is not lost; :attr:`save_failed` says so."""
         if self.closed:
             return []
-        lines = []
-        if self.memory_path is not None and self.agent.belief is not None and not self._quit_saved:
-            problem = self._write_memory(self.memory_path)
-            if problem is None:
-                lines.append(f"saved the memory to {self.memory_path}")
-            else:
-                self.save_failed = True
-                fallback = self._fallback_path()
-                lines.append(problem)
-                second = self._write_memory(fallback) if fallback != self.memory_path else problem
-                lines.append(f"saved it to {fallback} instead" if second is None else second)
-        self._sim.close()
+        lines = self.memory.close(self.agent.belief, self.stage.out)
+        self.stage.close()
         self.closed = True
         return lines
-
-
-def belief_table(b: Belief) -> list[str]:
-    """Objects × symbols of CON_w_g(p(o) | b), * marking the atoms true in MAP_w_g(b); then Δ."""
-    if not b.vocabulary:
-        return ["the learner knows no words yet"]
-    marg, mp = b.marginals("grounded"), b.map_assignment("grounded")
-    width = max(6, *(len(p) for p in b.vocabulary))
-    ow = max(len(o) for o in b.objects)
-    lines = ["CON_w_g(p(o) | b)   * = true in the MAP model", " " * ow + "".join(f"  {p:>{width}}" for p in b.vocabulary)]
-    for o in b.objects:
-        cells = "".join(f"  {marg[f'{p}({o})']:>{width - 1}.3f}{'*' if mp.get(f'{p}({o})') else ' '}"
-                        for p in b.vocabulary)
-        lines.append(f"{o:<{ow}}{cells}")
-    if b.delta:
-        lines.append("Δ (this scene):")
-        lines += [f"  {i}. {src or f}" for i, (f, src) in enumerate(b.delta, start=1)]
-    return lines
-
-
-def _first(exc: Exception) -> str:
-    return (str(exc).strip().splitlines() or [""])[0]

@@ -23,7 +23,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TextIO
 
-from itl.chat.session import Reply, Session
+from itl.chat.reply import Reply
+from itl.chat.session import Session
 
 PROMPT = "you> "
 COMMANDS = (":belief", ":why", ":program", ":scene", ":picture", ":save", ":quit", ":help")
