@@ -105,13 +105,13 @@ class Session:
                  theta: Mapping[str, Sequence[float]] | None = None):
         check_options(domain, view, seed, objects)
         self.memory = Memory(memory)  # a file that cannot be written is refused before anything starts
-        self.stage = Stage(domain, objects, seed, view, out, display)
         self.agent = Agent.make(agent, a_referent=a_referent)
         self.policy: QuestionPolicy = policy if policy is not None else default_policy(questions, theta)
         move_policy = getattr(self.policy, "move_policy", None)  # move tasks decide by the same policy
         if move_policy is not None:
             self.agent.question_policy = move_policy(self.agent)
         self.teacher = HumanTeacher()
+        self.stage = Stage(domain, objects, seed, view, out, display)
         self._tasks: list[HumanTask] = []
         # a rearranged scene stays as the learner left it: the person sees the result and goes on from there
         self.env = ConversationEnv(Stream(self.stage.worlds, self._tasks), self.teacher, restore=False)
