@@ -106,9 +106,8 @@ def new_scene(session: Session, rest: str) -> Reply:
                              f"the learner's memory {dim}; the scene is not changed")
     stage.scene_seed = seed
     stage.next_seed = seed + 1
-    lines = [] if session.pending is None else [f"(the unfinished task '{session.task.text}' is dropped)"]  # type: ignore[union-attr]
+    lines = session.conversation.leave_scene()
     stage.enter(world)
-    session.task, session.pending, session.asked = None, None, []
     session.agent.start_scene(Percept.of(world))  # Δ resets; vocabulary and support memory persist
     return stage.scene_picture([*lines, f"new scene (seed {seed}): {len(world.objects)} objects "
                                          f"{', '.join(world.objects)}; Δ is empty, the memory is kept"])

@@ -15,7 +15,6 @@ import re
 
 from itl.chat.reading import ChatInputError, read_message
 from itl.chat.session import Session
-from itl.chat.teacher import expected_replies
 from itl.chat.typos import yes_or_no
 from itl.interaction.actions import Pick, Place
 from itl.language.messages import (
@@ -103,4 +102,4 @@ def out_of_step(session: Session, line: str, where: str) -> str | None:
     about_questions = kind in ("shown", "yes/no") or isinstance(said, ExplorationQuestion | ClarificationQuestion)
     hint = f"; {QUESTIONS_HINT}" if about_questions else ""
     return (f"{where} {_DOES[kind]} but the learner {did}: '{session.say_text(said)}' "
-            f"(expected {expected_replies(said)}){hint}")
+            f"(expected {session.conversation.expected(said)}){hint}")

@@ -6,13 +6,13 @@
     s.say(":belief")                          # what it now believes
 
 The person's words go through the same parser and semantic analyses as the simulated teacher's,
-and the conversation runs through the same :class:`~itl.interaction.env.ConversationEnv` and
-:class:`~itl.interaction.agent.Agent` as the experiments, with a :class:`~itl.chat.teacher.HumanTeacher`
-behind the Teacher protocol.  Scores come from the person: "Correct." is the judgement; there is no
+and the conversation runs through the experiments' one rollout, environment and
+:class:`~itl.interaction.agent.Agent`, with a :class:`~itl.chat.teacher.HumanTeacher` behind the Teacher
+protocol (:mod:`~itl.chat.conversation`).  Scores come from the person: "Correct." is the judgement; there is no
 F1, since no ground truth is consulted.
 
 "Move r1 <rel> r2." is played by the learner's own
-:class:`~itl.interaction.rearrangement.RearrangementSession` (the experiments' code): it plans from its MAP
+:class:`~itl.interaction.move_session.MoveSession` (the experiments' code): it plans from its MAP
 model, each pick / place is carried out in the world and shown, and the person stays silent (an empty
 line) or corrects ("No. This is a red cube. o4"); a correction undoes the move, the learner updates with
 ζ and tries again, at most 5 times.
@@ -24,55 +24,36 @@ state and the files stay as they were.
 
 The session owns its helpers: the scenes and pictures (:mod:`~itl.chat.stage`), the memory file
 (:mod:`~itl.chat.memory`), the ``:commands`` (:mod:`~itl.chat.commands`) and how it shows itself
-(:mod:`~itl.chat.summary`); here are the turns of the conversation.
+(:mod:`~itl.chat.summary`), the turns of the conversation (:mod:`~itl.chat.conversation`); here is what
+reads the person's lines.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
-from itl.analysis.task import task_theory
 from itl.belief.state import Belief
 from itl.chat.commands import run_command
-from itl.chat.feedback import feedback_formula, move_correction_formula
+from itl.chat.conversation import Conversation
 from itl.chat.memory import Memory
-from itl.chat.policy import QuestionPolicy, answer_formula, default_policy
+from itl.chat.policy import chat_policy
 from itl.chat.reading import FORMS, ChatInputError, read_message, split_pointing
 from itl.chat.reply import Reply, SessionClosed, first_line, refused
 from itl.chat.stage import Stage, check_options, present_opening
 from itl.chat.summary import summary, summary_html, summary_text
-from itl.chat.teacher import HumanTask, HumanTeacher, ReplyError, check_reply, expected_replies
+from itl.chat.teacher import HumanTask, HumanTeacher
 from itl.chat.typos import Typo, find_typo, known_words, message_symbols, yes_or_no
 from itl.errors import InconsistentEvidence
 from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.interaction.actions import Pick, Place
-from itl.interaction.agent import Agent
-from itl.interaction.env import make_env
-from itl.interaction.tasks import Stream
+from itl.interaction.agent import Agent, agent_spec
+from itl.interaction.question_policy import QuestionPolicy
+from itl.interaction.turns import ReplyError
 from itl.interaction.world import World
-from itl.language.generator import generate
 from itl.language.lexicon import Lexicon
-from itl.language.messages import (
-    Answer,
-    Correct,
-    Execute,
-    ExplorationQuestion,
-    Finished,
-    HereItIs,
-    Message,
-    Move,
-    PointAnswer,
-    Put,
-    ShowMe,
-    Shown,
-    Sorry,
-    TaskCorrect,
-    ThisIs,
-    render,
-)
-from itl.language.vocabulary import RELATION_PHRASES
-from itl.logic.semantics import is_referent_set
+from itl.language.messages import Finished, Message, Move, Put, ShowMe
 
 __all__ = ["Reply", "Session", "SessionClosed"]
 
@@ -105,28 +86,17 @@ class Session:
                  theta: Mapping[str, Sequence[float]] | None = None):
         check_options(domain, view, seed, objects)
         self.memory = Memory(memory)  # a file that cannot be written is refused before anything starts
-        self.agent = Agent.make(agent, a_referent=a_referent)
-        self.policy: QuestionPolicy = policy if policy is not None else default_policy(questions, theta)
-        move_policy = getattr(self.policy, "move_policy", None)  # move tasks decide by the same policy
-        if move_policy is not None:
-            self.agent.question_policy = move_policy(self.agent)
-        self.teacher = HumanTeacher()
+        spec = agent_spec(agent)
+        self.agent = Agent.make(agent, a_referent=a_referent,
+                                questions=policy if policy is not None else chat_policy(questions, spec, theta, a_referent))
         self.stage = Stage(domain, objects, seed, view, out, display)
-        self._tasks: list[HumanTask] = []
-        # a rearranged scene stays as the learner left it: the person sees the result and goes on from there
-        self.env = make_env(Stream(self.stage.worlds, self._tasks), self.teacher, restore=False)
-        self.task: HumanTask | None = None
-        self.pending: Message | Pick | Place | None = None  # the learner's last message, awaiting a reply
-        self.asked: list[Message] = []  # this task's questions
-        self.turn = 0
-        self.judged = self.correct = 0
-        self.reward = 0.0
-        self._hinted = False
+        self.lexicon = Lexicon.default(self.stage.domain)
+        self.conversation = Conversation(self.agent, self.stage, self.lexicon)
         self.typo: Typo | None = None  # a line held back by "did you mean …?", until yes or no
         self._new_words: set[str] = set()  # words the person confirmed are new (not asked again)
         self.closed = False
         world, lines = self.stage.first_scene(scene)
-        self.lexicon = Lexicon.default(self.stage.domain)  # the scene file's domain, if it gives one
+        self.lexicon = self.conversation.lexicon = Lexicon.default(self.stage.domain)  # the scene file's domain
         self.opening = self.stage.scene_picture(lines + self.memory.start_belief(self.agent, world))
         if self.stage.display:
             present_opening(self.opening, self._show)
@@ -160,6 +130,49 @@ class Session:
         """close() could not write the memory file (the memory went to the pictures' folder)."""
         return self.memory.save_failed
 
+    @property
+    def policy(self) -> QuestionPolicy:
+        """The learner's question policy (its ``last`` decision laid open)."""
+        return self.agent.questions
+
+    @property
+    def pending(self) -> Message | Pick | Place | None:
+        """The learner's last message, awaiting a reply."""
+        return self.conversation.pending
+
+    @property
+    def task(self) -> HumanTask | None:
+        return self.conversation.task
+
+    @property
+    def asked(self) -> list[Message]:
+        """This task's questions."""
+        return self.agent.asked
+
+    @property
+    def judged(self) -> int:
+        return self.conversation.judged
+
+    @property
+    def correct(self) -> int:
+        return self.conversation.correct
+
+    @property
+    def reward(self) -> float:
+        return self.conversation.reward
+
+    @property
+    def env(self) -> Any:
+        return self.conversation.env
+
+    @property
+    def teacher(self) -> HumanTeacher:
+        return self.conversation.teacher
+
+    @property
+    def _tasks(self) -> list[HumanTask]:
+        return self.conversation.tasks
+
     # ---- one line from the person ---------------------------------------------------------------
     def say(self, text: str) -> Reply:
         """The person says ``text`` (English or a ``:command``; an empty line is silence after a pick or
@@ -186,7 +199,7 @@ class Session:
                 self._new_words.add(typo.word.lower())
             line = typo.corrected if answer else typo.line
         if not line and isinstance(self.pending, Finished):
-            return refused(f"the learner has finished the task; answer with {expected_replies(self.pending)}")
+            return refused(f"the learner has finished the task; answer with {self.conversation.expected(self.pending)}")
         if not line or line.lower() == SILENCE:
             if self.awaits_silence:
                 line = ""
@@ -195,7 +208,7 @@ class Session:
                                                         "silence answers a pick or a place")
         try:
             if not line:
-                reply = self._move_reply(None)
+                reply = self.conversation.reply(None)
             else:
                 reply = run_command(self, line) if line.startswith(":") else self._message(line)
         except (ChatInputError, ReplyError) as exc:
@@ -218,30 +231,18 @@ class Session:
         return isinstance(self.pending, Pick | Place)
 
     def _message(self, line: str) -> Reply:
-        hint = FORMS if self.pending is None else f"{expected_replies(self.pending)}, or a new task"
+        hint = FORMS if self.pending is None else f"{self.conversation.expected(self.pending)}, or a new task"
         message = read_message(line, self.objects, self.lexicon, hint)
         typo = self._typo_in(line, message)
         if typo is not None:
             self.typo = typo
             return Reply([typo.question])
         if isinstance(message, ShowMe | Move | Put):
-            return self._task(message)
+            return self.conversation.start(message)
         if self.pending is None:
             raise ChatInputError("the learner has not asked or answered anything to reply to; give a task first, "
                                  "e.g. 'Show me the one red cube.'")
-        said = self.pending
-        if isinstance(message, HereItIs) and isinstance(said, ExplorationQuestion):
-            message = Shown(pointing=message.pointing)  # the simulated teacher's answer to "show me r"
-        if isinstance(message, Answer) and message.yes and not message.pointing:
-            if isinstance(said, PointAnswer):
-                message = Correct()  # "Yes." to "I think you are asking for this." means "Correct."
-            elif isinstance(said, Finished):
-                message = TaskCorrect()
-        if isinstance(message, Correct) and isinstance(said, Finished) and not message.pointing:
-            message = TaskCorrect()  # "Correct." to "I have finished the task."
-        if isinstance(self.task.message, Move):  # type: ignore[union-attr]
-            return self._move_reply(message)
-        return self._reply(message)
+        return self.conversation.reply(message)
 
     def _typo_in(self, line: str, message: Message) -> Typo | None:
         """A new word of ``message`` that is one edit from a known word (see :mod:`itl.chat.typos`)."""
@@ -252,225 +253,9 @@ class Session:
         body, _ = split_pointing(line, self.objects)
         return find_typo(line, body, new, known_words(self.lexicon, learned))
 
-    # ---- tasks ----------------------------------------------------------------------------------
-    def _task(self, message: Message) -> Reply:
-        if isinstance(message, Put):
-            raise ChatInputError("'Put …' tasks are not supported in the chat yet (its scenes have no basket the "
-                                 "learner can see); give a 'Show me …' or 'Move …' task")
-        if message.pointing:
-            raise ChatInputError("a task does not point; write it without object ids")
-        b = self.belief
-        if isinstance(message, Move):
-            theory = task_theory(message.target, b.objects, message.landmark)
-        else:
-            assert isinstance(message, ShowMe)
-            theory = task_theory(message.ref, b.objects)
-        b.hypothetical(theory, source=render(message, self.lexicon))  # refuse early
-        lines = self._drop_unfinished()
-        task = HumanTask(len(self._tasks), self.world.scene_id, message, render(message, self.lexicon))  # type: ignore[union-attr]
-        self._tasks.append(task)
-        instruction, info = self.env.reset(options={"task": task.index})
-        self.agent.begin(instruction, {**info, "new_scene": False}, source=task.text)  # the session starts scenes
-        self.task, self.pending, self.asked = task, None, []
-        reply = self._learner_turn()
-        reply.lines[:0] = lines
-        return reply
-
-    def _drop_unfinished(self) -> list[str]:
-        """Drop the task in progress (if any): an object the learner holds is put back where it was."""
-        if self.pending is None:
-            return []
-        if self.world is not None and self.world.holding is not None:
-            self.world.undo()
-        self.pending = None
-        return [f"(the unfinished task '{self.task.text}' is dropped)"]  # type: ignore[union-attr]
-
-    def _learner_turn(self) -> Reply:
-        """The learner asks (if its policy says so) or acts on the current task."""
-        assert self.task is not None
-        if isinstance(self.task.message, Move):
-            return self._move_turn([])
-        question = None
-        if self.agent.spec.asks_questions:
-            question = self.policy.question(self.agent, self.task.instruction, tuple(self.asked))
-        if question is not None:
-            said: Message = question
-            self.asked.append(question)
-        else:
-            try:
-                said = self.agent.act()
-            except ValueError:  # no referent in its MAP model: nothing to point at
-                self.pending = None
-                return Reply([f"learner: I cannot find {generate(self.task.ref, self.lexicon)} here."])
-        self.pending = said
-        self.turn += 1
-        lines = [f"learner: {render(said, self.lexicon)}"]
-        picture = None
-        if said.pointing:
-            picture = self.stage.picture(f"turn-{self.turn:03d}.png", said.pointing, f"learner: {render(said, self.lexicon)}")
-            lines.append(f"         picture: {picture}")
-        return Reply(lines, said=said, picture=picture)
-
-    # ---- move tasks -----------------------------------------------------------------------------
-    def _move_turn(self, lines: list[str]) -> Reply:
-        """The learner's turns of a move task up to the next one the person judges: announcements
-        ("Okay. Let's try to execute the task.", "Sorry. Let's try again.") need no reply; a pick or
-        place is carried out in the world and shown; a question or "I have finished the task." waits."""
-        lines = list(lines)
-        while True:
-            said = self.agent.act()
-            self.turn += 1
-            text = self._say_text(said)
-            if isinstance(said, Execute | Sorry):
-                lines.append(f"learner: {text}")
-                self.teacher.hear(None)
-                _reply, _r, _term, _trunc, info = self.env.step(said)
-                self.agent.observe(said, None, info)
-                continue
-            pointed: tuple[str, ...] = ()
-            if isinstance(said, Pick):
-                pointed = (said.object,)
-            elif isinstance(said, Place):
-                pointed = (self.world.holding, said.landmark)  # type: ignore[union-attr,assignment]
-            elif isinstance(said, Message):
-                pointed = said.pointing
-            if isinstance(said, Pick | Place):
-                info = self.env.perform(said)
-                if "placement_failed" in info:
-                    text += " (no collision-free place: put back)"
-            self.pending = said
-            if isinstance(said, ExplorationQuestion):
-                self.asked.append(said)
-            picture = self.stage.picture(f"turn-{self.turn:03d}.png", pointed, f"learner: {text}")
-            lines += [f"learner: {text}", f"         picture: {picture}"]
-            if isinstance(said, Pick | Place) and not self._hinted:
-                self._hinted = True  # once a session: how to stay silent
-                lines.append("         (an empty line if that is right, or 'No. This is R. oN')")
-            return Reply(lines, said=said, picture=picture)
-
     def say_text(self, said: Message | Pick | Place) -> str:
         """How the chat shows one of the learner's messages or moves."""
-        return self._say_text(said)
-
-    def _say_text(self, said: Message | Pick | Place) -> str:
-        if isinstance(said, Pick):
-            return f"(picks up {said.object})"
-        if isinstance(said, Place):
-            return f"(puts it down {' '.join(RELATION_PHRASES[said.relation])} {said.landmark})"
-        return render(said, self.lexicon)
-
-    def _move_reply(self, message: Message | None) -> Reply:
-        """The person's reply to a step of a move task: silence, a correction, an answer, the judgement."""
-        said, task = self.pending, self.task
-        assert said is not None and task is not None and isinstance(task.message, Move)
-        try:
-            check_reply(said, message)
-        except ReplyError:
-            raise ChatInputError(f"the learner said '{self._say_text(said)}'; answer with "
-                                 f"{expected_replies(said)}") from None
-        formula = None
-        about = f"{self._say_text(said)} · {task.text}"
-        source = f"{render(message, self.lexicon) if message is not None else '(silence)'} [{about}]"
-        if isinstance(message, ThisIs):
-            formula = self._check_move_correction(task.message, said, message)
-        elif isinstance(message, Shown | HereItIs):
-            self._check_pointing(said, message)
-            formula = answer_formula(self.agent, said, message)
-        elif isinstance(message, Correct | Answer | TaskCorrect) and message.pointing:
-            raise ChatInputError(f"'{render(message, self.lexicon)}' does not point; write it without object ids")
-        if formula is not None:
-            self.belief.hypothetical(formula, source=source)  # a contradiction is refused before anything moves
-        self.teacher.hear(message)
-        reply, reward, terminated, truncated, info = self.env.step(said)
-        self.reward += reward
-        self.agent.observe(said, reply, info, source=source)  # RearrangementSession: ξ of answers, ζ of corrections
-        self.pending = None
-        if isinstance(reply, ThisIs | Shown | HereItIs):
-            lines = [self._status(formula is not None)]
-        else:
-            lines = []
-        if terminated or truncated:
-            self.judged += 1
-            self.correct += int(bool(info.get("correct")))
-            if truncated:
-                lines.append(f"(the learner stops after {info['attempts']} corrections; give another task)")
-            lines.append(self._status(False, done=True))
-            return Reply(lines)
-        return self._move_turn(lines)
-
-    def _check_move_correction(self, task: Move, said: Message | Pick | Place, reply: ThisIs):  # noqa: ANN202
-        if len(reply.pointing) != 1:
-            raise ChatInputError("a correction during a move points at one object: 'No. This is a red cube. o4'")
-        (obj,) = reply.pointing
-        if isinstance(said, Pick) and obj != said.object:
-            raise ChatInputError(f"after a pick, point at the object it picked ({said.object}): "
-                                 f"'No. This is R. {said.object}'")
-        if isinstance(said, Place) and obj != said.landmark:
-            raise ChatInputError(f"after a place, point at the object it used as landmark ({said.landmark}): "
-                                 f"'No. This is R. {said.landmark}'")
-        return move_correction_formula(self.agent, task, said, reply)
-
-    # ---- the person's replies -------------------------------------------------------------------
-    def _reply(self, message: Message) -> Reply:
-        said, task = self.pending, self.task
-        assert said is not None and task is not None
-        try:
-            check_reply(said, message)
-        except ReplyError:
-            if isinstance(said, PointAnswer) and isinstance(message, Answer):
-                raise ChatInputError("say which objects it is: 'No. Here it is. o2 o5' (or 'No. This is R. o4')") from None
-            raise ChatInputError(f"the learner said '{render(said, self.lexicon)}'; answer with "
-                                 f"{expected_replies(said)}") from None
-        self._check_pointing(said, message)
-        about = task.text if isinstance(said, PointAnswer) else render(said, self.lexicon)
-        source = f"{render(message, self.lexicon)} [{about}]"
-        if isinstance(said, PointAnswer):
-            formula = feedback_formula(self.agent, task.ref, said, message)
-        else:
-            formula = answer_formula(self.agent, said, message)
-        if formula is not None:
-            self.belief.hypothetical(formula, source=source)  # a contradiction is refused before anything moves
-        self.teacher.hear(message)
-        reply, reward, terminated, _truncated, info = self.env.step(said)
-        self.reward += reward
-        if isinstance(said, PointAnswer):
-            if isinstance(reply, ThisIs):
-                if formula is not None:
-                    self.belief.update(formula, source=source)
-                    self.agent.updates += 1
-            else:
-                self.agent.observe(said, reply, info, source=source)  # the experiments' code path
-            self.judged += 1
-            self.correct += int(bool(info.get("correct")))
-            self.pending = None
-            return Reply([self._status(formula is not None)])
-        self.agent.observe(said, reply, info, source=source)  # Agent.observe_answer: the experiments' code path
-        return self._learner_turn()
-
-    def _check_pointing(self, said: Message, message: Message) -> None:
-        if isinstance(message, Correct | Answer) and message.pointing:
-            word = "Correct." if isinstance(message, Correct) else "Yes." if message.yes else "No."
-            raise ChatInputError(f"'{word}' does not point; write it without object ids")
-        if isinstance(message, HereItIs | Shown):
-            ref = said.ref if isinstance(said, ExplorationQuestion) else self.task.ref  # type: ignore[union-attr]
-            d = set(message.pointing)
-            if isinstance(said, PointAnswer) and d == set(said.pointing):
-                raise ChatInputError("that is what the learner pointed at; say 'Correct.' if it is right")
-            q = ref.quantifier
-            if not (q.kind == "a" and self.agent.a_referent == "set") and not is_referent_set(q, d, d):
-                raise ChatInputError(f"{len(d)} object{'s' if len(d) != 1 else ''} cannot be "
-                                     f"'{generate(ref, self.lexicon)}'; point at its referent")
-        if isinstance(message, ThisIs) and isinstance(said, PointAnswer) and len(message.pointing) > 1:
-            q = message.ref.quantifier
-            if not is_referent_set(q, set(message.pointing), set(message.pointing)) and q.kind != "a":
-                raise ChatInputError(f"{len(message.pointing)} objects cannot be '{generate(message.ref, self.lexicon)}'")
-
-    def _status(self, learned: bool, *, done: bool = False) -> str:
-        b = self.belief
-        what = "task over" if done else "belief updated" if learned else "nothing stored: this learner does not analyse that"
-        words = ", ".join(b.vocabulary) or "none"
-        return (f"({what} · words: {words} · |Δ| = {len(b.delta)} · you judged {self.correct} of "
-                f"{self.judged} tasks correct · reward {self.reward:+.1f})")
+        return self.conversation.say_text(said)
 
     # ---- how a session shows itself, leaving -----------------------------------------------------
     def summary(self) -> list[tuple[str, str]]:

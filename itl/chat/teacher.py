@@ -19,14 +19,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from itl.interaction.actions import Pick, Place
-from itl.interaction.turns import REARRANGEMENT, REFERENCE, ReplyError, TaskRules, rules_for  # noqa: F401 (the chat catches ReplyError)
+from itl.interaction.turns import TaskRules, rules_for
 from itl.interaction.world import World
 from itl.language.messages import (
-    Execute,
-    Finished,
     Message,
     ShowMe,
-    Sorry,
 )
 from itl.logic.formula import RefExpr
 
@@ -48,22 +45,6 @@ class HumanTask:
     def ref(self) -> RefExpr | None:
         """r of a "Show me r." task."""
         return self.message.ref if isinstance(self.message, ShowMe) else None
-
-
-def rules_of(said: Message | Pick | Place) -> TaskRules:
-    """The turn rules a learner move belongs to (a move, an announcement or "I have finished the task." is a
-    rearrangement's; an answer or a question a reference task's, whose answers a rearrangement shares)."""
-    return REARRANGEMENT if isinstance(said, Pick | Place | Execute | Sorry | Finished) else REFERENCE
-
-
-def expected_replies(said: Message | Pick | Place) -> str:
-    """How the person may answer ``said`` (for one-line hints)."""
-    return rules_of(said).expected(said)
-
-
-def check_reply(said: Message | Pick | Place, reply: Message | None) -> None:
-    """ReplyError unless ``reply`` is a reply the turn rules allow to ``said`` (None: silence)."""
-    rules_of(said).check_reply(said, reply)
 
 
 class HumanTeacher:
@@ -96,6 +77,7 @@ class HumanTeacher:
         if not self._queue:
             raise RuntimeError("HumanTeacher: the person has not replied yet (hear() their words first)")
         reply = self._queue[0]
-        (self.rules or rules_of(message)).check_reply(message, reply)
+        if self.rules is not None:
+            self.rules.check_reply(message, reply)
         self._queue.popleft()
         return reply

@@ -287,12 +287,13 @@ class Agent:
                               with_coherence=spec.correction_coherence)
         return None
 
-    def check(self, said: Message | Pick | Place, reply: Message | None, source: str | None = None) -> None:
-        """InconsistentEvidence if what ``reply`` adds to Δ contradicts it (nothing is changed either way): a
-        person's contradicting reply is refused before the world or the belief moves."""
+    def check(self, said: Message | Pick | Place, reply: Message | None, source: str | None = None) -> Formula | None:
+        """What ``reply`` would add to Δ (None: nothing); InconsistentEvidence if that contradicts Δ.  Nothing is
+        changed either way: a person's contradicting reply is refused before the world or the belief moves."""
         formula = self.analyse(said, reply)
         if formula is not None:
             self._require().hypothetical(formula, source=source)
+        return formula
 
     def check_task(self, instruction: Message, source: str | None = None) -> None:
         """InconsistentEvidence if the task's Φ(t) contradicts Δ (nothing is changed either way)."""
