@@ -126,14 +126,18 @@ def test_this_is_correction_adds_the_coherence_entailment(tmp_path):
 
 
 class AskFirst:
-    """A stand-in dialogue policy: one clarification question, then one exploration question, then act."""
+    """A stand-in question policy (itl.interaction.question_policy's interface): one clarification question,
+    then one exploration question, then act."""
 
-    def question(self, agent, instruction, asked):
-        if not asked:
-            return ClarificationQuestion(instruction.ref, pointing=("o3",))
-        if len(asked) == 1:
+    name, last, decisions, asks = "ask-first", None, 0, True
+
+    def choose(self, situation):
+        self.decisions += 1
+        if self.decisions == 1:
+            return ClarificationQuestion(situation.act.ref, pointing=("o3",))
+        if self.decisions == 2:
             return ExplorationQuestion(parse_refexpr("a cube"))
-        return None
+        return situation.act
 
 
 def test_questions_from_a_plugged_policy_are_answered_and_stored(tmp_path, truth):

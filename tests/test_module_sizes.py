@@ -6,13 +6,10 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("itl/chat", "itl/interaction", "itl/experiments")
 MAX_CLASS_LINES = 300
 MAX_SESSION_LINES = 313
-TURN_TAKING = "the turn-taking moves to the conversation layer next"
 
 
 def spans_in(source: str) -> dict[str, int]:
@@ -38,17 +35,12 @@ def test_the_span_counts_every_line_of_a_class():
     assert "itl/chat/session.py:Session" in spans and "itl/interaction/agent.py:Agent" in spans  # the files were read
 
 
-def test_no_class_spans_more_than_300_lines_but_the_chat_session():
+def test_no_class_of_the_conversation_code_spans_more_than_300_lines():
     too_long = {name: n for name, n in class_spans().items() if n > MAX_CLASS_LINES}
-    assert set(too_long) <= {"itl/chat/session.py:Session"}, too_long
+    assert too_long == {}
 
 
-@pytest.mark.xfail(strict=False, reason=TURN_TAKING)
-def test_the_chat_session_class_spans_at_most_300_lines():
-    assert class_spans()["itl/chat/session.py:Session"] <= MAX_CLASS_LINES
-
-
-@pytest.mark.xfail(strict=False, reason=TURN_TAKING)
 def test_the_chat_session_module_has_at_most_313_lines():
+    """Half of what it was when it also played the turns (627 lines), which now are the one rollout's."""
     lines = (ROOT / "itl/chat/session.py").read_text(encoding="utf-8").splitlines()
     assert len(lines) <= MAX_SESSION_LINES, len(lines)
