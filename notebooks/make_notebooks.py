@@ -357,14 +357,14 @@ if FULL:  # the thesis finding: π_sem above π_base on both curves, p < 0.05
     md("""
 ## Table 4.3 side by side: the thesis's p-values beside ours
 
-`itl.experiments.thesis.findings` holds the thesis's findings as data; `table_4_3` sets a results frame beside
+`itl.experiments.report.findings` holds the thesis's findings as data; `table_4_3` sets a results frame beside
 them: our curve test (`p_value`, pairs = run × task) and final-value test (`p_value_final`, pairs = runs),
 whether ours is significant, and whether the thesis's finding (direction and significance) is matched.
 On this CI-sized run the p-values mean little; the full tables below are the committed output of
 `itl reproduce chapter-4 --out docs/results/chapter4`.
 """),
     code("""
-from itl.experiments.thesis import findings as thesis
+from itl.experiments.report import findings as thesis
 from itl.experiments.protocols.resolution import reading_text
 
 pd.options.display.float_format = "{:.3g}".format
@@ -518,7 +518,7 @@ import tempfile
 from pathlib import Path
 import pandas as pd
 from IPython.display import Image, display
-from itl.experiments.thesis import findings as thesis
+from itl.experiments.report import findings as thesis
 from itl.experiments.thesis.chapter6 import run_fruit, run_rearrangement
 from itl.experiments.protocols.fruit import FruitConfig
 from itl.experiments.protocols.rearrangement import RearrangementConfig

@@ -81,6 +81,57 @@ def test_import_graph_is_acyclic() -> None:
         raise AssertionError(f"import cycle: {' -> '.join(exc.args[1])}") from None
 
 
+# the floors of itl, bottom up: a module may import its own floor and those below, never one above, at top level,
+# inside a function or under TYPE_CHECKING (only the command line imports lazily, and it is the top floor)
+FLOORS: tuple[tuple[str, ...], ...] = (
+    ("errors", "inputs", "files", "ties", "progress", "figure_text"),
+    ("logic",), ("language", "reasoning"), ("analysis", "grounding"), ("belief",), ("dialogue",),
+    ("interaction",), ("chat", "benchmarking", "experiments.report"), ("experiments.protocols",),
+    ("experiments.run",), ("experiments.thesis",), ("cli", "__main__", "itl"),
+)
+
+
+def floor_of(module: str) -> int | None:
+    parts = module.split(".")
+    if parts[0] != "itl":
+        return None
+    name = "itl" if len(parts) == 1 else ".".join(parts[1:3]) if parts[1] == "experiments" else parts[1]
+    for i, floor in enumerate(FLOORS):
+        if name in floor or name == "experiments":
+            return i if name != "experiments" else FLOORS.index(("experiments.thesis",))
+    raise AssertionError(f"{module} is on no floor of FLOORS")
+
+
+def all_imports() -> dict[str, set[str]]:
+    """The graph with the imports under TYPE_CHECKING too (an annotation that climbs a floor is an arrow)."""
+    files = module_files()
+    names = set(files)
+    out = {}
+    for name, path in files.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        deps: set[str] = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                for a in node.names:
+                    t = f"{node.module}.{a.name}" if f"{node.module}.{a.name}" in names else node.module
+                    deps.add(t)
+            elif isinstance(node, ast.Import):
+                deps.update(a.name for a in node.names)
+        out[name] = {d for d in deps if d != name}
+    return out
+
+
+def test_no_import_climbs_a_floor() -> None:
+    climbs = sorted(f"{m} -> {d}" for m, deps in all_imports().items() if m.startswith("itl")
+                    for d in deps if d.startswith("itl.") and floor_of(d) is not None and floor_of(d) > floor_of(m))
+    assert climbs == []
+
+
+def test_the_floor_test_sees_a_climbing_import() -> None:
+    assert floor_of("itl.dialogue.policy") < floor_of("itl.interaction.agent") < floor_of("itl.chat.session")
+    assert floor_of("itl.experiments.report.plots") < floor_of("itl.experiments.protocols.dialogue")
+
+
 def test_sims_imports_nothing_from_itl() -> None:
     offenders = {m: sorted(t for t in deps if t.split(".")[0] == "itl")
                  for m, deps in graph().items() if m.split(".")[0] == "itl_sims"}

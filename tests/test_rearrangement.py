@@ -347,7 +347,7 @@ def test_fruit_orderings_detector_priors_and_put_task():
 def test_episode_writes_captioned_gif(tmp_path):
     import imageio.v3 as iio
 
-    from itl.experiments.report.episode import run_episode
+    from itl.experiments.run.episode import run_episode
 
     summary = run_episode("fruit", 0, tmp_path, executed=False)
     gif = iio.imread(tmp_path / "episode.gif", index=None)

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from itl.experiments.thesis import findings as thesis
+from itl.experiments.report import findings as thesis
 
 RUNS, TASKS = 4, 10
 

@@ -94,7 +94,7 @@ def _separability(args: argparse.Namespace) -> int:
         raise ItlError("--feature-noise needs non-negative values, --draws a positive count, --scene-seeds seeds")
     table = sep.separability(sep.render_blocks(seeds), sigmas, draws=args.draws)
     if args.out:
-        from itl.experiments.run.io import atomic_write_csv
+        from itl.experiments.report.io import atomic_write_csv
 
         atomic_write_csv(args.out, table)
     if args.format == "json":

@@ -77,9 +77,9 @@ def run(args: argparse.Namespace) -> int:
     import pandas as pd
 
     from itl.experiments.protocols.resolution import RESULT_COLUMNS, make_stream, reading_text, run_agent
+    from itl.experiments.report.io import atomic_write_csv, atomic_write_text
     from itl.experiments.report.pictures import mark_referents
     from itl.experiments.report.plots import learning_curves
-    from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 
     config = demo_config(args.tasks, args.seed, args.scenes)
     print(f"itl demo: {args.tasks} 'Show me …' tasks, {config.tasks_per_scene} per scene, "

@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from itl.experiments.report.episode import run_episode
+    from itl.experiments.run.episode import run_episode
 
     if args.seed < 0:
         raise ItlError(f"--seed must be a non-negative integer, got {args.seed}")

@@ -42,8 +42,8 @@ def _run(args: argparse.Namespace) -> int:
     from itl.cli.experiment_cmd import _range
     from itl.dialogue.plots import theta_trajectory_plot
     from itl.experiments.protocols.dialogue import V_TRAIN, DialogueConfig, TrainConfig
+    from itl.experiments.report.io import atomic_write_csv, atomic_write_json, atomic_write_text
     from itl.experiments.run.executors import Job
-    from itl.experiments.run.io import atomic_write_csv, atomic_write_json, atomic_write_text
     from itl.progress import progress_bar
 
     if not args.out.strip():

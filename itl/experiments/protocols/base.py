@@ -22,7 +22,7 @@ from typing import Any, ClassVar, TypeVar
 
 from itl.analysis.readings import A_REFERENTS, QUESTION_POLICIES, QUESTION_POLICY_ALIASES, TASK_THEORIES
 from itl.errors import ItlError
-from itl.experiments.run.config_codec import ConfigCodec
+from itl.experiments.protocols.config_codec import ConfigCodec
 
 T = TypeVar("T", bound="ProtocolConfig")
 Check = Callable[["Setting", Any, Any, Mapping[str, Any]], list[str]]

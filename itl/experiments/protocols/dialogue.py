@@ -63,7 +63,7 @@ from itl.experiments.protocols.base import (
     reading_text,
 )
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
-from itl.experiments.run.io import atomic_write_csv, atomic_write_text
+from itl.experiments.report.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import make_env
@@ -286,7 +286,7 @@ def _run(config: DialogueConfig, run: int, trained: object, on_task: Callable[[]
 
 def table_5_1(results: pd.DataFrame, config: DialogueConfig) -> pd.DataFrame:
     """Table 5.1's comparisons (and Fig. 5.2's cR > 0 claims) among the agents that ran, thesis p beside ours."""
-    from itl.experiments.thesis.findings import MAIN, TABLE_5_1, findings_table
+    from itl.experiments.report.findings import MAIN, TABLE_5_1, findings_table
 
     ran = set(config.agents)
     findings = [f for f in TABLE_5_1 if set(f.comparison.split("-")) <= ran]

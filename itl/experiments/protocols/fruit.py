@@ -24,8 +24,8 @@ from itl.dialogue.costs import Costs
 from itl.experiments.protocols.base import C_POINT, C_REF, RUNS, Setting, one_of, reading_text
 from itl.experiments.protocols.rearrangement import RESULT_COLUMNS, Chapter6Settings, play_stream
 from itl.experiments.protocols.registry import Protocol, agent_tasks, register
+from itl.experiments.report.findings import METRIC_NAMES, TABLE_6_4
 from itl.experiments.report.statistics import mean_ci
-from itl.experiments.thesis.findings import METRIC_NAMES, TABLE_6_4
 from itl.interaction.move_tasks import PutTask
 from itl.interaction.tasks import Stream
 from itl.language.generator import describe

@@ -23,11 +23,11 @@ import pandas as pd
 
 from itl.errors import ItlError
 from itl.experiments.protocols.registry import Protocol, protocol_of
+from itl.experiments.report.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.report.plots import learning_curves
 from itl.experiments.report.statistics import comparison_table
 from itl.experiments.run.executor_factory import make_executor
 from itl.experiments.run.executors import Executor, Job, RunOutput
-from itl.experiments.run.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.run.resume import changed_file, check_config, run_finished, write_checksums
 from itl.inputs import check_counts
 from itl.progress import progress_bar

@@ -18,10 +18,10 @@ import pandas as pd
 
 from itl.errors import ItlError
 from itl.experiments.protocols.registry import protocol_of
+from itl.experiments.report.io import atomic_write_csv
 from itl.experiments.report.plots import difference_curves
 from itl.experiments.report.statistics import final_paired_test, paired_test
 from itl.experiments.run.executors import Executor
-from itl.experiments.run.io import atomic_write_csv
 from itl.experiments.run.runner import agent_pairs, run_experiment
 from itl.inputs import check_counts
 

@@ -26,8 +26,8 @@ import pandas as pd
 
 from itl.errors import ItlError
 from itl.experiments.protocols.resolution import PREVIOUS_READING, READING_FIELDS, ResolutionConfig
+from itl.experiments.report import findings as thesis
 from itl.experiments.run.executors import Executor
-from itl.experiments.thesis import findings as thesis
 
 OPTIONS = READING_FIELDS
 THESIS_OPTIONS = {k: getattr(ResolutionConfig(), k) for k in OPTIONS}  # the config's defaults are the thesis
@@ -81,7 +81,7 @@ class PlannedRun:
 
 
 def setting_label(field_name: str, value: Any) -> str:
-    """``objects=4-6``, ``tasks_per_scene=1``: the setting names of :mod:`itl.experiments.thesis.findings`."""
+    """``objects=4-6``, ``tasks_per_scene=1``: the setting names of :mod:`itl.experiments.report.findings`."""
     return f"{field_name}={value[0]}-{value[1]}" if isinstance(value, tuple) else f"{field_name}={value}"
 
 
@@ -175,8 +175,8 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
     """Write table_4_3.csv, table_4_4.csv (one block per sweep reading), readings.csv, plan.json and the
     plots (learning curves of the thesis and each sweep reading, difference curves per sweep) from
     the finished folders; a folder without results gives rows marked "not run"."""
+    from itl.experiments.report.io import atomic_write_csv, atomic_write_json
     from itl.experiments.report.plots import difference_curves, learning_curves
-    from itl.experiments.run.io import atomic_write_csv, atomic_write_json
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

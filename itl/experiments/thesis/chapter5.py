@@ -17,8 +17,8 @@ from pathlib import Path
 import pandas as pd
 
 from itl.experiments.protocols.dialogue import DialogueConfig
+from itl.experiments.report.io import atomic_write_csv
 from itl.experiments.run.executors import Executor
-from itl.experiments.run.io import atomic_write_csv
 from itl.experiments.run.runner import run_experiment
 
 THETA_READINGS = ("train", "thesis")

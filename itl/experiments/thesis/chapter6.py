@@ -19,12 +19,12 @@ from pathlib import Path
 import pandas as pd
 
 from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
+from itl.experiments.report.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
+from itl.experiments.report.io import atomic_write_csv, atomic_write_text
 from itl.experiments.report.plots import difference_curves
 from itl.experiments.report.statistics import comparison_table
 from itl.experiments.run.executors import Executor
-from itl.experiments.run.io import atomic_write_csv, atomic_write_text
 from itl.experiments.run.runner import agent_pairs, run_experiment
-from itl.experiments.thesis.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
 
 
 def write_turns(out: Path) -> pd.DataFrame:

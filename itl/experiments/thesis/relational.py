@@ -15,10 +15,10 @@ from pathlib import Path
 import pandas as pd
 
 from itl.experiments.protocols.resolution import ResolutionConfig, reading_text
+from itl.experiments.report import findings as thesis
+from itl.experiments.report.io import atomic_write_csv
 from itl.experiments.run.executors import Executor
-from itl.experiments.run.io import atomic_write_csv
 from itl.experiments.run.runner import run_experiment
-from itl.experiments.thesis import findings as thesis
 
 RELATIONAL = 0.5
 AGENTS = ("sem", "base", "head")
