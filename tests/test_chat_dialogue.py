@@ -13,19 +13,19 @@ from contextlib import nullcontext
 from pathlib import Path
 
 import pytest
-from itl.dialogue.learner import DialogueLearner
 
 from itl.belief import Belief
 from itl.chat import Session
-from itl.chat.policy import EIGQuestions
+from itl.chat.policy import chat_policy
 from itl.chat.scenes import logical_world
 from itl.cli import main
 from itl.dialogue.answers import stored_answer
 from itl.dialogue.policy import THESIS_THETA, DecisionSettings, Policy
 from itl.dialogue.questions import candidate_questions
 from itl.interaction.actions import Pick, Place
-from itl.interaction.agent import Agent
+from itl.interaction.agent import Agent, agent_spec
 from itl.interaction.env import ConversationEnv, make_env
+from itl.interaction.question_policy import EigQuestions
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream
 from itl.interaction.teacher import GroundTruth, SimulatedTeacher
 from itl.language.messages import (
@@ -74,7 +74,7 @@ def formulas(b: Belief) -> list:
 def dialogue_agent() -> Agent:
     """The simulated dialogue's π_sem: itl.dialogue's policy with the thesis's θ_sem."""
     agent = Agent.make("sem")
-    agent.dialogue = DialogueLearner(Policy(THESIS_THETA["sem"], DecisionSettings("sem")), "code")
+    agent.questions = EigQuestions(Policy(THESIS_THETA["sem"], DecisionSettings("sem")))
     return agent
 
 
@@ -139,7 +139,8 @@ def test_no_question_when_the_belief_already_decides_or_with_questions_never(sce
 
 
 def test_theta_and_the_policy_of_each_agent(scene, tmp_path):
-    assert EIGQuestions().theta == {"sem": (0.2, 1.5), "base": (0.2, 1.0)}
+    for name, theta in (("sem", (0.2, 1.5)), ("base", (0.2, 1.0)), ("mix1", (0.2, 1.5)), ("mix2", (0.2, 1.0))):
+        assert tuple(chat_policy("eig", agent_spec(name)).policy.theta) == theta  # the thesis's, by decision analysis
     zero = chat(scene, tmp_path, theta={"sem": (0.0, 0.0)})  # every Q is 0: the act, first, wins
     assert isinstance(zero.say("Show me the one red cube.").said, PointAnswer)
     zero.close()
@@ -219,7 +220,7 @@ def simulated(w, lines: list[str], move_questions=None):
     tasks.append(RearrangementTask(len(tasks), 0, move.target, move.relation, move.landmark, MOVE))
     agent, env = Agent.make("sem"), oracle_env(w, tasks)
     if move_questions is not None:
-        agent.question_policy = move_questions
+        agent.questions = move_questions
     typed_replies, steps = [], []
     for _ in tasks:
         instruction, info = env.reset(seed=0)
@@ -312,11 +313,9 @@ def test_script_of_a_move_task_with_silence_and_corrections(scene, tmp_path, cap
 def test_move_task_asks_by_the_eig_policy_as_the_simulated_protocol(scene, tmp_path):
     """With the default policy the chat learner decides "Before that, show me r." or act in a move task
     by the same EIG policy the rearrangement protocol uses (thesis θ), and ends in the same belief."""
-    from itl.dialogue.rearrangement import EigQuestionPolicy
-
     w = world()
     s = chat(scene, tmp_path)
-    reference, replies, steps = simulated(w, [], move_questions=EigQuestionPolicy(s.policy.policy_for(s.agent)))
+    reference, replies, steps = simulated(w, [], move_questions=chat_policy("eig", s.agent.spec))
     asked = [x for x in steps if isinstance(x, ExplorationQuestion)]
     assert asked, "the unaware learner asks before moving"
     play_chat(s, [], replies)
