@@ -84,3 +84,14 @@ def test_no_development_history(page):
         text = re.sub(r"\b(?:at|commit)\s+`?[0-9a-f]{7}\b`?", "", text)
     assert not HISTORY.findall(text)
     assert "session's" not in text and "before this" not in text
+
+
+def test_the_folder_table_names_every_package_and_room():
+    """The README's table of folders describes the tree as it is: every package of itl, every room of
+    itl/experiments, sims/ and kb/."""
+    table = README.read_text(encoding="utf-8").split("| folder | what it holds |", 1)[1].split("\n\n", 1)[0]
+    packages = {f"itl/{p.name}/" for p in (ROOT / "itl").iterdir() if (p / "__init__.py").is_file()}
+    rooms = {f"`{p.name}/`" for p in (ROOT / "itl" / "experiments").iterdir() if (p / "__init__.py").is_file()}
+    missing = sorted(n for n in packages | {"sims/", "kb/"} if f"`{n}`" not in table)
+    missing += sorted(r for r in rooms if r not in table)
+    assert missing == [] and len(rooms) == 4

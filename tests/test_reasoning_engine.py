@@ -11,7 +11,7 @@ from problog import get_evaluatable
 from problog.logic import Term
 from problog.program import PrologString
 
-from itl.errors import InconsistentEvidence, ParseError
+from itl.errors import InconsistentEvidence, ItlError, ParseError
 from itl.logic.enumeration import probability
 from itl.logic.formula import Atom, Const, Count, Iff, Implies, Not, conj, disj
 from itl.reasoning import Theory, formula_to_problog
@@ -117,6 +117,17 @@ def test_random_programs_match_oracle_and_problog(data):
         assert abs(pl[k] - got[k]) <= TOL, (k, pl[k], got[k])
 
 
+def test_a_rule_head_is_not_reweighted_as_a_fact():
+    """A probabilistic rule's grounding is an atom of the circuit, but its weight is the rule's: the program
+    text could not say another weight for one grounding, so with_weights refuses it (and reweights facts)."""
+    th = Theory.from_problog("0.3::cube(o1).\n0.4::lucky(X) :- cube(X).\nevidence(cube(o1), true).\nquery(lucky(o1)).\n")
+    assert "lucky(o1)" in th.atoms and th.fact_atoms == ["cube(o1)"]
+    with pytest.raises(ItlError, match="head of a probabilistic rule"):
+        th.with_weights({"lucky(o1)": 0.5})
+    fresh = Theory.from_problog(th.with_weights({"cube(o1)": 0.9}).program_text)
+    assert abs(fresh.marginals()["lucky(o1)"] - 0.4) <= TOL
+
+
 def _split(key: str) -> tuple[str, ...]:
     pred, _, rest = key.partition("(")
     return (pred, *rest.rstrip(")").split(",")) if rest else (pred,)
@@ -134,7 +145,7 @@ def test_weight_swaps_and_incremental_equal_fresh_compile(data):
     try:
         th = Theory.from_problog(text)
         inc = th.conjoin(deltas[0]).conjoin(deltas[1])
-        new_w = {a: data.draw(st.floats(0.05, 0.95)) for a in th.atoms if not a.startswith(("red", "blue", "choice("))}
+        new_w = {a: data.draw(st.floats(0.05, 0.95)) for a in th.fact_atoms if not a.startswith(("red", "blue"))}
         got = inc.with_weights(new_w).marginals()
         once = inc.marginals(new_w)
     except InconsistentEvidence:

@@ -149,9 +149,15 @@ class Theory:
 
     def with_weights(self, weights: Mapping[str, float]) -> Theory:
         """Same Δ, new weights for the named atoms (others keep theirs); no recompilation."""
-        from itl.reasoning.query import check_weight_names
+        from itl.reasoning.query import UnknownName, check_weight_names
 
         check_weight_names(weights, self.atoms)
+        facts = set(self.fact_atoms)
+        for name in weights:
+            if name not in facts:  # its weight is a rule's, which the program text cannot say for one grounding
+                raise UnknownName(f"weight for {name!r}: it is the head of a probabilistic rule, whose probability "
+                                  "is the rule's; weights name probabilistic facts (change the rule's probability "
+                                  "in the program instead)")
         merged = {**self._overrides, **{k: float(v) for k, v in weights.items()}}
         out = Theory(self._core, self._comp, self._delta, self._formulas, merged)
         out._log_weights(None)  # validate now
@@ -162,6 +168,13 @@ class Theory:
     def atoms(self) -> list[str]:
         """Probabilistic atoms (SDD variables), excluding the hidden "no choice" atom of ADs."""
         return [a.name for a in self._comp.atomics if a.probability is not None]
+
+    @property
+    def fact_atoms(self) -> list[str]:
+        """The probabilistic atoms written as facts or annotated-disjunction heads (``p::a.``): those
+        :meth:`with_weights` may reweight (the others are groundings of probabilistic rules)."""
+        text = self._core.program.text
+        return [a for a in self.atoms if re.search(_PROB + re.escape(a) + r"(?=\s*[.;:,])", text)]
 
     @property
     def weights(self) -> dict[str, float]:

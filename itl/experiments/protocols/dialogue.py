@@ -75,7 +75,6 @@ from itl.language.messages import PointAnswer, render
 
 V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
 THETA_SOURCES = ("train", "thesis", "file")
-THESIS_FOR = {"sem": "sem", "base": "base", "mix1": "sem", "mix2": "base"}  # by decision analysis (our choice)
 READING_FIELDS = ("questions", "entropy", "act_value", "eig_samples", "theta")
 TRAIN_SALT = (1,)  # the training stream of run k: rng([seed, k, 1])
 
@@ -199,7 +198,7 @@ def theta_for(config: DialogueConfig, name: str, trained: dict | None) -> list[f
             raise ItlError("theta=train but the train phase produced nothing")
         return list(trained[name]["theta"])
     if config.theta == "thesis":
-        return list(THESIS_THETA[THESIS_FOR[name]])
+        return list(THESIS_THETA[PRESETS[name].decision])  # by decision analysis: π_mix1 θ_sem, π_mix2 θ_base
     return list(config.theta_values[name])
 
 
