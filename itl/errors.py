@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from itl_sims.errors import ManipulationError as SimManipulationError
 from itl_sims.errors import SceneError as SimSceneError
 from itl_sims.errors import SimError
 
-__all__ = ["ArityError", "InconsistentEvidence", "ItlError", "ParseError", "SceneError", "SimError"]
+__all__ = ["ArityError", "InconsistentEvidence", "ItlError", "MotionError", "ParseError", "SceneDescriptionError",
+           "SimError"]
 
 
 class ItlError(Exception):
@@ -29,9 +31,16 @@ class ArityError(ItlError, ValueError):
     """A predicate used with two different numbers of arguments."""
 
 
-class SceneError(ItlError, SimSceneError):
-    """A malformed or empty scene description (also a :class:`itl_sims.errors.SceneError`, so one
-    ``except`` catches the simulator's and the library's scene errors alike)."""
+class SceneDescriptionError(ItlError, SimSceneError):
+    """A malformed or empty scene description: its objects, labels, relations or referent ids, given in code
+    or read from a scene file (also a :class:`itl_sims.errors.SceneError`, so one ``except`` catches the
+    simulator's and the library's scene errors alike)."""
+
+
+class MotionError(ItlError, SimManipulationError):
+    """A pick, place or undo that the world cannot do in its current state: already holding, nothing held,
+    an unknown object or relation, nothing to undo (also a :class:`itl_sims.errors.ManipulationError`, hence
+    a simulator ``SceneError``, as the same request sent to the simulator would raise)."""
 
 
 class InconsistentEvidence(ItlError):

@@ -4,7 +4,7 @@ import numpy as np
 
 from itl.interaction.agent import Agent
 from itl.interaction.world import World
-from itl.language.messages import Correct, HereItIs, PointAnswer, ShowMe
+from itl.language.messages import Correct, NoHereItIs, PointAnswer, ShowMe
 from itl.language.parser import parse_refexpr
 from itl.logic.formula import content_symbols
 from itl.logic.model import Model
@@ -24,7 +24,7 @@ def test_sem_stores_consequences_base_does_not():
         agent = Agent.make(name)
         agent.start_scene(_world())
         agent.instruction = ShowMe(ref)  # the task the reply answers
-        agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o2",)), {})
+        agent.observe(PointAnswer(pointing=("o1",)), NoHereItIs(pointing=("o2",)), {})
         labels[name] = agent.belief.labels()
         assert abs(labels[name]["red(o2)"] - 1) < 1e-12 and abs(labels[name]["cube(o2)"] - 1) < 1e-12
     # ξ_sem: ¬(red ∧ cube) for o1, o3 ⇒ P(red | ·) = (1/4)/(3/4) = 1/3 under base weights 0.5

@@ -18,7 +18,7 @@ from itl.analysis import (
     task_theory,
 )
 from itl.logic.model import Model
-from itl.logic.notation import parse_refexpr
+from itl.logic.notation import parse_lf_refexpr
 from itl.logic.propositional import holds
 from itl.logic.semantics import candidates, evaluate, referents
 from tests.test_logic_strategies import OBJECTS, quantifiers
@@ -35,7 +35,7 @@ def every_model():
         yield model, model.true_atoms()
 
 
-refs = st.builds(lambda q, r: parse_refexpr(f"<{q.symbol} x. {r}>"), quantifiers(2), st.sampled_from(RESTRICTORS))
+refs = st.builds(lambda q, r: parse_lf_refexpr(f"<{q.symbol} x. {r}>"), quantifiers(2), st.sampled_from(RESTRICTORS))
 objects = st.sampled_from(OBJECTS)
 
 
@@ -60,7 +60,7 @@ def test_rearrangement_adds_nonempty_and_disjoint(direct, indirect) -> None:
 
 
 def test_show_me_the_two_red_cubes_means_exactly_two() -> None:
-    ref = parse_refexpr("<_the_2_q x. p(x) ∧ q(x)>")
+    ref = parse_lf_refexpr("<_the_2_q x. p(x) ∧ q(x)>")
     theory = task_theory(ref, OBJECTS)
     for model, true in every_model():
         assert holds(theory, true) == (len(candidates(ref, model)) == 2)
@@ -81,7 +81,7 @@ def said(corr, obj, model, semantic: bool) -> bool:
     return obj in candidates(corr, model)
 
 
-singular = st.builds(lambda q, r: parse_refexpr(f"<{q}x. {r}>"), st.sampled_from(["_the_1_q ", "_a_q ", "_exactly_1_q "]),
+singular = st.builds(lambda q, r: parse_lf_refexpr(f"<{q}x. {r}>"), st.sampled_from(["_the_1_q ", "_a_q ", "_exactly_1_q "]),
                      st.sampled_from(RESTRICTORS))
 
 

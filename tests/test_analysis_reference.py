@@ -17,10 +17,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from itl.analysis.reference import xi, xi_base, xi_sem
-from itl.errors import SceneError
+from itl.errors import SceneDescriptionError
 from itl.logic.formula import Formula, RefExpr, Var
 from itl.logic.model import Model
-from itl.logic.notation import parse_refexpr
+from itl.logic.notation import parse_lf_refexpr
 from itl.logic.propositional import holds
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import admits_size, candidates, referents
@@ -70,7 +70,7 @@ designations = st.frozensets(st.sampled_from(OBJECTS))
 @settings(max_examples=120, deadline=None)
 @given(quantifiers(3), st.sampled_from(RESTRICTORS), designations, relations)
 def test_xi_sem_models_are_the_models_where_d_is_a_referent(q: Quantifier, rstr: str, d, relation) -> None:
-    ref = parse_refexpr(f"<{q.symbol} x. {rstr}>")
+    ref = parse_lf_refexpr(f"<{q.symbol} x. {rstr}>")
     check_analysis(ref, d, relation)
 
 
@@ -84,26 +84,26 @@ def test_xi_sem_on_random_restrictors(q: Quantifier, rstr: Formula, d, relation)
 def test_every_consequence_bearing_quantifier_adds_facts(kind: str) -> None:
     q = {"the": Quantifier("the", 1), "both": Quantifier("both"), "every": Quantifier("every"),
          "all_but": Quantifier("all_but", 1), "of_the": Quantifier("of_the", 1, 2)}[kind]
-    ref = parse_refexpr(f"<{q.symbol} x. p(x)>")
+    ref = parse_lf_refexpr(f"<{q.symbol} x. p(x)>")
     d = {"o1"} if admits_size(q, 1) else {"o1", "o2"}
     assert xi_sem(ref, d, OBJECTS) != xi_base(ref, d, OBJECTS)
 
 
 def test_the_one_red_cube_example() -> None:
-    ref = parse_refexpr("<_the_1_q x. red(x) ∧ cube(x)>")
+    ref = parse_lf_refexpr("<_the_1_q x. red(x) ∧ cube(x)>")
     objs = ["o1", "o2", "o3"]
-    expected = parse_refexpr("<_a_q x. red(o2) ∧ cube(o2) ∧ ¬(red(o1) ∧ cube(o1)) ∧ ¬(red(o3) ∧ cube(o3))>").rstr
+    expected = parse_lf_refexpr("<_a_q x. red(o2) ∧ cube(o2) ∧ ¬(red(o1) ∧ cube(o1)) ∧ ¬(red(o3) ∧ cube(o3))>").rstr
     assert xi_sem(ref, ["o2"], objs) == expected
-    assert xi(ref, ["o2"], objs, semantic=False) == parse_refexpr("<_a_q x. red(o2) ∧ cube(o2)>").rstr
+    assert xi(ref, ["o2"], objs, semantic=False) == parse_lf_refexpr("<_a_q x. red(o2) ∧ cube(o2)>").rstr
 
 
 def test_nested_quantifier_is_instantiated_not_dropped() -> None:
-    ref = parse_refexpr("<_a_q x. cube(x) ∧ _every_q x1.(sphere(x1), left(x, x1))>")
+    ref = parse_lf_refexpr("<_a_q x. cube(x) ∧ _every_q x1.(sphere(x1), left(x, x1))>")
     base = xi_base(ref, ["o1"], ["o1", "o2"])
     keys = {a.key for a in base.atoms()}
     assert {"sphere(o1)", "sphere(o2)", "left(o1,o1)", "left(o1,o2)"} <= keys
 
 
 def test_designated_object_must_be_in_the_scene() -> None:
-    with pytest.raises(SceneError, match="o9"):
-        xi_sem(parse_refexpr("<_a_q x. p(x)>"), ["o9"], OBJECTS)
+    with pytest.raises(SceneDescriptionError, match="o9"):
+        xi_sem(parse_lf_refexpr("<_a_q x. p(x)>"), ["o9"], OBJECTS)

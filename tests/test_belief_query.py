@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from itl.belief import Belief
 from itl.cli import main
-from itl.errors import InconsistentEvidence, ItlError, ParseError, SceneError
+from itl.errors import InconsistentEvidence, ItlError, ParseError, SceneDescriptionError
 from itl.experiments.thesis import worked_example as we
 from itl.logic.formula import Atom, Const, Not, Or, conj
 from itl.logic.lf_parser import parse_formula
@@ -337,7 +337,7 @@ def test_derived_atoms_over_other_constants_are_queryable(tmp_path) -> None:
     assert frame.set_index("atom").loc["size(o1,big)", "con_grounded"] == pytest.approx(0.5, abs=1e-12)
     # an unknown object (or a constant nobody mentions) is still an error naming the scene's objects
     for bad in ("size(o9,big)", "size(o1,huge)", "red(big)"):
-        with pytest.raises(SceneError, match=r"is not an object of the scene \(objects: o1, o2, o3, o4\)"):
+        with pytest.raises(SceneDescriptionError, match=r"is not an object of the scene \(objects: o1, o2, o3, o4\)"):
             b.query(bad)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from itl.belief import Belief
-from itl.errors import InconsistentEvidence, ItlError, SceneError
+from itl.errors import InconsistentEvidence, ItlError, SceneDescriptionError
 from itl.grounding.support import EmbeddingError
 from itl.logic.formula import And, Atom, Const, Count, Formula, Iff, Implies, Not, Or
 
@@ -315,10 +315,10 @@ def test_bad_input_is_rejected() -> None:
         Belief(["o1", "o2"], [[1.0, 0.0], [0.0, 0.0]])
     with pytest.raises(EmbeddingError, match="NaN"):
         Belief(["o1"], [[float("nan"), 1.0]])
-    with pytest.raises(SceneError, match="empty"):
+    with pytest.raises(SceneDescriptionError, match="empty"):
         Belief([], np.zeros((0, 2)))
     b = small_belief()
-    with pytest.raises(SceneError, match="o9"):
+    with pytest.raises(SceneDescriptionError, match="o9"):
         b.update(red("o9"))
     with pytest.raises(ItlError, match="ground formula"):
         from itl.language.parser import parse_refexpr

@@ -11,7 +11,7 @@ import pytest
 
 from itl.analysis.reference import xi_base, xi_sem
 from itl.cli import main
-from itl.logic.notation import parse_formula, parse_refexpr
+from itl.logic.notation import parse_formula, parse_lf_refexpr
 
 SCENE = str(Path(__file__).parent / "data" / "scene_small.json")
 # scene_small: o1 red cube, o2 blue cube, o3 red sphere, o4 green cone; left/right follow o1 < o2 < o3 < o4
@@ -30,14 +30,14 @@ def test_parse_lf_both_spellings(capsys) -> None:
     assert code == 0 and out.strip() == text
     code, out, _ = run(capsys, "parse", "--lf", "--ascii", text)
     assert code == 0 and out.strip().isascii()
-    assert parse_refexpr(out.strip()) == parse_refexpr(text)
+    assert parse_lf_refexpr(out.strip()) == parse_lf_refexpr(text)
 
 
 def test_parse_english(capsys) -> None:
     pytest.importorskip("itl.language.parser")
     code, out, _ = run(capsys, "parse", "the one red cube")
     assert code == 0
-    assert parse_refexpr(out.strip()) == parse_refexpr("<_the_1_q x. red(x) ∧ cube(x)>")
+    assert parse_lf_refexpr(out.strip()) == parse_lf_refexpr("<_the_1_q x. red(x) ∧ cube(x)>")
 
 
 @pytest.mark.parametrize(
@@ -60,7 +60,7 @@ def test_refer(capsys, expr: str, expected) -> None:
 
 def test_analyse_prints_xi(capsys) -> None:
     expr = "<_the_1_q x. red(x) ∧ cube(x)>"
-    ref = parse_refexpr(expr)
+    ref = parse_lf_refexpr(expr)
     code, out, _ = run(capsys, "analyse", "--scene", SCENE, "--referent", "o1", expr)
     assert code == 0 and parse_formula(out.strip()) == xi_sem(ref, ["o1"], OBJECTS)
     code, out, _ = run(capsys, "analyse", "--scene", SCENE, "--referent", "o1", "--base", "--ascii", expr)

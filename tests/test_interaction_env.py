@@ -29,7 +29,7 @@ from itl.language.messages import (
     Correct,
     ExplorationQuestion,
     Finished,
-    HereItIs,
+    NoHereItIs,
     PointAnswer,
     ShowMe,
     Shown,
@@ -58,7 +58,7 @@ def test_reset_step_termination_and_reward():
             env.reset(options={"task": task.index})
             reply, reward, terminated, truncated, step = env.step(PointAnswer(pointing=pointing))
             assert terminated and not truncated and reward == expect
-            assert isinstance(reply, Correct) == (expect > 0) and isinstance(reply, Correct | HereItIs)
+            assert isinstance(reply, Correct) == (expect > 0) and isinstance(reply, Correct | NoHereItIs)
             assert step["correct"] == (expect > 0)
             assert step["f1"] == reference_f1(task.ref, pointing, oracle.satisfiers(task.ref), task.a_referent)
             with pytest.raises(RuntimeError, match="episode is over"):
@@ -191,7 +191,7 @@ def test_grounding_switch_decides_what_is_stored():
         agent = Agent.make(name)
         agent.start_scene(world)
         agent.instruction = ShowMe(ref)  # the task the reply answers
-        agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o2",)), {})
+        agent.observe(PointAnswer(pointing=("o1",)), NoHereItIs(pointing=("o2",)), {})
         labels[name] = agent.belief.labels()
     for name in ("sem", "mix2"):  # ξ_sem: o1, o3 are not red
         assert labels[name]["red(o1)"] == pytest.approx(0.0, abs=1e-12)

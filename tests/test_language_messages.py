@@ -11,9 +11,9 @@ from itl.language import (
     Description,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Lexicon,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     ShowMe,
@@ -46,7 +46,7 @@ EXAMPLES = [
     (Move(RED_CUBE, "behind", BLUE_CUBE), "Move the one red cube behind the one blue cube."),
     (ExplorationQuestion(ref(Q("a"), "red", "cube")), "Before that, show me a red cube."),
     (ClarificationQuestion(ref(Q("a"), "cube"), pointing=("o3",)), "Before that, is this a cube? (points to o3)"),
-    (HereItIs(pointing=("o3", "o5")), "No. Here it is. (points to o3, o5)"),
+    (NoHereItIs(pointing=("o3", "o5")), "No. Here it is. (points to o3, o5)"),
     (ThisIs(BLUE_CUBE, pointing=("o4",)), "No. This is the one blue cube. (points to o4)"),
     (Correct(), "Correct."),
     (Answer(True), "Yes."),
@@ -72,7 +72,7 @@ def test_put_with_the_basket():
 
 
 def test_pointing_argument_and_lenient_spelling():
-    assert parse_message("no.  here it is", pointing=("o1",)) == HereItIs(pointing=("o1",))
+    assert parse_message("no.  here it is", pointing=("o1",)) == NoHereItIs(pointing=("o1",))
     assert parse_message("before that, is this a cube", pointing=["o1"]) == \
         ClarificationQuestion(ref(Q("a"), "cube"), pointing=("o1",))
     assert parse_message("Show me the red cube") == ShowMe(RED_CUBE)
@@ -99,7 +99,7 @@ def test_speakers():
 
 def test_messages_that_need_pointing():
     with pytest.raises(ValueError):
-        HereItIs()
+        NoHereItIs()
     with pytest.raises(ValueError):
         ThisIs(RED_CUBE, pointing=("o 1",))
 
@@ -120,7 +120,7 @@ messages = st.one_of(
     st.builds(lambda r, c: Put(r, c), refs, refs),
     st.builds(ExplorationQuestion, refs),
     st.builds(lambda r, p: ClarificationQuestion(r, pointing=p), refs, pointings),
-    st.builds(lambda p: HereItIs(pointing=p), pointings),
+    st.builds(lambda p: NoHereItIs(pointing=p), pointings),
     st.builds(lambda r, p: ThisIs(r, pointing=p), refs, pointings),
     st.builds(lambda b, p: Answer(b, pointing=p), st.booleans(), optional_pointing),
     st.sampled_from([Correct(), Finished(), TaskCorrect()]),

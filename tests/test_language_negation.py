@@ -14,8 +14,7 @@ from itl.errors import ParseError
 from itl.language import Description, GenerationError, Move, ShowMe, ThisIs, generate, parse_message, parse_refexpr
 from itl.language import render as render_message
 from itl.logic.formula import Atom, Not, Var
-from itl.logic.notation import parse_refexpr as parse_lf
-from itl.logic.notation import to_string
+from itl.logic.notation import parse_lf_refexpr, to_string
 from itl.logic.quantifiers import Quantifier as Q
 
 EXEMPLARS = [
@@ -43,22 +42,22 @@ EXEMPLARS = [
 def test_itl_parse_gives_the_thesis_logical_form(capsys, text, lf):
     assert main(["parse", text]) == 0
     assert capsys.readouterr().out.strip() == lf
-    assert parse_refexpr(text) == parse_lf(lf)
+    assert parse_refexpr(text) == parse_lf_refexpr(lf)
 
 
 @pytest.mark.parametrize("text, lf", EXEMPLARS)
 def test_exemplars_generate_back(text, lf):
-    assert generate(parse_lf(lf)) + "." == text
+    assert generate(parse_lf_refexpr(lf)) + "." == text
 
 
 def test_ascii_spelling_and_lf_round_trip(capsys):
     assert main(["parse", "--ascii", "not a block above a sphere"]) == 0
     ascii_lf = capsys.readouterr().out.strip()
     assert ascii_lf == "<_a_q x. neg(_a_q x1.(sphere(x1), block(x) & above(x, x1)))>"
-    assert parse_lf(ascii_lf) == parse_refexpr("not a block above a sphere")
+    assert parse_lf_refexpr(ascii_lf) == parse_refexpr("not a block above a sphere")
     # the ¬ spelling of the same LF reads the same and prints as neg(...)
-    same = parse_lf("<_a_q x. ¬_a_q x1.(sphere(x1), block(x) ∧ above(x, x1))>")
-    assert same == parse_lf(ascii_lf) and to_string(same) == EXEMPLARS[0][1]
+    same = parse_lf_refexpr("<_a_q x. ¬_a_q x1.(sphere(x1), block(x) ∧ above(x, x1))>")
+    assert same == parse_lf_refexpr(ascii_lf) and to_string(same) == EXEMPLARS[0][1]
 
 
 def test_negation_without_pp_negates_the_restrictor():
@@ -78,7 +77,7 @@ def test_description_of_negated_lf():
                                 "<_a_q x. ¬red(x) ∧ cube(x)>", "<_a_q x. _a_q x1.(¬¬cube(x1), cube(x) ∧ above(x, x1))>"])
 def test_lfs_outside_the_fragment_do_not_generate(lf):
     with pytest.raises(GenerationError):
-        generate(parse_lf(lf))
+        generate(parse_lf_refexpr(lf))
 
 
 def test_messages_with_not_and_above():

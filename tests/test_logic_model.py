@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from itl.errors import ArityError, SceneError
+from itl.errors import ArityError, SceneDescriptionError
 from itl.logic.model import Model, load_scene, model_from_scene
 
 SMALL = Path(__file__).parent / "data" / "scene_small.json"
@@ -52,7 +52,7 @@ def test_relations_are_optional() -> None:
     ],
 )
 def test_malformed_scenes(data, fragment: str) -> None:
-    with pytest.raises(SceneError) as info:
+    with pytest.raises(SceneDescriptionError) as info:
         model_from_scene(data)
     assert fragment in str(info.value)
 
@@ -65,7 +65,7 @@ def test_label_used_as_relation_is_an_arity_clash() -> None:
 def test_bad_json_names_the_file(tmp_path: Path) -> None:
     path = tmp_path / "scene.json"
     path.write_text('{"objects": ["o1",]}')
-    with pytest.raises(SceneError) as info:
+    with pytest.raises(SceneDescriptionError) as info:
         load_scene(path)
     assert "scene.json" in str(info.value) and "line 1" in str(info.value)
 
@@ -73,5 +73,5 @@ def test_bad_json_names_the_file(tmp_path: Path) -> None:
 def test_from_atoms_round_trips_true_atoms() -> None:
     m = Model.from_atoms(["o1", "o2"], ["red(o1)", "left(o1,o2)"])
     assert m.true_atoms() == {"red(o1)", "left(o1,o2)"}
-    with pytest.raises(SceneError, match="empty"):
+    with pytest.raises(SceneDescriptionError, match="empty"):
         Model(())

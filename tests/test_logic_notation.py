@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from itl.errors import ArityError, ParseError
 from itl.logic.formula import FALSE, TRUE, And, Atom, Const, Count, Implies, Not, Or, Quantified, RefExpr, Var
-from itl.logic.notation import parse_formula, parse_refexpr, to_string
+from itl.logic.notation import parse_formula, parse_lf_refexpr, to_string
 from itl.logic.quantifiers import Quantifier
 from tests.test_logic_strategies import formulas, quantifiers
 
@@ -32,7 +32,7 @@ def test_formula_round_trip(f, ascii_) -> None:
 @given(quantifiers(), formulas(scope=("x",), depth=3), st.booleans())
 def test_refexpr_round_trip(q, rstr, ascii_) -> None:
     ref = RefExpr(q, x, rstr)
-    assert parse_refexpr(to_string(ref, ascii=ascii_)) == ref
+    assert parse_lf_refexpr(to_string(ref, ascii=ascii_)) == ref
 
 
 def test_refexpr_shows_its_logical_form() -> None:
@@ -42,18 +42,18 @@ def test_refexpr_shows_its_logical_form() -> None:
     text = "<_the_1_q x. red(x) ∧ cube(x)>"
     assert repr(ref) == text and pretty(ref) == text
     assert repr([ref]) == f"[{text}]"  # inside containers too
-    assert parse_refexpr(repr(ref)) == ref
+    assert parse_lf_refexpr(repr(ref)) == ref
 
 
 def test_thesis_examples_parse_to_the_intended_trees() -> None:
     the_red_cube = RefExpr(Quantifier("the", 1), x, And((atom("red", x), atom("cube", x))))
-    assert parse_refexpr("<_the_1_q x. red(x) ∧ cube(x)>") == the_red_cube
+    assert parse_lf_refexpr("<_the_1_q x. red(x) ∧ cube(x)>") == the_red_cube
     assert str(the_red_cube) == "<_the_1_q x. red(x) ∧ cube(x)>"
     nested = RefExpr(Quantifier("a"), x, Quantified(
         Quantifier("every"), x1, And((atom("green", x1), atom("cone", x1))),
         And((atom("sphere", x), atom("left", x, x1)))))
     text = "<_a_q x. _every_q x1.(green(x1) ∧ cone(x1), sphere(x) ∧ left(x, x1))>"
-    assert parse_refexpr(text) == nested
+    assert parse_lf_refexpr(text) == nested
     assert to_string(nested) == text
 
 
@@ -109,20 +109,20 @@ def test_errors_name_the_column(text: str, marker: str | None, fragment: str) ->
 
 def test_refexpr_errors() -> None:
     with pytest.raises(ParseError) as info:
-        parse_refexpr("<_a_q x. left(x, y)>")
+        parse_lf_refexpr("<_a_q x. left(x, y)>")
     assert info.value.column == "<_a_q x. left(x, y)>".index("y") + 1
     with pytest.raises(ParseError) as info:
-        parse_refexpr("<_a_q x. red(x)")
+        parse_lf_refexpr("<_a_q x. red(x)")
     assert info.value.column == len("<_a_q x. red(x)") + 1
     with pytest.raises(ParseError) as info:
-        parse_refexpr("<_few_q x. red(x)>")
+        parse_lf_refexpr("<_few_q x. red(x)>")
     assert info.value.column == 2
     with pytest.raises(ParseError):
-        parse_refexpr("")
+        parse_lf_refexpr("")
 
 
 def test_arity_clash_in_a_formula() -> None:
     with pytest.raises(ArityError, match="red"):
         parse_formula("red(x) ∧ red(x, y)")
     with pytest.raises(ArityError, match="object"):
-        parse_refexpr("<_a_q x. object(x, x)>")
+        parse_lf_refexpr("<_a_q x. object(x, x)>")

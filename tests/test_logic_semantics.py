@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from itl.errors import ArityError, ItlError, SceneError
+from itl.errors import ArityError, ItlError, SceneDescriptionError
 from itl.logic.formula import Atom, Quantified, Var
 from itl.logic.model import Model
-from itl.logic.notation import parse_formula, parse_refexpr
+from itl.logic.notation import parse_formula, parse_lf_refexpr
 from itl.logic.quantifiers import Quantifier
 from itl.logic.semantics import admits_size, evaluate, referent_sets, referents, truth_condition
 from tests.test_logic_strategies import quantifiers
@@ -119,14 +119,14 @@ def scene() -> Model:
 
 def test_referents_examples() -> None:
     m = scene()
-    assert referents(parse_refexpr("<_the_1_q x. red(x) ∧ cube(x)>"), m) == {frozenset({"o1"})}
-    assert referents(parse_refexpr("<_the_1_q x. cube(x)>"), m) == frozenset()  # Russellian failure
-    assert referents(parse_refexpr("<_the_2_q x. cube(x)>"), m) == {frozenset({"o1", "o2"})}
+    assert referents(parse_lf_refexpr("<_the_1_q x. red(x) ∧ cube(x)>"), m) == {frozenset({"o1"})}
+    assert referents(parse_lf_refexpr("<_the_1_q x. cube(x)>"), m) == frozenset()  # Russellian failure
+    assert referents(parse_lf_refexpr("<_the_2_q x. cube(x)>"), m) == {frozenset({"o1", "o2"})}
     # "a cube to the left of every sphere": o1 and o2 are both left of the only sphere o3
-    nested = parse_refexpr("<_a_q x. _every_q x1.(sphere(x1), cube(x) ∧ left(x, x1))>")
+    nested = parse_lf_refexpr("<_a_q x. _every_q x1.(sphere(x1), cube(x) ∧ left(x, x1))>")
     assert referents(nested, m) == {frozenset({"o1"}), frozenset({"o2"})}
     # "a cube to the left of every green cone": only o1 is left of o4
-    nested = parse_refexpr("<_a_q x. _every_q x1.(green(x1) ∧ cone(x1), cube(x) ∧ left(x, x1))>")
+    nested = parse_lf_refexpr("<_a_q x. _every_q x1.(green(x1) ∧ cone(x1), cube(x) ∧ left(x, x1))>")
     assert referents(nested, m) == {frozenset({"o1"})}
 
 
@@ -138,7 +138,7 @@ def test_evaluation_errors() -> None:
         evaluate(parse_formula("red(o1, o2)"), m)
     with pytest.raises(ItlError, match="free variable"):
         evaluate(parse_formula("red(x)"), m)
-    with pytest.raises(SceneError, match="o9"):
+    with pytest.raises(SceneDescriptionError, match="o9"):
         evaluate(parse_formula("red(o9)"), m)
     assert evaluate(parse_formula("red(x)"), m, {Var("x"): "o1"})
     assert not evaluate(parse_formula("purple(o1)"), m)  # closed world for unseen predicates

@@ -26,7 +26,7 @@ from itl.interaction import Agent, GroundTruth, SimulatedTeacher, Stream, World
 from itl.interaction.env import make_env
 from itl.interaction.scoring import reference_f1
 from itl.interaction.tasks import ReferenceTask
-from itl.language.messages import Correct, HereItIs, PointAnswer, ShowMe, render
+from itl.language.messages import Correct, NoHereItIs, PointAnswer, ShowMe, render
 from itl.language.parser import parse_refexpr
 from itl.logic.model import Model
 from itl.logic.semantics import candidates, evaluate
@@ -73,7 +73,7 @@ def test_set_valued_a_correctness_f1_and_the_teachers_pointing(pointed, correct)
     reply, reward, terminated, _, step = env.step(said)
     assert terminated and step["correct"] == correct and reward == (1.0 if correct else -1.0)
     assert step["f1"] == pytest.approx(_f1(pointed, set(RED)), abs=1e-12)
-    assert reply == (Correct() if correct else HereItIs(pointing=("o1", "o3")))
+    assert reply == (Correct() if correct else NoHereItIs(pointing=("o1", "o3")))
     assert GroundTruth(world.model).is_correct(A_RED, pointed, "set") == correct
 
 
@@ -93,8 +93,8 @@ def test_hand_made_f1_values():
 
 
 @pytest.mark.parametrize(("pointed", "reply", "f1"), [
-    (("o3",), Correct(), 1.0), (("o2",), HereItIs(pointing=("o1",)), 0.0),
-    (("o1", "o3"), HereItIs(pointing=("o1",)), 0.0)])
+    (("o3",), Correct(), 1.0), (("o2",), NoHereItIs(pointing=("o1",)), 0.0),
+    (("o1", "o3"), NoHereItIs(pointing=("o1",)), 0.0)])
 def test_member_reading_is_the_previous_behaviour(pointed, reply, f1):
     env = make_env(Stream({0: _world()}, [_task(A_RED, "member")]), SimulatedTeacher())
     _, info = env.reset()
@@ -204,7 +204,7 @@ def test_stored_task_theory_is_update_with_phi_t(seed):
             # the teacher's (truthful) answer, analysed as the agent's switches say
             shown = GroundTruth(model).shown(ref, "set")
             agent.instruction = ShowMe(ref)  # the task the reply answers
-            agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=tuple(sorted(shown))), {}, source="answer")
+            agent.observe(PointAnswer(pointing=("o1",)), NoHereItIs(pointing=tuple(sorted(shown))), {}, source="answer")
             reference.update(xi(ref, sorted(shown), objects, semantic=agent.spec.semantic))
             check_against(agent.belief, reference)
 
@@ -215,7 +215,7 @@ def test_hypothetical_task_theory_leaves_delta_unchanged():
     agent.begin(ShowMe(A_RED), {"new_scene": True, "percept": world, "a_referent": "set"})
     assert agent.belief.delta == ()
     agent.instruction = ShowMe(A_RED)  # the task the reply answers
-    agent.observe(PointAnswer(pointing=("o1",)), HereItIs(pointing=("o1", "o3")), {}, source="answer")
+    agent.observe(PointAnswer(pointing=("o1",)), NoHereItIs(pointing=("o1", "o3")), {}, source="answer")
     delta, labels = agent.belief.delta, agent.belief.labels()
     agent.begin(ShowMe(parse_refexpr("the two blue objects")), {"new_scene": False, "percept": world})
     assert agent.belief.delta == delta and agent.belief.labels() == labels

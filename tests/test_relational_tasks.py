@@ -19,7 +19,7 @@ from itl.interaction.tasks import ReferenceTask, Stream, sample_refexpr, sample_
 from itl.interaction.teacher import GroundTruth
 from itl.interaction.world import World
 from itl.language.description import Description
-from itl.language.messages import HereItIs, PointAnswer, ShowMe, render
+from itl.language.messages import NoHereItIs, PointAnswer, ShowMe, render
 from itl.language.parser import parse_refexpr
 from itl.logic.model import Model
 from itl.logic.propositional import condition
@@ -72,7 +72,7 @@ def test_relational_tasks_refer_and_the_teacher_points_at_the_heads_objects():
         assert oracle.shown(task.ref, "set") == heads
         wrong = tuple(o for o in world.objects if o not in heads)[:1]
         feedback = oracle.feedback(task.ref, wrong, "set")
-        assert isinstance(feedback, HereItIs) and frozenset(feedback.pointing) == heads
+        assert isinstance(feedback, NoHereItIs) and frozenset(feedback.pointing) == heads
         assert oracle.is_correct(task.ref, oracle.ordered(heads), "set")
         head_sat = frozenset(o for o in world.objects if all(o in world.model.unary.get(s, ()) for s in d.symbols
                                                              if s != "object"))
@@ -141,7 +141,7 @@ def test_head_agent_stores_the_analysis_of_the_head_only_expression():
         short = Description(d.quantifier, d.symbols).to_refexpr()  # "the one red cube": the PP dropped
         assert head_only(task.ref) == short
         objects = stream.worlds[task.scene_id].objects
-        designated = said.pointing if not isinstance(reply, HereItIs) else reply.pointing
+        designated = said.pointing if not isinstance(reply, NoHereItIs) else reply.pointing
         expected = [task_theory(short, objects), xi_sem(short, designated, objects)]
         assert [f for f, _ in delta] == [condition(f, known) for f in expected], task.text
         assert sem_delta[0][0] == condition(task_theory(task.ref, objects), sem_known)

@@ -11,7 +11,7 @@ from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import sample_task
 from itl.interaction.teacher import GroundTruth
-from itl.language.messages import Correct, HereItIs
+from itl.language.messages import Correct, NoHereItIs
 from itl.language.parser import parse_refexpr
 
 LABELS = ["red", "blue", "cube", "dotted"]
@@ -60,7 +60,7 @@ def test_teacher_agrees_with_set_theoretic_referents(case):
     if truth:
         assert isinstance(feedback, Correct)
     else:
-        assert isinstance(feedback, HereItIs)
+        assert isinstance(feedback, NoHereItIs)
         assert _truth(kind, count, frozenset(feedback.pointing), sat, reading)
         if kind == "a" and reading == "member":  # the first true satisfier in object order
             assert feedback.pointing == (min(sat, key=objects.index),)

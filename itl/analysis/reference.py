@@ -10,18 +10,18 @@ from __future__ import annotations
 
 from collections.abc import Collection, Iterable, Sequence
 
-from itl.errors import SceneError
+from itl.errors import SceneDescriptionError
 from itl.logic.formula import Formula, RefExpr
 from itl.logic.propositional import instantiate_ref
 from itl.logic.simplify import mk_and, mk_count, mk_not
 
 
 def check_designated(designated: Iterable[str], objects: Collection[str]) -> list[str]:
-    """The designated ids, de-duplicated in order; SceneError for an id that is not an object."""
+    """The designated ids, de-duplicated in order; SceneDescriptionError for an id that is not an object."""
     out = list(dict.fromkeys(designated))
     for o in out:
         if o not in objects:
-            raise SceneError(f"referent {o!r} is not an object of the scene (objects: {', '.join(objects)})")
+            raise SceneDescriptionError(f"referent {o!r} is not an object of the scene (objects: {', '.join(objects)})")
     return out
 
 

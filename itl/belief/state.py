@@ -28,7 +28,7 @@ from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.mpe import MpeWorld, canonical_mpe, mpe_world
 from itl.belief.persistence import MemoryFileError, read_belief, save_belief
 from itl.belief.program import RuleSource, base_program, rule_heads
-from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneError
+from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneDescriptionError
 from itl.grounding.network import PrototypeGrounder
 from itl.grounding.prototypes import Prototypes, compute_prototypes
 from itl.grounding.support import SupportMemory, check_embeddings
@@ -570,13 +570,13 @@ def _check_symbol(symbol: str, derived: frozenset[tuple[str, int]]) -> None:
 def _new_scene(objects: Sequence[str], relations: Iterable[str | Atom]) -> _Scene:
     objs = tuple(objects)
     if not objs:
-        raise SceneError("empty scene: a belief needs at least one object")
+        raise SceneDescriptionError("empty scene: a belief needs at least one object")
     for o in objs:
         if not isinstance(o, str) or not o or not o[0].islower() or not o.replace("_", "a").isalnum():
-            raise SceneError(f"{o!r} is not a valid object id (lowercase letter, then letters/digits/_)")
+            raise SceneDescriptionError(f"{o!r} is not a valid object id (lowercase letter, then letters/digits/_)")
     if len(set(objs)) != len(objs):
         dup = next(o for i, o in enumerate(objs) if o in objs[:i])
-        raise SceneError(f"object {dup!r} is listed twice")
+        raise SceneDescriptionError(f"object {dup!r} is listed twice")
     if hasattr(relations, "binary") and hasattr(relations, "objects"):  # an itl.logic.model.Model
         relations = [atom_key(r, a, b) for r, ext in relations.binary.items() for a, b in sorted(ext)]
     rels = set()
@@ -586,7 +586,7 @@ def _new_scene(objects: Sequence[str], relations: Iterable[str | Atom]) -> _Scen
             raise ArityError(f"observed relation {atom.key} must have two arguments")
         for t in atom.args:
             if str(t) not in objs:
-                raise SceneError(f"relation {atom.key}: {str(t)!r} is not an object of the scene")
+                raise SceneDescriptionError(f"relation {atom.key}: {str(t)!r} is not an object of the scene")
         rels.add(atom.key)
     return _Scene(objs, frozenset(rels), {o: i for i, o in enumerate(objs)})
 
@@ -605,7 +605,7 @@ def _prepare(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
                 raise ItlError(f"formula is not ground: {a.key} has the variable {t}")
             if str(t) not in index and not _rule_constant(s, a, str(t)):
                 rules = " nor a constant of the rules" if (a.pred, len(a.args)) in s.derived else ""
-                raise SceneError(f"{a.key}: {str(t)!r} is not an object of the scene "
+                raise SceneDescriptionError(f"{a.key}: {str(t)!r} is not an object of the scene "
                                  f"(objects: {', '.join(s.scene.objects)}){rules}")
         if a.pred == OBJECT:
             if len(a.args) != 1:

@@ -31,9 +31,9 @@ from itl.language.messages import (
     Answer,
     Correct,
     Execute,
-    HereItIs,
     Message,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     Shown,
@@ -200,7 +200,7 @@ class Conversation:
             check_pointing(said, message, task.ref, self.agent.a_referent, self.lexicon)  # type: ignore[arg-type]
         elif isinstance(message, ThisIs):
             check_move_correction(said, message)
-        elif isinstance(message, Shown | HereItIs):
+        elif isinstance(message, Shown | NoHereItIs):
             check_pointing(said, message, None, self.agent.a_referent, self.lexicon)  # type: ignore[arg-type]
         elif isinstance(message, Correct | Answer | TaskCorrect) and message.pointing:
             raise ChatInputError(f"'{render(message, self.lexicon)}' does not point; write it without object ids")
@@ -216,7 +216,7 @@ class Conversation:
             self.judged += 1
             self.correct += int(bool(turn.info.get("correct")))
             return Reply([self.status(learned)])
-        lines = [self.status(learned)] if isinstance(turn.reply, ThisIs | Shown | HereItIs) else []
+        lines = [self.status(learned)] if isinstance(turn.reply, ThisIs | Shown | NoHereItIs) else []
         if turn.ends:
             self.judged += 1
             self.correct += int(bool(turn.info.get("correct")))

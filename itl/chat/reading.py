@@ -4,7 +4,7 @@ A person points by writing object ids after the sentence — "Here it is. o3 o5"
 cube. o4" — or with the rendered suffix "(points to o3, o5)".  The rest goes through
 :func:`itl.language.messages.parse_message` (English fragment → LF), so a person's message is exactly
 the message the simulated teacher would have produced.  "Here it is." (the answer to "Before that,
-show me R.") is read as the language layer's :class:`HereItIs`.
+show me R.") is read as the language layer's :class:`NoHereItIs`.
 
 Everything that cannot be read raises :class:`ChatInputError`, whose text is one line: what is wrong
 and the accepted forms.

@@ -12,8 +12,8 @@ from itl.language.messages import (
     Correct,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
+    NoHereItIs,
     PointAnswer,
     Shown,
     TaskCorrect,
@@ -27,7 +27,7 @@ def as_reply(message: Message, said: Message | Pick | Place) -> Message:
     """What the person's words mean as a reply to ``said``: "Here it is." answers "Before that, show me r.";
     "Yes." to the learner's answer is "Correct.", and "Yes." / "Correct." to "I have finished the task." is
     "You have executed the task correctly."."""
-    if isinstance(message, HereItIs) and isinstance(said, ExplorationQuestion):
+    if isinstance(message, NoHereItIs) and isinstance(said, ExplorationQuestion):
         return Shown(pointing=message.pointing)  # the simulated teacher's answer to "show me r"
     if isinstance(message, Answer) and message.yes and not message.pointing:
         if isinstance(said, PointAnswer):
@@ -46,7 +46,7 @@ def check_pointing(said: Message, message: Message, task_ref: RefExpr | None, a_
     if isinstance(message, Correct | Answer) and message.pointing:
         word = "Correct." if isinstance(message, Correct) else "Yes." if message.yes else "No."
         raise ChatInputError(f"'{word}' does not point; write it without object ids")
-    if isinstance(message, HereItIs | Shown):
+    if isinstance(message, NoHereItIs | Shown):
         ref = said.ref if isinstance(said, ExplorationQuestion) else task_ref
         assert ref is not None
         d = set(message.pointing)

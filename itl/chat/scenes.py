@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from itl.errors import SceneError
+from itl.errors import SceneDescriptionError
 from itl.interaction.scenes import model_from_records
 from itl.interaction.world import World, relations_from_boxes
 from itl.logic.model import Model, model_from_scene
@@ -88,26 +88,26 @@ def read_scene_file(path: str | Path) -> tuple[str, dict]:
     try:
         data = load_json(text, f"scene {path}")
     except json.JSONDecodeError as exc:
-        raise SceneError(f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
+        raise SceneDescriptionError(f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
     if isinstance(data, dict) and "domain" in data and "seed" in data:
         if data["domain"] not in ("blocks", "fruit") or not isinstance(data["seed"], int) or data["seed"] < 0:
-            raise SceneError(f"{path}: 'domain' must be blocks or fruit and 'seed' a non-negative integer")
+            raise SceneDescriptionError(f"{path}: 'domain' must be blocks or fruit and 'seed' a non-negative integer")
         if not isinstance(data.get("objects"), list):
-            raise SceneError(f"{path}: no 'objects' list")
+            raise SceneDescriptionError(f"{path}: no 'objects' list")
         return "sim", data
     try:
         model_from_scene(data)
-    except SceneError as exc:
-        raise SceneError(f"{path}: {exc}") from None
+    except SceneDescriptionError as exc:
+        raise SceneDescriptionError(f"{path}: {exc}") from None
     return "logical", data
 
 
 def check_same_scene(path: str | Path, world: World, records: list) -> None:
-    """The re-drawn simulated scene has the file's objects and labels (SceneError otherwise)."""
+    """The re-drawn simulated scene has the file's objects and labels (SceneDescriptionError otherwise)."""
     try:
         saved = {str(r["id"]): sorted(r["labels"]) for r in records if r.get("kind", "block") in MOVABLE}
     except (TypeError, KeyError):
-        raise SceneError(f"{path}: object records need 'id', 'kind' and 'labels'") from None
+        raise SceneDescriptionError(f"{path}: object records need 'id', 'kind' and 'labels'") from None
     drawn = {o: sorted(p for p, ext in world.model.unary.items() if o in ext) for o in world.objects}
     if saved != drawn:
-        raise SceneError(f"{path}: its objects do not match the scene its domain and seed draw (was it edited?)")
+        raise SceneDescriptionError(f"{path}: its objects do not match the scene its domain and seed draw (was it edited?)")

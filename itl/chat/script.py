@@ -23,9 +23,9 @@ from itl.language.messages import (
     Correct,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     ShowMe,
@@ -41,7 +41,7 @@ QUESTIONS_HINT = "a script of fixed replies needs --questions never (the learner
 def _line_kind(message: Message, line: str) -> str:
     if isinstance(message, ShowMe | Move | Put):
         return "task"
-    if isinstance(message, HereItIs | Shown):
+    if isinstance(message, NoHereItIs | Shown):
         return "correction" if _SAYS_NO.match(line) else "shown"
     if isinstance(message, Answer):
         return "yes/no"

@@ -29,9 +29,9 @@ def read_refexpr(text: str, lf: bool = False, domain: str = "blocks"):  # -> Ref
     if not text.strip():
         raise ParseError("empty expression", text, 1)
     if lf or text.lstrip().startswith("<"):
-        from itl.logic.notation import parse_refexpr
+        from itl.logic.notation import parse_lf_refexpr
 
-        return parse_refexpr(text)
+        return parse_lf_refexpr(text)
     from itl.language.lexicon import Lexicon
     from itl.language.parser import parse_refexpr as parse_english
 

@@ -12,7 +12,7 @@ import argparse
 import json
 from pathlib import Path
 
-from itl.errors import SceneError
+from itl.errors import ItlError, SceneDescriptionError
 from itl.logic.model import MOVE_RELATIONS
 
 
@@ -36,19 +36,19 @@ def run(args: argparse.Namespace) -> int:
     from itl_sims.scene import rng_for
 
     if args.seed < 0:
-        raise SceneError(f"--seed must be a non-negative integer, got {args.seed}")
+        raise SceneDescriptionError(f"--seed must be a non-negative integer, got {args.seed}")
     if not args.out.strip():
-        raise SceneError("--out is empty: name an output folder")
+        raise ItlError("--out is empty: name an output folder")
     out = Path(args.out)
     if out.exists() and not out.is_dir():
-        raise SceneError(f"--out {out} exists and is not a directory")
+        raise ItlError(f"--out {out} exists and is not a directory")
     env = TabletopEnv(args.domain, n_objects=args.objects, mode="executed" if args.pick_place else "kinematic")
     obs, _ = env.reset(seed=args.seed)
     (out / "patches").mkdir(parents=True, exist_ok=True)
 
     def save(name: str, img: np.ndarray) -> None:
         if not cv2.imwrite(str(out / name), np.ascontiguousarray(img[..., ::-1])):
-            raise SceneError(f"could not write {out / name}")
+            raise ItlError(f"could not write {out / name}")
 
     def dump(name: str, records: list[dict]) -> None:
         (out / name).write_text(json.dumps({"domain": args.domain, "seed": args.seed, "objects": records}, indent=1) + "\n")

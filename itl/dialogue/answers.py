@@ -27,8 +27,8 @@ from itl.language.messages import (
     Answer,
     ClarificationQuestion,
     ExplorationQuestion,
-    HereItIs,
     Message,
+    NoHereItIs,
     Shown,
 )
 from itl.logic.formula import Formula, RefExpr
@@ -96,7 +96,7 @@ def act_answers(belief: Belief, ref: RefExpr, analysis: str, a_referent: str = "
     """The possible outcomes of acting on "Show me r.": one per candidate referent R of r, the learner
     then adding ξ(r, R) (as :meth:`itl.interaction.agent.Agent.analyse` does)."""
     return _referent_answers(belief, ref, _semantic(analysis), referent_candidates(belief, ref, a_referent),
-                             HereItIs)
+                             NoHereItIs)
 
 
 def referent_formula(ref: RefExpr, designated: Sequence[str], objects: Sequence[str], a_referent: str = "set"

@@ -28,7 +28,7 @@ from itl.analysis.reference import xi
 from itl.belief.state import Belief
 from itl.dialogue.answers import PossibleAnswer, _normalised, referent_candidates, referent_formula
 from itl.dialogue.quantities import check_choice, model_value
-from itl.language.messages import HereItIs
+from itl.language.messages import NoHereItIs
 from itl.logic.formula import RefExpr
 from itl.logic.simplify import mk_and
 
@@ -57,6 +57,6 @@ def move_act_answers(belief: Belief, target: RefExpr, landmark: RefExpr, analysi
         event = referent_formula(target, d.objects, objects, MOVE_A_REFERENT)
         for lm in referent_candidates(belief, landmark, MOVE_A_REFERENT, given=event):
             f = mk_and(xi(target, d.objects, objects, semantic), xi(landmark, lm.objects, objects, semantic))
-            items.append((HereItIs(pointing=(*d.objects, *lm.objects)), f,
+            items.append((NoHereItIs(pointing=(*d.objects, *lm.objects)), f,
                           lm.probability if semantic else belief.con(f)))
     return _normalised(items)

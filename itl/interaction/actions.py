@@ -21,4 +21,5 @@ class Place:
     landmark: str
 
 
-Action = Pick | Place
+Motion = Pick | Place
+"""A motion of the learner's arm: a pick or a place (not a dialogue action, which is ``itl.dialogue.Action``)."""

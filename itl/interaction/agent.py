@@ -57,9 +57,9 @@ from itl.language.messages import (
     Correct,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     ShowMe,
@@ -265,7 +265,7 @@ class Agent:
             return stored_answer(said, reply, b.objects, semantic=spec.semantic) if spec.stores_answers else None
         if isinstance(said, PointAnswer) and isinstance(self.instruction, ShowMe):
             ref = self.instruction.ref
-            if isinstance(reply, Correct | HereItIs):
+            if isinstance(reply, Correct | NoHereItIs):
                 if not spec.stores_answers:
                     return None
                 designated = said.pointing if isinstance(reply, Correct) else reply.pointing

@@ -18,8 +18,8 @@ from itl.language.messages import (
     ClarificationQuestion,
     Correct,
     ExplorationQuestion,
-    HereItIs,
     Message,
+    NoHereItIs,
     TaskCorrect,
     ThisIs,
 )
@@ -42,7 +42,7 @@ def reward(learner: Message | object, teacher: Message | None, costs: Costs = DE
         return -question_cost(learner, teacher, costs)
     if isinstance(teacher, Correct | TaskCorrect):
         return 1.0
-    if isinstance(teacher, HereItIs | ThisIs):
+    if isinstance(teacher, NoHereItIs | ThisIs):
         return -1.0
     return 0.0
 

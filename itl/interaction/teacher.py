@@ -20,7 +20,7 @@ truthfully:
   the task correctly." or a correction pointing at a direct object still to be moved.  r_corr is `a` +
   the object's full true description.
 The exploration answer is the language layer's :class:`Shown` ("Here it is.", pointing); "No. Here it
-is." (:class:`HereItIs`) is only the correction of a wrong answer.
+is." (:class:`NoHereItIs`) is only the correction of a wrong answer.
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ from itl.language.messages import (
     Execute,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
+    NoHereItIs,
     PointAnswer,
     Shown,
     Sorry,
@@ -122,7 +122,7 @@ class GroundTruth:
         """"Correct." or "No. Here it is." pointing at what the answer should have shown."""
         if self.is_correct(ref, pointed, a_referent):
             return Correct()
-        return HereItIs(pointing=self.ordered(self.shown(ref, a_referent)))
+        return NoHereItIs(pointing=self.ordered(self.shown(ref, a_referent)))
 
     def full_description(self, obj: str) -> RefExpr:
         """`a` + every true label of ``obj`` ("a dotted red cube")."""

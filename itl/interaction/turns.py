@@ -39,9 +39,9 @@ from itl.language.messages import (
     Execute,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     ShowMe,
@@ -128,11 +128,11 @@ class TaskRules:
             world.undo_move()
 
 
-_ANSWERS = (Exchange((ExplorationQuestion,), (Shown, HereItIs), "'Here it is. o3 o5'"),
+_ANSWERS = (Exchange((ExplorationQuestion,), (Shown, NoHereItIs), "'Here it is. o3 o5'"),
             Exchange((ClarificationQuestion,), (Answer,), "'Yes.' or 'No.'"))
 
 REFERENCE = TaskRules("reference", (
-    Exchange((PointAnswer,), (Correct, HereItIs, ThisIs),
+    Exchange((PointAnswer,), (Correct, NoHereItIs, ThisIs),
              "'Correct.', 'No. Here it is. o2 o5' or 'No. This is R. o4'", ends=True, correction=(ThisIs,)),
     *_ANSWERS,
 ))

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from itl.errors import SceneError
+from itl.errors import MotionError, SceneDescriptionError
 from itl.logic.model import SPATIAL_RELATIONS, Model
 
 Box = tuple[float, float, float, float]
@@ -56,7 +56,7 @@ class World:
                  relation_names: tuple[str, ...] = SPATIAL_RELATIONS, detector: Mapping[str, float] | None = None):
         x = np.asarray(embeddings, dtype=np.float64)
         if x.ndim != 2 or x.shape[0] != len(model.objects):
-            raise SceneError(f"scene {scene_id}: {x.shape} embeddings for {len(model.objects)} objects")
+            raise SceneDescriptionError(f"scene {scene_id}: {x.shape} embeddings for {len(model.objects)} objects")
         x.setflags(write=False)
         self.scene_id = scene_id
         self.embeddings = x
@@ -107,7 +107,7 @@ class World:
         """Lift ``obj`` off the table (its relations stay as they were until it is placed)."""
         self._check(obj)
         if self.holding is not None:
-            raise SceneError(f"scene {self.scene_id}: already holding {self.holding}; place it first")
+            raise MotionError(f"scene {self.scene_id}: already holding {self.holding}; place it first")
         if self._live():
             self._env.pick(obj)
         self._push(_State(self.model, self._state.bboxes, self._state.image, obj))
@@ -116,12 +116,12 @@ class World:
         """Put the held object down so that ``relation(held, landmark)`` holds; relations are recomputed."""
         held = self.holding
         if held is None:
-            raise SceneError(f"scene {self.scene_id}: nothing is held; pick an object first")
+            raise MotionError(f"scene {self.scene_id}: nothing is held; pick an object first")
         self._check(landmark)
         if relation not in self.relation_names:
-            raise SceneError(f"unknown relation {relation!r}; expected one of {', '.join(self.relation_names)}")
+            raise MotionError(f"unknown relation {relation!r}; expected one of {', '.join(self.relation_names)}")
         if landmark == held:
-            raise SceneError(f"scene {self.scene_id}: {held} cannot be placed relative to itself")
+            raise MotionError(f"scene {self.scene_id}: {held} cannot be placed relative to itself")
         if self._live():
             self._env.place(relation=relation, landmark=landmark)
             boxes = {r["id"]: tuple(r["bbox"]) for r in self._env.records() if r["id"] in self.objects}
@@ -145,7 +145,7 @@ class World:
     def undo(self) -> None:
         """Revert the last pick or place."""
         if not self._history:
-            raise SceneError(f"scene {self.scene_id}: nothing to undo")
+            raise MotionError(f"scene {self.scene_id}: nothing to undo")
         previous = self._history[-1]
         if self._live():  # the simulator undoes a whole pick(+place); re-pick when only the place is undone
             self._env.undo()
@@ -158,7 +158,7 @@ class World:
         """Revert the last place *and* the pick before it (one undo of the simulator: in executed mode
         the arm carries the object back once, rather than back, up again and back)."""
         if len(self._history) < 2 or self._history[-1].holding is None or self._state.holding is not None:
-            raise SceneError(f"scene {self.scene_id}: the last step is not the place of a pick-and-place")
+            raise MotionError(f"scene {self.scene_id}: the last step is not the place of a pick-and-place")
         if self._live():
             self._env.undo()
             self._spec = self._env.scene
@@ -193,7 +193,7 @@ class World:
     # ---- internals --------------------------------------------------------------------------------
     def _check(self, obj: str) -> None:
         if obj not in self.objects:
-            raise SceneError(f"scene {self.scene_id}: {obj!r} is not an object (objects: {', '.join(self.objects)})")
+            raise MotionError(f"scene {self.scene_id}: {obj!r} is not an object (objects: {', '.join(self.objects)})")
 
     def _live(self) -> bool:
         """Make sure the simulator shows this scene; False for a world without a simulator."""
@@ -201,7 +201,7 @@ class World:
             return False
         if self._env.scene is not self._spec:
             if self._history:
-                raise SceneError(f"scene {self.scene_id}: the simulator was reset in the middle of a move sequence")
+                raise MotionError(f"scene {self.scene_id}: the simulator was reset in the middle of a move sequence")
             self._env.load(self._spec)
             self._spec = self._env.scene
         return True

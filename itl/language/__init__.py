@@ -15,9 +15,9 @@ from itl.language.messages import (
     Execute,
     ExplorationQuestion,
     Finished,
-    HereItIs,
     Message,
     Move,
+    NoHereItIs,
     PointAnswer,
     Put,
     ShowMe,
@@ -32,7 +32,7 @@ from itl.language.parser import parse_description, parse_refexpr
 
 __all__ = [
     "Answer", "ClarificationQuestion", "Correct", "Description", "Execute", "ExplorationQuestion", "Finished",
-    "GenerationError", "HereItIs", "Lexicon", "Message", "Move", "PointAnswer", "Put", "ShowMe", "Shown", "Sorry",
+    "GenerationError", "Lexicon", "Message", "Move", "NoHereItIs", "PointAnswer", "Put", "ShowMe", "Shown", "Sorry",
     "TaskCorrect", "ThisIs", "describe", "generate", "generate_labels", "order_labels", "parse_description",
     "parse_message", "parse_refexpr", "render",
 ]

@@ -95,7 +95,7 @@ class ClarificationQuestion(Message):
 
 
 @dataclass(frozen=True)
-class HereItIs(Message):
+class NoHereItIs(Message):
     """Teacher's correction of a reference, pointing at the true referent: "No. Here it is."."""
 
     needs_pointing: ClassVar[bool] = True
@@ -187,7 +187,7 @@ def render(message: Message, lexicon: Lexicon | None = None) -> str:
             text = f"Before that, show me {ref(message.ref)}."
         case ClarificationQuestion():
             text = f"Before that, is this {ref(message.ref)}?"
-        case HereItIs():
+        case NoHereItIs():
             text = "No. Here it is."
         case Shown():
             text = "Here it is."
@@ -248,7 +248,7 @@ _FRAMES: list[tuple[re.Pattern[str], Builder]] = [
     (_frame("put {r1} inside {r2}."), lambda r, m, p: Put(r["r1"], r["r2"], pointing=p)),
     (_frame("before that, show me {r}."), lambda r, m, p: ExplorationQuestion(r["r"], pointing=p)),
     (_frame("before that, is this {r}?"), lambda r, m, p: ClarificationQuestion(r["r"], pointing=p)),
-    (_frame("no. here it is."), lambda r, m, p: HereItIs(pointing=p)),
+    (_frame("no. here it is."), lambda r, m, p: NoHereItIs(pointing=p)),
     (_frame("here it is."), lambda r, m, p: Shown(pointing=p)),
     (_frame("no. this is {r}."), lambda r, m, p: ThisIs(r["r"], pointing=p)),
     (_frame("correct."), lambda r, m, p: Correct(pointing=p)),

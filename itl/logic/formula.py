@@ -320,7 +320,7 @@ class RefExpr:
         return to_string(self)
 
     # the LF is what a reader wants to see (notebooks, REPL, containers' reprs); it parses back to
-    # this tree with itl.logic.notation.parse_refexpr, unlike the dataclass's field dump
+    # this tree with itl.logic.notation.parse_lf_refexpr, unlike the dataclass's field dump
     def __repr__(self) -> str:
         return to_string(self)
 

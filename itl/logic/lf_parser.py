@@ -287,7 +287,7 @@ def parse_formula(text: str) -> Formula:
     return formula
 
 
-def parse_refexpr(text: str) -> RefExpr:
+def parse_lf_refexpr(text: str) -> RefExpr:
     """Parse ``<Q x. φ>``; φ may mention no free variable other than x."""
     check_nesting(text)
     parser = _Parser(text)

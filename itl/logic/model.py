@@ -3,7 +3,7 @@
 A model is both what the simulator shows the teacher (SCENE.json, with ground-truth labels) and
 what the learner enumerates as a possible world.  The world is closed: a ground atom not listed is
 false; `object` is true of every object.  Loading validates everything and reports the first
-problem as a SceneError naming the key and index.  A scene holds at most
+problem as a SceneDescriptionError naming the key and index.  A scene holds at most
 :data:`itl.inputs.MAX_SCENE_OBJECTS` objects.
 """
 
@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from itl.errors import ArityError, SceneError
+from itl.errors import ArityError, SceneDescriptionError
 from itl.inputs import InputError, check_scene_size
 from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom
@@ -47,10 +47,10 @@ class Model:
 
     def __post_init__(self) -> None:
         if not self.objects:
-            raise SceneError("empty scene: a model needs at least one object")
+            raise SceneDescriptionError("empty scene: a model needs at least one object")
         if len(set(self.objects)) != len(self.objects):
             dup = next(o for i, o in enumerate(self.objects) if o in self.objects[:i])
-            raise SceneError(f"object {dup!r} is listed twice")
+            raise SceneDescriptionError(f"object {dup!r} is listed twice")
         for pred in set(self.unary) & set(self.binary):
             raise ArityError(f"predicate '{pred}' is used both as a property and as a relation")
         if OBJECT in self.binary:
@@ -68,7 +68,7 @@ class Model:
         """Truth of a ground atom; unknown predicates are false (closed world)."""
         for a in args:
             if a not in self._object_set:
-                raise SceneError(f"{pred}({', '.join(args)}): {a!r} is not an object of the scene")
+                raise SceneDescriptionError(f"{pred}({', '.join(args)}): {a!r} is not an object of the scene")
         if pred == OBJECT:
             return len(args) == 1
         if len(args) == 1:
@@ -115,20 +115,20 @@ def _split(atom: Atom | str) -> tuple[str, tuple[str, ...]]:
         return atom.pred, tuple(t.name for t in atom.args)
     match = re.fullmatch(r"\s*([A-Za-z][A-Za-z0-9_]*)\s*(?:\((.*)\))?\s*", atom)
     if not match:
-        raise SceneError(f"malformed ground atom {atom!r}")
+        raise SceneDescriptionError(f"malformed ground atom {atom!r}")
     args = tuple(a.strip() for a in match.group(2).split(",")) if match.group(2) else ()
     return match.group(1), args
 
 
 def _require_list(value: Any, where: str) -> list[Any]:
     if not isinstance(value, list):
-        raise SceneError(f"{where} must be a list, not {type(value).__name__}")
+        raise SceneDescriptionError(f"{where} must be a list, not {type(value).__name__}")
     return value
 
 
 def _require_name(value: Any, where: str, what: str) -> str:
     if not isinstance(value, str) or not _NAME.match(value):
-        raise SceneError(f"{where}: {value!r} is not a valid {what} name (names must {NAME_RULE})")
+        raise SceneDescriptionError(f"{where}: {value!r} is not a valid {what} name (names must {NAME_RULE})")
     return value
 
 
@@ -136,9 +136,9 @@ def _check_box(box: list, where: str) -> None:
     """Image coordinates: finite, non-negative, x0 <= x1 and y0 <= y1 (else every relation test is silently false)."""
     for name, v in zip(("x0", "y0", "x1", "y1"), box, strict=True):
         if isinstance(v, bool) or not math.isfinite(v) or v < 0:
-            raise SceneError(f"{where}: {name} is {v!r}; coordinates must be finite and non-negative")
+            raise SceneDescriptionError(f"{where}: {name} is {v!r}; coordinates must be finite and non-negative")
     if box[0] > box[2] or box[1] > box[3]:
-        raise SceneError(f"{where}: {box!r} is not [x0, y0, x1, y1] with x0 <= x1 and y0 <= y1")
+        raise SceneDescriptionError(f"{where}: {box!r} is not [x0, y0, x1, y1] with x0 <= x1 and y0 <= y1")
 
 
 def _from_records(data: dict) -> dict:
@@ -148,20 +148,20 @@ def _from_records(data: dict) -> dict:
 
     unknown = sorted(set(data) - {"domain", "seed", "objects"})
     if unknown:
-        raise SceneError(f"unknown scene key {unknown[0]!r} (an itl scene file has domain, seed, objects)")
+        raise SceneDescriptionError(f"unknown scene key {unknown[0]!r} (an itl scene file has domain, seed, objects)")
     ids, labels, boxes = [], {}, {}
     for i, rec in enumerate(data["objects"]):
         if not isinstance(rec, dict) or "id" not in rec:
-            raise SceneError(f"objects[{i}] must be an object id or an itl scene record with an 'id'")
+            raise SceneDescriptionError(f"objects[{i}] must be an object id or an itl scene record with an 'id'")
         ids.append(rec["id"])
         labels[rec["id"]] = rec.get("labels", [])
         box = rec.get("bbox")
         if not (isinstance(box, list) and len(box) == 4 and all(isinstance(v, int | float) for v in box)):
-            raise SceneError(f"objects[{i}].bbox must be four numbers [x0, y0, x1, y1]")
+            raise SceneDescriptionError(f"objects[{i}].bbox must be four numbers [x0, y0, x1, y1]")
         _check_box(box, f"objects[{i}] ({rec['id']!r}).bbox")
         boxes[rec["id"]] = box
     if any(not isinstance(o, str) for o in ids):
-        raise SceneError("objects[].id must be strings")
+        raise SceneDescriptionError("objects[].id must be strings")
     relations = {}
     for rel in SPATIAL_RELATIONS + (("inside",) if data.get("domain") == "fruit" else ()):
         pairs = [[a, b] for a in ids for b in ids if a != b and holds(rel, boxes[a], boxes[b])]
@@ -176,38 +176,38 @@ def model_from_scene(data: Any) -> Model:
     Also reads the file ``itl scene`` writes (object records with boxes): one scene format for all commands.
     """
     if not isinstance(data, dict):
-        raise SceneError(f"scene must be a JSON object, not {type(data).__name__}")
+        raise SceneDescriptionError(f"scene must be a JSON object, not {type(data).__name__}")
     if isinstance(data.get("objects"), list):
         try:  # before the relations over every pair of objects are computed
             check_scene_size(len(data["objects"]))
         except InputError as exc:
-            raise SceneError(str(exc)) from None
+            raise SceneDescriptionError(str(exc)) from None
     if isinstance(data.get("objects"), list) and any(isinstance(o, dict) for o in data["objects"]):
         data = _from_records(data)
     unknown = sorted(set(data) - {"objects", "labels", "relations"})
     if unknown:
-        raise SceneError(f"unknown scene key {unknown[0]!r} (expected objects, labels, relations)")
+        raise SceneDescriptionError(f"unknown scene key {unknown[0]!r} (expected objects, labels, relations)")
     if "objects" not in data:
-        raise SceneError("scene has no 'objects' list")
+        raise SceneDescriptionError("scene has no 'objects' list")
     objects = _require_list(data["objects"], "'objects'")
     if not objects:
-        raise SceneError("empty scene: 'objects' is empty")
+        raise SceneDescriptionError("empty scene: 'objects' is empty")
     seen: set[str] = set()
     for i, obj in enumerate(objects):
         _require_name(obj, f"objects[{i}]", "object")
         if is_variable_name(obj):
-            raise SceneError(f"objects[{i}]: {obj!r} is spelt like a variable (x, y, z, x1, ...); use e.g. 'o1'")
+            raise SceneDescriptionError(f"objects[{i}]: {obj!r} is spelt like a variable (x, y, z, x1, ...); use e.g. 'o1'")
         if obj in seen:
-            raise SceneError(f"objects[{i}]: object {obj!r} is listed twice")
+            raise SceneDescriptionError(f"objects[{i}]: object {obj!r} is listed twice")
         seen.add(obj)
 
     labels = data.get("labels", {})
     if not isinstance(labels, dict):
-        raise SceneError(f"'labels' must be an object mapping object ids to label lists, not {type(labels).__name__}")
+        raise SceneDescriptionError(f"'labels' must be an object mapping object ids to label lists, not {type(labels).__name__}")
     unary: dict[str, set[str]] = {}
     for obj, names in labels.items():
         if obj not in seen:
-            raise SceneError(f"labels[{obj!r}]: {obj!r} is not in 'objects'")
+            raise SceneDescriptionError(f"labels[{obj!r}]: {obj!r} is not in 'objects'")
         for i, name in enumerate(_require_list(names, f"labels[{obj!r}]")):
             _require_name(name, f"labels[{obj!r}][{i}]", "predicate")
             if name != OBJECT:
@@ -215,7 +215,7 @@ def model_from_scene(data: Any) -> Model:
 
     relations = data.get("relations", {})
     if not isinstance(relations, dict):
-        raise SceneError(f"'relations' must be an object mapping relation names to pairs, not {type(relations).__name__}")
+        raise SceneDescriptionError(f"'relations' must be an object mapping relation names to pairs, not {type(relations).__name__}")
     binary: dict[str, set[tuple[str, str]]] = {}
     for rel, pairs in relations.items():
         _require_name(rel, f"relations[{rel!r}]", "relation")
@@ -225,17 +225,17 @@ def model_from_scene(data: Any) -> Model:
         for i, pair in enumerate(_require_list(pairs, f"relations[{rel!r}]")):
             where = f"relations[{rel!r}][{i}]"
             if not isinstance(pair, list) or len(pair) != 2:
-                raise SceneError(f"{where} must be a pair [a, b], not {pair!r}")
+                raise SceneDescriptionError(f"{where} must be a pair [a, b], not {pair!r}")
             for obj in pair:
                 if obj not in seen:
-                    raise SceneError(f"{where}: {obj!r} is not in 'objects'")
+                    raise SceneDescriptionError(f"{where}: {obj!r} is not in 'objects'")
             ext.add((pair[0], pair[1]))
     return Model(tuple(objects), {p: frozenset(v) for p, v in unary.items()},
                  {p: frozenset(v) for p, v in binary.items()})
 
 
 def load_scene(path: str | Path) -> Model:
-    """Read SCENE.json; malformed JSON or content raises SceneError naming the file."""
+    """Read SCENE.json; malformed JSON or content raises SceneDescriptionError naming the file."""
     from itl.inputs import load_json, read_text
 
     path = Path(path)
@@ -243,11 +243,11 @@ def load_scene(path: str | Path) -> Model:
     try:
         data = load_json(text, f"scene {path}")
     except json.JSONDecodeError as exc:
-        raise SceneError(f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
+        raise SceneDescriptionError(f"{path}: invalid JSON at line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
     try:
         return model_from_scene(data)
-    except SceneError as exc:
-        raise SceneError(f"{path}: {exc}") from None
+    except SceneDescriptionError as exc:
+        raise SceneDescriptionError(f"{path}: {exc}") from None
     except ArityError as exc:
         raise ArityError(f"{path}: {exc}") from None
 

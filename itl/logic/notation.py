@@ -9,7 +9,7 @@ to import both from.
 from __future__ import annotations
 
 from itl.logic.formula import to_string
-from itl.logic.lf_parser import parse_formula, parse_refexpr
+from itl.logic.lf_parser import parse_formula, parse_lf_refexpr
 from itl.logic.symbols import ASCII, UNICODE, VAR_PATTERN, is_variable_name
 
-__all__ = ["ASCII", "UNICODE", "VAR_PATTERN", "is_variable_name", "parse_formula", "parse_refexpr", "to_string"]
+__all__ = ["ASCII", "UNICODE", "VAR_PATTERN", "is_variable_name", "parse_formula", "parse_lf_refexpr", "to_string"]

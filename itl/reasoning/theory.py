@@ -319,7 +319,7 @@ class Theory:
         jz = Wmc(joint, *lw).log_z
         return _clip(math.exp(jz - z)) if jz > -math.inf else 0.0
 
-    def refinement(self, weights: Mapping[str, float] | None = None) -> Refinement:
+    def refinement(self, weights: Mapping[str, float] | None = None) -> ConjunctionCircuit:
         """Δ as the start of a chain Δ ∧ φ1 ∧ … ∧ φk extended one conjunct at a time, each step one apply
         and one WMC pass (a depth-first search over partial assignments, e.g. the candidate referents of
         an expression, needs the probability of every prefix).  Each step's probability equals
@@ -330,7 +330,7 @@ class Theory:
         z = self._root_wmc(lw).log_z if comp is self._comp else Wmc(delta, *lw).log_z
         if z == -math.inf:
             raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
-        return Refinement(self, weights, comp, delta, delta, lw, z, (), 1.0)
+        return ConjunctionCircuit(self, weights, comp, delta, delta, lw, z, (), 1.0)
 
     def query(self, query: str, evidence: str | Mapping[str, bool] | Formula | None = None,
               weights: Mapping[str, float] | None = None) -> object:
@@ -468,8 +468,9 @@ def _is_atom_node(program: GroundProgram, key: int, at: object) -> bool:
     return type(node).__name__ == "atom" and node.identifier == at.identifier
 
 
-class Refinement:
-    """Δ ∧ φ1 ∧ … ∧ φk of one theory under fixed weights (see :meth:`Theory.refinement`)."""
+class ConjunctionCircuit:
+    """The circuit of Δ ∧ φ1 ∧ … ∧ φk of one theory under fixed weights, with its probability (see
+    :meth:`Theory.refinement`); :class:`itl.belief.state.Refinement` is the belief-level chain built on it."""
 
     __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "probability")
 
@@ -479,12 +480,12 @@ class Refinement:
         self._theory, self._weights, self._comp, self._delta, self.node = theory, weights, comp, delta, node
         self._lw, self._log_z, self.formulas, self.probability = lw, log_z, formulas, probability
 
-    def conjoin(self, formula: Formula) -> Refinement:
+    def conjoin(self, formula: Formula) -> ConjunctionCircuit:
         """This conjunction ∧ ``formula`` (a ground formula; atoms the program never defines are false)."""
         formulas = (*self.formulas, formula)
         if self.probability == 0.0:
-            return Refinement(self._theory, self._weights, self._comp, self._delta, self.node, self._lw,
-                              self._log_z, formulas, 0.0)
+            return ConjunctionCircuit(self._theory, self._weights, self._comp, self._delta, self.node, self._lw,
+                                      self._log_z, formulas, 0.0)
         comp, fnode = self._theory._core.compile(formula)
         if comp is not self._comp:  # grounding the formula grew the program: redo the chain on the new circuit
             again = self._theory.refinement(self._weights)
@@ -499,7 +500,8 @@ class Refinement:
         else:
             jz = Wmc(joint, *self._lw).log_z
             p = _clip(math.exp(jz - self._log_z)) if jz > -math.inf else 0.0
-        return Refinement(self._theory, self._weights, comp, self._delta, joint, self._lw, self._log_z, formulas, p)
+        return ConjunctionCircuit(self._theory, self._weights, comp, self._delta, joint, self._lw, self._log_z,
+                                  formulas, p)
 
 
 def _clip(p: float) -> float:
