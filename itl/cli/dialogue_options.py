@@ -30,16 +30,22 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
                    help=f"cost per object pointed at (default {s.C_POINT.default:g}; fruit 0.2)")
     g.add_argument("--c-ref", type=float, default=None,
                    help=f"cost per content symbol of a question (default {s.C_REF.default:g}; fruit 0.6)")
-    g.add_argument("--alpha", type=float, default=None, help="SARSA step size (default 0.1)")
-    g.add_argument("--gamma", type=float, default=None, help="SARSA discount (default 0.99)")
-    g.add_argument("--epsilon", type=float, default=None, help="SARSA exploration after a task's first decision")
+    add_setting(g, "--trainer", choices=s.TRAINER_NAMES,
+                help=f"dialogue: how SARSA learns θ: plain (Algorithm 2's steps as printed, default "
+                     f"{s.TRAINER.default}), algorithm2 (its steps shrunk so none overshoots) or code (the authors' "
+                     "code: Adam, a target θ copied every 5 updates, no update after the act, θ0 = [0.2, 1.5])")
+    g.add_argument("--alpha", type=float, default=None,
+                   help="SARSA step size (default: the trainer's, 0.1; code: Adam's learning rate 0.1)")
+    g.add_argument("--gamma", type=float, default=None, help="SARSA discount (default: the trainer's, 0.99)")
+    g.add_argument("--epsilon", type=float, default=None,
+                   help="SARSA exploration after a task's first decision (default: the trainer's, 0.1; code 0)")
 
 
 def dialogue_fields(args: argparse.Namespace) -> dict:
     """The DialogueConfig fields the shared options set (the config's defaults for those not given)."""
     return given(questions=args.question_set, entropy=args.entropy, act_value=args.act_value,
-                 eig_samples=args.eig_samples, c_point=args.c_point, c_ref=args.c_ref, alpha=args.alpha,
-                 gamma=args.gamma, epsilon=args.epsilon)
+                 eig_samples=args.eig_samples, c_point=args.c_point, c_ref=args.c_ref, trainer=args.trainer,
+                 alpha=args.alpha, gamma=args.gamma, epsilon=args.epsilon)
 
 
 def read_theta_file(path: str) -> dict[str, list[float]]:

@@ -73,7 +73,7 @@ def _run(args: argparse.Namespace) -> int:
     theta = {a: [float(g["theta_info"].iloc[-1]), float(g["theta_reward"].iloc[-1])]
              for a, g in ((a, trajectory[trajectory["agent"] == a]) for a in agents)}
     atomic_write_csv(out / "trajectory.csv", trajectory)
-    theta_trajectory_plot(trajectory, out / "trajectory.png")
+    theta_trajectory_plot(trajectory, out / "trajectory.png", trainer=config.trainer)
     atomic_write_text(out / "trace.txt", "\n".join(done[i][1] for i in range(len(agents))) + "\n")
     atomic_write_json(out / "theta.json", {"theta": theta, "vocabulary": list(V_TRAIN), "config": config.to_dict()})
     for a, t in theta.items():

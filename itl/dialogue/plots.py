@@ -15,9 +15,12 @@ import pandas as pd  # noqa: E402
 from itl.figure_text import wrap_words  # noqa: E402
 
 
-def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path) -> Path:
-    """θ1 (information gain) and θ2 (expected reward) after every training task, one line per run × agent."""
+def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path, trainer: str | None = None) -> Path:
+    """θ1 (information gain) and θ2 (expected reward) after every training task, one line per run × agent;
+    the title names the ``trainer`` that made them."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    if trainer is not None:
+        fig.suptitle(f"θ over SARSA training (trainer: {trainer})", fontsize=10)
     for ax, col, label in zip(axes, ("theta_info", "theta_reward"), ("θ1 (weight of I)", "θ2 (weight of E[R])"),
                               strict=True):
         for (run, agent), g in trajectory.groupby(["run", "agent"], sort=True):

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from itl.dialogue.policy import Decision
-from itl.dialogue.sarsa import SarsaTrainer
+from itl.dialogue.sarsa import Trainer
 from itl.interaction.actions import Pick, Place
 from itl.language.messages import Message, render
 
@@ -139,7 +139,7 @@ class Sarsa(Hook):
     """Learn θ while playing (Algorithm 2): each turn's decision is updated towards the next one's, the
     last towards the episode's end."""
 
-    def __init__(self, trainer: SarsaTrainer):
+    def __init__(self, trainer: Trainer):
         self.trainer = trainer
         self._pending: tuple[Decision, float] | None = None
 

@@ -87,6 +87,12 @@ def _act_values() -> Sequence[str]:
     return ACT_VALUES
 
 
+def _trainers() -> Sequence[str]:
+    from itl.dialogue.sarsa import TRAINERS
+
+    return TRAINERS
+
+
 def _symbols() -> Sequence[str]:
     from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
@@ -98,6 +104,7 @@ FALLBACK_RULES = Choices(_fallback_rules)
 QUESTION_SETS = Choices(_question_sets)
 ENTROPIES = Choices(_entropies)
 ACT_VALUES = Choices(_act_values)
+TRAINER_NAMES = Choices(_trainers)
 SCENE_SOURCES = ("sim", "synthetic")  # itl.interaction.scenes.world_factory
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}  # texture base weights
 
@@ -222,6 +229,7 @@ ACT_VALUE = Setting("act-value", one_of, default="referent", choices=ACT_VALUES)
 EIG_SAMPLES = Setting("eig-samples", non_negative_integer, default=0, note=" (0: exact)")
 C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interaction.scoring.DEFAULT_COSTS
 C_REF = Setting("c-ref", non_negative_number, default=0.1)
+TRAINER = Setting("trainer", one_of, default="plain", choices=TRAINER_NAMES)  # = itl.dialogue.sarsa.DEFAULT_TRAINER
 
 
 def setting_of(config_class: type, name: str) -> tuple[Setting, Mapping[str, Any]]:

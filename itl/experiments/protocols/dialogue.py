@@ -17,7 +17,7 @@ for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
@@ -28,8 +28,8 @@ import pandas as pd
 from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
 from itl.dialogue.costs import Costs
-from itl.dialogue.policy import THESIS_THETA, THETA0
-from itl.dialogue.sarsa import SarsaParams, SarsaTrainer
+from itl.dialogue.policy import THESIS_THETA
+from itl.dialogue.sarsa import DEFAULT_TRAINER, TRAINER_DEFAULTS, SarsaParams, Trainer, make_trainer
 from itl.errors import ItlError
 from itl.experiments.protocols.base import (
     A_REFERENT,
@@ -56,6 +56,7 @@ from itl.experiments.protocols.base import (
     THETA,
     THETA_VALUES,
     TRAIN_TASKS,
+    TRAINER,
     Choices,
     ProtocolConfig,
     finish_rows,
@@ -82,7 +83,9 @@ RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", 
                   "act_reward", "questions", "question_cost", "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
 TURN_COLUMNS = ["run", "agent", "task", "turn", "kind", "action", "q", "info_gain", "expected_reward",
                 "expected_cost", "answers", "candidates", "updates", "entropy", "explored", "reply", "reward"]
-THETA_COLUMNS = ["run", "agent", "source", "theta_info", "theta_reward"]
+THETA_COLUMNS = ["run", "agent", "source", "theta_info", "theta_reward"]  # + "trainer" unless the default trained
+SUMMARY_COLUMNS = ["agent", "trainer", "runs", "theta_info_mean", "theta_info_sd", "theta_reward_mean",
+                   "theta_reward_sd", "thesis_theta_info", "thesis_theta_reward"]
 TRAJECTORY_COLUMNS = ["run", "agent", "task", "turns", "theta_info", "theta_reward"]
 
 
@@ -95,6 +98,7 @@ class DialogueConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[Mapping[str, str]] = {"trainer": "plain"}  # folders written before the option
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -114,22 +118,41 @@ class DialogueConfig(ProtocolConfig):
     theta: str = THETA.field("train", choices=THETA_SOURCES)
     theta_values: dict[str, list[float]] = THETA_VALUES.field()
     train_tasks: int = TRAIN_TASKS.field()
+    trainer: str = TRAINER.field()
     questions: str = QUESTION_SET.field()
     entropy: str = ENTROPY.field()
     act_value: str = ACT_VALUE.field()
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
-    alpha: float = 0.1  # SARSA (checked together by SarsaParams)
-    gamma: float = 0.99
-    epsilon: float = 0.1
+    alpha: float | None = None  # SARSA, None: the trainer's own (checked together by SarsaParams)
+    gamma: float | None = None
+    epsilon: float | None = None
 
     def problems(self) -> list[str]:
+        if self.trainer not in TRAINER_DEFAULTS:
+            return []  # named by the trainer setting's own check
         try:
-            SarsaParams(self.alpha, self.gamma, self.epsilon)
+            params = self.sarsa_params()
         except ItlError as exc:
             return [str(exc)]
+        if self.trainer == "algorithm2" and params.alpha > 1:
+            return [f"trainer algorithm2 needs α ≤ 1 (its step cannot overshoot only then), got α = {params.alpha}"]
         return []
+
+    def sarsa_params(self) -> SarsaParams:
+        """α, γ, ε as given, else the trainer's own (``code``: the authors' config)."""
+        own = TRAINER_DEFAULTS[self.trainer]
+        return SarsaParams(own.alpha if self.alpha is None else self.alpha,
+                           own.gamma if self.gamma is None else self.gamma,
+                           own.epsilon if self.epsilon is None else self.epsilon)
+
+    def trainer_named(self) -> bool:
+        """Whether results name the trainer: θ trained by another than the default (whose outputs predate it)."""
+        return self.theta == "train" and self.trainer != DEFAULT_TRAINER
+
+    def reading_names(self) -> tuple[str, ...]:
+        return self.reading_fields + (("trainer",) if self.trainer_named() else ())
 
 
 def teacher_seed(config: DialogueConfig, run: int, task: int, salt: tuple[int, ...] = ()) -> int:
@@ -148,7 +171,7 @@ def make_agent(config: DialogueConfig, run: int, name: str, theta, epsilon: floa
                       fallback=fallback, questions=questions, question_set=config.questions)
 
 
-def play_task(agent: Agent, env: object, seed: int, trainer: SarsaTrainer | None = None) -> list[Turn]:
+def play_task(agent: Agent, env: object, seed: int, trainer: Trainer | None = None) -> list[Turn]:
     """One task of the dialogue protocol (learning θ by SARSA with ``trainer``); the exchange is Δ's source."""
     return Episode(agent, env, [Sarsa(trainer)] if trainer is not None else [], source=exchange_text).play(seed=seed)
 
@@ -161,12 +184,14 @@ def _env(config: DialogueConfig, stream: Stream):  # noqa: ANN202 - a wrapped Co
 
 def train_agent(config: DialogueConfig, run: int, name: str, stream: Stream | None = None,
                 on_task: Callable[[], None] | None = None) -> tuple[list[float], pd.DataFrame]:
-    """SARSA (Algorithm 2) for one agent on run ``run``'s training stream: (θ, trajectory rows)."""
+    """SARSA (the config's trainer, from its θ0) for one agent on run ``run``'s training stream: (θ, trajectory
+    rows)."""
     from itl.experiments.protocols.resolution import make_stream
 
     stream = stream or make_stream(config, run, symbols=V_TRAIN, salt=TRAIN_SALT, tasks=config.train_tasks)
-    agent = make_agent(config, run, name, THETA0, config.epsilon, salt=1)
-    trainer = SarsaTrainer(agent.questions.policy, SarsaParams(config.alpha, config.gamma, config.epsilon))
+    params = config.sarsa_params()
+    agent = make_agent(config, run, name, TRAINER_DEFAULTS[config.trainer].theta0, params.epsilon, salt=1)
+    trainer = make_trainer(config.trainer, agent.questions.policy, params, seed=derive_seed(config.seed, run * 100 + 2))
     env = _env(config, stream)
     rows = []
     for task in stream.tasks:
@@ -269,10 +294,11 @@ def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
         turns += t
         trace += tr + [""]
         thetas.append({"run": run, "agent": name, "source": config.theta, "theta_info": theta[0],
-                       "theta_reward": theta[1]})
+                       "theta_reward": theta[1], "trainer": config.trainer})
     trajectory = (pd.concat([trained[a]["trajectory"] for a in config.agents], ignore_index=True)
                   if trained else pd.DataFrame(columns=TRAJECTORY_COLUMNS))
-    tables = {"turns": pd.DataFrame(turns, columns=TURN_COLUMNS), "theta": pd.DataFrame(thetas, columns=THETA_COLUMNS),
+    theta_columns = THETA_COLUMNS + (["trainer"] if config.trainer_named() else [])
+    tables = {"turns": pd.DataFrame(turns, columns=TURN_COLUMNS), "theta": pd.DataFrame(thetas, columns=theta_columns),
               "theta_trajectory": trajectory}
     return pd.DataFrame(rows, columns=RESULT_COLUMNS), "\n".join(trace), tables
 
@@ -329,7 +355,22 @@ def _report(out: Path, config: DialogueConfig, results: pd.DataFrame) -> None:
     if len(trajectory):
         from itl.dialogue.plots import theta_trajectory_plot
 
-        theta_trajectory_plot(trajectory, out / "theta_trajectory.png")
+        theta_trajectory_plot(trajectory, out / "theta_trajectory.png", trainer=config.trainer)
+    if config.theta == "train":
+        atomic_write_csv(out / "theta_summary.csv", theta_summary(pd.read_csv(out / "theta.csv"), config.trainer))
+
+
+def theta_summary(theta: pd.DataFrame, trainer: str) -> pd.DataFrame:
+    """θ's mean and sample sd over runs per agent (``theta.csv``'s rows), the thesis's θ beside them (it gives
+    θ for π_sem and π_base only)."""
+    rows = []
+    for agent, g in theta.groupby("agent", sort=False):
+        thesis = THESIS_THETA.get(str(agent), (float("nan"), float("nan")))
+        rows.append({"agent": agent, "trainer": trainer, "runs": len(g),
+                     "theta_info_mean": g["theta_info"].mean(), "theta_info_sd": g["theta_info"].std(ddof=1),
+                     "theta_reward_mean": g["theta_reward"].mean(), "theta_reward_sd": g["theta_reward"].std(ddof=1),
+                     "thesis_theta_info": thesis[0], "thesis_theta_reward": thesis[1]})
+    return pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
 
 
 @dataclass(frozen=True)
