@@ -108,6 +108,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_setting(p, "--task-theory", choices=s.TASK_THEORIES,
                 help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
                      "default) or only conjoined to select the MAP referent")
+    add_setting(p, "--f1", choices=s.F1_READINGS,
+                help="dialogue/rearrangement/fruit: F1 of the last pointing or plan (default), of the prediction "
+                     "at the task's first decision (before any question or attempt), or the mean over its "
+                     "decisions; resolution: one decision per task, first = final")
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",
                    help="sensitivity analysis over one setting: tasks-per-scene, objects, quantifier-prob, "
@@ -155,7 +159,7 @@ def _dialogue(args: argparse.Namespace) -> int:
     theta, values = theta_source(args.theta or "train")
     config = DialogueConfig(**_scene_fields(args), priors=dict(args.prior), theta=theta, theta_values=values,
                             **given(support_fallback=args.support_fallback, feature_noise=args.feature_noise,
-                                    a_referent=args.a_referent, train_tasks=args.train_tasks),
+                                    a_referent=args.a_referent, train_tasks=args.train_tasks, f1=args.f1),
                             **dialogue_fields(args))
     with executor_from_args(args) as executor:
         results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
@@ -181,6 +185,9 @@ def _scene_fields(args: argparse.Namespace) -> dict:
 def _run(args: argparse.Namespace) -> int:
     if args.relational and args.protocol != "resolution":
         raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
+    if args.f1 is not None and args.protocol == "resolution":
+        raise ItlError("--f1: the resolution protocol decides once per task (first = final); "
+                       "it is an option of dialogue, rearrangement and fruit")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
     if args.protocol == "dialogue":
@@ -238,7 +245,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
         raise ItlError(f"--priors: {', '.join(bad) or 'nothing'} is not among {', '.join(PRIOR_SETTINGS)}")
     common = {**given(agents=args.agents or None, featurizer=args.featurizer, tau=args.tau, seed=args.seed,
                       questions=args.question_policy, task_theory=args.task_theory,
-                      support_fallback=args.support_fallback, max_attempts=args.max_attempts),
+                      support_fallback=args.support_fallback, max_attempts=args.max_attempts, f1=args.f1),
               **decision_fields(args, args.protocol)}
     with executor_from_args(args) as executor:
         if args.protocol == "fruit":

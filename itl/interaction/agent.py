@@ -28,6 +28,9 @@ Before acting the agent asks its one question policy (:mod:`itl.interaction.ques
 or fixed) whether to ask first.  "Move r1 <rel> r2." and "Put r inside the basket." are played by a
 :class:`~itl.interaction.move_session.MoveSession` (the plan from M̂, its states).  What a reply adds
 to Δ is decided in one place, :meth:`Agent.analyse`; :meth:`Agent.observe` stores it.
+At every decision of a task the agent records what it would predict then (``Agent.predictions``: R̂, or the
+plan's direct objects and landmarks), so that F1 can be scored at the first decision, the last, or on average
+(reading ``f1``); recording computes nothing the decision did not already compute.
 A truthful teacher never makes Δ inconsistent: every stored Φ(t) and answer is true in the ground truth.
 """
 
@@ -74,6 +77,8 @@ from itl.ties import best
 
 Grounding = Literal["sem", "base", "corrections-only"]
 Analysis = Literal["sem", "base"]
+# what the learner would predict at one decision: R̂ for "Show me r.", (direct, landmarks) of the plan for a move
+Prediction = frozenset[str] | tuple[frozenset[str], frozenset[str]]
 
 
 @dataclass(frozen=True)
@@ -140,6 +145,7 @@ class Agent:
     session: MoveSession | None = None  # the current rearrangement task, if any
     asked: list[Message] = field(default_factory=list)  # this task's questions
     decided: int = 0  # this task's decisions
+    predictions: list[Prediction] = field(default_factory=list)  # this task's prediction at each decision
     instruction_text: str | None = None
     _stored: RefExpr | None = field(default=None, repr=False)  # the r whose Φ(t) is in this scene's Δ
 
@@ -198,7 +204,7 @@ class Agent:
         self.instruction_text = (getattr(info["task"], "text", None) if "task" in info else None) or source or render(instruction)
         if isinstance(instruction, ShowMe) and self.task_theory == "stored":
             self.store_task(instruction.ref, source=source if source is not None else render(instruction))
-        self.asked, self.decided = [], 0
+        self.asked, self.decided, self.predictions = [], 0, []
         if isinstance(instruction, Move | Put):  # Φ(t) is stored (or not) by the session
             self.session = MoveSession(self, instruction)
             self.session.see(info)
@@ -228,9 +234,11 @@ class Agent:
         match self.instruction:
             case ShowMe():
                 ref = self.instruction.ref
+                answer = self.answer(ref)  # R̂ as the policy sees it when deciding (recorded for F1)
+                self.predictions.append(frozenset(answer.pointing))
                 if not self.questions.asks:
-                    return self.answer(ref)
-                act = Act(self.answer(ref), ref)
+                    return answer
+                act = Act(answer, ref)
                 questions = (candidate_questions(ref, self._require().objects, self.asked, self.question_set)
                              if self.spec.asks_questions else [])
                 return self.ask_or(Situation(self._require(), act, questions, own=(ref,), first=not self.decided))

@@ -73,7 +73,7 @@ class MoveSession:
             self.relation, self.landmark = instruction.relation, instruction.landmark
         self.state = "decide"
         self.attempts = 0  # corrections received
-        self.plan: Plan | None = None  # the last plan: what F1 is scored on
+        self.plan: Plan | None = None  # the last plan (F1 under the reading ``final``)
         self.plans = 0
         self.boxes: Mapping[str, Any] = {}
         self._steps: deque[Step] = deque()
@@ -114,9 +114,10 @@ class MoveSession:
         plan = self.make_plan()
         return move_act_value(self.decision_belief(), self.target, self.landmark, plan.direct, plan.landmarks, how)
 
-    def situation(self, questions: list[ExplorationQuestion]) -> Situation:
-        """What the question policy decides on now: {act} ∪ ``questions`` on the decision belief."""
-        plan = self.make_plan()
+    def situation(self, questions: list[ExplorationQuestion], plan: Plan | None = None) -> Situation:
+        """What the question policy decides on now: {act} ∪ ``questions`` on the decision belief (acting =
+        ``plan``, by default the plan made now)."""
+        plan = self.make_plan() if plan is None else plan
         target, landmark = self.target, self.landmark
         return Situation(
             self.decision_belief(), Act(Execute()), questions, own=(target, landmark), attempts=self.attempts,
@@ -136,10 +137,14 @@ class MoveSession:
             agent = self.agent
             questions = self.candidates() if agent.spec.asks_questions and agent.questions.asks else []
             if questions:  # A = {act} otherwise: nothing to decide, nothing computed
-                said = agent.ask_or(self.situation(questions))
+                plan = self.make_plan()  # the plan the policy weighs acting by: this decision's prediction
+                agent.predictions.append((plan.direct, plan.landmarks))
+                said = agent.ask_or(self.situation(questions, plan))
                 if isinstance(said, ExplorationQuestion):
                     return said
             self.plan = self.make_plan()
+            if not questions:  # a decision without a situation: the plan made to act is its prediction
+                agent.predictions.append((self.plan.direct, self.plan.landmarks))
             self.plans += 1
             self._steps = deque(self.plan.steps)
             self.state = "execute"

@@ -8,7 +8,8 @@ the ground truth and is only known when the teacher knows the truth.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import TypeVar
 
 import numpy as np
 
@@ -24,6 +25,9 @@ from itl.language.messages import (
     ThisIs,
 )
 from itl.logic.formula import RefExpr, content_symbols
+
+P = TypeVar("P")
+F1_READINGS = ("first", "final", "mean")  # docs/method.md, Readings `f1`
 
 
 def question_cost(question: Message, answer: Message, costs: Costs = DEFAULT_COSTS) -> float:
@@ -79,6 +83,20 @@ def rearrangement_f1(predicted: Sequence[Iterable[str]], truth: Sequence[Iterabl
         tp, fp, fn = tp + len(ps & ts), fp + len(ps - ts), fn + len(ts - ps)
     denom = 2 * tp + fp + fn
     return 1.0 if denom == 0 else 2 * tp / denom
+
+
+def task_f1(reading: str, final: float, predictions: Sequence[P], score: Callable[[P], float]) -> float:
+    """A task's F1 under the reading ``f1``: ``score`` of the learner's prediction at its first decision
+    (``first``: after Update(b, Φ(t)), before any question or attempt), the F1 of its last pointing or plan
+    (``final``, given as ``final``), or the mean of ``score`` over its decisions (``mean``).  A task with no
+    decision recorded has only its final F1."""
+    if reading not in F1_READINGS:
+        raise ValueError(f"f1 reading must be one of {', '.join(F1_READINGS)}, not {reading!r}")
+    if reading == "final" or not predictions:
+        return final
+    if reading == "first":
+        return float(score(predictions[0]))
+    return float(np.mean([score(p) for p in predictions]))
 
 
 def cumulative_reward(rewards: Sequence[float]) -> np.ndarray:

@@ -87,6 +87,12 @@ def _act_values() -> Sequence[str]:
     return ACT_VALUES
 
 
+def _f1_readings() -> Sequence[str]:
+    from itl.interaction.scoring import F1_READINGS
+
+    return F1_READINGS
+
+
 def _symbols() -> Sequence[str]:
     from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
@@ -98,6 +104,7 @@ FALLBACK_RULES = Choices(_fallback_rules)
 QUESTION_SETS = Choices(_question_sets)
 ENTROPIES = Choices(_entropies)
 ACT_VALUES = Choices(_act_values)
+F1_READINGS = Choices(_f1_readings)
 SCENE_SOURCES = ("sim", "synthetic")  # itl.interaction.scenes.world_factory
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}  # texture base weights
 
@@ -222,6 +229,7 @@ ACT_VALUE = Setting("act-value", one_of, default="referent", choices=ACT_VALUES)
 EIG_SAMPLES = Setting("eig-samples", non_negative_integer, default=0, note=" (0: exact)")
 C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interaction.scoring.DEFAULT_COSTS
 C_REF = Setting("c-ref", non_negative_number, default=0.1)
+F1 = Setting("f1", one_of, default="final", choices=F1_READINGS)  # which decision's prediction F1 scores
 
 
 def setting_of(config_class: type, name: str) -> tuple[Setting, Mapping[str, Any]]:
@@ -269,7 +277,12 @@ class ProtocolConfig(ConfigCodec):
         return list(getattr(self, "agents", ()))
 
     def reading_names(self) -> tuple[str, ...]:
-        return self.reading_fields
+        return self.reading_fields + self.optional_readings()
+
+    def optional_readings(self) -> tuple[str, ...]:
+        """Readings recorded only away from the value every earlier result was made with: ``f1`` unless
+        ``final`` (so results under ``final`` read exactly as before the reading existed)."""
+        return ("f1",) if getattr(self, "f1", "final") != "final" else ()
 
     def reading(self) -> dict[str, str]:
         """The protocol's readings (docs/method.md, Readings) as field → value, e.g. {"a_referent": "set", ...}."""

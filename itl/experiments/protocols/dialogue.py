@@ -17,7 +17,7 @@ for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
@@ -39,6 +39,7 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    F1,
     FEATURE_NOISE,
     FEATURIZER,
     FEATURIZER_DIR,
@@ -69,8 +70,10 @@ from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import make_env
 from itl.interaction.question_policy import make_question_policy
 from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
-from itl.interaction.tasks import Stream
-from itl.interaction.teacher import SimulatedTeacher
+from itl.interaction.scoring import reference_f1, task_f1
+from itl.interaction.tasks import ReferenceTask, Stream
+from itl.interaction.teacher import GroundTruth, SimulatedTeacher
+from itl.interaction.world import World
 from itl.language.messages import PointAnswer, render
 
 V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
@@ -95,6 +98,7 @@ class DialogueConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final"}  # folders from before the reading
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -120,6 +124,7 @@ class DialogueConfig(ProtocolConfig):
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
+    f1: str = F1.field()
     alpha: float = 0.1  # SARSA (checked together by SarsaParams)
     gamma: float = 0.99
     epsilon: float = 0.1
@@ -217,6 +222,15 @@ def turn_rows(run: int, agent: str, task: int, turns: list[Turn]) -> list[dict]:
     return rows
 
 
+def dialogue_f1(reading: str, task: ReferenceTask, world: World, step: dict, agent: Agent) -> float:
+    """The task's F1 under the reading ``f1``: of R̂ at the agent's first decision (``first``), of the final
+    pointing as the environment scored it (``final``), or the mean over the task's decisions (``mean``), each
+    against the true satisfiers as the environment scores."""
+    truth = GroundTruth(world.model).satisfiers(task.ref)
+    return task_f1(reading, float(step.get("f1", 0.0)), agent.predictions,
+                   lambda pointed: reference_f1(task.ref, pointed, truth, task.a_referent))
+
+
 def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
               on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[dict], list[str]]:
     """One agent on the evaluation stream: result rows, turn rows, trace lines."""
@@ -248,7 +262,7 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
                      "predicted": ids(world.objects, pointed), "truth": ids(world.objects, task.satisfiers),
                      "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
                      "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
-                     "reward": sum(t.reward for t in turns), "f1": float(step.get("f1", 0.0)),
+                     "reward": sum(t.reward for t in turns), "f1": dialogue_f1(config.f1, task, world, step, agent),
                      "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
         turn_table += turn_rows(run, name, task.index, turns)
         if on_task:

@@ -25,7 +25,7 @@ decisions.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -44,6 +44,7 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    F1,
     FEATURIZER,
     FEATURIZER_DIR,
     MAX_ATTEMPTS,
@@ -74,7 +75,7 @@ from itl.interaction.move_tasks import sample_move_task, true_sets
 from itl.interaction.question_policy import QuestionPolicy, make_question_policy
 from itl.interaction.rollout import Episode, Hook, Turn
 from itl.interaction.scenes import WorldFactory, world_factory
-from itl.interaction.scoring import rearrangement_f1
+from itl.interaction.scoring import rearrangement_f1, task_f1
 from itl.interaction.tasks import RearrangementTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
@@ -118,6 +119,8 @@ class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
     question policy's readings."""
 
+    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final"}  # folders from before the reading
+
     agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
     featurizer: str = FEATURIZER.field()
     tau: float = TAU.field(DEFAULT_TAU)
@@ -134,13 +137,14 @@ class Chapter6Settings(ProtocolConfig):
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
+    f1: str = F1.field()
 
     def theta_agents(self) -> list[str]:
         """Only the agents that decide by the EIG policy need a θ."""
         return [a for a in self.agents if a in PRESETS and asks(a)] if self.questions == "eig" else []
 
     def reading_names(self) -> tuple[str, ...]:
-        return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ())
+        return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ()) + self.optional_readings()
 
 
 @dataclass(frozen=True)
@@ -223,10 +227,13 @@ class MoveTrace(Hook):
 
 
 def play(agent: Agent, env: object, lexicon: Lexicon | None = None,
-         on_turn: Callable[[str, str, float, dict], None] | None = None) -> tuple[dict, list[str], list[tuple]]:
+         on_turn: Callable[[str, str, float, dict], None] | None = None, f1: str = "final"
+         ) -> tuple[dict, list[str], list[tuple]]:
     """One episode: the environment's next task, played until the teacher ends it.  ``on_turn``
     (speaker, text, reward, info) sees every utterance as it happens (the episode recorder draws frames).
-    Returns (the task's scores, trace lines, turns as (speaker, text, reward))."""
+    Returns (the task's scores, trace lines, turns as (speaker, text, reward)).  ``predicted`` and
+    ``truth`` are the last plan's; ``f1`` is scored on the plan of the reading ``f1``: the first decision's,
+    the last plan, or the mean over the task's decisions."""
     trace = MoveTrace(lexicon, on_turn)
     episode = Episode(agent, env, [trace])
     turns = episode.play()
@@ -236,7 +243,9 @@ def play(agent: Agent, env: object, lexicon: Lexicon | None = None,
     predicted = (plan.direct, plan.landmarks) if plan is not None else (frozenset(), frozenset())
     truth = true_sets(task, world, predicted)
     scores = {"predicted": predicted, "truth": truth, "reward": sum(t.reward for t in turns),
-              "correct": int(bool(turns[-1].info.get("correct", False))), "f1": rearrangement_f1(predicted, truth),
+              "correct": int(bool(turns[-1].info.get("correct", False))),
+              "f1": task_f1(f1, rearrangement_f1(predicted, truth), agent.predictions if session is not None else [],
+                            lambda p: rearrangement_f1(p, true_sets(task, world, p))),
               "attempts": session.attempts if session else 0, "questions": len(agent.asked) if session else 0,
               "plans": session.plans if session else 0}
     return scores, trace.lines, trace.turns
@@ -279,6 +288,7 @@ class AgentRunner:
                                 questions=question_policy(config, run, agent_name))
         self.env = make_env(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
+        self.f1: str = config.f1
         self.rows: list[dict] = []
         self.trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
 
@@ -286,7 +296,7 @@ class AgentRunner:
         task = self.stream.tasks[len(self.rows)]
         world = self.stream.worlds[task.scene_id]
         self.trace.append(f"--- task {task.index} · scene {task.scene_id}: {describe_world(world)}")
-        scores, lines, _ = play(self.agent, self.env, self.lexicon)
+        scores, lines, _ = play(self.agent, self.env, self.lexicon, f1=self.f1)
         self.trace += lines
         objs = world.objects
         self.rows.append({

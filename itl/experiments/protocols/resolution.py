@@ -9,6 +9,10 @@ results folder's config.json and printed with the summary: ``a_referent`` (``set
 asks for all satisfiers; ``member``: for one) travels with each task to the teacher, the scoring and
 the learner; ``task_theory`` (``stored``: Update(b, Φ(t)) at the start of each task; ``hypothetical``:
 Φ(t) only selects the MAP referent) is how every agent reads the instruction.
+
+F1 is that of the learner's one pointing: it decides once per task, without questions, so its prediction at
+the first decision is its final one (the ``f1`` reading of the other protocols, first = final here, needs no
+field).
 """
 
 from __future__ import annotations

@@ -130,7 +130,7 @@ def run_episode(domain: str, seed: int, out: str | Path, executed: bool = True, 
     env = make_env(stream, SimulatedTeacher(), costs=costs, restore=False)
     lexicon = Lexicon.default(domain)
     try:
-        scores, _, _ = play(agent, env, lexicon, on_turn=recorder.on_turn)
+        scores, _, _ = play(agent, env, lexicon, on_turn=recorder.on_turn, f1=config.f1)
     finally:
         sim.step_hook = None
     out = Path(out)
