@@ -150,3 +150,11 @@ def test_cli_f1_option(tmp_path, capsys) -> None:
     code = main(["experiment", "resolution", "--f1", "first", "--scenes", "synthetic", "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
     assert code == 1 and err.count("\n") == 1 and "first = final" in err
+
+
+def test_task_f1_by_hand() -> None:
+    scores = {"a": 0.0, "b": 1.0, "c": 0.5}
+    assert [task_f1(r, 0.25, ["a", "b", "c"], scores.__getitem__) for r in F1_READINGS] == [0.0, 0.25, 0.5]
+    assert [task_f1(r, 0.25, [], scores.__getitem__) for r in F1_READINGS] == [0.25] * 3  # no decision: final
+    with pytest.raises(ItlError, match="f1 must be one of first, final, mean, not 'last'"):
+        task_f1("last", 0.25, ["a"], scores.__getitem__)

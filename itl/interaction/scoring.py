@@ -15,6 +15,7 @@ import numpy as np
 
 from itl.analysis.readings import check_a_referent
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
+from itl.errors import ItlError
 from itl.language.messages import (
     ClarificationQuestion,
     Correct,
@@ -91,7 +92,7 @@ def task_f1(reading: str, final: float, predictions: Sequence[P], score: Callabl
     (``final``, given as ``final``), or the mean of ``score`` over its decisions (``mean``).  A task with no
     decision recorded has only its final F1."""
     if reading not in F1_READINGS:
-        raise ValueError(f"f1 reading must be one of {', '.join(F1_READINGS)}, not {reading!r}")
+        raise ItlError(f"f1 must be one of {', '.join(F1_READINGS)}, not {reading!r}")
     if reading == "final" or not predictions:
         return final
     if reading == "first":

@@ -10,6 +10,9 @@ E[R], C̃, the answer), ``theta.csv`` (θ per run × agent), ``theta_trajectory.
 training task), ``stats.csv`` laid out like Table 5.1 with the thesis's p-values beside ours, and
 ``table_5_2.txt`` (the four agents' conversations on one task, like Table 5.2).
 
+The row's ``f1`` follows the reading ``f1``: the final pointing (``final``, the default), R̂ at the task's
+first decision, before any question (``first``), or the mean over the task's decisions (``mean``).
+
 θ sources: ``train`` (above), ``thesis`` (θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]; the thesis gives none
 for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ_base — our choice), or
 ``file`` (``theta_values``: agent → θ, e.g. a ``theta.json`` of ``itl train dialogue``).

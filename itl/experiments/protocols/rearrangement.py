@@ -13,7 +13,8 @@ pessimistic 0.3, for all agents), ``questions`` (``eig``, the default: π_sem an
 non-EIG policy asks r_direct and r_indirect under their own quantifiers once per task,
 :class:`~itl.interaction.question_policy.FixedQuestions`), ``task_theory`` and ``support_fallback`` as in
 chapter 4; with ``eig`` also ``theta`` and the dialogue switches ``entropy``, ``act_value``,
-``eig_samples``.  π_corr never asks.
+``eig_samples``.  π_corr never asks.  ``f1`` (``final``, the default: the last plan; ``first``: the plan at the
+task's first decision; ``mean``: over its decisions) is recorded only when it is not ``final``.
 
 θ: ``thesis`` (default: θ_sem = [0.2, 1.5] for an agent deciding with ξ_sem, θ_base = [0.2, 1.0] with
 ξ_base — the thesis's learned values of chapter 5, as it gives the chapter-6 agents no θ of their own and
