@@ -10,6 +10,9 @@ E[R], C̃, the answer), ``theta.csv`` (θ per run × agent), ``theta_trajectory.
 training task), ``stats.csv`` laid out like Table 5.1 with the thesis's p-values beside ours, and
 ``table_5_2.txt`` (the four agents' conversations on one task, like Table 5.2).
 
+The row's ``f1`` follows the reading ``f1``: the final pointing (``final``, the default), R̂ at the task's
+first decision, before any question (``first``), or the mean over the task's decisions (``mean``).
+
 θ sources: ``train`` (above), ``thesis`` (θ_sem = [0.2, 1.5], θ_base = [0.2, 1.0]; the thesis gives none
 for the mixed agents: π_mix1, deciding with ξ_sem, takes θ_sem and π_mix2 θ_base — our choice), or
 ``file`` (``theta_values``: agent → θ, e.g. a ``theta.json`` of ``itl train dialogue``).
@@ -39,6 +42,7 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    F1,
     FEATURE_NOISE,
     FEATURIZER,
     FEATURIZER_DIR,
@@ -70,8 +74,10 @@ from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import make_env
 from itl.interaction.question_policy import make_question_policy
 from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
-from itl.interaction.tasks import Stream
-from itl.interaction.teacher import SimulatedTeacher
+from itl.interaction.scoring import reference_f1, task_f1
+from itl.interaction.tasks import ReferenceTask, Stream
+from itl.interaction.teacher import GroundTruth, SimulatedTeacher
+from itl.interaction.world import World
 from itl.language.messages import PointAnswer, render
 
 V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
@@ -98,7 +104,7 @@ class DialogueConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
-    previous_reading: ClassVar[Mapping[str, str]] = {"trainer": "plain"}  # folders written before the option
+    previous_reading: ClassVar[Mapping[str, str]] = {"trainer": "plain", "f1": "final"}  # folders written before the options
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -125,6 +131,7 @@ class DialogueConfig(ProtocolConfig):
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
+    f1: str = F1.field()
     alpha: float | None = None  # SARSA, None: the trainer's own (checked together by SarsaParams)
     gamma: float | None = None
     epsilon: float | None = None
@@ -139,6 +146,13 @@ class DialogueConfig(ProtocolConfig):
         if self.trainer == "algorithm2" and params.alpha > 1:
             return [f"trainer algorithm2 needs α ≤ 1 (its step cannot overshoot only then), got α = {params.alpha}"]
         return []
+
+    def __post_init__(self) -> None:
+        own = TRAINER_DEFAULTS.get(self.trainer)
+        for name in ("alpha", "gamma", "epsilon"):  # unset: the trainer's own, stored as the value it is
+            if own is not None and getattr(self, name) is None:
+                object.__setattr__(self, name, getattr(own, name))
+        super().__post_init__()
 
     def sarsa_params(self) -> SarsaParams:
         """α, γ, ε as given, else the trainer's own (``code``: the authors' config)."""
@@ -242,6 +256,15 @@ def turn_rows(run: int, agent: str, task: int, turns: list[Turn]) -> list[dict]:
     return rows
 
 
+def dialogue_f1(reading: str, task: ReferenceTask, world: World, step: dict, agent: Agent) -> float:
+    """The task's F1 under the reading ``f1``: of R̂ at the agent's first decision (``first``), of the final
+    pointing as the environment scored it (``final``), or the mean over the task's decisions (``mean``), each
+    against the true satisfiers as the environment scores."""
+    truth = GroundTruth(world.model).satisfiers(task.ref)
+    return task_f1(reading, float(step.get("f1", 0.0)), agent.predictions,
+                   lambda pointed: reference_f1(task.ref, pointed, truth, task.a_referent))
+
+
 def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
               on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[dict], list[str]]:
     """One agent on the evaluation stream: result rows, turn rows, trace lines."""
@@ -273,7 +296,7 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
                      "predicted": ids(world.objects, pointed), "truth": ids(world.objects, task.satisfiers),
                      "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
                      "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
-                     "reward": sum(t.reward for t in turns), "f1": float(step.get("f1", 0.0)),
+                     "reward": sum(t.reward for t in turns), "f1": dialogue_f1(config.f1, task, world, step, agent),
                      "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
         turn_table += turn_rows(run, name, task.index, turns)
         if on_task:
