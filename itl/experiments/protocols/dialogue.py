@@ -165,8 +165,8 @@ class DialogueConfig(ProtocolConfig):
         """Whether results name the trainer: θ trained by another than the default (whose outputs predate it)."""
         return self.theta == "train" and self.trainer != DEFAULT_TRAINER
 
-    def reading_names(self) -> tuple[str, ...]:
-        return self.reading_fields + (("trainer",) if self.trainer_named() else ())
+    def optional_readings(self) -> tuple[str, ...]:
+        return super().optional_readings() + (("trainer",) if self.trainer_named() else ())
 
 
 def teacher_seed(config: DialogueConfig, run: int, task: int, salt: tuple[int, ...] = ()) -> int:
