@@ -86,6 +86,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                      "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
     add_setting(p, "--orderings", choices=Choices(_orderings),
                 help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
+    add_setting(p, "--act-eig", choices=s.ACT_EIGS,
+                help="rearrangement/fruit: I of the act, one answer per (direct, landmark) referent pair "
+                     "(default) or the mean of the two expressions' gains, each over its own referents "
+                     "(the authors' code)")
+    add_setting(p, "--basket", choices=s.BASKETS,
+                help="fruit: the basket grounded by its detector scores like any object (default) or known "
+                     "and fixed: certain from the start and never asked about (thesis §6.2)")
     p.add_argument("--max-attempts", type=int, default=None,
                    help="rearrangement/fruit: corrections per task")
     p.add_argument("--featurizer", default=None, help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
@@ -181,6 +188,10 @@ def _scene_fields(args: argparse.Namespace) -> dict:
 def _run(args: argparse.Namespace) -> int:
     if args.relational and args.protocol != "resolution":
         raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
+    if args.act_eig is not None and args.protocol not in ("rearrangement", "fruit"):
+        raise ItlError(f"--act-eig is an option of the rearrangement and fruit protocols, not of {args.protocol}")
+    if args.basket is not None and args.protocol != "fruit":
+        raise ItlError(f"--basket is an option of the fruit protocol, not of {args.protocol}")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
     if args.protocol == "dialogue":
@@ -223,8 +234,8 @@ def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
                        "theta.json of `itl train dialogue`")
     theta, values = theta_source(args.theta or "thesis")
     return {"theta": theta, "theta_values": values,
-            **given(entropy=args.entropy, act_value=args.act_value, eig_samples=args.eig_samples,
-                    c_point=args.c_point, c_ref=args.c_ref)}
+            **given(entropy=args.entropy, act_value=args.act_value, act_eig=args.act_eig,
+                    eig_samples=args.eig_samples, c_point=args.c_point, c_ref=args.c_ref)}
 
 
 def _run_chapter6(args: argparse.Namespace) -> int:
@@ -247,7 +258,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
             from itl.experiments.protocols.fruit import orderings
 
             config = FruitConfig(**given(runs=len(orderings(args.orderings or "all")) if args.runs is None else args.runs,
-                                         orderings=args.orderings),
+                                         orderings=args.orderings, basket=args.basket),
                                  priors=settings[0] if len(settings) == 1 else "default", **common)
             table = run_fruit(config, args.out, workers=args.workers, progress=not args.no_progress, executor=executor)
             print(table.to_string(index=False))

@@ -46,6 +46,18 @@ class PossibleAnswer:
     probability: float
 
 
+@dataclass(frozen=True)
+class PerExpression:
+    """An act's possible outcomes per referential expression: one group per expression, each normalised
+    over its own candidate referents (a fixed expression's group is empty).  The act's I is the mean of
+    the groups' expected information gains (the ``act-eig`` reading ``mean``)."""
+
+    groups: tuple[tuple[PossibleAnswer, ...], ...]
+
+    def __len__(self) -> int:
+        return sum(len(g) for g in self.groups)
+
+
 def _normalised(items: Sequence[tuple[Message, Formula, float]]) -> list[PossibleAnswer]:
     total = sum(w for _, _, w in items)
     if not total > 0.0:
@@ -137,4 +149,4 @@ def _semantic(analysis: str) -> bool:
     return analysis == "sem"
 
 
-__all__ = ["PossibleAnswer", "act_answers", "question_answers", "referent_formula", "stored_answer"]
+__all__ = ["PerExpression", "PossibleAnswer", "act_answers", "question_answers", "referent_formula", "stored_answer"]

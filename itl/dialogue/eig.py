@@ -9,6 +9,10 @@ is updated once; ``updates`` counts the hypothetical beliefs built.
 Exact by default.  With ``samples = K`` the expectation is estimated from K answers drawn i.i.d. from
 P(φ) with the decision's seeded RNG (the answers are enumerated — CON queries only — but only the
 sampled ones are updated): an unbiased Monte Carlo estimate of the same quantity.
+
+An act on two expressions whose outcomes come per expression (:class:`~itl.dialogue.answers.PerExpression`)
+gains the mean of the expressions' expected information gains (:func:`act_information_gain`); a fixed
+expression, with no answers, gains 0 and still counts in the mean.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from itl.belief.state import Belief
-from itl.dialogue.answers import PossibleAnswer
+from itl.dialogue.answers import PerExpression, PossibleAnswer
 from itl.dialogue.quantities import belief_entropy
 from itl.logic.formula import Formula
 
@@ -53,3 +57,15 @@ def expected_information_gain(h_now: float, answers: Sequence[PossibleAnswer], e
         picks = rng.choice(len(answers), size=samples, p=p / p.sum())
         return float(h_now - np.mean([entropies(answers[i].formula) for i in picks]))
     return float(h_now - sum(a.probability * entropies(a.formula) for a in answers))
+
+
+def act_information_gain(h_now: float, answers: Sequence[PossibleAnswer] | PerExpression,
+                         entropies: HypotheticalEntropies, samples: int = 0,
+                         rng: np.random.Generator | None = None) -> float:
+    """I[b, act]: over the answers, or the mean over the expressions of each one's I (per expression)."""
+    if isinstance(answers, PerExpression):
+        if not answers.groups:
+            return 0.0
+        gains = [expected_information_gain(h_now, g, entropies, samples, rng) for g in answers.groups]
+        return float(sum(gains) / len(gains))
+    return expected_information_gain(h_now, answers, entropies, samples, rng)

@@ -3,7 +3,8 @@
 The policy is protocol-neutral: :meth:`Policy.decide` takes the belief and the candidate actions —
 questions and one :class:`~itl.dialogue.actions.Act` — and, when the act is not "Show me r."'s answer,
 the protocol's own ``act_value(belief)`` (E[R] of acting) and ``act_answers(belief)`` (its possible
-outcomes as :class:`~itl.dialogue.answers.PossibleAnswer`).  For an Act with ``ref`` both default to
+outcomes as :class:`~itl.dialogue.answers.PossibleAnswer`, or per expression as
+:class:`~itl.dialogue.answers.PerExpression`: then I is the mean of the expressions' gains).  For an Act with ``ref`` both default to
 reference resolution's: E[R] per the ``act-value`` reading, one answer per candidate referent of r.
 
     policy = Policy(theta=(0.2, 1.5), settings=DecisionSettings(analysis="sem"), seed=0)
@@ -27,10 +28,10 @@ import numpy as np
 from itl.analysis.readings import check_a_referent
 from itl.belief.state import Belief
 from itl.dialogue.actions import Act, Action, action_text, is_question
-from itl.dialogue.answers import PossibleAnswer, act_answers, question_answers
+from itl.dialogue.answers import PerExpression, PossibleAnswer, act_answers, question_answers
 from itl.dialogue.costs import DEFAULT_COSTS, Costs, expected_cost
-from itl.dialogue.eig import HypotheticalEntropies, expected_information_gain
-from itl.dialogue.quantities import ACT_VALUES, ENTROPIES, belief_entropy, check_choice
+from itl.dialogue.eig import HypotheticalEntropies, act_information_gain, expected_information_gain
+from itl.dialogue.quantities import ACT_EIGS, ACT_VALUES, ENTROPIES, belief_entropy, check_choice
 from itl.dialogue.quantities import act_value as reference_act_value
 from itl.errors import ItlError
 from itl.ties import best_index
@@ -39,7 +40,7 @@ THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2,
 THETA0: tuple[float, float] = (1.0, 1.0)  # not in the thesis (ours)
 
 ActValue = Callable[[Belief], float]
-ActAnswers = Callable[[Belief], Sequence[PossibleAnswer]]
+ActAnswers = Callable[[Belief], Sequence[PossibleAnswer] | PerExpression]
 
 
 def theta_problems(values: Mapping[str, object], agents: Sequence[str]) -> list[str]:
@@ -60,7 +61,8 @@ def theta_problems(values: Mapping[str, object], agents: Sequence[str]) -> list[
 class DecisionSettings:
     """How the quantities are computed: the agent's decision ``analysis`` (sem | base), the readings
     ``entropy`` (marginals | weights) and ``act_value`` (referent | model), ``eig_samples`` (0: exact),
-    the costs (c_point, c_ref) and what "Show me a φ." asks for (``a_referent``)."""
+    the costs (c_point, c_ref), what "Show me a φ." asks for (``a_referent``) and how a two-expression
+    act's I is computed (``act_eig``: pairs | mean; the protocol's act_answers reads it)."""
 
     analysis: str = "sem"
     entropy: str = "marginals"
@@ -68,6 +70,7 @@ class DecisionSettings:
     eig_samples: int = 0
     costs: Costs = DEFAULT_COSTS
     a_referent: str = "set"
+    act_eig: str = "pairs"
 
     def __post_init__(self) -> None:
         if self.analysis not in ("sem", "base"):
@@ -75,6 +78,7 @@ class DecisionSettings:
         check_choice("entropy", self.entropy, ENTROPIES)
         check_choice("act-value", self.act_value, ACT_VALUES)
         check_a_referent(self.a_referent)
+        check_choice("act-eig", self.act_eig, ACT_EIGS)
         if not isinstance(self.eig_samples, int) or self.eig_samples < 0:
             raise ItlError(f"eig-samples must be a non-negative integer, not {self.eig_samples!r}")
 
@@ -143,26 +147,32 @@ class Policy:
         memo = HypotheticalEntropies(belief, s.entropy)
         out = []
         for action in actions:
+            answers: Sequence[PossibleAnswer] | PerExpression
             if is_question(action):
                 answers = question_answers(belief, action, s.analysis)
                 cost = expected_cost(action, len(belief.objects), s.costs)
                 reward = -cost
+                gain = expected_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
             elif isinstance(action, Act):
                 answers, reward = self._act(belief, action, act_value, act_answers)
                 cost = 0.0
+                gain = act_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
             else:
                 raise TypeError(f"not a candidate action: {action!r}")
-            gain = expected_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
             h = np.array([gain, reward])
             out.append(CandidateScore(action, gain, reward, self.q(h), cost, len(answers)))
         return out, h_now, memo.updates
 
     def _act(self, belief: Belief, act: Act, value: ActValue | None, answers: ActAnswers | None
-             ) -> tuple[list[PossibleAnswer], float]:
+             ) -> tuple[list[PossibleAnswer] | PerExpression, float]:
         s = self.settings
         if act.ref is None and (value is None or answers is None):
             raise ItlError("an act without a referential expression needs the protocol's act_value and act_answers")
-        got = list(answers(belief)) if answers is not None else act_answers(belief, act.ref, s.analysis, s.a_referent)
+        if answers is not None:
+            given = answers(belief)
+            got = given if isinstance(given, PerExpression) else list(given)
+        else:
+            got = act_answers(belief, act.ref, s.analysis, s.a_referent)
         r = value(belief) if value is not None else reference_act_value(belief, act.ref, act.message.pointing,
                                                                          s.act_value, s.a_referent)
         return got, float(r)

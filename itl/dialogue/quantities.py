@@ -23,6 +23,7 @@ from itl.reasoning.entropy import binary_entropy
 
 ENTROPIES = ("marginals", "weights")
 ACT_VALUES = ("referent", "model")
+ACT_EIGS = ("pairs", "mean")  # a two-expression act's I: over referent pairs, or the mean over its expressions
 
 
 def check_choice(name: str, value: str, choices: Sequence[str]) -> str:

@@ -7,7 +7,8 @@
 ``reset`` moves to the next task of the stream (or ``options={"task": i}``); the teacher's RNG for the
 task is seeded by ``seed`` (default: the task index).  ``info["percept"]`` is what the learner may
 see (objects, embeddings, observed relations, picture; ``info["new_scene"]`` says Δ must reset;
-``info["a_referent"]`` what "Show me a φ." asks for, one satisfier or all, docs/method.md, Readings);
+``info["a_referent"]`` what "Show me a φ." asks for, one satisfier or all, docs/method.md, Readings;
+``info["known_landmark"]`` the referent of a landmark the learner is told, the basket when it is fixed);
 ``info["task"]`` and ``info["truth"]`` are for scoring and logging, never for the learner.
 
 The loop only talks to the :class:`~itl.interaction.teacher.Teacher` protocol and scores with
@@ -33,12 +34,15 @@ import numpy as np
 from itl_sims.errors import PlacementError
 
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
+from itl.errors import ItlError
 from itl.interaction.actions import Pick, Place
 from itl.interaction.tasks import ReferenceTask, Stream, Task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.turns import TaskRules, rules_for
 from itl.interaction.world import World
-from itl.language.messages import Message
+from itl.language.messages import Message, render
+from itl.logic.formula import RefExpr
+from itl.logic.semantics import candidates, first_referent_set
 
 
 @dataclass(frozen=True)
@@ -57,6 +61,14 @@ class Percept:
     def of(cls, world: World) -> Percept:
         return cls(world.scene_id, world.objects, world.embeddings, tuple(world.relation_atoms()), world.image,
                    world.bboxes, dict(world.detector))
+
+
+def known_landmark(landmark: RefExpr, world: World) -> tuple[str, ...]:
+    """The true referent of a known landmark (the basket), in scene order."""
+    found = first_referent_set(landmark.quantifier, candidates(landmark, world.model), world.objects)
+    if not found:
+        raise ItlError(f"the known landmark {render(landmark)!r} has no referent in scene {world.scene_id}")
+    return tuple(o for o in world.objects if o in found)
 
 
 class ConversationEnv:
@@ -98,6 +110,8 @@ class ConversationEnv:
         info = {"task": self.task, "new_scene": new_scene, "percept": Percept.of(self.world)}
         if isinstance(self.task, ReferenceTask):  # what "Show me a φ." asks for: the learner may know it
             info["a_referent"] = self.task.a_referent
+        if getattr(self.task, "known_landmark", False):  # the learner is told r_indirect's referent
+            info["known_landmark"] = known_landmark(self.task.landmark, self.world)
         return instruction, info
 
     def perform(self, action: Pick | Place) -> dict:

@@ -10,6 +10,8 @@ A :class:`MoveSession` is what :class:`~itl.interaction.agent.Agent` delegates t
   :func:`~itl.dialogue.move_values.move_act_answers`; with no question left nothing is computed); to act, the
   learner says "Okay. Let's try to execute the task." and the plan is made from M̂ (:mod:`~itl.interaction.planner`);
 - ``execute``: the plan's pick / place steps, then "I have finished the task." — only these are valid;
+- a known landmark (``info["known_landmark"]``, the basket of a put task when it is fixed) is true in b from
+  the start — ξ_sem(r_indirect, L) enters Δ when the session first sees it — and never asked about;
 - ``sorry``: after a correction "No. This is r_corr." (the agent has stored ζ, the environment has undone the
   move) the learner says "Sorry. Let's try again.", then decides again.
 """
@@ -17,13 +19,15 @@ A :class:`MoveSession` is what :class:`~itl.interaction.agent.Agent` delegates t
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from itl.analysis.task import task_theory
 from itl.belief.state import Belief
 from itl.dialogue.actions import Act
+from itl.dialogue.answers import referent_formula
 from itl.dialogue.move_values import move_act_answers, move_act_value
+from itl.errors import SceneDescriptionError
 from itl.interaction.actions import Pick, Place
 from itl.interaction.planner import Plan, Step, make_plan
 from itl.interaction.question_policy import Situation
@@ -37,6 +41,7 @@ from itl.language.messages import (
     Sorry,
     TaskCorrect,
     ThisIs,
+    render,
 )
 from itl.logic.formula import Formula, RefExpr, content_symbols
 from itl.logic.quantifiers import Quantifier
@@ -49,11 +54,12 @@ def requantify(ref: RefExpr, quantifier: Quantifier) -> RefExpr:
     return RefExpr(quantifier, ref.var, ref.rstr)
 
 
-def move_questions(target: RefExpr, landmark: RefExpr) -> list[ExplorationQuestion]:
+def move_questions(target: RefExpr, landmark: RefExpr | None) -> list[ExplorationQuestion]:
     """"Before that, show me r_show." for r_show = r_direct or r_indirect under its own quantifier, `a`
-    or `every` (docs/method.md, Protocols), without duplicates, in that order."""
+    or `every` (docs/method.md, Protocols), without duplicates, in that order (none about a known
+    landmark: ``landmark`` None)."""
     out: list[ExplorationQuestion] = []
-    for ref in (target, landmark):
+    for ref in (target,) if landmark is None else (target, landmark):
         for r in (ref, requantify(ref, Quantifier("a")), requantify(ref, Quantifier("every"))):
             q = ExplorationQuestion(r)
             if q not in out:
@@ -76,6 +82,7 @@ class MoveSession:
         self.plan: Plan | None = None  # the last plan: what F1 is scored on
         self.plans = 0
         self.boxes: Mapping[str, Any] = {}
+        self.landmark_known = False  # r_indirect's referent told and stored in Δ (see :meth:`see`)
         self._steps: deque[Step] = deque()
         b = self.belief
         b.extend_vocabulary(content_symbols(self.target) + content_symbols(self.landmark))
@@ -98,7 +105,8 @@ class MoveSession:
         """The questions still valid now (none during execution; none already asked in this task)."""
         if self.state != "decide":
             return []
-        return [q for q in move_questions(self.target, self.landmark) if q not in self.agent.asked]
+        landmark = None if self.landmark_known else self.landmark
+        return [q for q in move_questions(self.target, landmark) if q not in self.agent.asked]
 
     @property
     def asked(self) -> list[Message]:
@@ -117,12 +125,12 @@ class MoveSession:
     def situation(self, questions: list[ExplorationQuestion]) -> Situation:
         """What the question policy decides on now: {act} ∪ ``questions`` on the decision belief."""
         plan = self.make_plan()
-        target, landmark = self.target, self.landmark
+        target, landmark, known = self.target, self.landmark, self.landmark_known
         return Situation(
-            self.decision_belief(), Act(Execute()), questions, own=(target, landmark), attempts=self.attempts,
-            first=not self.agent.decided,
+            self.decision_belief(), Act(Execute()), questions, own=(target,) if known else (target, landmark),
+            attempts=self.attempts, first=not self.agent.decided,
             act_value=lambda b, s: move_act_value(b, target, landmark, plan.direct, plan.landmarks, s.act_value),
-            act_answers=lambda b, s: move_act_answers(b, target, landmark, s.analysis))
+            act_answers=lambda b, s: move_act_answers(b, target, landmark, s.analysis, s.act_eig, known))
 
     def make_plan(self) -> Plan:
         return make_plan(self.belief, self.target, self.relation, self.landmark, self.boxes, self.given)
@@ -149,10 +157,30 @@ class MoveSession:
         raise RuntimeError(f"rearrangement session: nothing to do in state {self.state!r}")
 
     def see(self, info: Mapping[str, Any]) -> None:
-        """What the learner perceives now: the segmentation boxes the plan places by."""
+        """What the learner perceives now: the segmentation boxes the plan places by; a known landmark's
+        referent, stored once as ξ_sem(r_indirect, L) (certain in b, so it is never uncertain in E[R],
+        H or I)."""
         percept = info.get("percept")
         if percept is not None:
             self.boxes = getattr(percept, "boxes", {}) or {}
+        known = info.get("known_landmark")
+        if known is not None and not self.landmark_known:
+            self.know_landmark(known)
+
+    def know_landmark(self, referent: Sequence[str]) -> None:
+        """Store that ``referent`` is r_indirect's referent (nothing new if b already entails it)."""
+        b = self.belief
+        missing = [o for o in referent if o not in b.objects]
+        if missing:
+            raise SceneDescriptionError(f"known landmark: {', '.join(missing)} not an object of the scene "
+                                        f"(objects: {', '.join(b.objects)})")
+        fact = referent_formula(self.landmark, sorted(referent, key=b.objects.index), b.objects)
+        if fact is None:
+            raise SceneDescriptionError(f"known landmark: {', '.join(referent)} cannot be the referent of "
+                                        f"{render(self.landmark)!r}")
+        if b.con(fact) < 1.0:
+            b.update(fact, source=f"known: {render(self.landmark)}")
+        self.landmark_known = True
 
     def after(self, said: Message | Pick | Place, reply: Message | None) -> None:
         """The next state after the teacher's reply (the agent has stored what it adds to Δ)."""

@@ -37,8 +37,10 @@ class PutTask(RearrangementTask):
         return Put(self.target, self.landmark)
 
     @classmethod
-    def put(cls, index: int, scene_id: int, target: RefExpr, lexicon: Lexicon | None = None) -> PutTask:
-        return cls(index, scene_id, target, "inside", THE_BASKET, render(Put(target), lexicon))
+    def put(cls, index: int, scene_id: int, target: RefExpr, lexicon: Lexicon | None = None,
+            known_landmark: bool = False) -> PutTask:
+        """``known_landmark``: the basket is known and fixed (the learner is told which object it is)."""
+        return cls(index, scene_id, target, "inside", THE_BASKET, render(Put(target), lexicon), known_landmark)
 
 
 def extreme_landmark(relation: str, landmarks: frozenset[str] | set[str], boxes: Mapping[str, Box]) -> str:

@@ -26,7 +26,7 @@ from typing import Any, Protocol
 from itl.analysis.readings import check_question_policy
 from itl.belief.state import Belief
 from itl.dialogue.actions import Act, Action
-from itl.dialogue.answers import PossibleAnswer
+from itl.dialogue.answers import PerExpression, PossibleAnswer
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.dialogue.policy import THESIS_THETA, Decision, DecisionSettings, Policy
 from itl.logic.formula import RefExpr
@@ -45,7 +45,7 @@ class Situation:
     attempts: int = 0
     first: bool = True
     act_value: Callable[[Belief, DecisionSettings], float] | None = None
-    act_answers: Callable[[Belief, DecisionSettings], Sequence[PossibleAnswer]] | None = None
+    act_answers: Callable[[Belief, DecisionSettings], Sequence[PossibleAnswer] | PerExpression] | None = None
 
 
 class QuestionPolicy(Protocol):
@@ -126,7 +126,8 @@ class EigQuestions:
 
 def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None = None, entropy: str = "marginals",
                          act_value: str = "referent", eig_samples: int = 0, costs: Costs = DEFAULT_COSTS,
-                         a_referent: str = "set", seed: int = 0, epsilon: float = 0.0) -> QuestionPolicy:
+                         a_referent: str = "set", seed: int = 0, epsilon: float = 0.0,
+                         act_eig: str = "pairs") -> QuestionPolicy:
     """The question policy ``name`` (eig | never | fixed) of an agent preset ``spec``
     (:class:`~itl.interaction.agent.AgentSpec`); θ defaults to the thesis's for the preset's decision analysis."""
     name = check_question_policy(name)
@@ -134,5 +135,5 @@ def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None 
         return NeverAsk()
     if name == "fixed":
         return FixedQuestions()
-    settings = DecisionSettings(spec.decision, entropy, act_value, eig_samples, costs, a_referent)
+    settings = DecisionSettings(spec.decision, entropy, act_value, eig_samples, costs, a_referent, act_eig)
     return EigQuestions(Policy(THESIS_THETA[spec.decision] if theta is None else theta, settings, seed=seed), epsilon)

@@ -179,6 +179,7 @@ class RearrangementTask:
     relation: str
     landmark: RefExpr
     text: str
+    known_landmark: bool = False  # the learner is told r_indirect's referent (the basket of a put task)
 
     @property
     def instruction(self) -> Move:

@@ -87,6 +87,12 @@ def _act_values() -> Sequence[str]:
     return ACT_VALUES
 
 
+def _act_eigs() -> Sequence[str]:
+    from itl.dialogue.quantities import ACT_EIGS
+
+    return ACT_EIGS
+
+
 def _symbols() -> Sequence[str]:
     from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 
@@ -98,6 +104,8 @@ FALLBACK_RULES = Choices(_fallback_rules)
 QUESTION_SETS = Choices(_question_sets)
 ENTROPIES = Choices(_entropies)
 ACT_VALUES = Choices(_act_values)
+ACT_EIGS = Choices(_act_eigs)
+BASKETS = ("grounded", "fixed")  # the basket of a put task: grounded by its detector scores, or known and fixed
 SCENE_SOURCES = ("sim", "synthetic")  # itl.interaction.scenes.world_factory
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}  # texture base weights
 
@@ -219,6 +227,8 @@ QUESTION_POLICY = Setting("questions", one_of, default="eig", choices=QUESTION_P
                           aliases=QUESTION_POLICY_ALIASES)
 ENTROPY = Setting("entropy", one_of, default="marginals", choices=ENTROPIES)
 ACT_VALUE = Setting("act-value", one_of, default="referent", choices=ACT_VALUES)
+ACT_EIG = Setting("act-eig", one_of, default="pairs", choices=ACT_EIGS)
+BASKET = Setting("basket", one_of, default="grounded", choices=BASKETS)
 EIG_SAMPLES = Setting("eig-samples", non_negative_integer, default=0, note=" (0: exact)")
 C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interaction.scoring.DEFAULT_COSTS
 C_REF = Setting("c-ref", non_negative_number, default=0.1)

@@ -8,7 +8,10 @@ apple is the simulated detector score (sims/fruit.py, in [0.4, 0.7]; in E3 and E
 granny smith), questions cost c_point = 0.2, c_ref = 0.6 (realised and in decisions), and a task allows 5
 attempts.  Questions are decided as in the rearrangement protocol (``questions="eig"`` by default: π_sem
 and π_base ask "Before that, show me r_show." when Q = θ·[I, E[R]] says so; θ from the thesis or a file).  ``table_6_4.csv``
-gives cR and mF1 (%) as mean ± 95% CI over the runs' final values, beside the thesis's.
+gives cR and mF1 (%) as mean ± 95% CI over the runs' final values, beside the thesis's.  ``basket``:
+``grounded`` (the basket grounded by its simulated detector scores 0.95 / 0.05, uncertain like any object)
+or ``fixed`` (known: the learner is told which object is the basket, so it is certain in b and never
+asked about).
 """
 
 from __future__ import annotations
@@ -21,8 +24,8 @@ from typing import ClassVar
 import pandas as pd
 
 from itl.dialogue.costs import Costs
-from itl.experiments.protocols.base import C_POINT, C_REF, RUNS, Setting, one_of, reading_text
-from itl.experiments.protocols.rearrangement import RESULT_COLUMNS, Chapter6Settings, play_stream
+from itl.experiments.protocols.base import BASKET, C_POINT, C_REF, RUNS, Setting, one_of, reading_text
+from itl.experiments.protocols.rearrangement import LATER_READINGS, RESULT_COLUMNS, Chapter6Settings, play_stream
 from itl.experiments.protocols.registry import Protocol, agent_tasks, register
 from itl.experiments.report.findings import METRIC_NAMES, TABLE_6_4
 from itl.experiments.report.statistics import mean_ci
@@ -55,9 +58,11 @@ ORDERINGS_SETTING = Setting("orderings", one_of, default="all", choices=ORDERING
 @dataclass(frozen=True)
 class FruitConfig(Chapter6Settings):
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[dict[str, str]] = dict(LATER_READINGS)
 
     runs: int = RUNS.field(24)  # one per ordering
     orderings: str = ORDERINGS_SETTING.field()
+    basket: str = BASKET.field()
     c_point: float = C_POINT.field(FRUIT_COSTS.point)  # the thesis's fruit costs (§6.4)
     c_ref: float = C_REF.field(FRUIT_COSTS.ref)
 
@@ -87,7 +92,7 @@ def make_stream(config: FruitConfig, run: int) -> Stream:
     for i, e in enumerate(order):
         seed, varieties = ENVIRONMENTS[e]
         worlds[i] = fruit_world(i, seed, varieties, config.featurizer, env=env)
-        tasks.append(PutTask.put(i, i, put_granny_smiths(), lexicon))
+        tasks.append(PutTask.put(i, i, put_granny_smiths(), lexicon, known_landmark=config.basket == "fixed"))
     return Stream(worlds, tasks)
 
 

@@ -38,6 +38,7 @@ from itl.dialogue.costs import Costs
 from itl.dialogue.policy import CandidateScore, Decision
 from itl.errors import ItlError
 from itl.experiments.protocols.base import (
+    ACT_EIG,
     ACT_VALUE,
     AGENTS,
     C_POINT,
@@ -85,6 +86,8 @@ THETA_SOURCES = ("thesis", "file")
 TRAIN_HINT = " (θ is learned by `itl train dialogue`; pass its theta.json)"
 READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
 EIG_READING_FIELDS = ("theta", "entropy", "act_value", "eig_samples")
+LATER_READINGS: dict[str, str] = {"act_eig": "pairs", "basket": "grounded"}  # field -> the value before it existed
+LATER_EIG_READINGS = ("act_eig",)  # read only by the EIG question policy
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "relation", "predicted_direct",
                   "predicted_landmarks", "truth_direct", "truth_landmarks", "attempts", "questions", "plans",
@@ -110,6 +113,7 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     theta = config.theta_values[agent] if config.theta == "file" and config.questions == "eig" and asks(agent) else None
     return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
                                 act_value=config.act_value, eig_samples=config.eig_samples,
+                                act_eig=getattr(config, "act_eig", "pairs"),
                                 costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100))
 
 
@@ -117,6 +121,8 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
 class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
     question policy's readings."""
+
+    previous_reading: ClassVar[dict[str, str]] = {"act_eig": LATER_READINGS["act_eig"]}
 
     agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
     featurizer: str = FEATURIZER.field()
@@ -131,6 +137,7 @@ class Chapter6Settings(ProtocolConfig):
     theta_values: dict[str, list[float]] = THETA_VALUES.field()
     entropy: str = ENTROPY.field()
     act_value: str = ACT_VALUE.field()
+    act_eig: str = ACT_EIG.field()
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
@@ -140,7 +147,12 @@ class Chapter6Settings(ProtocolConfig):
         return [a for a in self.agents if a in PRESETS and asks(a)] if self.questions == "eig" else []
 
     def reading_names(self) -> tuple[str, ...]:
-        return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ())
+        eig = EIG_READING_FIELDS if self.questions == "eig" else ()
+        # a reading added later shows only when it departs from what the code did before it existed, so
+        # that the earlier outputs stay as they were
+        later = tuple(k for k, v in LATER_READINGS.items() if getattr(self, k, v) != v
+                      and (k not in LATER_EIG_READINGS or self.questions == "eig"))
+        return self.reading_fields + eig + later
 
 
 @dataclass(frozen=True)
