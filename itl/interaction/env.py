@@ -40,7 +40,8 @@ from itl.interaction.tasks import ReferenceTask, Stream, Task
 from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.turns import TaskRules, rules_for
 from itl.interaction.world import World
-from itl.language.messages import Message, render
+from itl.language.generator import generate
+from itl.language.messages import Message
 from itl.logic.formula import RefExpr
 from itl.logic.semantics import candidates, first_referent_set
 
@@ -67,7 +68,7 @@ def known_landmark(landmark: RefExpr, world: World) -> tuple[str, ...]:
     """The true referent of a known landmark (the basket), in scene order."""
     found = first_referent_set(landmark.quantifier, candidates(landmark, world.model), world.objects)
     if not found:
-        raise ItlError(f"the known landmark {render(landmark)!r} has no referent in scene {world.scene_id}")
+        raise ItlError(f"the known landmark {generate(landmark)!r} has no referent in scene {world.scene_id}")
     return tuple(o for o in world.objects if o in found)
 
 

@@ -31,6 +31,7 @@ from itl.errors import SceneDescriptionError
 from itl.interaction.actions import Pick, Place
 from itl.interaction.planner import Plan, Step, make_plan
 from itl.interaction.question_policy import Situation
+from itl.language.generator import generate
 from itl.language.messages import (
     Execute,
     ExplorationQuestion,
@@ -41,7 +42,6 @@ from itl.language.messages import (
     Sorry,
     TaskCorrect,
     ThisIs,
-    render,
 )
 from itl.logic.formula import Formula, RefExpr, content_symbols
 from itl.logic.quantifiers import Quantifier
@@ -177,9 +177,9 @@ class MoveSession:
         fact = referent_formula(self.landmark, sorted(referent, key=b.objects.index), b.objects)
         if fact is None:
             raise SceneDescriptionError(f"known landmark: {', '.join(referent)} cannot be the referent of "
-                                        f"{render(self.landmark)!r}")
+                                        f"{generate(self.landmark)!r}")
         if b.con(fact) < 1.0:
-            b.update(fact, source=f"known: {render(self.landmark)}")
+            b.update(fact, source=f"known: {generate(self.landmark)}")
         self.landmark_known = True
 
     def after(self, said: Message | Pick | Place, reply: Message | None) -> None:
