@@ -95,6 +95,10 @@ def _f1_readings() -> Sequence[str]:
     from itl.interaction.scoring import F1_READINGS
 
     return F1_READINGS
+def _act_eigs() -> Sequence[str]:
+    from itl.dialogue.quantities import ACT_EIGS
+
+    return ACT_EIGS
 
 
 def _symbols() -> Sequence[str]:
@@ -110,6 +114,8 @@ ENTROPIES = Choices(_entropies)
 ACT_VALUES = Choices(_act_values)
 TRAINER_NAMES = Choices(_trainers)
 F1_READINGS = Choices(_f1_readings)
+ACT_EIGS = Choices(_act_eigs)
+BASKETS = ("grounded", "fixed")  # the basket of a put task: grounded by its detector scores, or known and fixed
 SCENE_SOURCES = ("sim", "synthetic")  # itl.interaction.scenes.world_factory
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}  # texture base weights
 
@@ -231,6 +237,8 @@ QUESTION_POLICY = Setting("questions", one_of, default="eig", choices=QUESTION_P
                           aliases=QUESTION_POLICY_ALIASES)
 ENTROPY = Setting("entropy", one_of, default="marginals", choices=ENTROPIES)
 ACT_VALUE = Setting("act-value", one_of, default="referent", choices=ACT_VALUES)
+ACT_EIG = Setting("act-eig", one_of, default="pairs", choices=ACT_EIGS)
+BASKET = Setting("basket", one_of, default="grounded", choices=BASKETS)
 EIG_SAMPLES = Setting("eig-samples", non_negative_integer, default=0, note=" (0: exact)")
 C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interaction.scoring.DEFAULT_COSTS
 C_REF = Setting("c-ref", non_negative_number, default=0.1)

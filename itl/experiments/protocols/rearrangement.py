@@ -39,6 +39,7 @@ from itl.dialogue.costs import Costs
 from itl.dialogue.policy import CandidateScore, Decision
 from itl.errors import ItlError
 from itl.experiments.protocols.base import (
+    ACT_EIG,
     ACT_VALUE,
     AGENTS,
     C_POINT,
@@ -87,6 +88,8 @@ THETA_SOURCES = ("thesis", "file")
 TRAIN_HINT = " (θ is learned by `itl train dialogue`; pass its theta.json)"
 READING_FIELDS = ("priors", "questions", "task_theory", "support_fallback")
 EIG_READING_FIELDS = ("theta", "entropy", "act_value", "eig_samples")
+LATER_READINGS: dict[str, str] = {"act_eig": "pairs", "basket": "grounded"}  # field -> the value before it existed
+LATER_EIG_READINGS = ("act_eig",)  # read only by the EIG question policy
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "relation", "predicted_direct",
                   "predicted_landmarks", "truth_direct", "truth_landmarks", "attempts", "questions", "plans",
@@ -112,6 +115,7 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     theta = config.theta_values[agent] if config.theta == "file" and config.questions == "eig" and asks(agent) else None
     return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
                                 act_value=config.act_value, eig_samples=config.eig_samples,
+                                act_eig=getattr(config, "act_eig", "pairs"),
                                 costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100))
 
 
@@ -120,7 +124,7 @@ class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
     question policy's readings."""
 
-    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final"}  # folders from before the reading
+    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final", "act_eig": LATER_READINGS["act_eig"]}  # folders from before
 
     agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
     featurizer: str = FEATURIZER.field()
@@ -135,6 +139,7 @@ class Chapter6Settings(ProtocolConfig):
     theta_values: dict[str, list[float]] = THETA_VALUES.field()
     entropy: str = ENTROPY.field()
     act_value: str = ACT_VALUE.field()
+    act_eig: str = ACT_EIG.field()
     eig_samples: int = EIG_SAMPLES.field()
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
@@ -146,6 +151,13 @@ class Chapter6Settings(ProtocolConfig):
 
     def reading_names(self) -> tuple[str, ...]:
         return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ()) + self.optional_readings()
+
+    def optional_readings(self) -> tuple[str, ...]:
+        # a reading added later shows only when it departs from what the code did before it existed, so
+        # that the earlier outputs stay as they were
+        later = tuple(k for k, v in LATER_READINGS.items() if getattr(self, k, v) != v
+                      and (k not in LATER_EIG_READINGS or self.questions == "eig"))
+        return super().optional_readings() + later
 
 
 @dataclass(frozen=True)
