@@ -1,4 +1,5 @@
-"""Belief hyper-parameters that persist with the memory: τ, the base weights (priors), the support fallback."""
+"""Belief hyper-parameters that persist with the memory: τ, the base weights (priors), the support fallback and
+how earlier objects are labelled when a symbol enters the vocabulary."""
 
 from __future__ import annotations
 
@@ -10,19 +11,24 @@ from itl.errors import ItlError
 from itl.grounding.fallback import SupportFallback
 
 DEFAULT_TAU = 0.65  # the experiments'; the worked example uses 0.7
+NEW_SYMBOL_LABELS = ("prior", "half")  # the label of earlier memory entries for a new symbol: its base weight | 0.5
 
 
 @dataclass(frozen=True)
 class BeliefConfig:
     """Hyper-parameters that persist with the memory: τ (nats), the base weights (priors) and the tie
     rule of an empty support set (``support_fallback`` ``first``, or ``random`` drawn from
-    ``fallback_seed``, the thesis's reading (docs/method.md, Readings); see :mod:`itl.grounding.fallback`)."""
+    ``fallback_seed``, the thesis's reading (docs/method.md, Readings); see :mod:`itl.grounding.fallback`) and
+    ``new_symbol_label``: when a symbol enters the vocabulary every memory entry is labelled with its base
+    weight (``prior``, thesis §4.3) or 0.5 (``half``, the authors' code); the current scene's entries are then
+    relabelled from Δ as in every Update, so the reading changes only the earlier objects' labels."""
 
     tau: float = DEFAULT_TAU
     default_prior: float = 0.5
     priors: Mapping[str, float] = field(default_factory=dict)
     support_fallback: str = "first"
     fallback_seed: int = 0
+    new_symbol_label: str = "prior"
 
     def __post_init__(self) -> None:
         if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
@@ -31,6 +37,9 @@ class BeliefConfig:
             if not (isinstance(w, int | float) and 0.0 <= w <= 1.0):
                 raise ItlError(f"prior of {name!r} must be a probability in [0, 1], got {w!r}")
         object.__setattr__(self, "priors", dict(self.priors))
+        if self.new_symbol_label not in NEW_SYMBOL_LABELS:
+            raise ItlError(f"new-symbol-label must be one of {', '.join(NEW_SYMBOL_LABELS)}, "
+                           f"not {self.new_symbol_label!r}")
         SupportFallback(self.support_fallback, self.fallback_seed)  # validates the rule and its seed
 
     @property
@@ -45,3 +54,7 @@ class BeliefConfig:
             if w is not None:
                 return float(w)
         return float(self.priors.get(symbol, self.default_prior))
+
+    def new_symbol_weight(self, symbol: str) -> float:
+        """The label every memory entry gets for ``symbol`` when it enters the vocabulary."""
+        return 0.5 if self.new_symbol_label == "half" else self.prior(symbol)

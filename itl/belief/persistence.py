@@ -13,7 +13,9 @@ Format (``"format": "itl-belief", "version": 1``)::
 an entry being ``{"scene": 0, "object": "o1", "x": [...], "y": [...]}`` (y in vocabulary order).
 ``support_fallback``/``fallback_seed`` (the tie rule of an empty support set) were added later within
 version 1: a file without them was written when the rule was always ``first``, so it loads as ``first``
-(seed 0) — replaying its Δ then rebuilds exactly the prototypes it was saved with.
+(seed 0) — replaying its Δ then rebuilds exactly the prototypes it was saved with.  ``new_symbol_label``
+(how earlier entries are labelled for a new symbol) is written only when it is not ``prior``: a file without
+it was labelled that way, and files of the default reading stay as they were.
 Floats are written with ``repr`` (shortest round-trip text), so a load reproduces every bit.
 
 Writes go to a temporary file in the same directory, are flushed and fsync'ed, then ``os.replace``d
@@ -114,7 +116,8 @@ def belief_document(belief: Any, *, scene: bool = True) -> dict[str, Any]:
         "format": FORMAT,
         "version": VERSION,
         "config": {"tau": cfg.tau, "default_prior": cfg.default_prior, "priors": dict(cfg.priors),
-                   "support_fallback": cfg.support_fallback, "fallback_seed": cfg.fallback_seed},
+                   "support_fallback": cfg.support_fallback, "fallback_seed": cfg.fallback_seed,
+                   **({} if cfg.new_symbol_label == "prior" else {"new_symbol_label": cfg.new_symbol_label})},
         "vocabulary": list(belief.vocabulary),
         "memory": belief.memory.to_dict(),
     }
@@ -234,7 +237,8 @@ def read_belief(path: str | os.PathLike[str]) -> SavedBelief:
             raise ValueError("'config' must be an object")
         cfg = BeliefConfig(tau=c["tau"], default_prior=c["default_prior"], priors=dict(c.get("priors", {})),
                            support_fallback=c.get("support_fallback", "first"),  # older files: always first
-                           fallback_seed=c.get("fallback_seed", 0))
+                           fallback_seed=c.get("fallback_seed", 0),
+                           new_symbol_label=c.get("new_symbol_label", "prior"))  # older files: the base weight
         memory = SupportMemory.from_dict(doc["memory"])
         if list(memory.symbols) != list(doc["vocabulary"]):
             raise ValueError("'vocabulary' does not match the memory's symbols")

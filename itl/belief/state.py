@@ -78,7 +78,8 @@ class Belief:
     symbols known from the start (usually none: the learner starts unaware); ``tau`` entropy threshold
     in nats; ``default_prior``/``priors`` base weights (per-symbol overrides may name symbols the
     learner does not know yet); ``support_fallback``/``fallback_seed`` the tie rule of an empty support
-    set (:class:`BeliefConfig`); ``relations`` true observed relation atoms (``"left(o1,o2)"``,
+    set and ``new_symbol_label`` the label earlier objects get for a new symbol (:class:`BeliefConfig`);
+    ``relations`` true observed relation atoms (``"left(o1,o2)"``,
     closed world); ``rules`` ProbLog texts or paths (kb/ files, user rules); ``memory`` a support
     memory to continue from (its current scene is frozen and this scene starts).
     """
@@ -87,9 +88,10 @@ class Belief:
                  tau: float = DEFAULT_TAU, default_prior: float = 0.5, priors: Mapping[str, float] | None = None,
                  relations: Iterable[str | Atom] = (), rules: Iterable[str | os.PathLike[str]] = (),
                  memory: SupportMemory | None = None, config: BeliefConfig | None = None,
-                 support_fallback: str = "first", fallback_seed: int = 0):
+                 support_fallback: str = "first", fallback_seed: int = 0, new_symbol_label: str = "prior"):
         cfg = config or BeliefConfig(tau=tau, default_prior=default_prior, priors=dict(priors or {}),
-                                     support_fallback=support_fallback, fallback_seed=fallback_seed)
+                                     support_fallback=support_fallback, fallback_seed=fallback_seed,
+                                     new_symbol_label=new_symbol_label)
         from itl.belief.rules import name_blocks
 
         rule_srcs = name_blocks([r if isinstance(r, RuleSource) else RuleSource.load(r)
@@ -104,7 +106,7 @@ class Belief:
             _check_symbol(s, derived)
             if s not in vocab:
                 vocab += (s,)
-                memory = memory.with_symbol(s, cfg.prior(s))
+                memory = memory.with_symbol(s, cfg.new_symbol_weight(s))
         memory = memory.start_scene(scene.objects, x, {s: cfg.prior(s) for s in vocab})
         self._s = _relabel(_Snapshot(cfg, scene, vocab, rule_srcs, derived, (), None, memory, None, None, {}, {}),
                            recompile=True)
@@ -203,7 +205,8 @@ class Belief:
     # ---- updates ---------------------------------------------------------------------------------
     def extend_vocabulary(self, symbols: Iterable[str]) -> Belief:
         """Become aware of ``symbols`` (a message used them) without learning anything about them:
-        the hypothesis space grows, Δ is unchanged; new symbols start at their base weight.  Returns
+        the hypothesis space grows, Δ is unchanged; earlier memory entries get a new symbol's base weight (or 0.5
+        under ``new_symbol_label="half"``) and the scene is relabelled from Δ.  Returns
         self; symbols already known and `object` are skipped.  A symbol a rule block defines
         (``blue(o1).``, ``cuboid(X) :- cube(X).``) is derived, never grounded: it is skipped with a
         warning naming the block (remove the block first to ground it)."""
@@ -224,7 +227,7 @@ class Belief:
             return self
         memory = s.memory
         for p in new:
-            memory = memory.with_symbol(p, s.config.prior(p))
+            memory = memory.with_symbol(p, s.config.new_symbol_weight(p))
         self._s = _relabel(replace(s, vocabulary=s.vocabulary + tuple(new), memory=memory, cache={}),
                            recompile=True)
         return self
@@ -661,7 +664,7 @@ def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
     if new:
         memory = s.memory
         for p in new:
-            memory = memory.with_symbol(p, s.config.prior(p))
+            memory = memory.with_symbol(p, s.config.new_symbol_weight(p))
         s = replace(s, vocabulary=s.vocabulary + tuple(new), memory=memory)
         recompile = True
     # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a

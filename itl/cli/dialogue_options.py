@@ -21,6 +21,9 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
     add_deprecated(g, "--questions", question_set)
     add_setting(g, "--entropy", choices=s.ENTROPIES,
                 help="H[b] over the marginals of the grounded weights (default) or the weights (Eq. 5.3)")
+    add_setting(g, "--entropy-scope", choices=s.ENTROPY_SCOPES,
+                help="the atoms H[b] sums over: those of every symbol learned so far (default) or only those of the "
+                     "task's content symbols (the authors' code)")
     add_setting(g, "--act-value", choices=s.ACT_VALUES,
                 help="E[R] of acting: probability of the predicted referent (default) or of the MAP model (Eq. 5.4)")
     g.add_argument("--eig-samples", type=int, default=None, metavar="K",
@@ -43,7 +46,8 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
 
 def dialogue_fields(args: argparse.Namespace) -> dict:
     """The DialogueConfig fields the shared options set (the config's defaults for those not given)."""
-    return given(questions=args.question_set, entropy=args.entropy, act_value=args.act_value,
+    return given(questions=args.question_set, entropy=args.entropy, entropy_scope=args.entropy_scope,
+                 act_value=args.act_value,
                  eig_samples=args.eig_samples, c_point=args.c_point, c_ref=args.c_ref, trainer=args.trainer,
                  alpha=args.alpha, gamma=args.gamma, epsilon=args.epsilon)
 

@@ -108,6 +108,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_setting(p, "--task-theory", choices=s.TASK_THEORIES,
                 help="Φ(t) of each instruction: stored by Update(b, Φ(t)) at the start of the task (the thesis, "
                      "default) or only conjoined to select the MAP referent")
+    add_setting(p, "--new-symbol-label", choices=s.NEW_SYMBOL_LABELS,
+                help="when a symbol enters the vocabulary, the objects already in the support memory are labelled "
+                     "with its base weight (default) or 0.5 (the authors' code)")
+    add_setting(p, "--move-quantifiers", choices=s.QUANTIFIER_MIXES,
+                help="rearrangement: the instructions' quantifiers drawn as for 'Show me r.' (every / the n with "
+                     "--quantifier-prob, else a; default) or as the authors' code draws them (a / the n, the n "
+                     "with probability 0.5)")
     add_setting(p, "--f1", choices=s.F1_READINGS,
                 help="dialogue/rearrangement/fruit: F1 of the last pointing or plan (default), of the prediction "
                      "at the task's first decision (before any question or attempt), or the mean over its "
@@ -159,7 +166,8 @@ def _dialogue(args: argparse.Namespace) -> int:
     theta, values = theta_source(args.theta or "train")
     config = DialogueConfig(**_scene_fields(args), priors=dict(args.prior), theta=theta, theta_values=values,
                             **given(support_fallback=args.support_fallback, feature_noise=args.feature_noise,
-                                    a_referent=args.a_referent, train_tasks=args.train_tasks, f1=args.f1),
+                                    a_referent=args.a_referent, train_tasks=args.train_tasks, f1=args.f1,
+                                    new_symbol_label=args.new_symbol_label),
                             **dialogue_fields(args))
     with executor_from_args(args) as executor:
         results = run_experiment(config, args.out, workers=args.workers, progress=not args.no_progress,
@@ -185,6 +193,11 @@ def _scene_fields(args: argparse.Namespace) -> dict:
 def _run(args: argparse.Namespace) -> int:
     if args.relational and args.protocol != "resolution":
         raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
+    if args.move_quantifiers is not None and args.protocol != "rearrangement":
+        raise ItlError(f"--move-quantifiers is an option of the rearrangement protocol, not of {args.protocol}")
+    if args.entropy_scope is not None and args.protocol == "resolution":
+        raise ItlError("--entropy-scope: the resolution protocol asks no questions; "
+                       "it is an option of dialogue, rearrangement and fruit")
     if args.f1 is not None and args.protocol == "resolution":
         raise ItlError("--f1: the resolution protocol decides once per task (first = final); "
                        "it is an option of dialogue, rearrangement and fruit")
@@ -199,7 +212,7 @@ def _run(args: argparse.Namespace) -> int:
     config = ResolutionConfig(**_scene_fields(args), priors=dict(args.prior),
                               **given(a_referent=args.a_referent, task_theory=args.task_theory,
                                       support_fallback=args.support_fallback, feature_noise=args.feature_noise,
-                                      relational=args.relational))
+                                      relational=args.relational, new_symbol_label=args.new_symbol_label))
     with executor_from_args(args) as executor:
         if args.sweep:
             table = run_sweep(config, args.sweep, args.out, workers=args.workers, progress=not args.no_progress,
@@ -230,7 +243,8 @@ def decision_fields(args: argparse.Namespace, protocol: str) -> dict:
                        "theta.json of `itl train dialogue`")
     theta, values = theta_source(args.theta or "thesis")
     return {"theta": theta, "theta_values": values,
-            **given(entropy=args.entropy, act_value=args.act_value, eig_samples=args.eig_samples,
+            **given(entropy=args.entropy, entropy_scope=args.entropy_scope, act_value=args.act_value,
+                    eig_samples=args.eig_samples,
                     c_point=args.c_point, c_ref=args.c_ref)}
 
 
@@ -245,7 +259,8 @@ def _run_chapter6(args: argparse.Namespace) -> int:
         raise ItlError(f"--priors: {', '.join(bad) or 'nothing'} is not among {', '.join(PRIOR_SETTINGS)}")
     common = {**given(agents=args.agents or None, featurizer=args.featurizer, tau=args.tau, seed=args.seed,
                       questions=args.question_policy, task_theory=args.task_theory,
-                      support_fallback=args.support_fallback, max_attempts=args.max_attempts, f1=args.f1),
+                      support_fallback=args.support_fallback, max_attempts=args.max_attempts, f1=args.f1,
+                      new_symbol_label=args.new_symbol_label),
               **decision_fields(args, args.protocol)}
     with executor_from_args(args) as executor:
         if args.protocol == "fruit":
@@ -262,7 +277,8 @@ def _run_chapter6(args: argparse.Namespace) -> int:
             return 0
         config = RearrangementConfig(**given(runs=args.runs, tasks=args.tasks, objects=args.objects,
                                              quantifier_prob=args.quantifier_prob, featurizer_dir=args.featurizer_dir,
-                                             scenes=args.scenes), **common)
+                                             scenes=args.scenes, move_quantifiers=args.move_quantifiers),
+                                     **common)
         table = run_rearrangement(config, settings, args.out, workers=args.workers, progress=not args.no_progress,
                                   executor=executor)
     cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]

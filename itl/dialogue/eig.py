@@ -13,7 +13,7 @@ sampled ones are updated): an unbiased Monte Carlo estimate of the same quantity
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,17 +26,19 @@ from itl.logic.formula import Formula
 
 @dataclass
 class HypotheticalEntropies:
-    """H[Update(b, φ)] per formula φ for one belief (one decision), and how many updates that took."""
+    """H[Update(b, φ)] per formula φ for one belief (one decision), and how many updates that took;
+    ``symbols``: the atoms H sums over are those of these symbols only (the ``task`` scope; None: all)."""
 
     belief: Belief
     entropy: str = "marginals"
+    symbols: Collection[str] | None = None
     values: dict[Formula, float] = field(default_factory=dict)
     updates: int = 0
 
     def __call__(self, formula: Formula) -> float:
         if formula not in self.values:
             hypothetical = self.belief.hypothetical(formula, source="hypothetical answer")
-            self.values[formula] = belief_entropy(hypothetical, self.entropy)
+            self.values[formula] = belief_entropy(hypothetical, self.entropy, self.symbols)
             self.updates += 1
         return self.values[formula]
 

@@ -19,7 +19,7 @@ exploration), using the policy's seeded RNG.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,7 +30,7 @@ from itl.dialogue.actions import Act, Action, action_text, is_question
 from itl.dialogue.answers import PossibleAnswer, act_answers, question_answers
 from itl.dialogue.costs import DEFAULT_COSTS, Costs, expected_cost
 from itl.dialogue.eig import HypotheticalEntropies, expected_information_gain
-from itl.dialogue.quantities import ACT_VALUES, ENTROPIES, belief_entropy, check_choice
+from itl.dialogue.quantities import ACT_VALUES, ENTROPIES, ENTROPY_SCOPES, belief_entropy, check_choice
 from itl.dialogue.quantities import act_value as reference_act_value
 from itl.errors import ItlError
 from itl.ties import best_index
@@ -60,7 +60,8 @@ def theta_problems(values: Mapping[str, object], agents: Sequence[str]) -> list[
 class DecisionSettings:
     """How the quantities are computed: the agent's decision ``analysis`` (sem | base), the readings
     ``entropy`` (marginals | weights) and ``act_value`` (referent | model), ``eig_samples`` (0: exact),
-    the costs (c_point, c_ref) and what "Show me a φ." asks for (``a_referent``)."""
+    the costs (c_point, c_ref), what "Show me a φ." asks for (``a_referent``) and the atoms H[b] sums over
+    (``entropy_scope``: all | task, the task's content symbols given to :meth:`Policy.decide`)."""
 
     analysis: str = "sem"
     entropy: str = "marginals"
@@ -68,11 +69,13 @@ class DecisionSettings:
     eig_samples: int = 0
     costs: Costs = DEFAULT_COSTS
     a_referent: str = "set"
+    entropy_scope: str = "all"
 
     def __post_init__(self) -> None:
         if self.analysis not in ("sem", "base"):
             raise ItlError(f"decision analysis must be sem or base, not {self.analysis!r}")
         check_choice("entropy", self.entropy, ENTROPIES)
+        check_choice("entropy-scope", self.entropy_scope, ENTROPY_SCOPES)
         check_choice("act-value", self.act_value, ACT_VALUES)
         check_a_referent(self.a_referent)
         if not isinstance(self.eig_samples, int) or self.eig_samples < 0:
@@ -134,13 +137,16 @@ class Policy:
         return float(self.theta @ features)
 
     def score(self, belief: Belief, actions: Sequence[Action], *, act_value: ActValue | None = None,
-              act_answers: ActAnswers | None = None) -> tuple[list[CandidateScore], float, int]:
-        """Every candidate's I, E[R] and Q on ``belief``; returns (scores, H[b], hypothetical updates)."""
+              act_answers: ActAnswers | None = None, symbols: Collection[str] | None = None
+              ) -> tuple[list[CandidateScore], float, int]:
+        """Every candidate's I, E[R] and Q on ``belief``; returns (scores, H[b], hypothetical updates).
+        ``symbols``: the task's content symbols, the atoms H sums over under the ``task`` entropy scope."""
         if not actions:
             raise ItlError("a decision needs at least one candidate action")
         s = self.settings
-        h_now = belief_entropy(belief, s.entropy)
-        memo = HypotheticalEntropies(belief, s.entropy)
+        scope = _scope(s.entropy_scope, symbols)
+        h_now = belief_entropy(belief, s.entropy, scope)
+        memo = HypotheticalEntropies(belief, s.entropy, scope)
         out = []
         for action in actions:
             if is_question(action):
@@ -168,14 +174,25 @@ class Policy:
         return got, float(r)
 
     def decide(self, belief: Belief, actions: Sequence[Action], *, act_value: ActValue | None = None,
-               act_answers: ActAnswers | None = None, epsilon: float = 0.0) -> Decision:
+               act_answers: ActAnswers | None = None, epsilon: float = 0.0,
+               symbols: Collection[str] | None = None) -> Decision:
         """π(b): the candidate with the largest Q (ties within the tolerance: the earliest, see
         docs/method.md (Decisions and ties)); with probability ``epsilon`` a uniformly random candidate
         instead."""
-        scores, h_now, updates = self.score(belief, actions, act_value=act_value, act_answers=act_answers)
+        scores, h_now, updates = self.score(belief, actions, act_value=act_value, act_answers=act_answers,
+                                            symbols=symbols)
         explored = epsilon > 0.0 and self.rng.random() < epsilon
         if explored:
             chosen = scores[int(self.rng.integers(len(scores)))]
         else:
             chosen = scores[best_index([c.q for c in scores], context="policy: Q over the candidates")]
         return Decision(chosen, tuple(scores), h_now, updates, explored)
+
+
+def _scope(scope: str, symbols: Collection[str] | None) -> Collection[str] | None:
+    """The symbols H[b] sums over: None (every atom) under ``all``; the task's under ``task``."""
+    if scope == "all":
+        return None
+    if symbols is None:
+        raise ItlError("entropy scope task: the decision needs the task's content symbols")
+    return tuple(symbols)

@@ -1,7 +1,9 @@
 """Decision quantities (docs/method.md, Dialogue): the belief's entropy H[b] and the act's expected reward E[R].
 
 - H[b] = Σ_A H_B(CON_{w_g}(A | b)) over the grounded atoms, nats (the authors' code, default
-  ``"marginals"``) | ``"weights"``: Σ_A H_B(w_g(A)) (thesis Eq. 5.3).
+  ``"marginals"``) | ``"weights"``: Σ_A H_B(w_g(A)) (thesis Eq. 5.3).  Which atoms A is the reading
+  ``entropy_scope``: ``"all"`` every atom p(o) of every learned symbol p | ``"task"`` (the authors' code) only
+  the atoms of the task's content symbols (``symbols``).
 - E[R(act)] = 2·CON_{w_g}(R̂ is r's referent | b) − 1 (the code, default ``"referent"``: ξ_sem(r, R̂),
   with `a` under the ``set`` reading asking that R̂ be *all* satisfiers) | ``"model"``:
   2·CON_{w_g}(Ψ(MAP_{w_g}(b)) | b) − 1, the probability of the whole MAP model (thesis Eq. 5.4).
@@ -10,19 +12,21 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 import numpy as np
 
 from itl.belief.state import Belief
 from itl.dialogue.answers import referent_formula
 from itl.errors import ItlError
+from itl.logic.atoms import atom_key
 from itl.logic.formula import Atom
 from itl.logic.simplify import mk_and, mk_not
 from itl.reasoning.entropy import binary_entropy
 
 ENTROPIES = ("marginals", "weights")
 ACT_VALUES = ("referent", "model")
+ENTROPY_SCOPES = ("all", "task")
 
 
 def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
@@ -31,13 +35,27 @@ def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
     return value
 
 
-def belief_entropy(belief: Belief, entropy: str = "marginals") -> float:
-    """H[b] in nats (see the module docstring for the two readings)."""
+def scoped_atoms(belief: Belief, symbols: Collection[str] | None) -> list[str]:
+    """The atoms H[b] sums over: every grounded atom (``symbols`` None), else those of ``symbols`` (object-major,
+    as :meth:`Belief.atoms`; a symbol the belief does not ground has none)."""
+    if symbols is None:
+        return belief.atoms()
+    wanted = set(symbols)
+    return [atom_key(p, o) for o in belief.objects for p in belief.vocabulary if p in wanted]
+
+
+def belief_entropy(belief: Belief, entropy: str = "marginals", symbols: Collection[str] | None = None) -> float:
+    """H[b] in nats over every grounded atom, or only over the atoms of ``symbols`` (the ``task`` scope);
+    see the module docstring for the readings."""
     if entropy == "marginals":
-        return belief.entropy("grounded")
-    check_choice("entropy", entropy, ENTROPIES)
-    w = belief.weights("grounded")
-    return float(binary_entropy(np.array([w[a] for a in belief.atoms()], dtype=np.float64)).sum())
+        if symbols is None:
+            return belief.entropy("grounded")
+        values = belief.marginals("grounded")
+    else:
+        check_choice("entropy", entropy, ENTROPIES)
+        values = belief.weights("grounded")
+    return float(binary_entropy(np.array([values[a] for a in scoped_atoms(belief, symbols)],
+                                         dtype=np.float64)).sum())
 
 
 def referent_value(belief: Belief, ref, predicted: Sequence[str], a_referent: str = "set") -> float:

@@ -140,6 +140,7 @@ class Agent:
     task_theory: str = "stored"
     a_referent: str = "set"  # what "Show me a φ." asks for; each task's ``info["a_referent"]`` overrides it
     fallback: SupportFallback = field(default_factory=SupportFallback)
+    new_symbol_label: str = "prior"  # earlier objects' label for a new symbol: its base weight | 0.5 (BeliefConfig)
     questions: QuestionPolicy = field(default_factory=NeverAsk)  # ask before acting (eig | never | fixed)
     question_set: str = "code"  # the exploration questions of "Show me r." (docs/method.md, Readings)
     session: MoveSession | None = None  # the current rearrangement task, if any
@@ -157,10 +158,11 @@ class Agent:
     @classmethod
     def make(cls, name: str, tau: float = DEFAULT_TAU, priors: Mapping[str, float] | None = None,
              task_theory: str = "stored", a_referent: str = "set", fallback: SupportFallback | None = None,
-             questions: QuestionPolicy | None = None, question_set: str = "code") -> Agent:
+             questions: QuestionPolicy | None = None, question_set: str = "code",
+             new_symbol_label: str = "prior") -> Agent:
         return cls(agent_spec(name), tau, dict(priors or {}), task_theory=task_theory, a_referent=a_referent,
-                   fallback=fallback or SupportFallback(), questions=questions or NeverAsk(),
-                   question_set=question_set)
+                   fallback=fallback or SupportFallback(), new_symbol_label=new_symbol_label,
+                   questions=questions or NeverAsk(), question_set=question_set)
 
     @property
     def name(self) -> str:
@@ -174,7 +176,7 @@ class Agent:
         if self.belief is None:
             self.belief = Belief(percept.objects, percept.embeddings, tau=self.tau, priors=dict(self.priors),
                                  relations=relations, support_fallback=self.fallback.rule,
-                                 fallback_seed=self.fallback.seed)
+                                 fallback_seed=self.fallback.seed, new_symbol_label=self.new_symbol_label)
         else:
             self.belief.new_scene(percept.objects, percept.embeddings, relations=relations)
         priors = dict(getattr(percept, "priors", None) or {})  # a detector's per-atom scores (fruit)

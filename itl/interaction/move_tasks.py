@@ -2,7 +2,10 @@
 inside the basket.", sampled from (or fixed on) the ground truth.
 
 A sampled move task satisfies what the protocol asks of it, checked on the world as built:
-- both referential expressions refer (the same quantifier distribution as "Show me r.", no PPs);
+- both referential expressions refer (no PPs); their quantifiers are drawn as for "Show me r." (``quantifiers``
+  ``protocol``: `every` / `the n` with the quantifier probability, else `a`) or as the authors' code draws the
+  rearrangement instructions' (``code``: only `a` / `the n`, `the n` with probability 0.5, the quantifier
+  probability unused);
 - the referents do not overlap: no object satisfies both restrictors (so Φ(t)'s disjointness is true);
 - the task is not already done: no true referent set of r_direct stands in the relation to a true
   landmark set (the teacher's :func:`~itl.interaction.teacher.still_to_move` is not None);
@@ -18,7 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from itl.interaction.tasks import RearrangementTask, sample_refexpr
+from itl.errors import ItlError
+from itl.interaction.tasks import QUANTIFIER_MIXES, RearrangementTask, sample_refexpr
 from itl.interaction.teacher import GroundTruth, still_to_move
 from itl.interaction.world import Box, World
 from itl.language.lexicon import Lexicon
@@ -83,12 +87,16 @@ def feasible(world: World, target: RefExpr, relation: str, landmark: RefExpr) ->
 
 
 def sample_move_task(world: World, index: int, rng: np.random.Generator, quantifier_prob: float,
-                     lexicon: Lexicon | None = None, max_tries: int = 200) -> RearrangementTask | None:
-    """A "Move r1 <rel> r2." task meeting the module's conditions, or None if ``max_tries`` draws fail."""
+                     lexicon: Lexicon | None = None, max_tries: int = 200,
+                     quantifiers: str = "protocol") -> RearrangementTask | None:
+    """A "Move r1 <rel> r2." task meeting the module's conditions, or None if ``max_tries`` draws fail;
+    ``quantifiers``: protocol | code (the module docstring)."""
+    if quantifiers not in QUANTIFIER_MIXES:
+        raise ItlError(f"move-quantifiers must be one of {', '.join(QUANTIFIER_MIXES)}, not {quantifiers!r}")
     model = world.model
     for _ in range(max_tries):
-        target = sample_refexpr(world, rng, quantifier_prob, lexicon)
-        landmark = sample_refexpr(world, rng, quantifier_prob, lexicon)
+        target = sample_refexpr(world, rng, quantifier_prob, lexicon, mix=quantifiers)
+        landmark = sample_refexpr(world, rng, quantifier_prob, lexicon, mix=quantifiers)
         relation = MOVE_RELATIONS[int(rng.integers(len(MOVE_RELATIONS)))]
         if candidates(target, model) & candidates(landmark, model):
             continue

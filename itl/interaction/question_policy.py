@@ -29,14 +29,16 @@ from itl.dialogue.actions import Act, Action
 from itl.dialogue.answers import PossibleAnswer
 from itl.dialogue.costs import DEFAULT_COSTS, Costs
 from itl.dialogue.policy import THESIS_THETA, Decision, DecisionSettings, Policy
-from itl.logic.formula import RefExpr
+from itl.logic.formula import RefExpr, content_symbols
 
 
 @dataclass(frozen=True)
 class Situation:
     """What a question policy decides on (see the module docstring).  ``act_value`` / ``act_answers`` give
     E[R] of the act and its possible outcomes, on a belief and under the policy's decision settings, when the
-    act is not the answer to "Show me r." (a rearrangement's plan); None means reference resolution's."""
+    act is not the answer to "Show me r." (a rearrangement's plan); None means reference resolution's.
+    :attr:`symbols` are the task's content symbols (those of ``own``), the atoms H[b] sums over under the
+    ``task`` entropy scope."""
 
     belief: Belief
     act: Act
@@ -46,6 +48,15 @@ class Situation:
     first: bool = True
     act_value: Callable[[Belief, DecisionSettings], float] | None = None
     act_answers: Callable[[Belief, DecisionSettings], Sequence[PossibleAnswer]] | None = None
+
+    @property
+    def symbols(self) -> tuple[str, ...]:
+        """The content symbols of the task's own expressions, in order of first occurrence ("Show me r.": r's;
+        a move or put: both expressions')."""
+        seen: list[str] = []
+        for ref in self.own:
+            seen += [p for p in content_symbols(ref) if p not in seen]
+        return tuple(seen)
 
 
 class QuestionPolicy(Protocol):
@@ -118,7 +129,8 @@ class EigQuestions:
         decision = self.policy.decide(situation.belief, [situation.act, *situation.questions],
                                       epsilon=0.0 if situation.first else self.epsilon,
                                       act_value=None if value is None else lambda b: value(b, s),
-                                      act_answers=None if answers is None else lambda b: answers(b, s))
+                                      act_answers=None if answers is None else lambda b: answers(b, s),
+                                      symbols=situation.symbols)
         self.last = decision
         self.decisions += 1
         return decision.action
@@ -126,7 +138,8 @@ class EigQuestions:
 
 def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None = None, entropy: str = "marginals",
                          act_value: str = "referent", eig_samples: int = 0, costs: Costs = DEFAULT_COSTS,
-                         a_referent: str = "set", seed: int = 0, epsilon: float = 0.0) -> QuestionPolicy:
+                         a_referent: str = "set", seed: int = 0, epsilon: float = 0.0,
+                         entropy_scope: str = "all") -> QuestionPolicy:
     """The question policy ``name`` (eig | never | fixed) of an agent preset ``spec``
     (:class:`~itl.interaction.agent.AgentSpec`); θ defaults to the thesis's for the preset's decision analysis."""
     name = check_question_policy(name)
@@ -134,5 +147,5 @@ def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None 
         return NeverAsk()
     if name == "fixed":
         return FixedQuestions()
-    settings = DecisionSettings(spec.decision, entropy, act_value, eig_samples, costs, a_referent)
+    settings = DecisionSettings(spec.decision, entropy, act_value, eig_samples, costs, a_referent, entropy_scope)
     return EigQuestions(Policy(THESIS_THETA[spec.decision] if theta is None else theta, settings, seed=seed), epsilon)

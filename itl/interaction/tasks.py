@@ -94,8 +94,15 @@ def _some(labels: list[str], rng: np.random.Generator) -> list[str]:
     return sorted(rng.choice(labels, size=k, replace=False).tolist())
 
 
-def _quantifier(rng: np.random.Generator, quantifier_prob: float) -> Quantifier | None:
-    """`every` or None (= `the n`, n counted later) with probability ``quantifier_prob``, else `a`."""
+QUANTIFIER_MIXES = ("protocol", "code")
+CODE_THE_PROB = 0.5  # the authors' code: `the n` with the presupposition probability 0.5, else `a`
+
+
+def _quantifier(rng: np.random.Generator, quantifier_prob: float, mix: str = "protocol") -> Quantifier | None:
+    """``protocol``: `every` or None (= `the n`, n counted later) with probability ``quantifier_prob``, else `a`;
+    ``code`` (the authors' rearrangement instructions): None with probability 0.5, else `a` (one draw)."""
+    if mix == "code":
+        return None if rng.random() < CODE_THE_PROB else Quantifier("a")
     if rng.random() < quantifier_prob:
         return Quantifier("every") if rng.random() < 0.5 else None
     return Quantifier("a")
@@ -103,9 +110,10 @@ def _quantifier(rng: np.random.Generator, quantifier_prob: float) -> Quantifier 
 
 def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: float,
                    lexicon: Lexicon | None = None, max_tries: int = 100,
-                   symbols: Collection[str] | None = None) -> RefExpr:
+                   symbols: Collection[str] | None = None, mix: str = "protocol") -> RefExpr:
     """A referential expression that refers successfully in ``world``'s ground truth (using only
-    ``symbols``, when given: e.g. the dialogue protocol's training vocabulary)."""
+    ``symbols``, when given: e.g. the dialogue protocol's training vocabulary), its quantifier drawn by the
+    ``mix`` (see :func:`_quantifier`)."""
     model = world.model
     for _ in range(max_tries):
         target = model.objects[int(rng.integers(len(model.objects)))]
@@ -113,7 +121,7 @@ def sample_refexpr(world: World, rng: np.random.Generator, quantifier_prob: floa
         if not labels:
             continue
         chosen = _some(labels, rng)
-        q = _quantifier(rng, quantifier_prob)
+        q = _quantifier(rng, quantifier_prob, mix)
         probe = describe(Quantifier("a"), chosen, lexicon=lexicon).to_refexpr()
         if q is None:
             q = Quantifier("the", len(candidates(probe, model)))

@@ -91,6 +91,24 @@ def _trainers() -> Sequence[str]:
     from itl.dialogue.sarsa import TRAINERS
 
     return TRAINERS
+def _entropy_scopes() -> Sequence[str]:
+    from itl.dialogue.quantities import ENTROPY_SCOPES
+
+    return ENTROPY_SCOPES
+
+
+def _new_symbol_labels() -> Sequence[str]:
+    from itl.belief.config import NEW_SYMBOL_LABELS
+
+    return NEW_SYMBOL_LABELS
+
+
+def _quantifier_mixes() -> Sequence[str]:
+    from itl.interaction.tasks import QUANTIFIER_MIXES
+
+    return QUANTIFIER_MIXES
+
+
 def _f1_readings() -> Sequence[str]:
     from itl.interaction.scoring import F1_READINGS
 
@@ -110,6 +128,9 @@ ENTROPIES = Choices(_entropies)
 ACT_VALUES = Choices(_act_values)
 TRAINER_NAMES = Choices(_trainers)
 F1_READINGS = Choices(_f1_readings)
+ENTROPY_SCOPES = Choices(_entropy_scopes)
+NEW_SYMBOL_LABELS = Choices(_new_symbol_labels)
+QUANTIFIER_MIXES = Choices(_quantifier_mixes)
 SCENE_SOURCES = ("sim", "synthetic")  # itl.interaction.scenes.world_factory
 PRIOR_SETTINGS: dict[str, float] = {"default": 0.5, "optimistic": 0.7, "pessimistic": 0.3}  # texture base weights
 
@@ -236,6 +257,14 @@ C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interact
 C_REF = Setting("c-ref", non_negative_number, default=0.1)
 TRAINER = Setting("trainer", one_of, default="plain", choices=TRAINER_NAMES)  # = itl.dialogue.sarsa.DEFAULT_TRAINER
 F1 = Setting("f1", one_of, default="final", choices=F1_READINGS)  # which decision's prediction F1 scores
+ENTROPY_SCOPE = Setting("entropy-scope", one_of, default="all", choices=ENTROPY_SCOPES)  # the atoms H[b] sums over
+NEW_SYMBOL_LABEL = Setting("new-symbol-label", one_of, default="prior", choices=NEW_SYMBOL_LABELS)
+MOVE_QUANTIFIERS = Setting("move-quantifiers", one_of, default="protocol", choices=QUANTIFIER_MIXES)
+
+# readings recorded only away from the value every earlier result was made with (field -> that value)
+OPTIONAL_READINGS: dict[str, str] = {"f1": F1.default, "entropy_scope": ENTROPY_SCOPE.default,
+                                     "new_symbol_label": NEW_SYMBOL_LABEL.default,
+                                     "move_quantifiers": MOVE_QUANTIFIERS.default}
 
 
 def setting_of(config_class: type, name: str) -> tuple[Setting, Mapping[str, Any]]:
@@ -286,9 +315,10 @@ class ProtocolConfig(ConfigCodec):
         return self.reading_fields + self.optional_readings()
 
     def optional_readings(self) -> tuple[str, ...]:
-        """Readings recorded only away from the value every earlier result was made with: ``f1`` unless
-        ``final`` (so results under ``final`` read exactly as before the reading existed)."""
-        return ("f1",) if getattr(self, "f1", "final") != "final" else ()
+        """Readings recorded only away from the value every earlier result was made with (:data:`OPTIONAL_READINGS`):
+        e.g. ``f1`` unless ``final``, ``entropy_scope`` unless ``all`` (so results under those values read exactly
+        as before the reading existed)."""
+        return tuple(k for k, d in OPTIONAL_READINGS.items() if getattr(self, k, d) != d)
 
     def reading(self) -> dict[str, str]:
         """The protocol's readings (docs/method.md, Readings) as field → value, e.g. {"a_referent": "set", ...}."""

@@ -42,10 +42,12 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    ENTROPY_SCOPE,
     F1,
     FEATURE_NOISE,
     FEATURIZER,
     FEATURIZER_DIR,
+    NEW_SYMBOL_LABEL,
     OBJECTS,
     QUANTIFIER_PROB,
     QUESTION_SET,
@@ -104,7 +106,8 @@ class DialogueConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
-    previous_reading: ClassVar[Mapping[str, str]] = {"trainer": "plain", "f1": "final"}  # folders written before the options
+    previous_reading: ClassVar[Mapping[str, str]] = {"trainer": "plain", "f1": "final", "entropy_scope": "all",
+                                                     "new_symbol_label": "prior"}  # folders written before the options
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -132,6 +135,8 @@ class DialogueConfig(ProtocolConfig):
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
     f1: str = F1.field()
+    entropy_scope: str = ENTROPY_SCOPE.field()
+    new_symbol_label: str = NEW_SYMBOL_LABEL.field()
     alpha: float | None = None  # SARSA, None: the trainer's own (checked together by SarsaParams)
     gamma: float | None = None
     epsilon: float | None = None
@@ -180,9 +185,11 @@ def make_agent(config: DialogueConfig, run: int, name: str, theta, epsilon: floa
     questions = make_question_policy("eig", PRESETS[name], theta=theta, entropy=config.entropy,
                                      act_value=config.act_value, eig_samples=config.eig_samples,
                                      costs=Costs(config.c_point, config.c_ref), a_referent=config.a_referent,
-                                     seed=derive_seed(config.seed, run * 100 + salt), epsilon=epsilon)
+                                     seed=derive_seed(config.seed, run * 100 + salt), epsilon=epsilon,
+                                     entropy_scope=config.entropy_scope)
     return Agent.make(name, tau=config.tau, priors=config.priors, task_theory="stored", a_referent=config.a_referent,
-                      fallback=fallback, questions=questions, question_set=config.questions)
+                      fallback=fallback, questions=questions, question_set=config.questions,
+                      new_symbol_label=config.new_symbol_label)
 
 
 def play_task(agent: Agent, env: object, seed: int, trainer: Trainer | None = None) -> list[Turn]:

@@ -45,10 +45,13 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    ENTROPY_SCOPE,
     F1,
     FEATURIZER,
     FEATURIZER_DIR,
     MAX_ATTEMPTS,
+    MOVE_QUANTIFIERS,
+    NEW_SYMBOL_LABEL,
     OBJECTS,
     PRIOR_SETTING,
     PRIOR_SETTINGS,
@@ -112,7 +115,8 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     theta = config.theta_values[agent] if config.theta == "file" and config.questions == "eig" and asks(agent) else None
     return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
                                 act_value=config.act_value, eig_samples=config.eig_samples,
-                                costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100))
+                                costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100),
+                                entropy_scope=config.entropy_scope)
 
 
 @dataclass(frozen=True)
@@ -120,7 +124,8 @@ class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
     question policy's readings."""
 
-    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final"}  # folders from before the reading
+    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final", "entropy_scope": "all",
+                                                     "new_symbol_label": "prior"}  # folders from before the readings
 
     agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
     featurizer: str = FEATURIZER.field()
@@ -139,6 +144,8 @@ class Chapter6Settings(ProtocolConfig):
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
     f1: str = F1.field()
+    entropy_scope: str = ENTROPY_SCOPE.field()
+    new_symbol_label: str = NEW_SYMBOL_LABEL.field()
 
     def theta_agents(self) -> list[str]:
         """Only the agents that decide by the EIG policy need a θ."""
@@ -147,12 +154,18 @@ class Chapter6Settings(ProtocolConfig):
     def reading_names(self) -> tuple[str, ...]:
         return self.reading_fields + (EIG_READING_FIELDS if self.questions == "eig" else ()) + self.optional_readings()
 
+    def optional_readings(self) -> tuple[str, ...]:
+        """As every protocol's, but ``entropy_scope`` only with the EIG policy (no other policy computes H)."""
+        return tuple(k for k in super().optional_readings() if k != "entropy_scope" or self.questions == "eig")
+
 
 @dataclass(frozen=True)
 class RearrangementConfig(Chapter6Settings):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[Mapping[str, str]] = {**Chapter6Settings.previous_reading,
+                                                     "move_quantifiers": "protocol"}
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -160,6 +173,7 @@ class RearrangementConfig(Chapter6Settings):
     quantifier_prob: float = QUANTIFIER_PROB.field()
     featurizer_dir: str | None = FEATURIZER_DIR.field()
     scenes: str = SCENES.field()
+    move_quantifiers: str = MOVE_QUANTIFIERS.field()  # the instructions' quantifiers: as "Show me r." | the code's
 
 
 def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | None = None) -> Stream:
@@ -176,7 +190,8 @@ def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | N
             raise ItlError(f"run {run}: could not sample {config.tasks} feasible move tasks")
         scene_id = len(tasks)
         world = factory(scene_id, int(rng.integers(2**31 - 1)), int(rng.integers(lo, hi + 1)))
-        task = sample_move_task(world, len(tasks), rng, config.quantifier_prob)
+        task = sample_move_task(world, len(tasks), rng, config.quantifier_prob,
+                                quantifiers=getattr(config, "move_quantifiers", "protocol"))
         if task is None:
             continue
         worlds[scene_id] = world
@@ -286,7 +301,8 @@ class AgentRunner:
         self.agent = Agent.make(agent_name, tau=config.tau,
                                 priors=texture_priors(config.priors) if priors is None else priors,
                                 task_theory=config.task_theory, fallback=fallback,
-                                questions=question_policy(config, run, agent_name))
+                                questions=question_policy(config, run, agent_name),
+                                new_symbol_label=config.new_symbol_label)
         self.env = make_env(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
         self.f1: str = config.f1

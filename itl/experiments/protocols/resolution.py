@@ -33,6 +33,7 @@ from itl.experiments.protocols.base import (
     FEATURE_NOISE,
     FEATURIZER,
     FEATURIZER_DIR,
+    NEW_SYMBOL_LABEL,
     OBJECTS,
     QUANTIFIER_PROB,
     RELATIONAL,
@@ -63,7 +64,8 @@ from itl.language.messages import Message, render
 
 READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the readings this protocol implements (docs/method.md, Readings)
 # what a results folder written before a reading existed used (config.json without the field)
-PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
+PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first",
+                    "new_symbol_label": "prior"}
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", "predicted", "truth", "correct",
                   "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
@@ -93,6 +95,7 @@ class ResolutionConfig(ProtocolConfig):
     support_fallback: str = SUPPORT_FALLBACK.field()  # reading; "first" = memory order
     feature_noise: float = FEATURE_NOISE.field()  # σ of the seeded Gaussian perception noise (itl.grounding.featurizers.feature_noise)
     relational: float = RELATIONAL.field()  # probability that an instruction's expression carries a PP (itl.interaction.tasks)
+    new_symbol_label: str = NEW_SYMBOL_LABEL.field()  # earlier objects' label for a new symbol (itl.belief.config)
 
 
 def make_stream(config: ResolutionConfig, run: int, factory: WorldFactory | None = None, *,
@@ -154,7 +157,7 @@ def run_agent(config: ResolutionConfig, run: int, agent_name: str, stream: Strea
     """Play one agent through the stream; returns result rows and trace lines."""
     fallback = SupportFallback(config.support_fallback, derive_seed(config.seed, run))  # same for every agent
     agent = Agent.make(agent_name, tau=config.tau, priors=config.priors, task_theory=config.task_theory,
-                       a_referent=config.a_referent, fallback=fallback)
+                       a_referent=config.a_referent, fallback=fallback, new_symbol_label=config.new_symbol_label)
     env = make_env(stream, teacher if teacher is not None else SimulatedTeacher())
     rows: list[dict] = []
     trace = [f"=== run {run} · agent π_{agent_name} · {reading_text(config)}"]
