@@ -17,15 +17,24 @@ asked about).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
 import pandas as pd
 
 from itl.dialogue.costs import Costs
-from itl.experiments.protocols.base import BASKET, C_POINT, C_REF, RUNS, Setting, one_of, reading_text
-from itl.experiments.protocols.rearrangement import LATER_READINGS, RESULT_COLUMNS, Chapter6Settings, play_stream
+from itl.experiments.protocols.base import (
+    BASKET,
+    C_POINT,
+    C_REF,
+    OPTIONAL_READINGS,
+    RUNS,
+    Setting,
+    one_of,
+    reading_text,
+)
+from itl.experiments.protocols.rearrangement import RESULT_COLUMNS, Chapter6Settings, play_stream
 from itl.experiments.protocols.registry import Protocol, agent_tasks, register
 from itl.experiments.report.findings import METRIC_NAMES, TABLE_6_4
 from itl.experiments.report.statistics import mean_ci
@@ -58,7 +67,7 @@ ORDERINGS_SETTING = Setting("orderings", one_of, default="all", choices=ORDERING
 @dataclass(frozen=True)
 class FruitConfig(Chapter6Settings):
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
-    previous_reading: ClassVar[dict[str, str]] = {**LATER_READINGS, "f1": "final"}
+    previous_reading: ClassVar[Mapping[str, str]] = OPTIONAL_READINGS  # folders from before the readings
 
     runs: int = RUNS.field(24)  # one per ordering
     orderings: str = ORDERINGS_SETTING.field()

@@ -46,10 +46,13 @@ from itl.experiments.protocols.base import (
     C_REF,
     EIG_SAMPLES,
     ENTROPY,
+    ENTROPY_SCOPE,
     F1,
     FEATURIZER,
     FEATURIZER_DIR,
     MAX_ATTEMPTS,
+    MOVE_QUANTIFIERS,
+    NEW_SYMBOL_LABEL,
     OBJECTS,
     PRIOR_SETTING,
     PRIOR_SETTINGS,
@@ -116,7 +119,8 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
                                 act_value=config.act_value, eig_samples=config.eig_samples,
                                 act_eig=getattr(config, "act_eig", "pairs"),
-                                costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100))
+                                costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100),
+                                entropy_scope=config.entropy_scope)
 
 
 @dataclass(frozen=True)
@@ -124,7 +128,8 @@ class Chapter6Settings(ProtocolConfig):
     """What the rearrangement and the fruit protocol share: agents, grounding, corrections and the EIG
     question policy's readings."""
 
-    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final", "act_eig": LATER_READINGS["act_eig"]}  # folders from before
+    previous_reading: ClassVar[Mapping[str, str]] = {"f1": "final", "act_eig": LATER_READINGS["act_eig"],
+                                                     "entropy_scope": "all", "new_symbol_label": "prior"}  # folders from before the readings
 
     agents: tuple[str, ...] = AGENTS.field(("sem", "base", "corr"))
     featurizer: str = FEATURIZER.field()
@@ -144,6 +149,8 @@ class Chapter6Settings(ProtocolConfig):
     c_point: float = C_POINT.field()
     c_ref: float = C_REF.field()
     f1: str = F1.field()
+    entropy_scope: str = ENTROPY_SCOPE.field()
+    new_symbol_label: str = NEW_SYMBOL_LABEL.field()
 
     def theta_agents(self) -> list[str]:
         """Only the agents that decide by the EIG policy need a θ."""
@@ -154,10 +161,10 @@ class Chapter6Settings(ProtocolConfig):
 
     def optional_readings(self) -> tuple[str, ...]:
         # a reading added later shows only when it departs from what the code did before it existed, so
-        # that the earlier outputs stay as they were
+        # that the earlier outputs stay as they were; entropy_scope only with the EIG policy (no other computes H)
         later = tuple(k for k, v in LATER_READINGS.items() if getattr(self, k, v) != v
                       and (k not in LATER_EIG_READINGS or self.questions == "eig"))
-        return super().optional_readings() + later
+        return tuple(k for k in super().optional_readings() if k != "entropy_scope" or self.questions == "eig") + later
 
 
 @dataclass(frozen=True)
@@ -165,6 +172,8 @@ class RearrangementConfig(Chapter6Settings):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
+    previous_reading: ClassVar[Mapping[str, str]] = {**Chapter6Settings.previous_reading,
+                                                     "move_quantifiers": "protocol"}
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
@@ -172,6 +181,7 @@ class RearrangementConfig(Chapter6Settings):
     quantifier_prob: float = QUANTIFIER_PROB.field()
     featurizer_dir: str | None = FEATURIZER_DIR.field()
     scenes: str = SCENES.field()
+    move_quantifiers: str = MOVE_QUANTIFIERS.field()  # the instructions' quantifiers: as "Show me r." | the code's
 
 
 def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | None = None) -> Stream:
@@ -188,7 +198,8 @@ def make_stream(config: RearrangementConfig, run: int, factory: WorldFactory | N
             raise ItlError(f"run {run}: could not sample {config.tasks} feasible move tasks")
         scene_id = len(tasks)
         world = factory(scene_id, int(rng.integers(2**31 - 1)), int(rng.integers(lo, hi + 1)))
-        task = sample_move_task(world, len(tasks), rng, config.quantifier_prob)
+        task = sample_move_task(world, len(tasks), rng, config.quantifier_prob,
+                                quantifiers=getattr(config, "move_quantifiers", "protocol"))
         if task is None:
             continue
         worlds[scene_id] = world
@@ -298,7 +309,8 @@ class AgentRunner:
         self.agent = Agent.make(agent_name, tau=config.tau,
                                 priors=texture_priors(config.priors) if priors is None else priors,
                                 task_theory=config.task_theory, fallback=fallback,
-                                questions=question_policy(config, run, agent_name))
+                                questions=question_policy(config, run, agent_name),
+                                new_symbol_label=config.new_symbol_label)
         self.env = make_env(stream, SimulatedTeacher(), costs=costs, max_attempts=config.max_attempts)
         self.run, self.name, self.stream, self.lexicon = run, agent_name, stream, lexicon
         self.f1: str = config.f1
