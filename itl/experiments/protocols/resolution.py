@@ -64,8 +64,7 @@ from itl.language.messages import Message, render
 
 READING_FIELDS = ("a_referent", "task_theory", "support_fallback")  # the readings this protocol implements (docs/method.md, Readings)
 # what a results folder written before a reading existed used (config.json without the field)
-PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first",
-                    "new_symbol_label": "prior"}
+PREVIOUS_READING = {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
 
 RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", "predicted", "truth", "correct",
                   "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
@@ -76,7 +75,7 @@ class ResolutionConfig(ProtocolConfig):
     """The protocol's parameters and their defaults (docs/method.md, Protocols and Readings)."""
 
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
-    previous_reading: ClassVar[Mapping[str, str]] = PREVIOUS_READING
+    previous_reading: ClassVar[Mapping[str, str]] = {**PREVIOUS_READING, "new_symbol_label": "prior"}  # and a later option
 
     runs: int = RUNS.field()
     tasks: int = TASKS.field()
