@@ -86,6 +86,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                      "fixed non-EIG policy asking r_direct and r_indirect under their own quantifiers once")
     add_setting(p, "--orderings", choices=Choices(_orderings),
                 help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
+    p.add_argument("--confusion", type=float, default=None, metavar="KAPPA",
+                   help="fruit: how far each apple's embedding and detector score are pulled towards the scene's "
+                        "mean apple and replaced by seeded noise, in [0, 1] (default 0: perception as rendered; "
+                        "about 0.95 makes π_corr need about 3 attempts per task, as on the thesis's robot)")
     p.add_argument("--max-attempts", type=int, default=None,
                    help="rearrangement/fruit: corrections per task")
     p.add_argument("--featurizer", default=None, help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
@@ -188,6 +192,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.f1 is not None and args.protocol == "resolution":
         raise ItlError("--f1: the resolution protocol decides once per task (first = final); "
                        "it is an option of dialogue, rearrangement and fruit")
+    if args.confusion is not None and args.protocol != "fruit":
+        raise ItlError(f"--confusion is an option of the fruit protocol, not of {args.protocol}")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
     if args.protocol == "dialogue":
@@ -254,7 +260,7 @@ def _run_chapter6(args: argparse.Namespace) -> int:
             from itl.experiments.protocols.fruit import orderings
 
             config = FruitConfig(**given(runs=len(orderings(args.orderings or "all")) if args.runs is None else args.runs,
-                                         orderings=args.orderings),
+                                         orderings=args.orderings, confusion=args.confusion),
                                  priors=settings[0] if len(settings) == 1 else "default", **common)
             table = run_fruit(config, args.out, workers=args.workers, progress=not args.no_progress, executor=executor)
             print(table.to_string(index=False))

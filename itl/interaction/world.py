@@ -66,6 +66,15 @@ class World:
         self._state = _State(model, dict(bboxes or {}), image, None)
         self._history: list[_State] = []
 
+    def perceived(self, embeddings: Any, detector: Mapping[str, float] | None = None) -> World:
+        """The same scene perceived through other embeddings (and detector scores, if given), e.g. degraded
+        on purpose; only before any move."""
+        if self._history or self.holding is not None:
+            raise MotionError(f"scene {self.scene_id}: new embeddings only for a world nothing has moved in")
+        return World(self.scene_id, self.model, embeddings, self.image, self.bboxes, env=self._env, spec=self._spec,
+                     relation_names=self.relation_names,
+                     detector=self.detector if detector is None else detector)
+
     # ---- the current state ---------------------------------------------------------------------
     @property
     def model(self) -> Model:

@@ -28,6 +28,7 @@ from itl.experiments.report.findings import METRIC_NAMES, TABLE_6_4
 from itl.experiments.report.statistics import mean_ci
 from itl.interaction.move_tasks import PutTask
 from itl.interaction.tasks import Stream
+from itl.interaction.world import World
 from itl.language.generator import describe
 from itl.language.lexicon import Lexicon
 from itl.logic.quantifiers import Quantifier
@@ -52,6 +53,15 @@ def orderings(which: str) -> list[tuple[int, ...]]:
 ORDERINGS_SETTING = Setting("orderings", one_of, default="all", choices=ORDERINGS)
 
 
+def _confusion(s: Setting, value: object, config: object, params: object) -> list[str]:
+    from itl.grounding.confusion import check_confusion
+
+    return check_confusion(value)
+
+
+CONFUSION = Setting("confusion", _confusion, default=0.0)  # itl.grounding.confusion; 0: perception as rendered
+
+
 @dataclass(frozen=True)
 class FruitConfig(Chapter6Settings):
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
@@ -60,6 +70,11 @@ class FruitConfig(Chapter6Settings):
     orderings: str = ORDERINGS_SETTING.field()
     c_point: float = C_POINT.field(FRUIT_COSTS.point)  # the thesis's fruit costs (§6.4)
     c_ref: float = C_REF.field(FRUIT_COSTS.ref)
+    confusion: float = CONFUSION.field()
+
+    def optional_readings(self) -> tuple[str, ...]:
+        """``confusion`` is a reading only when set (results at 0 read exactly as before it existed)."""
+        return super().optional_readings() + (("confusion",) if self.confusion else ())
 
     @property
     def tasks(self) -> int:
@@ -86,9 +101,27 @@ def make_stream(config: FruitConfig, run: int) -> Stream:
     worlds, tasks = {}, []
     for i, e in enumerate(order):
         seed, varieties = ENVIRONMENTS[e]
-        worlds[i] = fruit_world(i, seed, varieties, config.featurizer, env=env)
+        worlds[i] = confused(fruit_world(i, seed, varieties, config.featurizer, env=env), config, run, e)
         tasks.append(PutTask.put(i, i, put_granny_smiths(), lexicon))
     return Stream(worlds, tasks)
+
+
+def confused(world: World, config: FruitConfig, run: int, environment: int) -> World:
+    """``world`` with its apples' embeddings and detector scores confused by ``config.confusion``
+    (:mod:`itl.grounding.confusion`), seeded by (seed, run, environment)."""
+    if not config.confusion:
+        return world
+    from itl_sims.concepts import BASKET
+
+    from itl.grounding.confusion import confuse, confuse_scores
+
+    baskets = world.model.unary.get(BASKET, frozenset())
+    apples = [o not in baskets for o in world.objects]
+    key = (config.seed, run, environment)
+    atoms = [f"granny_smith({o})" for o, a in zip(world.objects, apples, strict=True) if a]
+    scores = confuse_scores([world.detector[k] for k in atoms], config.confusion, key)
+    return world.perceived(confuse(world.embeddings, apples, config.confusion, key),
+                           {**world.detector, **dict(zip(atoms, scores, strict=True))})
 
 
 def run_once(config: FruitConfig, run: int, on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str]:
