@@ -1,7 +1,7 @@
 """`itl chat` with the dialogue policy (the learner asks) and with move tasks (issue 15, points 1-2).
 
 Every check compares the chat against the simulated protocol on the same world: the agent with the
-itl.dialogue policy (or its RearrangementSession) taught by the oracle, whose replies the "person" types.
+itl.dialogue policy (or its MoveSession) taught by the oracle, whose replies the "person" types.
 The scenes are small logical ones (no simulator), so these tests stay fast.
 """
 
@@ -201,7 +201,7 @@ def test_bad_policy_options_are_one_line(scene, tmp_path, capsys, args, why):
 
 
 
-# ---- 2. move tasks: the learner's RearrangementSession, the person monitoring ------------------------------
+# ---- 2. move tasks: the learner's MoveSession, the person monitoring ------------------------------
 
 def step_text(said) -> str:
     if isinstance(said, Pick):

@@ -64,8 +64,8 @@ def test_with_questions_eig_a_script_of_fixed_replies_stops_where_the_learner_as
     assert code == 1
     assert (f"script {script} line 2 corrects an answer ('No. Here it is.') but the learner asked a question: "
             "'Before that, show me the one red cube.'") in out
-    assert "--questions never" in out and "is dropped" not in out and "you> Show me the one blue cube." not in out
-    # the same script written for --questions never plays through
+    assert "--question-policy never" in out and "is dropped" not in out and "you> Show me the one blue cube." not in out
+    # the same script written for --question-policy never plays through
     code = main(["chat", "--scene", str(scene), "--script", str(script), "--out", str(tmp_path / "p"),
                  "--question-policy", "never"])
     out = capsys.readouterr().out

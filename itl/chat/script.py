@@ -1,6 +1,6 @@
 """Keeping a script in step with the learner: a line that answers the wrong move stops the script.
 
-A script is written for the moves the author expected: with the dialogue policy on (``--questions
+A script is written for the moves the author expected: with the dialogue policy on (``--question-policy
 eig``) the learner may ask where the script expected it to act, or act where the script answers a
 question.  The chat itself is lenient (a new task drops the unfinished one; "Here it is. o3" also
 corrects an answer), so a script out of step would drift silently, every later line answering the
@@ -35,7 +35,7 @@ from itl.language.messages import (
 )
 
 _SAYS_NO = re.compile(r"^\s*no\b", re.IGNORECASE)
-QUESTIONS_HINT = "a script of fixed replies needs --questions never (the learner then never asks)"
+QUESTIONS_HINT = "a script of fixed replies needs --question-policy never (the learner then never asks)"
 
 
 def _line_kind(message: Message, line: str) -> str:

@@ -8,7 +8,7 @@ reads as the conversation; a refused line is reported
 with its line number and makes the exit status 1 (the rest of the script still runs).  A line that
 answers the wrong move (a question where the learner acted, a new task while it waits for a reply, …;
 see :mod:`itl.chat.script`) stops the script there with the file, the line number and what the
-learner had said: a script of fixed replies is written for ``--questions never``.  An empty line
+learner had said: a script of fixed replies is written for ``--question-policy never``.  An empty line
 is the person's silence when the learner has just picked or placed an object (a move task), and is
 skipped otherwise; so is a ``#`` comment.  A line longer than the input limit is refused in one line.
 """
