@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from itl.cli import main
-from itl.experiments.protocols.dialogue import V_TRAIN, DialogueConfig, make_agent, train_agent
+from itl.experiments.protocols.dialogue import THESIS_5_2_INSTRUCTION, V_TRAIN, DialogueConfig, make_agent, train_agent
 from itl.experiments.protocols.resolution import make_stream
 from itl.experiments.run.runner import run_experiment
 from itl.logic.formula import content_symbols
@@ -70,3 +70,38 @@ def test_cli_bad_theta_file_is_one_line(tmp_path, capsys) -> None:
                  "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
     assert code == 1 and err.count("\n") == 1 and "missing.json" in err
+
+
+def _table_5_2_frames(thesis_at: tuple[int, int] | None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Two runs × two tasks × two agents: run 0 task 1 is a `the 2` task the agents play differently, and
+    the thesis's instruction (if placed) stands at ``thesis_at`` with both agents alike."""
+    rows, turns = [], []
+    for run in (0, 1):
+        for task in (0, 1):
+            text = "Show me the two starry objects." if task == 1 else "Show me every cube."
+            if (run, task) == thesis_at:
+                text = THESIS_5_2_INSTRUCTION
+            for agent, asked in (("sem", 1), ("base", 1 + int((run, task) == (0, 1)))):
+                rows.append({"run": run, "agent": agent, "task": task, "scene": task, "instruction": text,
+                             "quantifier": "_the_2_q" if " two " in text else "_every_q", "truth": "o1 o2",
+                             "correct": 1, "questions": int(asked), "reward": 1.0 - 0.3 * asked, "f1": 1.0})
+                turns.append({"run": run, "agent": agent, "task": task, "action": f"{agent} acts on {run}/{task}",
+                              "reply": "Correct."})
+    return pd.DataFrame(turns), pd.DataFrame(rows)
+
+
+def test_table_5_2_takes_the_thesis_instruction_when_the_stream_has_it() -> None:
+    from itl.experiments.protocols.dialogue import conversation_task, conversations_text
+
+    turns, results = _table_5_2_frames(None)
+    assert conversation_task(turns, results) == (0, 1)  # the first `the n` task the agents play differently
+    text = conversations_text(turns, results, 0, 1)
+    assert text.splitlines()[0] == ('Table 5.2 (ours): run 0, task 1, scene 1: "Show me the two starry objects." '
+                                    "(true referent: o1 o2)")
+    turns, results = _table_5_2_frames((1, 0))
+    assert conversation_task(turns, results) == (1, 0)  # in a later run, on a task the agents play alike
+    lines = conversations_text(turns, results, 1, 0).splitlines()
+    assert lines[:2] == [f"The thesis's Table 5.2 instruction, \"{THESIS_5_2_INSTRUCTION}\", as our agents played it.",
+                         f'Table 5.2 (ours): run 1, task 0, scene 0: "{THESIS_5_2_INSTRUCTION}" (true referent: o1 o2)']
+    assert lines[2:6] == ["", "π_sem  (reward +0.70, F1 1.00, 1 questions)", f"  T: {THESIS_5_2_INSTRUCTION}",
+                          "  L: sem acts on 1/0"]

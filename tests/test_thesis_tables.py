@@ -142,14 +142,95 @@ def test_readings_table_against_scipy() -> None:
         assert row.support_fallback == "first"
 
 
-@pytest.mark.parametrize("findings", [thesis.TABLE_4_3, thesis.TABLE_4_4, thesis.TABLE_5_1, thesis.TABLE_6_2])
+@pytest.mark.parametrize("findings", [thesis.TABLE_4_3, thesis.TABLE_4_4, thesis.TABLE_5_1, thesis.TABLE_6_2,
+                                      thesis.TABLE_6_2_BY_TASKS])
 def test_thesis_data_is_consistent(findings) -> None:
     """A claim of (non-)significance agrees with the thesis's own p-value; sweep settings are in the grid."""
     for f in findings:
         if f.thesis_p is not None and ("significant" in f.claims or "greater" in f.claims):
             assert f.thesis_p < 0.05, f
-        if "not_significant" in f.claims:
-            assert f.thesis_p is not None and f.thesis_p >= 0.05, f
+        if "not_significant" in f.claims:  # the thesis's "later not conclusive" gives no p-value
+            assert (f.thesis_p is not None and f.thesis_p >= 0.05) or (f.thesis_p is None and f.tasks), f
         if f.table == "4.4":
             assert set(f.settings) <= set(thesis.TABLE_4_4_SETTINGS)
     assert not math.isnan(sum(v.mean for v in thesis.TABLE_6_4))
+
+
+# the thesis's Table 6.2, cell by cell: prior setting -> comparison -> (p on cR, p on mF1)
+THESIS_6_2 = {
+    "default": {"sem-base": (1e-22, 1e-30), "sem-corr": (4e-26, 3e-42), "base-corr": (1e-21, 4e-8)},
+    "optimistic": {"sem-base": (0.7, 5e-37), "sem-corr": (4e-28, 3e-32), "base-corr": (1e-26, 0.9)},
+    "pessimistic": {"sem-base": (0.7, 3e-17), "sem-corr": (3e-28, 2e-6), "base-corr": (7e-25, 9e-14)},
+}
+
+
+def test_table_6_2_has_all_18_cells_with_the_thesis_values() -> None:
+    from itl.experiments.thesis.chapter6 import table_6_2
+
+    keys = [(f.settings, f.comparison, f.metric) for f in thesis.TABLE_6_2]
+    assert len(keys) == len(set(keys)) == 18  # one finding per cell: chapter 6 looks them up by cell
+    rng = np.random.default_rng(5)
+    res = frame({a: {"cum_reward": rng.normal(k, 1, (RUNS, TASKS)), "mean_f1": rng.normal(0.1 * k, 0.05, (RUNS, TASKS))}
+                 for k, a in enumerate(("corr", "base", "sem"))})
+    pairs = [("sem", "base"), ("sem", "corr"), ("base", "corr")]
+    table = table_6_2({f"priors={s}": res for s in THESIS_6_2}, "thesis", pairs)
+    assert len(table) == 18 and (table.status == "ok").all()
+    for row in table.itertuples():
+        p_cr, p_mf = THESIS_6_2[row.setting.removeprefix("priors=")][row.comparison]
+        assert row.thesis_p == (p_cr if row.metric == "cR" else p_mf)
+        assert row.finding == ("significant" if row.thesis_p < 0.05 else "not significant")
+        # sem > base > corr by a wide margin everywhere: the matches are exactly the thesis's significant cells
+        assert row.finding_matched is (row.thesis_p < 0.05)
+
+
+LONG = 60
+
+
+def long_frame(early_gap: float, late_gap: float, tasks: int = LONG, seed: int = 0) -> pd.DataFrame:
+    """π_sem and π_base over ``tasks`` tasks: π_sem's cR ahead by ``early_gap`` on tasks 0-19 and by
+    ``late_gap`` after; with late_gap 0 the later differences are ± pairs (mean exactly 0, p = 1)."""
+    rng = np.random.default_rng(seed)
+    base = rng.normal(0, 1, (RUNS, tasks))
+    noise = rng.normal(0, 0.3, (RUNS, tasks))
+    noise[:, 20::2] = -noise[:, 21::2]  # (tasks is even)
+    sem = base + noise + np.where(np.arange(tasks) < 20, early_gap, late_gap)
+    rows = [{"run": r, "agent": a, "task": t, "cum_reward": float(m[r, t]), "mean_f1": 0.5}
+            for a, m in (("sem", sem), ("base", base)) for r in range(RUNS) for t in range(tasks)]
+    return pd.DataFrame(rows).sample(frac=1.0, random_state=1).reset_index(drop=True)
+
+
+def _scipy_p(res: pd.DataFrame, lo: int, hi: int) -> float:
+    sub = res[(res.task >= lo) & (res.task < hi)].sort_values(["agent", "run", "task"])
+    a, b = (sub[sub.agent == x].cum_reward.to_numpy() for x in ("sem", "base"))
+    return float(stats.ttest_rel(a, b).pvalue)
+
+
+def test_first_20_tasks_and_later_claims_use_those_tasks_alone() -> None:
+    res = long_frame(early_gap=1.0, late_gap=0.0)
+    table = thesis.table_6_2_by_tasks({"priors=optimistic": res, "priors=pessimistic": res}, "thesis")
+    assert list(table.columns) == thesis.TABLE_COLUMNS
+    assert table.setting.tolist() == ["priors=optimistic, tasks 0-19", "priors=optimistic, tasks 20-59",
+                                      "priors=pessimistic, tasks 0-19", "priors=pessimistic, tasks 20-59"]
+    assert set(table.metric) == {"cR"} and set(table.comparison) == {"sem-base"} and table.thesis_p.isna().all()
+    for row, (lo, hi) in zip(table.itertuples(), [(0, 20), (20, 60)] * 2, strict=True):
+        assert row.p_value == pytest.approx(_scipy_p(res, lo, hi), rel=1e-12) and row.status == "ok"
+        last = res[res.task == hi - 1].pivot(index="run", columns="agent", values="cum_reward")
+        assert row.final_difference == pytest.approx((last["sem"] - last["base"]).mean(), abs=1e-12)
+        assert row.finding_matched is True
+    assert table.p_value[0] < 1e-10 and table.p_value[1] == pytest.approx(1.0, abs=1e-12)
+    # the whole curve mixes both parts: its p is neither
+    whole = thesis.comparison_stats(res, "sem", "base", "cum_reward")["p_value"]
+    assert whole == pytest.approx(_scipy_p(res, 0, LONG), rel=1e-12) and whole != table.p_value[0]
+    # a gap that persists makes "not conclusive later" fail; a stream too short to hold tasks 20-59, or a
+    # setting not run, gives no verdict
+    persists = thesis.table_6_2_by_tasks({"priors=optimistic": long_frame(1.0, 1.0)}, "thesis")
+    assert persists.finding_matched.tolist() == [True, False, "", ""]
+    assert persists.status.tolist()[2:] == ["not run: priors=pessimistic"] * 2
+    short = thesis.table_6_2_by_tasks({"priors=optimistic": long_frame(1.0, 0.0, tasks=30)}, "thesis")
+    assert short.status[0] == "ok" and short.status[1] == "not run: priors=optimistic tasks 20-59"
+    assert short.finding_matched[1] == "" and math.isnan(short.p_value[1])
+
+
+def test_a_task_range_must_be_nonempty() -> None:
+    with pytest.raises(ValueError, match="task range"):
+        thesis.Finding("6.2", ("priors=default",), "cum_reward", "sem-base", ("greater",), None, "x", (20, 20))

@@ -348,9 +348,18 @@ def table_5_1(results: pd.DataFrame, config: DialogueConfig) -> pd.DataFrame:
     return findings_table(findings, {MAIN: results}, reading_text(config), table="5.1")
 
 
+# the instruction of the thesis's Table 5.2, as our English renders it
+THESIS_5_2_INSTRUCTION = "Show me the two starry green cubes."
+
+
 def conversation_task(turns: pd.DataFrame, results: pd.DataFrame) -> tuple[int, int]:
-    """(run, task) of the Table 5.2 example: the first `the n` task (n ≥ 2) of the first run on which the
+    """(run, task) of the Table 5.2 example: the thesis's own instruction where a stream has it (the
+    first run and task that do), else the first `the n` task (n ≥ 2) of the first run on which the
     agents' outcomes differ, else the first such task, else task 0."""
+    thesis = results[results["instruction"].str.strip() == THESIS_5_2_INSTRUCTION]
+    if len(thesis):
+        run, task = min(zip(thesis["run"], thesis["task"], strict=True))
+        return int(run), int(task)
     first = results[results["run"] == results["run"].min()]
     plural = first[first["quantifier"].str.match(r"_the_([2-9]|\d\d)_q")]
     for candidates in (plural, first):
@@ -362,10 +371,13 @@ def conversation_task(turns: pd.DataFrame, results: pd.DataFrame) -> tuple[int, 
 
 
 def conversations_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, task: int) -> str:
-    """The agents' conversations on one task, like thesis Table 5.2."""
+    """The agents' conversations on one task, like thesis Table 5.2; a first line says so when the task's
+    instruction is the thesis's own."""
     rows = results[(results["run"] == run) & (results["task"] == task)]
-    lines = [f"Table 5.2 (ours): run {run}, task {task}, scene {rows['scene'].iloc[0]}: "
-             f"\"{rows['instruction'].iloc[0]}\" (true referent: {rows['truth'].iloc[0]})", ""]
+    lines = [f"The thesis's Table 5.2 instruction, \"{THESIS_5_2_INSTRUCTION}\", as our agents played it."
+             ] if rows["instruction"].iloc[0].strip() == THESIS_5_2_INSTRUCTION else []
+    lines += [f"Table 5.2 (ours): run {run}, task {task}, scene {rows['scene'].iloc[0]}: "
+              f"\"{rows['instruction'].iloc[0]}\" (true referent: {rows['truth'].iloc[0]})", ""]
     for _, r in rows.iterrows():
         lines.append(f"π_{r['agent']}  (reward {r['reward']:+.2f}, F1 {r['f1']:.2f}, {r['questions']} questions)")
         lines.append(f"  T: {r['instruction']}")

@@ -8,7 +8,8 @@ value below π_b's), a per-agent claim (``falls``: the agent's mean cR ends belo
 ``ends_positive``), or a trend across the settings of a sweep (``grows``: the mean curve difference
 increases along the settings; ``weaker``: the last setting's p-value is larger than the first's).
 Significance is the thesis's: the paired t-test on the learning curves (pairs = run × task index);
-the test on final values (pairs = runs) is reported beside it.
+the test on final values (pairs = runs) is reported beside it.  A finding about part of the stream
+(``tasks``: the first 20 tasks, say) has both tests on those tasks alone.
 """
 
 from __future__ import annotations
@@ -32,7 +33,9 @@ CLAIMS = ("greater", "significant", "not_significant", "final_below", "falls", "
 @dataclass(frozen=True)
 class Finding:
     """One reported result.  ``comparison`` is ``"a-b"`` (agents) or one agent; ``settings`` the sweep
-    settings it is about (one, or several for a trend); ``claims`` must all hold for a match."""
+    settings it is about (one, or several for a trend); ``claims`` must all hold for a match; ``tasks``,
+    when given, the task indices (start, stop), stop excluded, the claim is about: its statistics are of
+    those tasks alone (the thesis's claims about the first tasks of a stream and the later ones)."""
 
     table: str
     settings: tuple[str, ...]
@@ -41,15 +44,19 @@ class Finding:
     claims: tuple[str, ...]
     thesis_p: float | None
     statement: str
+    tasks: tuple[int, int] | None = None
 
     def __post_init__(self) -> None:
         bad = [c for c in self.claims if c not in CLAIMS]
         if bad or self.metric not in METRICS:
             raise ValueError(f"finding {self.statement!r}: unknown claims {bad} or metric {self.metric!r}")
+        if self.tasks is not None and not 0 <= self.tasks[0] < self.tasks[1]:
+            raise ValueError(f"finding {self.statement!r}: task range {self.tasks} is empty or negative")
 
     @property
     def setting(self) -> str:
-        return self.settings[0] if len(self.settings) == 1 else " < ".join(self.settings)
+        setting = self.settings[0] if len(self.settings) == 1 else " < ".join(self.settings)
+        return setting if self.tasks is None else f"{setting}, {task_range_text(self.tasks)}"
 
     def check(self, stats: Mapping[str, Mapping[str, float]]) -> bool | None:
         """Whether the claims hold for ``stats`` (setting -> :func:`comparison_stats` or
@@ -79,10 +86,15 @@ class Finding:
         return bool(ok)
 
 
+def task_range_text(tasks: tuple[int, int]) -> str:
+    """``(0, 20)`` -> ``"tasks 0-19"``: the range as a row's setting names it."""
+    return f"tasks {tasks[0]}-{tasks[1] - 1}"
+
+
 def _f(table: str, setting: str | tuple[str, ...], metric: str, comparison: str, claims: str, p: float | None,
-       statement: str) -> Finding:
+       statement: str, tasks: tuple[int, int] | None = None) -> Finding:
     settings = (setting,) if isinstance(setting, str) else tuple(setting)
-    return Finding(table, settings, metric, comparison, tuple(claims.split()), p, statement)
+    return Finding(table, settings, metric, comparison, tuple(claims.split()), p, statement, tasks)
 
 
 CR, MF1 = "cum_reward", "mean_f1"
@@ -143,12 +155,24 @@ RELATIONAL: tuple[Finding, ...] = (
     _f("4.4-relational", MAIN, MF1, "sem-head", "greater", None, "π_sem > π_head on mF1, p < 0.05"),
 )
 
+# all 18 cells: prior setting × comparison × (cR, mF1)
 TABLE_6_2: tuple[Finding, ...] = (
     _pairs("6.2", [("sem-base", 1e-22, 1e-30), ("sem-corr", 4e-26, 3e-42), ("base-corr", 1e-21, 4e-8)],
            "priors=default")
-    + _pairs("6.2", [("sem-base", 0.7, 5e-37), ("base-corr", None, 0.9)], "priors=optimistic")
-    + _pairs("6.2", [("sem-base", 0.7, 3e-17)], "priors=pessimistic")
+    + _pairs("6.2", [("sem-base", 0.7, 5e-37), ("sem-corr", 4e-28, 3e-32), ("base-corr", 1e-26, 0.9)],
+             "priors=optimistic")
+    + _pairs("6.2", [("sem-base", 0.7, 3e-17), ("sem-corr", 3e-28, 2e-6), ("base-corr", 7e-25, 9e-14)],
+             "priors=pessimistic")
 )
+# §6's text on the biased priors: π_sem leads π_base over the first 20 tasks, later the cR gap is not
+# conclusive (no p-values given); separate from TABLE_6_2, whose rows are one per setting × comparison × metric
+FIRST_TASKS, LATER_TASKS = (0, 20), (20, 60)
+TABLE_6_2_BY_TASKS: tuple[Finding, ...] = tuple(
+    f for setting in ("priors=optimistic", "priors=pessimistic") for f in (
+        _f("6.2", setting, CR, "sem-base", "greater", None, "π_sem > π_base on cR over the first 20 tasks, "
+           "p < 0.05", FIRST_TASKS),
+        _f("6.2", setting, CR, "sem-base", "not_significant", None, "later, the cR gap is not conclusive",
+           LATER_TASKS)))
 TABLE_6_2_NOTES = ("Optimistic priors pull π_base's mF1 down to π_corr's (the base-corr mF1 row under "
                    "optimistic priors: not significant).",)
 
@@ -212,10 +236,26 @@ def _ours(comparison: str, metric: str, settings: Sequence[str], stats: Mapping[
             f"final gap {one['final_difference']:+.3g} (p {one['p_value_final']:.2g})")
 
 
+def tasks_in_range(results: pd.DataFrame, tasks: tuple[int, int]) -> pd.DataFrame | None:
+    """The rows of tasks start..stop-1; None unless every agent and run played every task of the range
+    (a claim about tasks 20-59 is not checked on a 30-task stream)."""
+    sub = results[(results["task"] >= tasks[0]) & (results["task"] < tasks[1])]
+    played = sub.groupby(["run", "agent"])["task"].nunique()
+    if sub.empty or (played != tasks[1] - tasks[0]).any():
+        return None
+    return sub
+
+
 def _row(finding: Finding | None, table: str, reading: str, setting: str, metric: str, comparison: str,
          by_setting: Mapping[str, pd.DataFrame]) -> dict[str, Any]:
     settings = finding.settings if finding else (setting,)
-    missing = [s for s in settings if s not in by_setting]
+    if finding is not None and finding.tasks is not None:
+        ranged = {s: tasks_in_range(by_setting[s], finding.tasks) for s in settings if s in by_setting}
+        missing = [s if s not in ranged else f"{s} {task_range_text(finding.tasks)}"
+                   for s in settings if ranged.get(s) is None]
+        by_setting = {s: r for s, r in ranged.items() if r is not None}
+    else:
+        missing = [s for s in settings if s not in by_setting]
     stats = {s: _stats(by_setting[s], comparison, metric) for s in settings if s in by_setting}
     one = stats.get(settings[0], {}) if len(settings) == 1 else {}
     nan = float("nan")
@@ -246,7 +286,8 @@ def findings_table(findings: Sequence[Finding], by_setting: Mapping[str, pd.Data
     """One row per finding, plus one per ``grid`` setting × metric no finding covers (our values only)."""
     table = table or (findings[0].table if findings else "")
     rows = [_row(f, f.table, reading, f.setting, f.metric, f.comparison, by_setting) for f in findings]
-    covered = {(f.settings[0], f.metric) for f in findings if len(f.settings) == 1 and f.comparison == comparison}
+    covered = {(f.settings[0], f.metric) for f in findings
+               if len(f.settings) == 1 and f.comparison == comparison and f.tasks is None}
     for s in grid:
         for metric in METRICS:
             if (s, metric) not in covered:
@@ -274,6 +315,12 @@ def relational_table(results: pd.DataFrame | None, reading: str) -> pd.DataFrame
 def table_4_4(by_setting: Mapping[str, pd.DataFrame], reading: str) -> pd.DataFrame:
     """Table 4.4 (the sweeps): every setting × metric, with the thesis's p-value and claim where given."""
     return findings_table(TABLE_4_4, by_setting, reading, grid=TABLE_4_4_SETTINGS)
+
+
+def table_6_2_by_tasks(by_setting: Mapping[str, pd.DataFrame], reading: str) -> pd.DataFrame:
+    """The thesis's claims on parts of the stream under the biased priors (π_sem ahead of π_base on cR over
+    the first 20 tasks, not conclusive over tasks 20-59): Table 6.2's columns, the range in ``setting``."""
+    return findings_table(TABLE_6_2_BY_TASKS, by_setting, reading)
 
 
 READINGS_COLUMNS = ["reading", "a_referent", "task_theory", "support_fallback", "feature_noise", "metric",
