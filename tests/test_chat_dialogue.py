@@ -25,9 +25,10 @@ from itl.dialogue.questions import candidate_questions
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import Agent, agent_spec
 from itl.interaction.env import ConversationEnv, make_env
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.question_policy import EigQuestions
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream
-from itl.interaction.teacher import GroundTruth, SimulatedTeacher
+from itl.interaction.teacher import SimulatedTeacher
 from itl.language.messages import (
     ClarificationQuestion,
     Execute,

@@ -14,9 +14,9 @@ from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
 from itl.experiments.run.sweeps import parse_sweep
 from itl.interaction.agent import Agent
 from itl.interaction.env import make_env
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import ReferenceTask, Stream, sample_refexpr, sample_task
-from itl.interaction.teacher import GroundTruth
 from itl.interaction.world import World
 from itl.language.description import Description
 from itl.language.messages import NoHereItIs, PointAnswer, ShowMe, render

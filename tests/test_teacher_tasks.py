@@ -8,9 +8,9 @@ from hypothesis import strategies as st
 from itl_sims.concepts import COLOURS, SHAPES
 
 from itl.experiments.protocols.resolution import ResolutionConfig, make_stream
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.scenes import synthetic_world
 from itl.interaction.tasks import sample_task
-from itl.interaction.teacher import GroundTruth
 from itl.language.messages import Correct, NoHereItIs
 from itl.language.parser import parse_refexpr
 

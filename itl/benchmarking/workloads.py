@@ -112,9 +112,9 @@ def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utt
 
     from itl.analysis.reference import xi_sem
     from itl.analysis.task import task_theory
+    from itl.interaction.ground_truth import GroundTruth
     from itl.interaction.scenes import synthetic_world
     from itl.interaction.tasks import sample_relational_refexpr
-    from itl.interaction.teacher import GroundTruth
     from itl.logic.propositional import condition
 
     world = synthetic_world(0, seed, n_objects)

@@ -4,7 +4,7 @@
 - :mod:`~itl.interaction.scenes` — world factories (MuJoCo or synthetic);
 - :mod:`~itl.interaction.tasks` — tasks and task streams;
 - :mod:`~itl.interaction.move_tasks` — rearrangement tasks ("Move r1 <rel> r2.", "Put r inside the basket.");
-- :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol, the simulated teacher and its ``GroundTruth``;
+- :mod:`~itl.interaction.teacher` — the ``Teacher`` protocol and the simulated teacher; :mod:`~itl.interaction.ground_truth` — what it knows;
 - :mod:`~itl.interaction.actions` — the learner's pick / place actions;
 - :mod:`~itl.interaction.turns` — the turn rules of each task kind (valid replies, the end, corrections);
 - :mod:`~itl.interaction.env` — ``ConversationEnv`` (Gymnasium style) and its attempt / turn limits;
@@ -21,9 +21,10 @@ from itl.dialogue.costs import Costs
 from itl.interaction.actions import Pick, Place
 from itl.interaction.agent import PRESETS, Agent, AgentSpec, agent_spec
 from itl.interaction.env import AttemptLimit, ConversationEnv, Percept, TurnLimit, make_env
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.scoring import reward
 from itl.interaction.tasks import RearrangementTask, ReferenceTask, Stream, Task
-from itl.interaction.teacher import GroundTruth, SimulatedTeacher, Teacher
+from itl.interaction.teacher import SimulatedTeacher, Teacher
 from itl.interaction.world import World
 
 __all__ = [

@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from itl.errors import ItlError
+from itl.interaction.ground_truth import GroundTruth, still_to_move
 from itl.interaction.tasks import QUANTIFIER_MIXES, RearrangementTask, sample_refexpr
-from itl.interaction.teacher import GroundTruth, still_to_move
 from itl.interaction.world import Box, World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import THE_BASKET, Move, Put, render

@@ -29,8 +29,8 @@ from typing import Any
 from itl.dialogue.costs import Costs
 from itl.errors import ItlError
 from itl.interaction.actions import Pick, Place
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.scoring import reference_f1, reward
-from itl.interaction.teacher import GroundTruth
 from itl.interaction.world import World
 from itl.language.messages import (
     Answer,

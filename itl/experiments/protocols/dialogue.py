@@ -75,11 +75,12 @@ from itl.experiments.report.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
 from itl.interaction.env import make_env
+from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.question_policy import make_question_policy
 from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
 from itl.interaction.scoring import reference_f1, task_f1
 from itl.interaction.tasks import ReferenceTask, Stream
-from itl.interaction.teacher import GroundTruth, SimulatedTeacher
+from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.messages import PointAnswer, render
 
