@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from itl.analysis.task import task_theory
 from itl.belief.state import Belief
@@ -46,8 +46,22 @@ from itl.language.messages import (
 from itl.logic.formula import Formula, RefExpr, content_symbols
 from itl.logic.quantifiers import Quantifier
 
-if TYPE_CHECKING:
-    from itl.interaction.agent import Agent
+
+class Learner(Protocol):
+    """What a move session needs of the agent that plays it (:class:`~itl.interaction.agent.Agent`): its
+    belief, its question policy and switches, and this task's questions, decisions and predictions."""
+
+    spec: Any
+    questions: Any
+    asked: list[Message]
+    decided: int
+    predictions: list
+    task_theory: str
+    instruction_text: str | None
+
+    def _require(self) -> Belief: ...
+
+    def ask_or(self, situation: Situation) -> Message: ...
 
 
 def requantify(ref: RefExpr, quantifier: Quantifier) -> RefExpr:
@@ -70,7 +84,7 @@ def move_questions(target: RefExpr, landmark: RefExpr | None) -> list[Exploratio
 class MoveSession:
     """One rearrangement task as the agent plays it (see the module docstring)."""
 
-    def __init__(self, agent: Agent, instruction: Move | Put):
+    def __init__(self, agent: Learner, instruction: Move | Put):
         self.agent, self.instruction = agent, instruction
         self.target: RefExpr = instruction.target
         if isinstance(instruction, Put):
