@@ -31,6 +31,10 @@ class ArityError(ItlError, ValueError):
     """A predicate used with two different numbers of arguments."""
 
 
+class UnknownVtreeOrder(ItlError, ValueError):
+    """A variable order name the compiler does not know (see ``itl.reasoning.vtree.VTREE_ORDERS``)."""
+
+
 class SceneDescriptionError(ItlError, SimSceneError):
     """A malformed or empty scene description: its objects, labels, relations or referent ids, given in code
     or read from a scene file (also a :class:`itl_sims.errors.SceneError`, so one ``except`` catches the

@@ -75,6 +75,7 @@ class Row:
     speedup_lower_bound: bool = False
     itl_s: float | None = None  # compile + first update, the figure the speedup divides by
     workload: str = "exactly"  # see WORKLOADS
+    vtree_order: str = "alphabetical"  # predicate order within an object (itl.reasoning.vtree.VTREE_ORDERS)
 
 
 WORKLOADS = ("exactly", "relational")
@@ -93,12 +94,15 @@ def bench_one(
     problog: bool = True,
     mem_gib: float | None = MEM_CAP_GIB,
     workload: str = "exactly",
+    vtree_order: str = "alphabetical",
 ) -> Row:
     """One table row: itl timings on ``workloads.make(...)`` (``workload="relational"``:
     ``workloads.make_relational``, whose 13 symbols are the blocks vocabulary); ProbLog both ways on
-    base + first utterance."""
+    base + first utterance.  ``vtree_order="first-use"`` orders each object's predicates by their
+    first use in the workload's formulas (base and utterances, all known up front here)."""
     from itl.benchmarking import workloads
     from itl.reasoning import Theory
+    from itl.reasoning.vtree import order_key
 
     if workload not in WORKLOADS:
         raise ValueError(f"unknown workload {workload!r}; expected one of {', '.join(WORKLOADS)}")
@@ -107,8 +111,9 @@ def bench_one(
         n_predicates = len(w.predicates)
     else:
         w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
+    key = order_key(vtree_order, [*w.base, *w.utterances])
     t0 = time.perf_counter()
-    th = Theory.from_problog(w.program)
+    th = Theory.from_problog(w.program, order_key=key)
     for f in w.base:
         th = th.conjoin(f)
     compile_s = time.perf_counter() - t0
@@ -149,6 +154,7 @@ def bench_one(
         None,
         itl_s=itl_s,
         workload=workload,
+        vtree_order=vtree_order,
     )
     if problog:
         _add_problog(row, workloads.query_text(first), first_marg, cap, mem_gib)
@@ -180,13 +186,18 @@ def _add_problog(row: Row, text: str, marg: dict[str, float], cap: float, mem_gi
         row.speedup, row.speedup_lower_bound = max(failed) / row.itl_s, True
 
 
-def format_table(rows: list[Row], cap: float, header: bool = True) -> str:
-    """Fixed-width table (< 120 columns); PL = ProbLog (gc: sdd_auto_gc=True, default: the problog command)."""
+def format_table(rows: list[Row], cap: float, header: bool = True, show_order: bool = False) -> str:
+    """Fixed-width table (< 120 columns); PL = ProbLog (gc: sdd_auto_gc=True, default: the problog command).
+    ``show_order``: a first column naming each row's vtree order (rows of several orders side by side)."""
     fmt = "{:>3} {:>4} {:>4} {:>8} {:>8} {:>8} {:>7} {:>6} {:>8} {:>6} {:>9} {:>6} {:>8} {:>8}"
+    if show_order:
+        fmt = "{:<12} " + fmt
     lines = []
     if header:
+        lead = ("vtree",) if show_order else ()
         lines.append(
             fmt.format(
+                *lead,
                 "obj",
                 "pred",
                 "cons",
@@ -203,13 +214,15 @@ def format_table(rows: list[Row], cap: float, header: bool = True) -> str:
                 "max|d|",
             )
         )
-        lines.append(fmt.format("", "", "", "ms", "ms", "ms", "ms", "", "", "", "", "", "vs best", ""))
+        lines.append(fmt.format(*(("order",) if show_order else ()), "", "", "", "ms", "ms", "ms", "ms", "", "", "",
+                                "", "", "vs best", ""))
     for r in rows:
         mb_gc = "-" if r.problog_gc_mb is None else f"{r.problog_gc_mb:.0f}"
         mb_d = "-" if r.problog_default_mb is None else f"{r.problog_default_mb:.0f}"
         df = "-" if r.max_abs_diff is None else f"{r.max_abs_diff:.0e}"
         lines.append(
             fmt.format(
+                *((r.vtree_order,) if show_order else ()),
                 r.objects,
                 r.predicates,
                 r.constraints,

@@ -40,6 +40,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--mem-cap", type=float, default=6.0, help="address-space limit (GiB) of each subprocess; 0: none")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--seeds", default="0-7", help="infer: seeds of the 8x6x3 files, e.g. 0-7 or 0,3,5")
+    p.add_argument("--vtree-order", default="alphabetical", metavar="ORDERS",
+                   help="engine: comma-separated predicate orders within an object for the circuit's variables, "
+                        "each row run once per order: alphabetical (the default) or first-use (order of first "
+                        "use in the workload's counting constraints, then its other formulas)")
     p.add_argument("--no-problog", action="store_true", help="engine: skip the ProbLog baseline")
     p.add_argument("--updates", type=int, default=10_000, help="memory: number of hypothetical updates")
     p.add_argument("--feature-noise", default="0", metavar="SIGMAS",
@@ -61,6 +65,19 @@ def _counts(text: str) -> list[int]:
 
         raise ItlError(f"--objects: expected comma-separated positive whole numbers, got {text!r}")
     return values
+
+
+def _orders(text: str) -> list[str]:
+    """``--vtree-order`` as a list of known order names (comma-separated, no repeats)."""
+    from itl.errors import UnknownVtreeOrder
+    from itl.reasoning.vtree import VTREE_ORDERS
+
+    orders = [v.strip() for v in text.split(",") if v.strip()]
+    bad = [v for v in orders if v not in VTREE_ORDERS]
+    if not orders or bad or len(set(orders)) < len(orders):
+        raise UnknownVtreeOrder(f"--vtree-order: expected comma-separated names out of {', '.join(VTREE_ORDERS)} "
+                                f"(each once), got {text!r}")
+    return orders
 
 
 def _scene(args: argparse.Namespace) -> int:
@@ -179,15 +196,18 @@ def run(args: argparse.Namespace) -> int:
     sizes = [8, 16, 32] if args.workload == "relational" and args.objects == "4,6,8,10,16" else _counts(args.objects)
     if text and args.workload == "relational":
         print("relational workload: Δ = analyses Φ(t) ∧ ξ_sem of 'Show me Q X <rel> Q' Y.' (13 symbols)")
+    orders = _orders(args.vtree_order)
+    several = len(orders) > 1
     for i, n in enumerate(sizes):
-        rows.append(
-            bench.bench_one(
-                n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog, mem_gib=mem,
-                workload=args.workload,
+        for j, order in enumerate(orders):
+            rows.append(
+                bench.bench_one(
+                    n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog,
+                    mem_gib=mem, workload=args.workload, vtree_order=order,
+                )
             )
-        )
-        if text:
-            print(bench.format_table(rows[-1:], args.cap, header=i == 0), flush=True)
+            if text:
+                print(bench.format_table(rows[-1:], args.cap, header=i == j == 0, show_order=several), flush=True)
     if text:
         print(
             "(PL gc: get_evaluatable('sdd') with sdd_auto_gc=True; PL dflt: get_evaluatable(), the problog command's "

@@ -2,20 +2,33 @@
 
 Counting constraints and per-object conjunctions (``red(o)∧cube(o)``) then compile to circuits of
 width O(k) per object instead of exploding, which is the whole speed story of the engine.
+
+Within one object the predicates come alphabetically (:func:`object_major_key`, the default) or,
+given the formulas Δ will hold, in order of first use (:func:`first_use_key`): the two predicates of
+a conjunct ``red(o)∧cube(o)`` then sit next to each other, which keeps the circuit smaller.  The
+order is fixed when a program is compiled, before Δ arrives, so first use needs the formulas up
+front (:func:`order_key`).  Either order gives the same numbers up to float rounding.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import TYPE_CHECKING
 
 from pysdd.sdd import Vtree
 
+from itl.errors import UnknownVtreeOrder
 from itl.logic.atoms import parse_atom_key
+
+if TYPE_CHECKING:
+    from itl.logic.formula import Formula
 
 _DIGITS = re.compile(r"(\d+)")
 
 OrderKey = Callable[[str], object]
+
+VTREE_ORDERS = ("alphabetical", "first-use")  # the predicate order within an object; the first is the default
 
 
 def natural(text: str) -> tuple:
@@ -32,6 +45,47 @@ def object_major_key(name: str) -> tuple:
     """Sort key: constant arguments first (natural order), then the predicate."""
     pred, args = split_atom(name)
     return (tuple(natural(a) for a in args), natural(pred))
+
+
+def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
+    """Sort key: constant arguments first (natural order), then the predicate's rank of first use.
+
+    The rank is the position of the predicate's first occurrence when the atoms under counting
+    constraints are read (formulas in order, each left to right: ``#[small(o1)∧red(o1), ...]`` ranks
+    small, then red), then the other atoms the same way; predicates never used come last, in
+    natural order.  Counted conjuncts are what couples predicates of one object in the circuit."""
+    from itl.logic.formula import Count
+
+    formulas = list(formulas)
+    rank: dict[str, int] = {}
+    stack: list[Formula] = list(reversed(formulas))
+    while stack:  # pre-order, left to right
+        f = stack.pop()
+        if isinstance(f, Count):
+            for a in f.atoms():
+                rank.setdefault(a.pred, len(rank))
+        else:
+            stack.extend(reversed(tuple(f.children())))
+    for f in formulas:
+        for a in f.atoms():
+            rank.setdefault(a.pred, len(rank))
+    unused = len(rank)
+
+    def key(name: str) -> tuple:
+        pred, args = split_atom(name)
+        return (tuple(natural(a) for a in args), rank.get(pred, unused), natural(pred))
+
+    return key
+
+
+def order_key(order: str, formulas: Iterable[Formula] = ()) -> OrderKey | None:
+    """The sort key of a named order (``None``: the default, alphabetical object-major);
+    ``formulas`` are what first use reads."""
+    if order == "alphabetical":
+        return None
+    if order == "first-use":
+        return first_use_key(formulas)
+    raise UnknownVtreeOrder(f"vtree order: expected one of {', '.join(VTREE_ORDERS)}, got {order!r}")
 
 
 def build_vtree(
