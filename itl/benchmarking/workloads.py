@@ -4,7 +4,7 @@ Shaped like the experiments: n objects × 13 unary predicates with random weight
 "exactly c" constraints over per-object conjunctions (instructions, "the c red cubes") plus a
 few literals (pointing, corrections).  The last constraint + literals is the "new utterance".
 
-:func:`make_relational` is the relational workload (issue 17): a synthetic blocks scene (13 symbols,
+:func:`make_relational` is the relational workload: a synthetic blocks scene (13 symbols,
 objects on a grid, so every spatial relation occurs), and Δ made of the analyses Φ(t) ∧ ξ_sem(r, D)
 of relational instructions sampled by the experiments' own sampler ("Show me the one red cube to the
 left of every dotted cylinder.", D the true referent), grounded against the scene's relations as a

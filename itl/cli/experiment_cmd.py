@@ -201,23 +201,25 @@ def _scene_fields(args: argparse.Namespace) -> dict:
                  featurizer_dir=args.featurizer_dir, scenes=args.scenes, tau=args.tau, seed=args.seed)
 
 
+# options that only some protocols have: (option, those protocols, why the others have none)
+OPTION_PROTOCOLS: tuple[tuple[str, tuple[str, ...], str], ...] = (
+    ("--relational", ("resolution",), ""),
+    ("--move-quantifiers", ("rearrangement",), ""),
+    ("--entropy-scope", ("dialogue", "rearrangement", "fruit"), " (the resolution protocol asks no questions)"),
+    ("--f1", ("dialogue", "rearrangement", "fruit"), " (the resolution protocol decides once per task: first = final)"),
+    ("--act-eig", ("rearrangement", "fruit"), ""),
+    ("--basket", ("fruit",), ""),
+    ("--confusion", ("fruit",), ""),
+)
+
+
 def _run(args: argparse.Namespace) -> int:
-    if args.relational and args.protocol != "resolution":
-        raise ItlError(f"--relational is an option of the resolution protocol, not of {args.protocol}")
-    if args.move_quantifiers is not None and args.protocol != "rearrangement":
-        raise ItlError(f"--move-quantifiers is an option of the rearrangement protocol, not of {args.protocol}")
-    if args.entropy_scope is not None and args.protocol == "resolution":
-        raise ItlError("--entropy-scope: the resolution protocol asks no questions; "
-                       "it is an option of dialogue, rearrangement and fruit")
-    if args.f1 is not None and args.protocol == "resolution":
-        raise ItlError("--f1: the resolution protocol decides once per task (first = final); "
-                       "it is an option of dialogue, rearrangement and fruit")
-    if args.act_eig is not None and args.protocol not in ("rearrangement", "fruit"):
-        raise ItlError(f"--act-eig is an option of the rearrangement and fruit protocols, not of {args.protocol}")
-    if args.basket is not None and args.protocol != "fruit":
-        raise ItlError(f"--basket is an option of the fruit protocol, not of {args.protocol}")
-    if args.confusion is not None and args.protocol != "fruit":
-        raise ItlError(f"--confusion is an option of the fruit protocol, not of {args.protocol}")
+    for option, protocols, why in OPTION_PROTOCOLS:
+        value = getattr(args, option.lstrip("-").replace("-", "_"))
+        used = value is not None and (value != 0 or option != "--relational")  # --relational 0: no PPs, anywhere
+        if used and args.protocol not in protocols:
+            raise ItlError(f"{option} is an option of the {' and '.join(protocols)} protocol"
+                           f"{'s' if len(protocols) > 1 else ''}, not of {args.protocol}{why}")
     if args.protocol in ("rearrangement", "fruit"):
         return _run_chapter6(args)
     if args.protocol == "dialogue":

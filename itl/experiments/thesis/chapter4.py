@@ -4,8 +4,8 @@ result folders.
 
 The plan: the default protocol under the thesis reading (docs/method.md, Readings; defaults ``a-referent set``,
 ``task-theory stored``, ``support-fallback random``); under the previous reading (``member``,
-``hypothetical``, ``first`` — what itl did before issue 10); under the previous reading with each thesis
-choice switched on alone (the way issue 10 measured "store Φ(t)"); under the thesis reading with each
+``hypothetical``, ``first`` — what a results folder without these fields used); under the previous reading
+with each thesis choice switched on alone; under the thesis reading with each
 previous choice switched back alone; and under the thesis reading with harder perception
 (``--feature-noise 0.1``: not a reading of the thesis, but the remaining candidate for the thesis's
 falling cR curves).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
