@@ -1,6 +1,7 @@
 """``itl reproduce table-4.1|table-4.2 [--format text|csv]``: the thesis's worked-example tables;
 ``itl reproduce chapter-4|chapter-5|chapter-6 --out DIR``: a chapter's experiments beside the thesis's tables
-(chapter 4 under every reading, Tables 4.3/4.4; chapter 5, Table 5.1; chapter 6, Tables 6.2 and 6.4);
+(each under a plan of readings, ``--plan`` lists it: chapter 4, Tables 4.3/4.4; chapter 5, Table 5.1; chapter 6,
+Tables 6.2 and 6.4);
 ``itl reproduce relational --out DIR``: §4.4's complex referential expressions (π_sem, π_base, π_head);
 ``itl reproduce all --out DIR``: all of them into DIR/chapter4, DIR/relational, DIR/chapter5, DIR/chapter6 — the
 one command that writes docs/results."""
@@ -15,10 +16,7 @@ from itl.errors import ItlError
 
 TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
-# Exact EIG over a move act's (direct, landmark) referent pairs (hundreds to thousands of hypothetical
-# updates per decision) makes the full rearrangement protocol take about 2 h of CPU here; the committed
-# chapter-6 results use the Monte Carlo option (docs/method.md, Readings `eig-samples`) with this budget (stated in their config.json)
-REARRANGEMENT_EIG_SAMPLES = 16
+PLANNED = ("chapter-4", "chapter-5", "chapter-6")  # the chapters run as a plan of readings
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -39,23 +37,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--no-progress", action="store_true")
-    g = p.add_argument_group("chapter-4")
     g.add_argument("--readings", default="all",
-                   help="comma-separated reading names of the plan (see --plan), or 'all'")
+                   help="chapters 4-6: comma-separated reading names of the chapter's plan (see --plan), or 'all'")
+    g.add_argument("--plan", action="store_true", help="chapters 4-6: print the plan of runs and exit")
+    g = p.add_argument_group("chapter-4")
     g.add_argument("--sweep-readings", default="thesis,previous,thesis+feature-noise=0.1",
                    help="comma-separated readings the three sweeps run under, or 'all' "
                    "(default: thesis,previous,thesis+feature-noise=0.1)")
     g.add_argument("--sweep-holds", choices=("tasks", "scenes"), default="tasks",
                    help="tasks-per-scene sweep: hold N = --tasks fixed (default) or the number of scenes")
     g.add_argument("--no-sweeps", action="store_true", help="only the default protocol under each reading")
-    g.add_argument("--plan", action="store_true", help="print the plan of runs and exit")
     g.add_argument("--runs", type=int, default=5, help="chapters 4, 5 and 6's rearrangement (default 5)")
     g.add_argument("--tasks", type=int, default=60, help="chapters 4, 5 and 6's rearrangement (default 60)")
     g.add_argument("--feature-noise", type=float, default=0.0, metavar="SIGMA")
     g.add_argument("--train-tasks", type=int, default=300, help="chapter 5: SARSA training tasks per agent")
-    g.add_argument("--rearrangement-eig-samples", type=int, default=REARRANGEMENT_EIG_SAMPLES, metavar="K",
-                   help="chapter 6: Monte Carlo answers per EIG in the rearrangement protocol (default "
-                   f"{REARRANGEMENT_EIG_SAMPLES}; 0 = exact, the protocol's default, about 2 h CPU on 2 cores here); "
+    g.add_argument("--rearrangement-eig-samples", type=int, default=0, metavar="K",
+                   help="chapter 6: Monte Carlo answers per EIG in the rearrangement protocol (default 0: exact; "
+                   "exact EIG over a move's referent pairs, the thesis-text reading's act-eig, is the slow one); "
                    "the fruit experiment is always exact")
     add_executor_arguments(p)  # --workers, --executor local|ray, --ray-address
     p.set_defaults(func=run)
@@ -63,8 +61,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     if args.table in CHAPTERS or args.table == "all":
-        if args.plan and args.table != "chapter-4":
-            raise ItlError("--plan lists chapter 4's runs: use it with chapter-4")
+        if args.plan and args.table not in PLANNED:
+            raise ItlError("--plan lists a chapter's runs: use it with chapter-4, chapter-5 or chapter-6")
         if not args.out and not args.plan:
             raise ItlError(f"{args.table} needs --out DIR")
     if args.table == "all":
@@ -138,16 +136,22 @@ def _chapter_5(args: argparse.Namespace) -> int:
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter5
 
+    by_name = {r.name: r for r in chapter5.READINGS}
+    runs = chapter5.plan([by_name[n] for n in _names(args.readings, by_name)])
+    if args.plan:
+        print(chapter5.plan_text(runs))
+        return 0
     started = time.perf_counter()
     cfg = chapter5.config(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
                           train_tasks=args.train_tasks)
     with signals_interrupt(), executor_from_args(args) as executor:
-        table = chapter5.reproduce(args.out, cfg, executor=executor, workers=args.workers,
-                                   progress=not args.no_progress)
-    cols = ["theta", "comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+        chapter5.execute(runs, cfg, args.out, executor=executor, progress=not args.no_progress)
+    table = chapter5.assemble(runs, cfg, args.out)
+    cols = ["reading", "theta", "comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[[c for c in cols if c in table.columns]].to_string(index=False))
-    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/table_5_1.csv and, in theta_train/ and "
-          "theta_thesis/, results.csv, turns.csv, theta.csv, stats.csv (Table 5.1), curves.png (Fig. 5.2), "
+    print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
+    print(f"wrote {args.out}/table_5_1.csv, plan.json and, in each <reading>/theta_<train|thesis>/, results.csv, "
+          "stats.csv (Table 5.1), and for the folders run turns.csv, theta.csv, curves.png (Fig. 5.2), "
           "table_5_2.txt, traces.txt")
     return 0
 
@@ -160,19 +164,28 @@ def _chapter_6(args: argparse.Namespace) -> int:
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter6
 
+    by_name = {r.name: r for r in chapter6.READINGS}
+    runs = chapter6.plan([by_name[n] for n in _names(args.readings, by_name)])
+    if args.plan:
+        print(chapter6.plan_text(runs))
+        return 0
     started = time.perf_counter()
     rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
                                         eig_samples=args.rearrangement_eig_samples)
     fruit = FruitConfig(seed=args.seed)
     with signals_interrupt(), executor_from_args(args) as executor:
-        tables = chapter6.reproduce(args.out, rearrangement, fruit, executor=executor, workers=args.workers,
-                                    progress=not args.no_progress)
-    cols = ["setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
-    t62 = tables["table_6_2"]
-    print(t62[[c for c in cols if c in t62.columns]].to_string(index=False))
-    print(tables["table_6_4"].to_string(index=False))
-    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/rearrangement (table_6_2.csv, table_6_3.txt, "
-          f"curves, differences) and {args.out}/fruit (table_6_4.csv)")
+        chapter6.execute(runs, rearrangement, fruit, args.out, executor=executor, progress=not args.no_progress)
+    tables = chapter6.assemble(runs, args.out)
+    cols = ["reading", "setting", "metric", "comparison", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    if "table_6_2" in tables:
+        t62 = tables["table_6_2"]
+        print(t62[[c for c in cols if c in t62.columns]].to_string(index=False))
+    if "table_6_4" in tables:
+        print(tables["table_6_4"].to_string(index=False))
+    print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
+    print(f"wrote {args.out}/rearrangement/table_6_2.csv, {args.out}/fruit/table_6_4.csv, plan.json and, per "
+          "reading, rearrangement/<reading>/ (priors_<setting>/, table_6_3.txt, curves, differences) and "
+          "fruit/<reading>/")
     return 0
 
 

@@ -13,18 +13,20 @@ from __future__ import annotations
 
 import shutil
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
 from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
 from itl.experiments.report.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
-from itl.experiments.report.io import atomic_write_csv, atomic_write_text
+from itl.experiments.report.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.report.plots import difference_curves
 from itl.experiments.report.statistics import comparison_table
 from itl.experiments.run.executors import Executor
 from itl.experiments.run.runner import agent_pairs, run_experiment
+from itl.experiments.thesis.chapter4 import Reading
 
 
 def write_turns(out: Path) -> pd.DataFrame:
@@ -126,3 +128,171 @@ def reproduce(out: str | Path, rearrangement: RearrangementConfig, fruit: object
                                   progress=progress, executor=executor)
     table_6_4 = run_fruit(fruit, out / "fruit", workers=workers, progress=progress, executor=executor)
     return {"table_6_2": table_6_2, "table_6_4": table_6_4}
+
+
+# ---- the plan of readings --------------------------------------------------------------------------
+
+PARTS = ("rearrangement", "fruit")
+CODE = Reading("code", {"f1": "first", "act_eig": "mean", "entropy_scope": "task", "new_symbol_label": "half",
+                        "entropy": "marginals", "act_value": "referent", "move_quantifiers": "code",
+                        "basket": "fixed", "confusion": 0.95})
+THESIS_TEXT = Reading("thesis-text", {"f1": "first", "act_eig": "pairs", "entropy_scope": "all",
+                                      "new_symbol_label": "prior", "entropy": "weights", "act_value": "model",
+                                      "move_quantifiers": "protocol", "basket": "fixed", "confusion": 0.95})
+OTHER_VALUES: dict[str, tuple[Any, ...]] = {  # each option's values other than the code's
+    "f1": ("final", "mean"), "act_eig": ("pairs",), "entropy_scope": ("all",), "new_symbol_label": ("prior",),
+    "entropy": ("weights",), "act_value": ("model",), "move_quantifiers": ("protocol",), "basket": ("grounded",),
+    "confusion": (0.0,)}
+# where a flip runs: the fruit runs are cheap (minutes), the rearrangement's are not; exact EIG over the
+# (direct, landmark) pairs is the one expensive flip, so it runs in the fruit experiment only
+FLIP_PARTS: dict[str, tuple[str, ...]] = {"act_eig": ("fruit",), "move_quantifiers": ("rearrangement",),
+                                          "basket": ("fruit",), "confusion": ("fruit",)}
+RESCORED = {("f1", "final")}  # computed from the code reading's runs (itl.experiments.thesis.rescoring)
+
+
+def flips(start: Reading, values: dict[str, tuple[Any, ...]]) -> tuple[Reading, ...]:
+    """``start`` with each option set alone to each of its other values: ``code+act-eig=pairs``."""
+    return tuple(Reading(f"{start.name}+{k.replace('_', '-')}={v}", {**start.options, k: v})
+                 for k, vs in values.items() for v in vs)
+
+
+READINGS: tuple[Reading, ...] = (CODE, THESIS_TEXT) + flips(CODE, OTHER_VALUES)
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    """One reading of one part (rearrangement: all three prior settings; fruit); ``rescored_from`` names
+    the folder whose rows it rescores instead of running."""
+
+    folder: str
+    reading: Reading
+    part: str
+    rescored_from: str | None = None
+
+
+def _flipped(reading: Reading) -> str | None:
+    changed = [k for k, v in reading.options.items() if CODE.options.get(k) != v]
+    return changed[0] if len(changed) == 1 and reading.name.startswith(CODE.name + "+") else None
+
+
+def plan(readings: Sequence[Reading] = READINGS, parts: Sequence[str] = PARTS) -> list[PlannedRun]:
+    """Every folder once, rearrangement's readings before the fruit's; a rescored folder after the run it
+    rescores (planned even if its reading is not among ``readings``)."""
+    runs: list[PlannedRun] = []
+    for part in parts:
+        for reading in readings:
+            flip = _flipped(reading)
+            if flip and part not in FLIP_PARTS.get(flip, PARTS):
+                continue
+            source = None
+            if flip and (flip, reading.options[flip]) in RESCORED:
+                source = f"{part}/{CODE.name}"
+                if all(r.folder != source for r in runs):
+                    runs.append(PlannedRun(source, CODE, part))
+            folder = f"{part}/{reading.name}"
+            if all(r.folder != folder for r in runs):
+                runs.append(PlannedRun(folder, reading, part, source))
+    return runs
+
+
+def to_config(run: PlannedRun, base: Any) -> Any:
+    """``base`` (the part's config) with the reading's options that the part has."""
+    names = {f.name for f in fields(base)}
+    return replace(base, **{k: v for k, v in run.reading.options.items() if k in names})
+
+
+def _named(table: pd.DataFrame, reading: str) -> pd.DataFrame:
+    """``reading`` the reading's name, its options in words in ``options`` (when the table states them)."""
+    if "reading" in table.columns:
+        table.insert(table.columns.get_loc("reading") + 1, "options", table["reading"])
+        return table.assign(reading=reading)
+    table.insert(0, "reading", reading)
+    return table
+
+
+def _rescore(run: PlannedRun, cfg: Any, out: Path) -> pd.DataFrame:
+    """A rescored folder's table from its source's rows (results.csv per setting, its table, rescored.json)."""
+    from itl.experiments.protocols.fruit import table_6_4
+    from itl.experiments.thesis.rescoring import rescore_final
+
+    folder, source = out / run.folder, out / str(run.rescored_from)
+    subfolders = [f"priors_{s}" for s in PRIOR_SETTINGS] if run.part == "rearrangement" else [""]
+    by_setting = {}
+    for sub in subfolders:
+        results = rescore_final(pd.read_csv(source / sub / "results.csv", keep_default_na=False))
+        (folder / sub).mkdir(parents=True, exist_ok=True)
+        atomic_write_csv(folder / sub / "results.csv", results)
+        by_setting[sub.replace("priors_", "priors=")] = results
+    if run.part == "rearrangement":
+        from itl.experiments.protocols.base import reading_text
+
+        table = table_6_2(by_setting, reading_text(cfg), agent_pairs(cfg))
+        table.insert(3, "questions", cfg.questions)
+        name = "table_6_2.csv"
+    else:
+        table, name = table_6_4(by_setting[""], cfg.questions), "table_6_4.csv"
+    atomic_write_csv(folder / name, table)
+    atomic_write_json(folder / "rescored.json", {"from": run.rescored_from, "f1": cfg.f1})
+    return table
+
+
+def execute(runs: Sequence[PlannedRun], rearrangement: RearrangementConfig, fruit: Any, out: str | Path,
+            executor: Executor | None = None, progress: bool = True) -> dict[str, pd.DataFrame]:
+    """Run (or resume) every planned folder once in plan order; returns each folder's table."""
+    out = Path(out)
+    tables: dict[str, pd.DataFrame] = {}
+    for run in runs:
+        cfg = to_config(run, rearrangement if run.part == "rearrangement" else fruit)
+        if run.rescored_from is not None:
+            tables[run.folder] = _rescore(run, cfg, out)
+        elif run.part == "rearrangement":
+            tables[run.folder] = run_rearrangement(cfg, PRIOR_SETTINGS, out / run.folder, progress=progress,
+                                                   executor=executor)
+        else:
+            tables[run.folder] = run_fruit(cfg, out / run.folder, progress=progress, executor=executor)
+    return tables
+
+
+def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFrame]:
+    """``rearrangement/table_6_2.csv`` and ``fruit/table_6_4.csv`` over the readings (a ``reading`` column),
+    and ``plan.json``, from the finished folders (a reading not run is left out and marked in plan.json)."""
+    out = Path(out)
+    tables = {}
+    for part, name in (("rearrangement", "table_6_2"), ("fruit", "table_6_4")):
+        blocks = [_named(pd.read_csv(out / r.folder / f"{name}.csv", keep_default_na=False), r.reading.name)
+                  for r in runs if r.part == part and (out / r.folder / f"{name}.csv").is_file()]
+        if blocks:
+            tables[name] = pd.concat(blocks, ignore_index=True)
+            atomic_write_csv(out / part / f"{name}.csv", tables[name])
+    atomic_write_json(out / "plan.json", [
+        {"folder": r.folder, "reading": r.reading.name, "part": r.part, "rescored_from": r.rescored_from,
+         "options": {k: v for k, v in r.reading.options.items()},
+         "status": "ok" if any((out / r.folder).glob("table_6_*.csv")) else "not run"} for r in runs])
+    return tables
+
+
+def _fruit_config() -> type:
+    from itl.experiments.protocols.fruit import FruitConfig
+
+    return FruitConfig
+
+
+def plan_text(runs: Sequence[PlannedRun]) -> str:
+    """The plan for people: folder and the reading's flags (or the folder it rescores)."""
+    lines = []
+    for r in runs:
+        own = {f.name for f in fields(RearrangementConfig if r.part == "rearrangement" else _fruit_config())}
+        how = f"rescored from {r.rescored_from}" if r.rescored_from else Reading(
+            r.reading.name, {k: v for k, v in r.reading.options.items() if k in own}).flags()
+        where = " (priors default, optimistic, pessimistic)" if r.part == "rearrangement" and not r.rescored_from else ""
+        lines.append(f"{r.folder:<44} {how}{where}")
+    return "\n".join(lines)
+
+
+def reproduce_plan(out: str | Path, rearrangement: RearrangementConfig, fruit: Any,
+                   readings: Sequence[Reading] = READINGS, executor: Executor | None = None,
+                   progress: bool = True) -> dict[str, pd.DataFrame]:
+    """The chapter under every reading of ``readings``: what ``itl reproduce chapter-6 --out DIR`` runs."""
+    runs = plan(readings)
+    execute(runs, rearrangement, fruit, out, executor=executor, progress=progress)
+    return assemble(runs, out)
