@@ -18,20 +18,21 @@ from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, Rearrangemen
 from itl.experiments.thesis import chapter5, chapter6
 
 
-def test_chapter_5_is_the_dialogue_experiment_at_its_defaults_under_both_thetas(tmp_path) -> None:
-    assert chapter5.config() == DialogueConfig()  # the protocol's defaults, nothing else
+def test_chapter_5_is_the_dialogue_experiment_under_each_reading_and_both_thetas(tmp_path) -> None:
+    assert chapter5.config() == DialogueConfig()  # the protocol's defaults, then each reading's options
     a = tmp_path / "reproduce"
     small = ["--runs", "1", "--tasks", "3", "--train-tasks", "4", "--scenes", "synthetic", "--no-progress"]
-    assert main(["reproduce", "chapter-5", "--out", str(a), *small]) == 0
+    assert main(["reproduce", "chapter-5", "--out", str(a), "--readings", "code", *small]) == 0
     for theta in ("train", "thesis"):
         b = tmp_path / f"experiment_{theta}"
-        assert main(["experiment", "dialogue", "--out", str(b), "--theta", theta, *small]) == 0
-        got = a / f"theta_{theta}"
+        flags = chapter5.CODE.flags().split()
+        assert main(["experiment", "dialogue", "--out", str(b), "--theta", theta, *flags, *small]) == 0
+        got = a / "code" / f"theta_{theta}"
         assert json.loads((got / "config.json").read_text()) == json.loads((b / "config.json").read_text())
         for name in ("results.csv", "turns.csv", "theta.csv", "stats.csv", "table_5_2.txt"):
             assert (got / name).read_bytes() == (b / name).read_bytes(), (theta, name)
     table = pd.read_csv(a / "table_5_1.csv", keep_default_na=False)
-    assert sorted(table["theta"].unique()) == ["thesis", "train"]
+    assert sorted(table["theta"].unique()) == ["thesis", "train"] and set(table["reading"]) == {"code"}
     assert {"thesis_p", "p_value"} <= set(table.columns)
 
 
@@ -52,7 +53,7 @@ def test_chapter_6_writes_both_tables(tmp_path) -> None:
 @pytest.mark.parametrize("argv, message", [
     (["reproduce", "chapter-5"], "chapter-5 needs --out DIR"),
     (["reproduce", "all"], "all needs --out DIR"),
-    (["reproduce", "chapter-6", "--plan"], "--plan lists chapter 4's runs"),
+    (["reproduce", "relational", "--plan"], "--plan lists a chapter's runs"),
 ])
 def test_cli_errors_are_one_line(argv, message, capsys) -> None:
     assert main(argv) == 1
