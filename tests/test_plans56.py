@@ -100,7 +100,7 @@ def test_chapter_5_tiny_plan_writes_table_5_1_with_reading_and_theta(tmp_path) -
                                                     ("code+f1=final", "train"), ("code+f1=final", "thesis")}
     assert (saved.status == "ok").all() and "finding_matched" in saved.columns
     assert saved[saved.reading == "code"].options.str.contains("f1=first").all()
-    assert saved[saved.reading == "code+f1=final"].options.str.contains("f1=final").all()
+    assert not saved[saved.reading == "code+f1=final"].options.str.contains("f1=").any()  # final: the default
     cfg = json.loads((tmp_path / "code/theta_train/config.json").read_text())
     assert {k: cfg[k] for k in CODE5} == CODE5 and cfg["theta"] == "train"
     run_experiment(dataclasses.replace(c5.to_config(runs[0], base), f1="final"), tmp_path / "real", progress=False)
