@@ -16,15 +16,22 @@ from pathlib import Path
 
 HERE = Path(__file__).parent / "data" / "golden"
 
+# the readings the fixtures were written under: the defaults then; the defaults became the authors' code's
+# later (docs/method.md, Readings), so the fixtures name these, which the options must still reproduce exactly
+BEFORE = dict(f1="final", entropy_scope="all")
+MOVES_BEFORE = dict(BEFORE, act_eig="pairs", move_quantifiers="protocol")
 # (protocol, settings): small, but each one asks, acts, is corrected and (dialogue) trains θ
 EXPERIMENTS: dict[str, tuple[str, dict]] = {
     "resolution": ("resolution", dict(runs=2, tasks=6, tasks_per_scene=2, objects=(4, 6), scenes="synthetic", seed=3,
                                       relational=0.3)),
-    "dialogue": ("dialogue", dict(runs=1, tasks=3, train_tasks=3, scenes="synthetic", objects=(4, 5), seed=4)),
-    "rearrangement": ("rearrangement", dict(runs=1, tasks=3, objects=(5, 6), scenes="synthetic", seed=1)),
+    "dialogue": ("dialogue", dict(runs=1, tasks=3, train_tasks=3, scenes="synthetic", objects=(4, 5), seed=4,
+                                  trainer="plain", **BEFORE)),
+    "rearrangement": ("rearrangement", dict(runs=1, tasks=3, objects=(5, 6), scenes="synthetic", seed=1,
+                                            **MOVES_BEFORE)),
     "rearrangement-fixed": ("rearrangement", dict(runs=1, tasks=2, objects=(5, 6), scenes="synthetic", seed=2,
-                                                  questions="fixed")),
-    "fruit": ("fruit", dict(runs=2, orderings="6", seed=0)),
+                                                  questions="fixed", **MOVES_BEFORE)),
+    "fruit": ("fruit", dict(runs=2, orderings="6", seed=0, f1="final", entropy_scope="all", act_eig="pairs",
+                            basket="grounded", confusion=0.0)),
 }
 # the files of an experiment's folder that depend on the seed alone (no pictures, no timing)
 KEPT = ("results.csv", "stats.csv", "traces.txt", "turns.csv", "theta.csv", "theta_trajectory.csv", "table_5_2.txt")

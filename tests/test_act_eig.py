@@ -76,11 +76,13 @@ def test_mean_answers_are_each_expressions_own_candidates():
     assert known.groups[1] == () and known.groups[0] == got.groups[0]
 
 
-def test_pairs_is_todays_reading():
+def test_mean_is_the_default_and_pairs_differs():
     agent, _, task = session_for(0)
     b = agent.session.decision_belief()
-    assert DecisionSettings().act_eig == "pairs"
+    assert DecisionSettings().act_eig == "mean"
     assert move_act_answers(b, task.target, task.landmark, "sem") == move_act_answers(
+        b, task.target, task.landmark, "sem", "mean")
+    assert move_act_answers(b, task.target, task.landmark, "sem") != move_act_answers(
         b, task.target, task.landmark, "sem", "pairs")
 
 

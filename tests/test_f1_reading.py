@@ -132,12 +132,12 @@ def test_chapter_4_decides_once_so_first_is_final() -> None:
 
 
 @pytest.mark.parametrize("config", [DialogueConfig, RearrangementConfig, FruitConfig])
-def test_the_reading_defaults_to_final_and_is_recorded_only_away_from_it(config) -> None:
-    assert config().f1 == "final" and "f1" not in config().reading()
-    assert config(f1="first").reading()["f1"] == "first" and reading_text(config(f1="mean")).endswith("f1=mean")
+def test_the_reading_defaults_to_first_and_is_recorded_only_away_from_final(config) -> None:
+    assert config().f1 == "first" and config().reading()["f1"] == "first"
+    assert "f1" not in config(f1="final").reading() and "f1=mean," in reading_text(config(f1="mean"))
     old = config().to_dict()
-    del old["f1"]  # a results folder from before the reading
-    assert config.from_dict(old) == config()
+    del old["f1"]  # a results folder from before the reading: F1 of the last pointing or plan then
+    assert config.from_dict(old) == config(f1="final")
     with pytest.raises(ItlError, match="f1 'last' is not one of first, final, mean"):
         config(f1="last")
 

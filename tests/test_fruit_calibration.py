@@ -30,12 +30,13 @@ def test_zero_leaves_the_worlds_exactly_as_rendered():
     from itl.interaction.scenes import fruit_world
 
     env = TabletopEnv("fruit")
-    stream = make_stream(FruitConfig(runs=1), 0)
+    stream = make_stream(FruitConfig(runs=1, confusion=0.0), 0)
     for i, (seed, varieties) in enumerate(ENVIRONMENTS):  # run 0 plays E1..E4 in order
         plain = fruit_world(i, seed, varieties, env=env)
         assert stream.worlds[i].embeddings.tobytes() == plain.embeddings.tobytes()
         assert stream.worlds[i].detector == plain.detector
-    assert "confusion" not in reading_text(FruitConfig(runs=1))
+    assert "confusion" not in reading_text(FruitConfig(runs=1, confusion=0.0))
+    assert FruitConfig().confusion == 0.95 and reading_text(FruitConfig()).endswith("confusion=0.95")
 
 
 def test_seeded_same_seed_same_perception_other_seed_or_run_other():

@@ -66,7 +66,7 @@ def test_chapter_5_configs_carry_the_reading_and_the_trainers_own_parameters() -
 def test_chapter_6_plan_and_configs() -> None:
     assert c6.CODE.options["act_eig"] == "mean" and c6.CODE.options["move_quantifiers"] == "code"
     assert (c6.CODE.options["basket"], c6.CODE.options["confusion"]) == ("fixed", 0.95)
-    assert (c6.THESIS_TEXT.options["act_eig"], c6.THESIS_TEXT.options["entropy"]) == ("pairs", "weights")
+    assert (c6.THESIS_TEXT.options["act_eig"], c6.THESIS_TEXT.options["entropy"]) == ("mean", "weights")
     runs = c6.plan()
     folders = [r.folder for r in runs]
     assert len(folders) == len(set(folders)) == 20
@@ -79,6 +79,18 @@ def test_chapter_6_plan_and_configs() -> None:
         own = {f.name for f in dataclasses.fields(base)}
         assert all(getattr(cfg, k) == v for k, v in r.reading.options.items() if k in own)
     assert RearrangementConfig().eig_samples == 0
+
+
+def test_default_plans_are_the_trimmed_selection() -> None:
+    c5_runs = c5.default_plan()
+    assert [r.folder for r in c5_runs] == ["code/theta_train", "code/theta_thesis", "code+f1=final/theta_train",
+                                           "code+f1=final/theta_thesis", "thesis-text/theta_thesis"]
+    assert [r.rescored_from for r in c5_runs][2:4] == ["code/theta_train", "code/theta_thesis"]
+    c6_runs = c6.default_plan()
+    assert [r.folder for r in c6_runs] == [
+        "rearrangement/code", "rearrangement/code+f1=final", "fruit/code", "fruit/code+f1=final",
+        "fruit/thesis-text", "fruit/code+act-eig=pairs", "fruit/code+basket=grounded", "fruit/code+confusion=0.0"]
+    assert set(c5.DEFAULT_PLAN) <= {r.name for r in c5.READINGS} and set(c6.DEFAULT_PLAN) <= {r.name for r in c6.READINGS}
 
 
 def test_f1_final_rescored_from_first_equals_a_run_under_final(tmp_path) -> None:
@@ -125,10 +137,12 @@ def test_chapter_6_tiny_plan_writes_both_tables_with_reading(tmp_path) -> None:
     assert [p["status"] for p in plan] == ["ok"] * 4
 
 
-@pytest.mark.parametrize("chapter, folder", [("chapter-5", "code+trainer=plain/theta_train"),
-                                             ("chapter-6", "fruit/code+confusion=0.0")])
-def test_cli_prints_the_plan(chapter, folder, capsys) -> None:
-    assert main(["reproduce", chapter, "--plan"]) == 0
+@pytest.mark.parametrize("chapter, folder, trimmed", [("chapter-5", "code+trainer=plain/theta_train", True),
+                                                      ("chapter-6", "fruit/code+confusion=0.0", False)])
+def test_cli_prints_the_plan(chapter, folder, trimmed, capsys) -> None:
+    assert main(["reproduce", chapter, "--plan", "--readings", "all"]) == 0
     assert folder in capsys.readouterr().out
+    assert main(["reproduce", chapter, "--plan"]) == 0
+    assert (folder not in capsys.readouterr().out) is trimmed
     assert main(["reproduce", chapter, "--plan", "--readings", "code,mine"]) == 1
     assert "unknown reading mine" in capsys.readouterr().err

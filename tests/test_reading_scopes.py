@@ -93,7 +93,7 @@ def test_task_scope_eig_equals_brute_force_and_all_is_unchanged():
         expected = sum(a.probability / total * brute_entropy(b.hypothetical(a.formula), list(task)) for a in answers)
         assert s.info_gain == pytest.approx(h_now - expected, abs=1e-8)
     # under `all` the symbols are ignored: exactly the decision made without them
-    plain = Policy((1.0, 1.0), DecisionSettings("sem"))
+    plain = Policy((1.0, 1.0), DecisionSettings("sem", entropy_scope="all"))
     with_symbols, h_all, _ = plain.score(b, [act, *questions], symbols=task)
     without, h_all2, _ = plain.score(b, [act, *questions])
     assert h_all == h_all2 == belief_entropy(b)
@@ -197,11 +197,11 @@ def test_code_quantifier_mix_is_half_the_n_and_protocol_keeps_every():
 
 # ---- the readings in the protocols' configs ------------------------------------------------------------
 
-def test_readings_recorded_only_away_from_the_default():
-    assert "entropy_scope" not in RearrangementConfig().reading()
-    assert "move_quantifiers" not in RearrangementConfig().reading()
+def test_readings_recorded_only_away_from_the_values_before_they_existed():
+    assert "entropy_scope" not in RearrangementConfig(entropy_scope="all").reading()
+    assert "move_quantifiers" not in RearrangementConfig(move_quantifiers="protocol").reading()
     assert "new_symbol_label" not in ResolutionConfig().reading()
-    r = RearrangementConfig(entropy_scope="task", new_symbol_label="half", move_quantifiers="code").reading()
+    r = RearrangementConfig(new_symbol_label="half").reading()  # the defaults, the authors' code's, are recorded
     assert (r["entropy_scope"], r["new_symbol_label"], r["move_quantifiers"]) == ("task", "half", "code")
     assert "entropy_scope" not in RearrangementConfig(entropy_scope="task", questions="never").reading()
     assert DialogueConfig(entropy_scope="task").reading()["entropy_scope"] == "task"

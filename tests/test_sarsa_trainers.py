@@ -49,11 +49,12 @@ def _decision(chosen: CandidateScore, *others: CandidateScore) -> Decision:
 
 
 def test_the_settings_default_is_the_trainers_and_the_code_values_are_secure_yaml() -> None:
-    assert TRAINER.default == DEFAULT_TRAINER == "plain" and set(TRAINER.choices) == set(TRAINERS)
+    assert TRAINER.default == DEFAULT_TRAINER == "code" and set(TRAINER.choices) == set(TRAINERS)
     code = TRAINER_DEFAULTS["code"]
     assert (code.alpha, code.gamma, code.epsilon, code.theta0) == (0.1, 0.99, 0.0, (0.2, 1.5))
     assert DialogueConfig(trainer="code").sarsa_params() == SarsaParams(0.1, 0.99, 0.0)
-    assert DialogueConfig().sarsa_params() == SarsaParams(0.1, 0.99, 0.1)  # today's
+    assert DialogueConfig().sarsa_params() == SarsaParams(0.1, 0.99, 0.0)  # the default trainer's
+    assert DialogueConfig(trainer="plain").sarsa_params() == SarsaParams(0.1, 0.99, 0.1)
     assert DialogueConfig(trainer="code", epsilon=0.2).sarsa_params().epsilon == 0.2
     with pytest.raises(ItlError, match="trainer 'adam' is not one of"):
         DialogueConfig(trainer="adam")
@@ -176,8 +177,9 @@ def test_short_training_is_finite_and_deterministic(trainer) -> None:
 def test_a_non_default_trainer_is_named_in_the_reading_theta_csv_and_summary(tmp_path) -> None:
     cfg = DialogueConfig(runs=1, tasks=1, train_tasks=2, scenes="synthetic", agents=("sem",), objects=(4, 5),
                          trainer="algorithm2")
-    assert reading_text(cfg).endswith("theta=train, trainer=algorithm2")
-    assert "trainer" not in DialogueConfig().reading() and "trainer" not in DialogueConfig(
+    assert "theta=train, f1=first" in reading_text(cfg) and reading_text(cfg).endswith("trainer=algorithm2")
+    assert DialogueConfig().reading()["trainer"] == "code"  # named: away from plain, what results used before
+    assert "trainer" not in DialogueConfig(trainer="plain").reading() and "trainer" not in DialogueConfig(
         theta="thesis", trainer="code").reading()
     run_experiment(cfg, tmp_path / "a", progress=False)
     theta = pd.read_csv(tmp_path / "a" / "theta.csv")

@@ -22,8 +22,8 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
     add_setting(g, "--entropy", choices=s.ENTROPIES,
                 help="H[b] over the marginals of the grounded weights (default) or the weights (Eq. 5.3)")
     add_setting(g, "--entropy-scope", choices=s.ENTROPY_SCOPES,
-                help="the atoms H[b] sums over: those of every symbol learned so far (default) or only those of the "
-                     "task's content symbols (the authors' code)")
+                help="the atoms H[b] sums over: only those of the task's content symbols (the authors' code, "
+                     "default) or those of every symbol learned so far")
     add_setting(g, "--act-value", choices=s.ACT_VALUES,
                 help="E[R] of acting: probability of the predicted referent (default) or of the MAP model (Eq. 5.4)")
     g.add_argument("--eig-samples", type=int, default=None, metavar="K",
@@ -34,9 +34,9 @@ def add_dialogue_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--c-ref", type=float, default=None,
                    help=f"cost per content symbol of a question (default {s.C_REF.default:g}; fruit 0.6)")
     add_setting(g, "--trainer", choices=s.TRAINER_NAMES,
-                help=f"dialogue: how SARSA learns θ: plain (Algorithm 2's steps as printed, default "
-                     f"{s.TRAINER.default}), algorithm2 (its steps shrunk so none overshoots) or code (the authors' "
-                     "code: Adam, a target θ copied every 5 updates, no update after the act, θ0 = [0.2, 1.5])")
+                help=f"dialogue: how SARSA learns θ (default {s.TRAINER.default}): code (the authors' code: Adam, a "
+                     "target θ copied every 5 updates, no update after the act, θ0 = [0.2, 1.5], ε = 0), algorithm2 "
+                     "(Algorithm 2 with its steps shrunk so none overshoots) or plain (Algorithm 2's steps as printed)")
     g.add_argument("--alpha", type=float, default=None,
                    help="SARSA step size (default: the trainer's, 0.1; code: Adam's learning rate 0.1)")
     g.add_argument("--gamma", type=float, default=None, help="SARSA discount (default: the trainer's, 0.99)")

@@ -87,16 +87,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_setting(p, "--orderings", choices=Choices(_orderings),
                 help="fruit: all 24 orders of the 4 environments (default) or the 6 starting with the first")
     add_setting(p, "--act-eig", choices=s.ACT_EIGS,
-                help="rearrangement/fruit: I of the act, one answer per (direct, landmark) referent pair "
-                     "(default) or the mean of the two expressions' gains, each over its own referents "
-                     "(the authors' code)")
+                help="rearrangement/fruit: I of the act, the mean of the two expressions' gains, each over its "
+                     "own referents (the authors' code, default; a known basket gains 0) or one answer per "
+                     "(direct, landmark) referent pair")
     add_setting(p, "--basket", choices=s.BASKETS,
-                help="fruit: the basket grounded by its detector scores like any object (default) or known "
-                     "and fixed: certain from the start and never asked about (thesis §6.2)")
+                help="fruit: the basket known and fixed: certain from the start and never asked about (thesis "
+                     "§6.2, default) or grounded by its detector scores like any object")
     p.add_argument("--confusion", type=float, default=None, metavar="KAPPA",
                    help="fruit: how far each apple's embedding and detector score are pulled towards the scene's "
-                        "mean apple and replaced by seeded noise, in [0, 1] (default 0: perception as rendered; "
-                        "about 0.95 makes π_corr need about 3 attempts per task, as on the thesis's robot)")
+                        "mean apple and replaced by seeded noise, in [0, 1] (default 0.95, calibrated so that π_corr "
+                        "needs about 3 attempts per task, as on the thesis's robot; 0: perception as rendered)")
     p.add_argument("--max-attempts", type=int, default=None,
                    help="rearrangement/fruit: corrections per task")
     p.add_argument("--featurizer", default=None, help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
@@ -123,12 +123,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                 help="when a symbol enters the vocabulary, the objects already in the support memory are labelled "
                      "with its base weight (default) or 0.5 (the authors' code)")
     add_setting(p, "--move-quantifiers", choices=s.QUANTIFIER_MIXES,
-                help="rearrangement: the instructions' quantifiers drawn as for 'Show me r.' (every / the n with "
-                     "--quantifier-prob, else a; default) or as the authors' code draws them (a / the n, the n "
-                     "with probability 0.5)")
+                help="rearrangement: the instructions' quantifiers drawn as the authors' code draws them (a / "
+                     "the n, the n with probability 0.5; default) or as for 'Show me r.' (every / the n with "
+                     "--quantifier-prob, else a)")
     add_setting(p, "--f1", choices=s.F1_READINGS,
-                help="dialogue/rearrangement/fruit: F1 of the last pointing or plan (default), of the prediction "
-                     "at the task's first decision (before any question or attempt), or the mean over its "
+                help="dialogue/rearrangement/fruit: F1 of the prediction at the task's first decision, before "
+                     "any question or attempt (default), of the last pointing or plan, or the mean over its "
                      "decisions; resolution: one decision per task, first = final")
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--sweep", metavar="NAME|FIELD=V1,V2,...",

@@ -37,8 +37,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
     g.add_argument("--seed", type=int, default=0)
     g.add_argument("--no-progress", action="store_true")
-    g.add_argument("--readings", default="all",
-                   help="chapters 4-6: comma-separated reading names of the chapter's plan (see --plan), or 'all'")
+    g.add_argument("--readings", default=None,
+                   help="chapters 4-6: comma-separated reading names of the chapter's plan (see --plan), or 'all' "
+                   "(default: chapter 4 all; chapters 5 and 6 a trimmed plan, see --plan)")
     g.add_argument("--plan", action="store_true", help="chapters 4-6: print the plan of runs and exit")
     g = p.add_argument_group("chapter-4")
     g.add_argument("--sweep-readings", default="thesis,previous,thesis+feature-noise=0.1",
@@ -66,14 +67,18 @@ def run(args: argparse.Namespace) -> int:
         if not args.out and not args.plan:
             raise ItlError(f"{args.table} needs --out DIR")
     if args.table == "all":
+        import time
         from pathlib import Path
 
-        out = Path(args.out)
+        out, started, walls = Path(args.out), time.perf_counter(), []
         for chapter, fn in (("chapter4", _chapter_4), ("relational", _relational), ("chapter5", _chapter_5),
                             ("chapter6", _chapter_6)):
             args.out = str(out / chapter)
-            print(f"== {chapter} → {args.out}")
+            print(f"== {chapter} → {args.out}", flush=True)
+            begun = time.perf_counter()
             fn(args)
+            walls.append(f"{chapter} {_wall(time.perf_counter() - begun)}")
+        print(f"wall time {_wall(time.perf_counter() - started)} ({', '.join(walls)})")
         return 0
     if args.table == "chapter-4":
         return _chapter_4(args)
@@ -94,8 +99,15 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _names(text: str, by_name: dict) -> list[str]:
-    names = list(by_name) if text == "all" else [n.strip() for n in text.split(",") if n.strip()]
+def _wall(seconds: float) -> str:
+    """Wall time for people: ``1 h 02 min 03 s``, ``4 min 05 s``, ``12 s``."""
+    m, s = divmod(round(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h} h {m:02d} min {s:02d} s" if h else f"{m} min {s:02d} s" if m else f"{s} s"
+
+
+def _names(text: str | None, by_name: dict) -> list[str]:
+    names = list(by_name) if text in (None, "all") else [n.strip() for n in text.split(",") if n.strip()]
     unknown = [n for n in names if n not in by_name]
     if unknown:
         raise ItlError(f"unknown reading {', '.join(unknown)}; the plan has {', '.join(by_name)}")
@@ -137,7 +149,8 @@ def _chapter_5(args: argparse.Namespace) -> int:
     from itl.experiments.thesis import chapter5
 
     by_name = {r.name: r for r in chapter5.READINGS}
-    runs = chapter5.plan([by_name[n] for n in _names(args.readings, by_name)])
+    runs = chapter5.default_plan() if args.readings is None else chapter5.plan(
+        [by_name[n] for n in _names(args.readings, by_name)])
     if args.plan:
         print(chapter5.plan_text(runs))
         return 0
@@ -165,7 +178,8 @@ def _chapter_6(args: argparse.Namespace) -> int:
     from itl.experiments.thesis import chapter6
 
     by_name = {r.name: r for r in chapter6.READINGS}
-    runs = chapter6.plan([by_name[n] for n in _names(args.readings, by_name)])
+    runs = chapter6.default_plan() if args.readings is None else chapter6.plan(
+        [by_name[n] for n in _names(args.readings, by_name)])
     if args.plan:
         print(chapter6.plan_text(runs))
         return 0

@@ -59,7 +59,7 @@ def move_act_value(belief: Belief, target: RefExpr, landmark: RefExpr, direct: S
     return -1.0 if d is None or lm is None else 2.0 * belief.con(mk_and(d, lm)) - 1.0
 
 
-def move_act_answers(belief: Belief, target: RefExpr, landmark: RefExpr, analysis: str, act_eig: str = "pairs",
+def move_act_answers(belief: Belief, target: RefExpr, landmark: RefExpr, analysis: str, act_eig: str = "mean",
                      landmark_known: bool = False) -> list[PossibleAnswer] | PerExpression:
     """The act's possible outcomes: under ``pairs`` one per (D, L) with CON(D is r_direct's ∧ L is
     r_indirect's referent) > 0; under ``mean`` per expression, r_indirect's group empty when

@@ -71,8 +71,8 @@ class DecisionSettings:
     eig_samples: int = 0
     costs: Costs = DEFAULT_COSTS
     a_referent: str = "set"
-    act_eig: str = "pairs"
-    entropy_scope: str = "all"
+    act_eig: str = "mean"
+    entropy_scope: str = "task"
 
     def __post_init__(self) -> None:
         if self.analysis not in ("sem", "base"):

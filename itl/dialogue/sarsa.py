@@ -27,7 +27,7 @@ from itl.errors import ItlError
 from itl.ties import best_index
 
 TRAINERS = ("plain", "algorithm2", "code")
-DEFAULT_TRAINER = "plain"
+DEFAULT_TRAINER = "code"
 
 CODE_LEARNING_RATE = 0.1  # secure.yaml learner.learning_rate (Adam's lr, learner.py Learner.__init__ ≈ 73-74)
 CODE_GAMMA = 0.99  # secure.yaml learner.gamma (learner.py ≈ 251)

@@ -139,7 +139,7 @@ class EigQuestions:
 def make_question_policy(name: str, spec: Any, *, theta: Sequence[float] | None = None, entropy: str = "marginals",
                          act_value: str = "referent", eig_samples: int = 0, costs: Costs = DEFAULT_COSTS,
                          a_referent: str = "set", seed: int = 0, epsilon: float = 0.0,
-                         act_eig: str = "pairs", entropy_scope: str = "all") -> QuestionPolicy:
+                         act_eig: str = "mean", entropy_scope: str = "task") -> QuestionPolicy:
     """The question policy ``name`` (eig | never | fixed) of an agent preset ``spec``
     (:class:`~itl.interaction.agent.AgentSpec`); θ defaults to the thesis's for the preset's decision analysis."""
     name = check_question_policy(name)

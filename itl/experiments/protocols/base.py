@@ -258,22 +258,20 @@ QUESTION_POLICY = Setting("questions", one_of, default="eig", choices=QUESTION_P
                           aliases=QUESTION_POLICY_ALIASES)
 ENTROPY = Setting("entropy", one_of, default="marginals", choices=ENTROPIES)
 ACT_VALUE = Setting("act-value", one_of, default="referent", choices=ACT_VALUES)
-ACT_EIG = Setting("act-eig", one_of, default="pairs", choices=ACT_EIGS)
-BASKET = Setting("basket", one_of, default="grounded", choices=BASKETS)
+ACT_EIG = Setting("act-eig", one_of, default="mean", choices=ACT_EIGS)
+BASKET = Setting("basket", one_of, default="fixed", choices=BASKETS)
 EIG_SAMPLES = Setting("eig-samples", non_negative_integer, default=0, note=" (0: exact)")
 C_POINT = Setting("c-point", non_negative_number, default=0.1)  # = itl.interaction.scoring.DEFAULT_COSTS
 C_REF = Setting("c-ref", non_negative_number, default=0.1)
-TRAINER = Setting("trainer", one_of, default="plain", choices=TRAINER_NAMES)  # = itl.dialogue.sarsa.DEFAULT_TRAINER
-F1 = Setting("f1", one_of, default="final", choices=F1_READINGS)  # which decision's prediction F1 scores
-ENTROPY_SCOPE = Setting("entropy-scope", one_of, default="all", choices=ENTROPY_SCOPES)  # the atoms H[b] sums over
+TRAINER = Setting("trainer", one_of, default="code", choices=TRAINER_NAMES)  # = itl.dialogue.sarsa.DEFAULT_TRAINER
+F1 = Setting("f1", one_of, default="first", choices=F1_READINGS)  # which decision's prediction F1 scores
+ENTROPY_SCOPE = Setting("entropy-scope", one_of, default="task", choices=ENTROPY_SCOPES)  # the atoms H[b] sums over
 NEW_SYMBOL_LABEL = Setting("new-symbol-label", one_of, default="prior", choices=NEW_SYMBOL_LABELS)
-MOVE_QUANTIFIERS = Setting("move-quantifiers", one_of, default="protocol", choices=QUANTIFIER_MIXES)
+MOVE_QUANTIFIERS = Setting("move-quantifiers", one_of, default="code", choices=QUANTIFIER_MIXES)
 
 # readings recorded only away from the value every earlier result was made with (field -> that value)
-OPTIONAL_READINGS: dict[str, str] = {"f1": F1.default, "entropy_scope": ENTROPY_SCOPE.default,
-                                     "new_symbol_label": NEW_SYMBOL_LABEL.default,
-                                     "move_quantifiers": MOVE_QUANTIFIERS.default,
-                                     "act_eig": ACT_EIG.default, "basket": BASKET.default}
+OPTIONAL_READINGS: dict[str, str] = {"f1": "final", "entropy_scope": "all", "new_symbol_label": "prior",
+                                     "move_quantifiers": "protocol", "act_eig": "pairs", "basket": "grounded"}
 EIG_READINGS = ("entropy_scope", "act_eig")  # read only by the EIG question policy: recorded only with it
 
 

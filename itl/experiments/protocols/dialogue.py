@@ -32,7 +32,7 @@ from itl.belief import DEFAULT_TAU
 from itl.dialogue.actions import action_kind, action_text
 from itl.dialogue.costs import Costs
 from itl.dialogue.policy import THESIS_THETA
-from itl.dialogue.sarsa import DEFAULT_TRAINER, TRAINER_DEFAULTS, SarsaParams, Trainer, make_trainer
+from itl.dialogue.sarsa import TRAINER_DEFAULTS, SarsaParams, Trainer, make_trainer
 from itl.errors import ItlError
 from itl.experiments.protocols.base import (
     A_REFERENT,
@@ -169,7 +169,7 @@ class DialogueConfig(ProtocolConfig):
 
     def trainer_named(self) -> bool:
         """Whether results name the trainer: θ trained by another than the default (whose outputs predate it)."""
-        return self.theta == "train" and self.trainer != DEFAULT_TRAINER
+        return self.theta == "train" and self.trainer != self.previous_reading["trainer"]  # unnamed: as before
 
     def optional_readings(self) -> tuple[str, ...]:
         return super().optional_readings() + (("trainer",) if self.trainer_named() else ())

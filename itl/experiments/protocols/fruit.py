@@ -19,7 +19,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import pandas as pd
 
@@ -71,13 +71,14 @@ def _confusion(s: Setting, value: object, config: object, params: object) -> lis
     return check_confusion(value)
 
 
-CONFUSION = Setting("confusion", _confusion, default=0.0)  # itl.grounding.confusion; 0: perception as rendered
+CONFUSION = Setting("confusion", _confusion, default=0.95)  # itl.grounding.confusion; 0: perception as rendered;
+# 0.95 is calibrated to the thesis's one figure, π_corr needing about 3 attempts per task (docs/method.md, Readings)
 
 
 @dataclass(frozen=True)
 class FruitConfig(Chapter6Settings):
     reading_fields: ClassVar[tuple[str, ...]] = READING_FIELDS
-    previous_reading: ClassVar[Mapping[str, str]] = OPTIONAL_READINGS  # folders from before the readings
+    previous_reading: ClassVar[Mapping[str, Any]] = {**OPTIONAL_READINGS, "confusion": 0.0}  # folders from before the readings
 
     runs: int = RUNS.field(24)  # one per ordering
     orderings: str = ORDERINGS_SETTING.field()

@@ -118,7 +118,7 @@ def question_policy(config: object, run: int, agent: str) -> QuestionPolicy:
     theta = config.theta_values[agent] if config.theta == "file" and config.questions == "eig" and asks(agent) else None
     return make_question_policy(config.questions, PRESETS[agent], theta=theta, entropy=config.entropy,
                                 act_value=config.act_value, eig_samples=config.eig_samples,
-                                act_eig=getattr(config, "act_eig", "pairs"),
+                                act_eig=getattr(config, "act_eig", "mean"),
                                 costs=Costs(config.c_point, config.c_ref), seed=derive_seed(config.seed, run * 100),
                                 entropy_scope=config.entropy_scope)
 
@@ -251,7 +251,7 @@ class MoveTrace(Hook):
 
 
 def play(agent: Agent, env: object, lexicon: Lexicon | None = None,
-         on_turn: Callable[[str, str, float, dict], None] | None = None, f1: str = "final"
+         on_turn: Callable[[str, str, float, dict], None] | None = None, f1: str = "first"
          ) -> tuple[dict, list[str], list[tuple]]:
     """One episode: the environment's next task, played until the teacher ends it.  ``on_turn``
     (speaker, text, reward, info) sees every utterance as it happens (the episode recorder draws frames).

@@ -15,7 +15,7 @@ there, so the trainer flips run only with θ=train).  ``code+f1=final`` is not r
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,6 +49,12 @@ def flips(start: Reading, values: dict[str, tuple[str, ...]]) -> tuple[Reading, 
 
 
 READINGS: tuple[Reading, ...] = (CODE, THESIS_TEXT) + flips(CODE, OTHER_VALUES)
+# what `itl reproduce chapter-5` runs unless --readings says otherwise: reading -> its θ sources.  θ=train
+# (SARSA on 300 tasks per agent and run, then the evaluation) costs about 35 min of 2 cores per reading,
+# θ=thesis about 5, so the whole plan (--readings all, about 6 h) is trimmed to the code reading under both,
+# the thesis-text reading under the thesis's θ and the free rescoring
+DEFAULT_PLAN: dict[str, tuple[str, ...]] = {"code": THETA_READINGS, "code+f1=final": THETA_READINGS,
+                                            "thesis-text": ("thesis",)}
 
 
 @dataclass(frozen=True)
@@ -68,14 +74,18 @@ def _flipped(reading: Reading) -> tuple[str, str] | None:
     return changed[0] if len(changed) == 1 and reading.name.startswith(CODE.name + "+") else None
 
 
-def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_READINGS) -> list[PlannedRun]:
+def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_READINGS,
+         thetas_of: Mapping[str, Sequence[str]] | None = None) -> list[PlannedRun]:
     """Every folder of the chapter once, reading by reading, θ=train before θ=thesis; a rescored folder
-    after the run it rescores (which is planned even if its reading is not among ``readings``)."""
+    after the run it rescores (which is planned even if its reading is not among ``readings``).
+    ``thetas_of``: reading name -> the only θ sources it runs under (e.g. :data:`DEFAULT_PLAN`)."""
     runs: list[PlannedRun] = []
     for reading in readings:
         flip = _flipped(reading)
         for theta in thetas:
             if flip and theta not in THETA_ONLY.get(flip[0], THETA_READINGS):
+                continue
+            if thetas_of is not None and theta not in thetas_of.get(reading.name, THETA_READINGS):
                 continue
             source = None
             if flip in RESCORED:
@@ -172,10 +182,16 @@ def plan_text(runs: Sequence[PlannedRun]) -> str:
 
 
 def reproduce(out: str | Path, cfg: DialogueConfig, executor: Executor | None = None, workers: int = 1,
-              progress: bool = True, readings: Sequence[Reading] = READINGS) -> pd.DataFrame:
-    """Run (or resume) the plan of ``readings`` into ``out``; writes and returns ``table_5_1.csv``."""
+              progress: bool = True, readings: Sequence[Reading] | None = None) -> pd.DataFrame:
+    """Run (or resume) the plan of ``readings`` (default: :func:`default_plan`) into ``out``; writes and
+    returns ``table_5_1.csv``."""
     del workers  # the executor does the work
-    runs = plan(readings)
+    runs = default_plan() if readings is None else plan(readings)
     execute(runs, cfg, out, executor=executor, progress=progress)
     return assemble(runs, cfg, out)
 
+
+def default_plan() -> list[PlannedRun]:
+    """The plan ``itl reproduce chapter-5`` runs by default (:data:`DEFAULT_PLAN`)."""
+    by_name = {r.name: r for r in READINGS}
+    return plan([by_name[n] for n in DEFAULT_PLAN], thetas_of=DEFAULT_PLAN)

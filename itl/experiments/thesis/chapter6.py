@@ -12,7 +12,7 @@ rows with the thesis's p-values beside ours), ``curves_<setting>.png`` and ``dif
 from __future__ import annotations
 
 import shutil
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
@@ -136,7 +136,9 @@ PARTS = ("rearrangement", "fruit")
 CODE = Reading("code", {"f1": "first", "act_eig": "mean", "entropy_scope": "task", "new_symbol_label": "half",
                         "entropy": "marginals", "act_value": "referent", "move_quantifiers": "code",
                         "basket": "fixed", "confusion": 0.95})
-THESIS_TEXT = Reading("thesis-text", {"f1": "first", "act_eig": "pairs", "entropy_scope": "all",
+# the thesis's text is silent on how a move act's two expressions share its I (Eq. 5.5 sums over "the possible
+# answers"); the chapter-6 teacher never reveals both referents at once, so the text reading takes the code's mean
+THESIS_TEXT = Reading("thesis-text", {"f1": "first", "act_eig": "mean", "entropy_scope": "all",
                                       "new_symbol_label": "prior", "entropy": "weights", "act_value": "model",
                                       "move_quantifiers": "protocol", "basket": "fixed", "confusion": 0.95})
 OTHER_VALUES: dict[str, tuple[Any, ...]] = {  # each option's values other than the code's
@@ -157,6 +159,13 @@ def flips(start: Reading, values: dict[str, tuple[Any, ...]]) -> tuple[Reading, 
 
 
 READINGS: tuple[Reading, ...] = (CODE, THESIS_TEXT) + flips(CODE, OTHER_VALUES)
+# what `itl reproduce chapter-6` runs unless --readings says otherwise: reading -> its parts.  The rearrangement
+# protocol costs about 20 min of 2 cores per reading, a fruit reading about a minute, so the whole plan
+# (--readings all, about 3 h) is trimmed to the code reading everywhere, the thesis-text reading and the flips
+# the findings turn on in the fruit experiment, and the free rescoring
+DEFAULT_PLAN: dict[str, tuple[str, ...]] = {
+    "code": PARTS, "code+f1=final": PARTS, "thesis-text": ("fruit",), "code+act-eig=pairs": ("fruit",),
+    "code+basket=grounded": ("fruit",), "code+confusion=0.0": ("fruit",)}
 
 
 @dataclass(frozen=True)
@@ -175,14 +184,18 @@ def _flipped(reading: Reading) -> str | None:
     return changed[0] if len(changed) == 1 and reading.name.startswith(CODE.name + "+") else None
 
 
-def plan(readings: Sequence[Reading] = READINGS, parts: Sequence[str] = PARTS) -> list[PlannedRun]:
+def plan(readings: Sequence[Reading] = READINGS, parts: Sequence[str] = PARTS,
+         parts_of: Mapping[str, Sequence[str]] | None = None) -> list[PlannedRun]:
     """Every folder once, rearrangement's readings before the fruit's; a rescored folder after the run it
-    rescores (planned even if its reading is not among ``readings``)."""
+    rescores (planned even if its reading is not among ``readings``).  ``parts_of``: reading name -> the only
+    parts it runs in (e.g. :data:`DEFAULT_PLAN`)."""
     runs: list[PlannedRun] = []
     for part in parts:
         for reading in readings:
             flip = _flipped(reading)
             if flip and part not in FLIP_PARTS.get(flip, PARTS):
+                continue
+            if parts_of is not None and part not in parts_of.get(reading.name, PARTS):
                 continue
             source = None
             if flip and (flip, reading.options[flip]) in RESCORED:
@@ -290,9 +303,16 @@ def plan_text(runs: Sequence[PlannedRun]) -> str:
 
 
 def reproduce_plan(out: str | Path, rearrangement: RearrangementConfig, fruit: Any,
-                   readings: Sequence[Reading] = READINGS, executor: Executor | None = None,
+                   readings: Sequence[Reading] | None = None, executor: Executor | None = None,
                    progress: bool = True) -> dict[str, pd.DataFrame]:
-    """The chapter under every reading of ``readings``: what ``itl reproduce chapter-6 --out DIR`` runs."""
-    runs = plan(readings)
+    """The chapter under every reading of ``readings`` (default: :func:`default_plan`, what ``itl reproduce
+    chapter-6 --out DIR`` runs)."""
+    runs = default_plan() if readings is None else plan(readings)
     execute(runs, rearrangement, fruit, out, executor=executor, progress=progress)
     return assemble(runs, out)
+
+
+def default_plan() -> list[PlannedRun]:
+    """The plan ``itl reproduce chapter-6`` runs by default (:data:`DEFAULT_PLAN`)."""
+    by_name = {r.name: r for r in READINGS}
+    return plan([by_name[n] for n in DEFAULT_PLAN], parts_of=DEFAULT_PLAN)
