@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
@@ -68,7 +69,6 @@ def run(args: argparse.Namespace) -> int:
             raise ItlError(f"{args.table} needs --out DIR")
     if args.table == "all":
         import time
-        from pathlib import Path
 
         out, started, walls = Path(args.out), time.perf_counter(), []
         for chapter, fn in (("chapter4", _chapter_4), ("relational", _relational), ("chapter5", _chapter_5),
@@ -162,6 +162,11 @@ def _chapter_5(args: argparse.Namespace) -> int:
     table = chapter5.assemble(runs, cfg, args.out)
     cols = ["reading", "theta", "comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[[c for c in cols if c in table.columns]].to_string(index=False))
+    for run in runs:  # Table 5.2: the thesis's own task, from the first folder that ran it
+        example = Path(args.out) / run.folder / "table_5_2_thesis.txt"
+        if example.is_file():
+            print(f"Table 5.2, {run.folder}:\n{example.read_text()}")
+            break
     print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
     print(f"wrote {args.out}/table_5_1.csv, plan.json and, in each <reading>/theta_<train|thesis>/, results.csv, "
           "stats.csv (Table 5.1), and for the folders run turns.csv, theta.csv, curves.png (Fig. 5.2), "

@@ -19,17 +19,22 @@ from itl_sims.concepts import COLOURS, SHAPES, TEXTURES
 from itl.interaction.world import World, relations_from_boxes
 from itl.logic.model import Model
 
-WorldFactory = Callable[[int, int, int], World]  # (scene_id, seed, n_objects) -> World
+WorldFactory = Callable[..., World]  # (scene_id, seed, n_objects, *, labels=None) -> World
+Labels = list[tuple[str, str, str]]  # (colour, shape, texture) per object: a scene of these blocks
 
 
-def synthetic_world(scene_id: int, seed: int, n_objects: int, noise: float = 0.35) -> World:
-    """Blocks-like labels; embedding = concatenated noisy one-hot blocks per concept group (d = 13)."""
+def synthetic_world(scene_id: int, seed: int, n_objects: int, noise: float = 0.35, *,
+                    labels: Labels | None = None) -> World:
+    """Blocks-like labels (``labels``: these, one object each); embedding = concatenated noisy one-hot
+    blocks per concept group (d = 13)."""
     rng = np.random.default_rng(seed)
-    objects = tuple(f"o{i + 1}" for i in range(n_objects))
+    objects = tuple(f"o{i + 1}" for i in range(n_objects if labels is None else len(labels)))
     unary: dict[str, set[str]] = {}
     rows, boxes = [], {}
     for i, o in enumerate(objects):
         c, s, t = (int(rng.integers(len(g))) for g in (COLOURS, SHAPES, TEXTURES))
+        if labels is not None:
+            c, s, t = (g.index(v) for g, v in zip((COLOURS, SHAPES, TEXTURES), labels[i], strict=True))
         for group, k in ((COLOURS, c), (SHAPES, s), (TEXTURES, t)):
             unary.setdefault(group[k], set()).add(o)
         x = np.concatenate([np.eye(len(COLOURS))[c], np.eye(len(SHAPES))[s], np.eye(len(TEXTURES))[t]])
@@ -73,14 +78,14 @@ def simulated_world_factory(featurizer: str = "default", feature_noise: float = 
 
     env = None
 
-    def make(scene_id: int, seed: int, n_objects: int) -> World:
+    def make(scene_id: int, seed: int, n_objects: int, *, labels: Labels | None = None) -> World:
         nonlocal env
         from itl_sims.env import TabletopEnv
         from itl_sims.perception import object_patches
 
         if env is None:  # one GL context per process, reused across scenes
             env = TabletopEnv("blocks", mode=mode)
-        obs, _ = env.reset(seed=seed, options={"n_objects": n_objects})
+        obs, _ = env.reset(seed=seed, options={"n_objects": n_objects} if labels is None else {"labels": labels})
         records = [r for r in obs["objects"] if r.get("kind", "block") == "block"]
         model, boxes = model_from_records(records)
         patches = object_patches(obs["image"], records)
@@ -101,7 +106,8 @@ def world_factory(kind: str, featurizer: str = "default", featurizer_dir: str | 
     if kind == "synthetic":
         if not feature_noise:
             return synthetic_world
-        return lambda scene_id, seed, n: _noisy(synthetic_world(scene_id, seed, n), seed, feature_noise)
+        return lambda scene_id, seed, n, *, labels=None: _noisy(synthetic_world(scene_id, seed, n, labels=labels),
+                                                                seed, feature_noise)
     raise ValueError(f"unknown scene source {kind!r}; expected 'sim' or 'synthetic'")
 
 

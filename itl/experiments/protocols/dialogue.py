@@ -71,6 +71,7 @@ from itl.experiments.protocols.base import (
     reading_text,
 )
 from itl.experiments.protocols.registry import Protocol, agent_tasks, check_scene_source, register
+from itl.experiments.protocols.thesis_example import PROBE_SALT, THESIS_5_2_INSTRUCTION, probe_stream
 from itl.experiments.report.io import atomic_write_csv, atomic_write_text
 from itl.grounding.fallback import SupportFallback, derive_seed
 from itl.interaction.agent import PRESETS, Agent
@@ -78,6 +79,7 @@ from itl.interaction.env import make_env
 from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.question_policy import make_question_policy
 from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
+from itl.interaction.scenes import world_factory
 from itl.interaction.scoring import reference_f1, task_f1
 from itl.interaction.tasks import ReferenceTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
@@ -93,6 +95,8 @@ RESULT_COLUMNS = ["run", "agent", "task", "scene", "instruction", "quantifier", 
                   "act_reward", "questions", "question_cost", "reward", "f1", "cum_reward", "mean_f1", "vocabulary"]
 TURN_COLUMNS = ["run", "agent", "task", "turn", "kind", "action", "q", "info_gain", "expected_reward",
                 "expected_cost", "answers", "candidates", "updates", "entropy", "explored", "reply", "reward"]
+PROBE_COLUMNS = [c for c in RESULT_COLUMNS if c not in ("cum_reward", "mean_f1")]  # one task: no running scores
+PROBE_SCENE = 10_000  # the probe's scene id, apart from the stream's
 THETA_COLUMNS = ["run", "agent", "source", "theta_info", "theta_reward"]  # + "trainer" unless the default trained
 SUMMARY_COLUMNS = ["agent", "trainer", "runs", "theta_info_mean", "theta_info_sd", "theta_reward_mean",
                    "theta_reward_sd", "thesis_theta_info", "thesis_theta_reward"]
@@ -274,8 +278,11 @@ def dialogue_f1(reading: str, task: ReferenceTask, world: World, step: dict, age
 
 
 def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
-              on_task: Callable[[], None] | None = None) -> tuple[list[dict], list[dict], list[str]]:
-    """One agent on the evaluation stream: result rows, turn rows, trace lines."""
+              on_task: Callable[[], None] | None = None, probe: list | None = None
+              ) -> tuple[list[dict], list[dict], list[str]]:
+    """One agent on the evaluation stream: result rows, turn rows, trace lines.  With ``probe`` (a list
+    whose one item is the probe's stream), the agent then plays the thesis's Table 5.2 task and the
+    list becomes [its result row, its turn rows]."""
     from itl.experiments.protocols.resolution import describe_labels
 
     agent = make_agent(config, run, name, theta)
@@ -287,40 +294,68 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
         if task.index == 0 or stream.tasks[task.index - 1].scene_id != task.scene_id:
             trace.append(f"--- scene {task.scene_id}: " + "; ".join(
                 f"{o} {' '.join(describe_labels(world, o))}" for o in world.objects))
-        turns = play_task(agent, env, teacher_seed(config, run, task.index))
-        step = turns[-1].info
-        trace.append(f"Teacher: {task.text}")
-        for t in turns:
-            c = t.decision.chosen
-            trace.append(f"Learner: {render(t.said)}   [Q {c.q:.3f} · I {c.info_gain:.3f} · E[R] "
-                         f"{c.expected_reward:.3f}{' · explored' if t.decision.explored else ''}]")
-            trace.append(f"Teacher: {render(t.reply) if t.reply is not None else '(silence)'}")
-        last = turns[-1]
-        asked = [t for t in turns if not isinstance(t.said, PointAnswer)]
-        act_reward = last.reward if isinstance(last.said, PointAnswer) else 0.0
-        pointed = last.said.pointing if isinstance(last.said, PointAnswer) else ()
-        rows.append({"run": run, "agent": name, "task": task.index, "scene": task.scene_id,
-                     "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
-                     "predicted": ids(world.objects, pointed), "truth": ids(world.objects, task.satisfiers),
-                     "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
-                     "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
-                     "reward": sum(t.reward for t in turns), "f1": dialogue_f1(config.f1, task, world, step, agent),
-                     "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0})
-        turn_table += turn_rows(run, name, task.index, turns)
+        row, turns, lines = _play(config, run, name, agent, env, task, world)
+        rows.append(row)
+        trace += lines
+        turn_table += turns
         if on_task:
             on_task()
+    if probe is not None:
+        probe[:] = play_probe(config, run, name, agent, probe[0])
     return finish_rows(rows), turn_table, trace
+
+
+def _play(config: DialogueConfig, run: int, name: str, agent: Agent, env: object, task: ReferenceTask,
+          world: World, salt: tuple[int, ...] = ()) -> tuple[dict, list[dict], list[str]]:
+    """One task played by ``agent``: its result row, turn rows and trace lines."""
+    turns = play_task(agent, env, teacher_seed(config, run, task.index, salt))
+    step = turns[-1].info
+    trace = [f"Teacher: {task.text}"]
+    for t in turns:
+        c = t.decision.chosen
+        trace.append(f"Learner: {render(t.said)}   [Q {c.q:.3f} · I {c.info_gain:.3f} · E[R] "
+                     f"{c.expected_reward:.3f}{' · explored' if t.decision.explored else ''}]")
+        trace.append(f"Teacher: {render(t.reply) if t.reply is not None else '(silence)'}")
+    last = turns[-1]
+    asked = [t for t in turns if not isinstance(t.said, PointAnswer)]
+    act_reward = last.reward if isinstance(last.said, PointAnswer) else 0.0
+    pointed = last.said.pointing if isinstance(last.said, PointAnswer) else ()
+    row = {"run": run, "agent": name, "task": task.index, "scene": task.scene_id,
+           "instruction": task.text, "quantifier": task.ref.quantifier.symbol,
+           "predicted": ids(world.objects, pointed), "truth": ids(world.objects, task.satisfiers),
+           "correct": int(bool(step.get("correct", False))), "act_reward": act_reward,
+           "questions": len(asked), "question_cost": -sum(t.reward for t in asked),
+           "reward": sum(t.reward for t in turns), "f1": dialogue_f1(config.f1, task, world, step, agent),
+           "vocabulary": len(agent.belief.vocabulary) if agent.belief else 0}
+    return row, turn_rows(run, name, task.index, turns), trace
+
+
+def play_probe(config: DialogueConfig, run: int, name: str, agent: Agent, stream: Stream
+               ) -> tuple[dict, list[dict]]:
+    """The thesis's Table 5.2 task (``stream``: :func:`thesis_example.probe_stream`) played by ``agent``
+    after its evaluation."""
+    task = stream.tasks[0]
+    row, turns, _ = _play(config, run, name, agent, _env(config, stream), task, stream.worlds[PROBE_SCENE],
+                          salt=(PROBE_SALT,))
+    return row, turns
 
 
 def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
              on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str, dict[str, pd.DataFrame]]:
     from itl.experiments.protocols.resolution import make_stream
 
-    stream = make_stream(config, run)
-    rows, turns, trace, thetas = [], [], [], []
+    factory = world_factory(config.scenes, config.featurizer, config.featurizer_dir,
+                            feature_noise=config.feature_noise)
+    stream = make_stream(config, run, factory)
+    probe_scene = probe_stream(factory, config.seed, run, index=config.tasks, scene_id=PROBE_SCENE,
+                               a_referent=config.a_referent)
+    rows, turns, trace, thetas, probe_rows, probe_turns = [], [], [], [], [], []
     for name in config.agents:
         theta = theta_for(config, name, trained)
-        r, t, tr = run_agent(config, run, name, theta, stream, on_task)
+        probe: list = [probe_scene]
+        r, t, tr = run_agent(config, run, name, theta, stream, on_task, probe)
+        probe_rows.append(probe[0])
+        probe_turns += probe[1]
         rows += r
         turns += t
         trace += tr + [""]
@@ -330,7 +365,8 @@ def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
                   if trained else pd.DataFrame(columns=TRAJECTORY_COLUMNS))
     theta_columns = THETA_COLUMNS + (["trainer"] if config.trainer_named() else [])
     tables = {"turns": pd.DataFrame(turns, columns=TURN_COLUMNS), "theta": pd.DataFrame(thetas, columns=theta_columns),
-              "theta_trajectory": trajectory}
+              "theta_trajectory": trajectory, "table_5_2_results": pd.DataFrame(probe_rows, columns=PROBE_COLUMNS),
+              "table_5_2_turns": pd.DataFrame(probe_turns, columns=TURN_COLUMNS)}
     return pd.DataFrame(rows, columns=RESULT_COLUMNS), "\n".join(trace), tables
 
 
@@ -349,8 +385,6 @@ def table_5_1(results: pd.DataFrame, config: DialogueConfig) -> pd.DataFrame:
     return findings_table(findings, {MAIN: results}, reading_text(config), table="5.1")
 
 
-# the instruction of the thesis's Table 5.2, as our English renders it
-THESIS_5_2_INSTRUCTION = "Show me the two starry green cubes."
 
 
 def conversation_task(turns: pd.DataFrame, results: pd.DataFrame) -> tuple[int, int]:
@@ -389,11 +423,29 @@ def conversations_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, tas
     return "\n".join(lines)
 
 
+def probe_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, tasks: int) -> str:
+    """Every agent's conversation on the thesis's Table 5.2 task in run ``run``, then each agent's outcome
+    over all runs (:mod:`itl.experiments.protocols.thesis_example`)."""
+    lines = [f"Each agent plays the thesis's Table 5.2 task once after its {tasks} evaluation tasks (not scored "
+             "with them), on a scene of its run with exactly two starry green cubes.", ""]
+    lines.append(conversations_text(turns, results, run, int(results["task"].iloc[0])))
+    lines.append("Over the runs (mean): reward, F1 of the reference prediction, questions, correct")
+    for agent, g in results.groupby("agent", sort=False):
+        lines.append(f"  π_{agent}: {g['reward'].mean():+.2f}, {g['f1'].mean():.2f}, {g['questions'].mean():.1f}, "
+                     f"{g['correct'].mean():.2f} ({len(g)} runs)")
+    return "\n".join(lines) + "\n"
+
+
 def _report(out: Path, config: DialogueConfig, results: pd.DataFrame) -> None:
     atomic_write_csv(out / "stats.csv", table_5_1(results, config))
     turns = pd.read_csv(out / "turns.csv", keep_default_na=False)
     run, task = conversation_task(turns, results)
     atomic_write_text(out / "table_5_2.txt", conversations_text(turns, results, run, task))
+    probe = pd.read_csv(out / "table_5_2_results.csv", keep_default_na=False)
+    if len(probe):
+        probe_turns = pd.read_csv(out / "table_5_2_turns.csv", keep_default_na=False)
+        first = int(probe["run"].min())
+        atomic_write_text(out / "table_5_2_thesis.txt", probe_text(probe_turns, probe, first, config.tasks))
     trajectory = pd.read_csv(out / "theta_trajectory.csv", keep_default_na=False)
     if len(trajectory):
         from itl.dialogue.plots import theta_trajectory_plot
@@ -460,7 +512,7 @@ PROTOCOL = register(Protocol(
     preflight=check_scene_source,
     title=lambda c: f"dialogue: {c.runs} runs × {c.tasks} tasks (θ: {c.theta}; {reading_text(c)})",
     reading=DialogueConfig.reading,
-    tables=("turns", "theta", "theta_trajectory"),
+    tables=("turns", "theta", "theta_trajectory", "table_5_2_results", "table_5_2_turns"),
     report=_report,
 ))
 
