@@ -128,9 +128,14 @@ def test_chapter_6_tiny_plan_writes_both_tables_with_reading(tmp_path) -> None:
     t62 = pd.read_csv(tmp_path / "rearrangement/table_6_2.csv", keep_default_na=False)
     assert list(dict.fromkeys(t62.reading)) == ["code", "code+f1=final"] and len(t62) == len(tables["table_6_2"])
     assert sorted(t62.setting.unique()) == sorted(f"priors={s}" for s in PRIOR_SETTINGS)
-    assert "finding_matched" in t62.columns
+    assert "finding_matched" in t62.columns and not t62.options.str.contains("priors=").any()
+    assert t62[t62.reading == "code"].options.str.contains("f1=first, entropy-scope=task").all()
+    by_tasks = pd.read_csv(tmp_path / "rearrangement/table_6_2_by_tasks.csv", keep_default_na=False)
+    assert list(dict.fromkeys(by_tasks.reading)) == ["code", "code+f1=final"] and len(by_tasks) == 8
+    assert set(by_tasks.comparison) == {"sem-base"} and set(by_tasks.metric) == {"cR"}
     t64 = pd.read_csv(tmp_path / "fruit/table_6_4.csv", keep_default_na=False)
     assert list(dict.fromkeys(t64.reading)) == ["code", "code+f1=final"]
+    assert set(t64.metric) == {"cR", "mF1", "attempts"} and "finding_matched" in t64.columns
     cfg = json.loads((tmp_path / "fruit/code/config.json").read_text())
     assert (cfg["basket"], cfg["confusion"], cfg["act_eig"], cfg["f1"]) == ("fixed", 0.95, "mean", "first")
     plan = json.loads((tmp_path / "plan.json").read_text())

@@ -199,10 +199,16 @@ def _chapter_6(args: argparse.Namespace) -> int:
     if "table_6_2" in tables:
         t62 = tables["table_6_2"]
         print(t62[[c for c in cols if c in t62.columns]].to_string(index=False))
+    if "table_6_2_by_tasks" in tables:
+        t = tables["table_6_2_by_tasks"]
+        print(t[[c for c in cols if c in t.columns]].to_string(index=False))
     if "table_6_4" in tables:
-        print(tables["table_6_4"].to_string(index=False))
+        t = tables["table_6_4"]
+        print(t[[c for c in ("reading", "agent", "metric", "mean", "ci95", "thesis_mean", "thesis_ci95",
+                             "finding_matched") if c in t.columns]].to_string(index=False))
     print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
-    print(f"wrote {args.out}/rearrangement/table_6_2.csv, {args.out}/fruit/table_6_4.csv, plan.json and, per "
+    print(f"wrote {args.out}/rearrangement/table_6_2.csv, table_6_2_by_tasks.csv, {args.out}/fruit/table_6_4.csv, "
+          "plan.json and, per "
           "reading, rearrangement/<reading>/ (priors_<setting>/, table_6_3.txt, curves, differences) and "
           "fruit/<reading>/")
     return 0

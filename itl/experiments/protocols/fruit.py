@@ -161,23 +161,66 @@ PROTOCOL = register(Protocol(
 ))
 
 TABLE_6_4_COLUMNS = ["agent", "metric", "mean", "ci95", "runs", "thesis_mean", "thesis_ci95", "thesis_marked",
-                     "questions"]
+                     "finding", "finding_matched", "questions"]
+ATTEMPTS = "attempts"  # per task: the corrections received + 1
+ABOUT_THREE = (2.5, 3.5)  # the thesis's "on average ... 3 attempts" for π_corr, read as within half an attempt
+FINDINGS_6_4 = {"cR": "π_sem's cR highest, its CI apart from the others'",
+                "mF1": "mF1 not different: the agents' CIs overlap",
+                ATTEMPTS: "π_corr needs about 3 attempts per task (2.5-3.5; the calibration target)"}
+
+
+def _apart(lo_hi: dict[str, tuple[float, float]], agent: str) -> bool | str:
+    """cR: π_sem's interval above every other agent's ("" without π_sem or another agent)."""
+    if "sem" not in lo_hi or len(lo_hi) < 2:
+        return ""
+    others = [hi for a, (_, hi) in lo_hi.items() if a != "sem"]
+    if agent == "sem":
+        return bool(lo_hi["sem"][0] > max(others))
+    return bool(lo_hi[agent][1] < lo_hi["sem"][0])
+
+
+def _overlap(lo_hi: dict[str, tuple[float, float]], agent: str) -> bool | str:
+    """mF1: the agent's interval meets every other agent's."""
+    lo, hi = lo_hi[agent]
+    others = [(a, b) for k, (a, b) in lo_hi.items() if k != agent]
+    return bool(all(lo <= b and a <= hi for a, b in others)) if others else ""
 
 
 def table_6_4(results: pd.DataFrame, questions: str) -> pd.DataFrame:
-    """cR and mF1 (%) at the last task, mean ± 95% CI over runs, per agent, beside the thesis's values."""
+    """cR and mF1 (%) at the last task and attempts per task, mean ± 95% CI over runs, per agent, beside the
+    thesis's values, with the thesis's finding on each row and whether ours matches it."""
     last = results[results["task"] == results["task"].max()]
-    rows = []
+    per_run_attempts = (results.assign(a=results["attempts"] + 1).groupby(["agent", "run"])["a"].mean())
     thesis = {(v.agent, v.metric): v for v in TABLE_6_4}
-    for agent in sorted(last["agent"].unique(), key=["corr", "base", "sem"].index if set(
-            last["agent"]) <= {"corr", "base", "sem"} else str):
-        sub = last[last["agent"] == agent]
-        for metric in ("cum_reward", "mean_f1"):
-            scale = 100.0 if metric == "mean_f1" else 1.0
-            mean, half = mean_ci(sub[metric].to_numpy(dtype=float) * scale)
+    agents = sorted(last["agent"].unique(), key=["corr", "base", "sem"].index if set(
+        last["agent"]) <= {"corr", "base", "sem"} else str)
+    values: dict[str, dict[str, tuple[float, float, int]]] = {}
+    for metric in ("cum_reward", "mean_f1", ATTEMPTS):
+        values[metric] = {}
+        for agent in agents:
+            if metric == ATTEMPTS:
+                v = per_run_attempts.loc[agent].to_numpy(dtype=float)
+            else:
+                v = last[last["agent"] == agent][metric].to_numpy(dtype=float) * (100.0 if metric == "mean_f1" else 1.0)
+            mean, half = mean_ci(v)
+            values[metric][agent] = (float(mean), float(half), len(v))
+    rows = []
+    for agent in agents:
+        for metric, by_agent in values.items():
+            name = METRIC_NAMES.get(metric, metric)
+            mean, half, n = by_agent[agent]
+            lo_hi = {a: (m - h, m + h) for a, (m, h, _) in by_agent.items()}
+            if name == "cR":
+                matched = _apart(lo_hi, agent)
+            elif name == "mF1":
+                matched = _overlap(lo_hi, agent)
+            else:
+                matched = bool(ABOUT_THREE[0] <= mean <= ABOUT_THREE[1]) if agent == "corr" else ""
             t = thesis.get((agent, metric))
-            rows.append({"agent": agent, "metric": METRIC_NAMES[metric], "mean": float(mean), "ci95": float(half),
-                         "runs": len(sub), "thesis_mean": t.mean if t else float("nan"),
-                         "thesis_ci95": t.ci if t else float("nan"), "thesis_marked": bool(t.marked) if t else "",
+            thesis_mean = t.mean if t else (3.0 if (agent, name) == ("corr", ATTEMPTS) else float("nan"))
+            rows.append({"agent": agent, "metric": name, "mean": mean, "ci95": half, "runs": n,
+                         "thesis_mean": thesis_mean, "thesis_ci95": t.ci if t else float("nan"),
+                         "thesis_marked": bool(t.marked) if t else "",
+                         "finding": FINDINGS_6_4[name] if matched != "" else "", "finding_matched": matched,
                          "questions": questions})
     return pd.DataFrame(rows, columns=TABLE_6_4_COLUMNS)

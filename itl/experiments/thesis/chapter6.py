@@ -20,7 +20,7 @@ from typing import Any
 import pandas as pd
 
 from itl.experiments.protocols.rearrangement import PRIOR_SETTINGS, RearrangementConfig, turns_from_trace
-from itl.experiments.report.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row
+from itl.experiments.report.findings import METRICS, TABLE_6_2, TABLE_COLUMNS, _row, table_6_2_by_tasks
 from itl.experiments.report.io import atomic_write_csv, atomic_write_json, atomic_write_text
 from itl.experiments.report.plots import difference_curves
 from itl.experiments.report.statistics import comparison_table
@@ -72,6 +72,11 @@ def table_6_2(by_setting: dict[str, pd.DataFrame], reading: str, pairs: Sequence
     return pd.DataFrame(rows, columns=TABLE_COLUMNS)
 
 
+def settings_reading(config: RearrangementConfig) -> str:
+    """The reading of a folder of all prior settings: every reading but ``priors`` (its rows name the setting)."""
+    return ", ".join(f"{k.replace('_', '-')}={v}" for k, v in config.reading().items() if k != "priors")
+
+
 def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out: str | Path, workers: int = 1,
                       progress: bool = True, executor: Executor | None = None) -> pd.DataFrame:
     out = Path(out)
@@ -93,12 +98,12 @@ def run_rearrangement(config: RearrangementConfig, settings: Sequence[str], out:
     atomic_write_csv(out / "turns.csv", pd.concat(turns, ignore_index=True))
     if stats:
         atomic_write_csv(out / "stats.csv", pd.concat(stats, ignore_index=True))
-    reading = f"questions={config.questions}, task-theory={config.task_theory}"
-    if config.questions == "eig":  # the decision's readings: θ source and exact or Monte Carlo EIG
-        reading += f", theta={config.theta}, eig-samples={config.eig_samples}"
+    reading = settings_reading(config)
     table = table_6_2(by_setting, reading, pairs)
     table.insert(3, "questions", config.questions)
     atomic_write_csv(out / "table_6_2.csv", table)
+    if ("sem", "base") in pairs:
+        atomic_write_csv(out / "table_6_2_by_tasks.csv", table_6_2_by_tasks(by_setting, reading))
     for a, b in pairs:
         difference_curves(by_setting, out / f"differences_{a}-{b}.png", agent_a=a, agent_b=b,
                           title=f"π_{a} − π_{b} per prior setting (questions={config.questions})")
@@ -237,11 +242,11 @@ def _rescore(run: PlannedRun, cfg: Any, out: Path) -> pd.DataFrame:
         atomic_write_csv(folder / sub / "results.csv", results)
         by_setting[sub.replace("priors_", "priors=")] = results
     if run.part == "rearrangement":
-        from itl.experiments.protocols.base import reading_text
-
-        table = table_6_2(by_setting, reading_text(cfg), agent_pairs(cfg))
+        table = table_6_2(by_setting, settings_reading(cfg), agent_pairs(cfg))
         table.insert(3, "questions", cfg.questions)
         name = "table_6_2.csv"
+        if ("sem", "base") in agent_pairs(cfg):
+            atomic_write_csv(folder / "table_6_2_by_tasks.csv", table_6_2_by_tasks(by_setting, settings_reading(cfg)))
     else:
         table, name = table_6_4(by_setting[""], cfg.questions), "table_6_4.csv"
     atomic_write_csv(folder / name, table)
@@ -271,7 +276,7 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
     and ``plan.json``, from the finished folders (a reading not run is left out and marked in plan.json)."""
     out = Path(out)
     tables = {}
-    for part, name in (("rearrangement", "table_6_2"), ("fruit", "table_6_4")):
+    for part, name in (("rearrangement", "table_6_2"), ("rearrangement", "table_6_2_by_tasks"), ("fruit", "table_6_4")):
         blocks = [_named(pd.read_csv(out / r.folder / f"{name}.csv", keep_default_na=False), r.reading.name)
                   for r in runs if r.part == part and (out / r.folder / f"{name}.csv").is_file()]
         if blocks:
