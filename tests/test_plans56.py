@@ -86,6 +86,10 @@ def test_default_plans_are_the_trimmed_selection() -> None:
     assert [r.folder for r in c5_runs] == ["code/theta_train", "code/theta_thesis", "code+f1=final/theta_train",
                                            "code+f1=final/theta_thesis", "thesis-text/theta_thesis"]
     assert [r.rescored_from for r in c5_runs][2:4] == ["code/theta_train", "code/theta_thesis"]
+    assert [r.runs for r in c5_runs] == [None, None, None, None, 2]
+    assert [c5.to_config(r, DialogueConfig()).runs for r in c5_runs] == [5, 5, 5, 5, 2]
+    assert c5.to_config(c5_runs[4], DialogueConfig(runs=1)).runs == 1  # never more than asked for
+    assert c5.plan_text(c5_runs).splitlines()[4].endswith("--runs 2")
     c6_runs = c6.default_plan()
     assert [r.folder for r in c6_runs] == [
         "rearrangement/code", "rearrangement/code+f1=final", "fruit/code", "fruit/code+f1=final",

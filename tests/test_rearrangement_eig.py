@@ -97,7 +97,7 @@ def independent_q(belief, session, theta, analysis):
 def test_eig_policy_asks_what_q_ranks_highest(seed, name):
     analysis = "sem" if name == "sem" else "base"
     theta = THESIS_THETA[analysis]
-    policy = EigQuestions(Policy(theta, DecisionSettings(analysis)))
+    policy = EigQuestions(Policy(theta, DecisionSettings(analysis, act_eig="pairs")))  # independent_q's reading
     agent, env, task = session_for(seed, name, policy=policy)
     session = agent.session
     expected = independent_q(session.decision_belief(), session, theta, analysis)
@@ -122,7 +122,7 @@ def test_act_answers_are_the_referent_pairs_by_brute_force(analysis):
     for seed in (0, 3, 5):
         agent, _, task = session_for(seed)
         b = agent.session.decision_belief()
-        got = {a.formula: a.probability for a in move_act_answers(b, task.target, task.landmark, analysis)}
+        got = {a.formula: a.probability for a in move_act_answers(b, task.target, task.landmark, analysis, "pairs")}
         want = dict(brute_act_answers(b, task.target, task.landmark, analysis))
         assert set(got) == set(want)
         for f, p in want.items():

@@ -62,8 +62,10 @@ class DecisionSettings:
     """How the quantities are computed: the agent's decision ``analysis`` (sem | base), the readings
     ``entropy`` (marginals | weights) and ``act_value`` (referent | model), ``eig_samples`` (0: exact),
     the costs (c_point, c_ref), what "Show me a φ." asks for (``a_referent``), how a two-expression
-    act's I is computed (``act_eig``: pairs | mean; the protocol's act_answers reads it) and the atoms H[b]
-    sums over (``entropy_scope``: all | task, the task's content symbols given to :meth:`Policy.decide`)."""
+    act's I is computed (``act_eig``: mean | pairs; the protocol's act_answers reads it) and the atoms H[b]
+    sums over (``entropy_scope``: all | task, the task's content symbols given to :meth:`Policy.decide`).
+    ``all`` here, so a bare score of a belief needs no task; the agents and protocols take ``task``, the
+    authors' code's (:func:`itl.interaction.question_policy.make_question_policy`)."""
 
     analysis: str = "sem"
     entropy: str = "marginals"
@@ -72,7 +74,7 @@ class DecisionSettings:
     costs: Costs = DEFAULT_COSTS
     a_referent: str = "set"
     act_eig: str = "mean"
-    entropy_scope: str = "task"
+    entropy_scope: str = "all"
 
     def __post_init__(self) -> None:
         if self.analysis not in ("sem", "base"):

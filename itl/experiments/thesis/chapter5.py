@@ -50,11 +50,14 @@ def flips(start: Reading, values: dict[str, tuple[str, ...]]) -> tuple[Reading, 
 
 READINGS: tuple[Reading, ...] = (CODE, THESIS_TEXT) + flips(CODE, OTHER_VALUES)
 # what `itl reproduce chapter-5` runs unless --readings says otherwise: reading -> its θ sources.  θ=train
-# (SARSA on 300 tasks per agent and run, then the evaluation) costs about 35 min of 2 cores per reading,
-# θ=thesis about 5, so the whole plan (--readings all, about 6 h) is trimmed to the code reading under both,
-# the thesis-text reading under the thesis's θ and the free rescoring
+# (SARSA on 300 tasks per agent and run, then the evaluation) costs about 20 min of 2 cores under the code
+# reading, θ=thesis about 5, so the whole plan (--readings all, about 6 h) is trimmed to the code reading under both,
+# the thesis-text reading under the thesis's θ (2 runs, below) and the free rescoring
 DEFAULT_PLAN: dict[str, tuple[str, ...]] = {"code": THETA_READINGS, "code+f1=final": THETA_READINGS,
                                             "thesis-text": ("thesis",)}
+# the thesis-text reading costs about 6 times the code's per task (its Eq. 5.4 act value keeps every agent
+# asking until the subset questions run out, about 21 questions per task), so the trimmed plan runs it twice
+DEFAULT_RUNS: dict[str, int] = {"thesis-text": 2}
 
 
 @dataclass(frozen=True)
@@ -66,6 +69,7 @@ class PlannedRun:
     reading: Reading
     theta: str
     rescored_from: str | None = None
+    runs: int | None = None  # fewer runs than the base config's (a trimmed plan), None: the base's
 
 
 def _flipped(reading: Reading) -> tuple[str, str] | None:
@@ -75,10 +79,12 @@ def _flipped(reading: Reading) -> tuple[str, str] | None:
 
 
 def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_READINGS,
-         thetas_of: Mapping[str, Sequence[str]] | None = None) -> list[PlannedRun]:
+         thetas_of: Mapping[str, Sequence[str]] | None = None,
+         runs_of: Mapping[str, int] | None = None) -> list[PlannedRun]:
     """Every folder of the chapter once, reading by reading, θ=train before θ=thesis; a rescored folder
     after the run it rescores (which is planned even if its reading is not among ``readings``).
-    ``thetas_of``: reading name -> the only θ sources it runs under (e.g. :data:`DEFAULT_PLAN`)."""
+    ``thetas_of``: reading name -> the only θ sources it runs under (e.g. :data:`DEFAULT_PLAN`);
+    ``runs_of``: reading name -> at most this many runs (:data:`DEFAULT_RUNS`)."""
     runs: list[PlannedRun] = []
     for reading in readings:
         flip = _flipped(reading)
@@ -94,7 +100,7 @@ def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_R
                     runs.append(PlannedRun(source, CODE, theta))
             folder = f"{reading.name}/theta_{theta}"
             if all(r.folder != folder for r in runs):
-                runs.append(PlannedRun(folder, reading, theta, source))
+                runs.append(PlannedRun(folder, reading, theta, source, (runs_of or {}).get(reading.name)))
     return runs
 
 
@@ -109,7 +115,8 @@ def to_config(run: PlannedRun, base: DialogueConfig) -> DialogueConfig:
     left to the reading's trainer unless ``base`` sets them away from its own trainer's)."""
     own = DialogueConfig(trainer=base.trainer)
     sarsa = {k: getattr(base, k) for k in ("alpha", "gamma", "epsilon") if getattr(base, k) != getattr(own, k)}
-    return dataclasses.replace(base, **{**dict(run.reading.options), "theta": run.theta,
+    runs = base.runs if run.runs is None else min(base.runs, run.runs)
+    return dataclasses.replace(base, **{**dict(run.reading.options), "theta": run.theta, "runs": runs,
                                         **dict.fromkeys(("alpha", "gamma", "epsilon")), **sarsa})
 
 
@@ -176,7 +183,8 @@ def plan_text(runs: Sequence[PlannedRun]) -> str:
     """The plan for people: folder, θ source, reading flags (or the folder it rescores)."""
     lines = []
     for r in runs:
-        how = f"rescored from {r.rescored_from}" if r.rescored_from else f"--theta {r.theta} {r.reading.flags()}"
+        how = f"rescored from {r.rescored_from}" if r.rescored_from else f"--theta {r.theta} {r.reading.flags()}" + (
+            f" --runs {r.runs}" if r.runs is not None else "")
         lines.append(f"{r.folder:<44} {how}")
     return "\n".join(lines)
 
@@ -194,4 +202,4 @@ def reproduce(out: str | Path, cfg: DialogueConfig, executor: Executor | None = 
 def default_plan() -> list[PlannedRun]:
     """The plan ``itl reproduce chapter-5`` runs by default (:data:`DEFAULT_PLAN`)."""
     by_name = {r.name: r for r in READINGS}
-    return plan([by_name[n] for n in DEFAULT_PLAN], thetas_of=DEFAULT_PLAN)
+    return plan([by_name[n] for n in DEFAULT_PLAN], thetas_of=DEFAULT_PLAN, runs_of=DEFAULT_RUNS)
