@@ -106,6 +106,14 @@ def _wall(seconds: float) -> str:
     return f"{h} h {m:02d} min {s:02d} s" if h else f"{m} min {s:02d} s" if m else f"{s} s"
 
 
+def _planned_runs(chapter: object, readings: str | None) -> list:
+    """A chapter module's (5 or 6) default plan, or the plan of the named readings."""
+    by_name = {r.name: r for r in chapter.READINGS}  # type: ignore[attr-defined]
+    if readings is None:
+        return chapter.default_plan()  # type: ignore[attr-defined]
+    return chapter.plan([by_name[n] for n in _names(readings, by_name)])  # type: ignore[attr-defined]
+
+
 def _names(text: str | None, by_name: dict) -> list[str]:
     names = list(by_name) if text in (None, "all") else [n.strip() for n in text.split(",") if n.strip()]
     unknown = [n for n in names if n not in by_name]
@@ -148,9 +156,7 @@ def _chapter_5(args: argparse.Namespace) -> int:
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter5
 
-    by_name = {r.name: r for r in chapter5.READINGS}
-    runs = chapter5.default_plan() if args.readings is None else chapter5.plan(
-        [by_name[n] for n in _names(args.readings, by_name)])
+    runs = _planned_runs(chapter5, args.readings)
     if args.plan:
         print(chapter5.plan_text(runs))
         return 0
@@ -182,9 +188,7 @@ def _chapter_6(args: argparse.Namespace) -> int:
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter6
 
-    by_name = {r.name: r for r in chapter6.READINGS}
-    runs = chapter6.default_plan() if args.readings is None else chapter6.plan(
-        [by_name[n] for n in _names(args.readings, by_name)])
+    runs = _planned_runs(chapter6, args.readings)
     if args.plan:
         print(chapter6.plan_text(runs))
         return 0
