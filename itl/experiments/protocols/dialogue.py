@@ -278,11 +278,10 @@ def dialogue_f1(reading: str, task: ReferenceTask, world: World, step: dict, age
 
 
 def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream,
-              on_task: Callable[[], None] | None = None, probe: list | None = None
+              on_task: Callable[[], None] | None = None, after: Callable[[Agent], None] | None = None
               ) -> tuple[list[dict], list[dict], list[str]]:
-    """One agent on the evaluation stream: result rows, turn rows, trace lines.  With ``probe`` (a list
-    whose one item is the probe's stream), the agent then plays the thesis's Table 5.2 task and the
-    list becomes [its result row, its turn rows]."""
+    """One agent on the evaluation stream: result rows, turn rows, trace lines; ``after`` then gets the
+    agent as the evaluation left it (the Table 5.2 probe)."""
     from itl.experiments.protocols.resolution import describe_labels
 
     agent = make_agent(config, run, name, theta)
@@ -300,8 +299,8 @@ def run_agent(config: DialogueConfig, run: int, name: str, theta, stream: Stream
         turn_table += turns
         if on_task:
             on_task()
-    if probe is not None:
-        probe[:] = play_probe(config, run, name, agent, probe[0])
+    if after is not None:
+        after(agent)
     return finish_rows(rows), turn_table, trace
 
 
@@ -352,10 +351,13 @@ def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
     rows, turns, trace, thetas, probe_rows, probe_turns = [], [], [], [], [], []
     for name in config.agents:
         theta = theta_for(config, name, trained)
-        probe: list = [probe_scene]
-        r, t, tr = run_agent(config, run, name, theta, stream, on_task, probe)
-        probe_rows.append(probe[0])
-        probe_turns += probe[1]
+
+        def probe(agent: Agent, name: str = name) -> None:
+            row, turn_list = play_probe(config, run, name, agent, probe_scene)
+            probe_rows.append(row)
+            probe_turns.extend(turn_list)
+
+        r, t, tr = run_agent(config, run, name, theta, stream, on_task, after=probe)
         rows += r
         turns += t
         trace += tr + [""]
