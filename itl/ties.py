@@ -43,6 +43,7 @@ T = TypeVar("T")
 
 _perturbation: tuple[np.random.Generator, float] | None = None
 _perturbation_env: str | None = None
+_environment_read = False
 _counts = {"decisions": 0, "tied": 0}
 
 
@@ -76,8 +77,12 @@ def perturbed(seed: int, scale: float = 1e-13) -> Iterator[None]:
 
 
 def _active_perturbation() -> tuple[np.random.Generator, float] | None:
-    global _perturbation, _perturbation_env
-    if _perturbation is None:
+    """The hook's noise, if on: set by :func:`perturbed`, or by the environment the process started
+    with (read once: a worker process started inside the block; reading the environment on every
+    comparison cost a share of each decision)."""
+    global _perturbation, _perturbation_env, _environment_read
+    if _perturbation is None and not _environment_read:
+        _environment_read = True
         env = os.environ.get(PERTURB_ENV)
         if env and env != _perturbation_env:  # a worker process started inside perturbed(...)
             seed, scale = env.split(":")
@@ -135,6 +140,21 @@ def _audit(vals: list[float], winner: int, context: str, lowest: bool) -> None:
 def best(items: Sequence[T], score: Callable[[T], float], *, context: str, lowest: bool = False) -> T:
     """The winning item of ``items`` (canonical order) by ``score``: :func:`best_index` of the scores."""
     return items[best_index([score(x) for x in items], context=context, lowest=lowest)]
+
+
+def tied_with_best_columns(matrix: np.ndarray, *, lowest: bool = False, atol: float = ATOL) -> np.ndarray | None:
+    """:func:`tied_with_best` of every column of ``matrix`` at once, as a boolean mask of the matrix's
+    shape (one vectorised pass, the same element-wise comparisons), or None inside :func:`perturbed`,
+    where each column must draw its own noise in turn: the caller then asks column by column."""
+    if _active_perturbation() is not None:
+        return None
+    vals = np.asarray(matrix, dtype=np.float64)
+    if vals.ndim != 2 or vals.shape[0] == 0 or np.isnan(vals).any():
+        raise ValueError(f"tie classes of a {vals.shape} matrix: empty or NaN")
+    m = vals.min(axis=0) if lowest else vals.max(axis=0)
+    with np.errstate(invalid="ignore"):  # inf - inf
+        close = np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), np.abs(m)), atol)
+    return (vals == m) | (close & np.isfinite(vals) & np.isfinite(m))
 
 
 def tied_with_best(values: Sequence[float] | np.ndarray, *, lowest: bool = False, atol: float = ATOL) -> np.ndarray:

@@ -16,6 +16,7 @@ weight vectors, never by recompiling.
 
 from __future__ import annotations
 
+import functools
 import os
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
@@ -23,13 +24,14 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
+import torch
 
 from itl.belief.config import DEFAULT_TAU, BeliefConfig
 from itl.belief.mpe import MpeWorld, canonical_mpe, mpe_world
 from itl.belief.persistence import MemoryFileError, read_belief, save_belief
 from itl.belief.program import RuleSource, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneDescriptionError
-from itl.grounding.network import PrototypeGrounder
+from itl.grounding.network import PrototypeGrounder, cosine_rows, ground_scene
 from itl.grounding.prototypes import Prototypes, compute_prototypes
 from itl.grounding.support import SupportMemory, check_embeddings
 from itl.logic.atoms import atom_key
@@ -57,7 +59,6 @@ class _Snapshot:
     theory: Any  # itl.reasoning.Theory: base program + Δ
     memory: SupportMemory
     prototypes: Prototypes | None
-    grounder: PrototypeGrounder | None
     base_weights: dict[str, float]
     grounded_weights: dict[str, float]
     cache: dict[Any, Any] = field(default_factory=dict)
@@ -108,7 +109,7 @@ class Belief:
                 vocab += (s,)
                 memory = memory.with_symbol(s, cfg.new_symbol_weight(s))
         memory = memory.start_scene(scene.objects, x, {s: cfg.prior(s) for s in vocab})
-        self._s = _relabel(_Snapshot(cfg, scene, vocab, rule_srcs, derived, (), None, memory, None, None, {}, {}),
+        self._s = _relabel(_Snapshot(cfg, scene, vocab, rule_srcs, derived, (), None, memory, None, {}, {}),
                            recompile=True)
 
     @classmethod
@@ -177,8 +178,14 @@ class Belief:
 
     @property
     def grounder(self) -> PrototypeGrounder | None:
-        """The torch module behind ``nn(grounder, [o]) :: p(o).``"""
-        return self._s.grounder
+        """The torch module behind ``nn(grounder, [o]) :: p(o).`` (built on first use: an update
+        computes w_g without it)."""
+        s = self._s
+        if s.prototypes is None:
+            return None
+        if "grounder" not in s.cache:
+            s.cache["grounder"] = PrototypeGrounder.from_prototypes(s.prototypes)
+        return s.cache["grounder"]
 
     @property
     def theory(self) -> Any:
@@ -187,7 +194,7 @@ class Belief:
 
     def atoms(self) -> list[str]:
         """Keys of the grounded atoms p(o), object-major."""
-        return [atom_key(p, o) for o in self.objects for p in self.vocabulary]
+        return list(_atom_keys(self._s.scene.objects, self._s.vocabulary))
 
     def labels(self) -> dict[str, float]:
         """y_p(o) = CON_{w_b}(p(o) | b) for the current scene (the memory's current entries)."""
@@ -319,6 +326,15 @@ class Belief:
 
             cache[key] = reported_marginals(self.atoms(), self._s.theory.marginals(weights=self.weights(kind)))
         return dict(cache[key])
+
+    def query_memo(self, key: Any, value: Any = None) -> Any:
+        """A value derived from this belief as it is now, remembered under ``key`` (a hashable tuple
+        naming the query): with ``value`` stores it, without returns it or None.  Forgotten on any
+        change, like the belief's own query cache."""
+        if value is None:
+            return self._s.cache.get(key)
+        self._s.cache[key] = value
+        return value
 
     def con(self, formula: Formula | str, kind: WeightKind = "grounded") -> float:
         """CON_w(φ | b) = WMC(φ ∧ Δ) / WMC(Δ) of a ground formula or ground ProbLog text
@@ -694,20 +710,36 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     objects, vocab = s.scene.objects, s.vocabulary
     if vocab:
         marg = theory.marginals(weights=base)
-        y = np.array([[marg[atom_key(p, o)] for p in vocab] for o in objects], dtype=np.float64)
+        keys = _atom_keys(objects, vocab)
+        y = np.array([marg[k] for k in keys], dtype=np.float64).reshape(len(objects), len(vocab))
     else:
         y = np.zeros((len(objects), 0))
     memory = s.memory.with_scene_labels(np.clip(y, 0.0, 1.0))
     # steps 3–4: prototypes from the whole memory, grounded weights for the scene
     if vocab:
         protos = compute_prototypes(memory, s.config.tau, s.config.fallback, draw=len(s.delta))
-        grounder = PrototypeGrounder.from_prototypes(protos)
-        wg = grounder.predict(memory.scene_x)
-        grounded = {atom_key(p, o): float(wg[i, j]) for i, o in enumerate(objects) for j, p in enumerate(vocab)}
+        wg = ground_scene(protos, _scene_rows(memory))
+        grounded = dict(zip(keys, wg.ravel().tolist(), strict=True))
     else:
-        protos, grounder, grounded = None, None, {}
-    return replace(s, theory=theory, memory=memory, prototypes=protos, grounder=grounder, base_weights=base,
+        protos, grounded = None, {}
+    return replace(s, theory=theory, memory=memory, prototypes=protos, base_weights=base,
                    grounded_weights=grounded, cache={})
+
+
+@functools.lru_cache(maxsize=64)
+def _atom_keys(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> tuple[str, ...]:
+    """Keys of the grounded atoms p(o), object-major (asked for on every update and query)."""
+    return tuple(atom_key(p, o) for o in objects for p in vocabulary)
+
+
+def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:
+    """The scene embeddings' side of the network's cosines, once per scene (the memory's cache is kept
+    while only the scene's labels change)."""
+    key = "cosine-rows"
+    rows = memory._cache.get(key)
+    if rows is None:
+        rows = memory._cache[key] = cosine_rows(torch.from_numpy(np.array(memory.scene_x, dtype=np.float64)))
+    return rows
 
 
 def _conjoin(theory: Any, f: Formula, source: str | None) -> Any:
@@ -728,7 +760,7 @@ def _restore_scene(memory: SupportMemory, cfg: BeliefConfig, relations: Sequence
     rules = name_blocks(rules)
     derived = frozenset(rule_heads(rules))
     snap = _Snapshot(cfg, scene, tuple(memory.symbols), tuple(rules), derived, tuple(delta), None, memory,
-                     None, None, {}, {})
+                     None, {}, {})
     try:
         snap = _relabel(snap, recompile=True)
     except ItlError as exc:

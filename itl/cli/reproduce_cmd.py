@@ -14,6 +14,7 @@ from pathlib import Path
 
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
+from itl.experiments.run.clock import Clock, duration
 
 TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
@@ -68,17 +69,15 @@ def run(args: argparse.Namespace) -> int:
         if not args.out and not args.plan:
             raise ItlError(f"{args.table} needs --out DIR")
     if args.table == "all":
-        import time
-
-        out, started, walls = Path(args.out), time.perf_counter(), []
+        out, total, parts = Path(args.out), _clock(args), []
         for chapter, fn in (("chapter4", _chapter_4), ("relational", _relational), ("chapter5", _chapter_5),
                             ("chapter6", _chapter_6)):
             args.out = str(out / chapter)
             print(f"== {chapter} → {args.out}", flush=True)
-            begun = time.perf_counter()
+            clock = _clock(args)
             fn(args)
-            walls.append(f"{chapter} {_wall(time.perf_counter() - begun)}")
-        print(f"wall time {_wall(time.perf_counter() - started)} ({', '.join(walls)})")
+            parts.append(f"{chapter} {duration(clock.wall)} wall, {duration(clock.cpu)} CPU")
+        print(f"all chapters: {total.text()}; {'; '.join(parts)}")
         return 0
     if args.table == "chapter-4":
         return _chapter_4(args)
@@ -99,11 +98,8 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _wall(seconds: float) -> str:
-    """Wall time for people: ``1 h 02 min 03 s``, ``4 min 05 s``, ``12 s``."""
-    m, s = divmod(round(seconds), 60)
-    h, m = divmod(m, 60)
-    return f"{h} h {m:02d} min {s:02d} s" if h else f"{m} min {s:02d} s" if m else f"{s} s"
+def _clock(args: argparse.Namespace) -> Clock:
+    return Clock(driver_only=getattr(args, "executor", "local") == "ray")
 
 
 def _planned_runs(chapter: object, readings: str | None) -> list:
@@ -123,8 +119,6 @@ def _names(text: str | None, by_name: dict) -> list[str]:
 
 
 def _chapter_4(args: argparse.Namespace) -> int:
-    import time
-
     from itl.experiments.protocols.resolution import ResolutionConfig
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter4 as c4
@@ -140,19 +134,17 @@ def _chapter_4(args: argparse.Namespace) -> int:
     if args.plan:
         print(c4.plan_text(runs))
         return 0
-    started = time.perf_counter()
+    clock = _clock(args)
     with signals_interrupt(), executor_from_args(args) as executor:  # SIGTERM/SIGHUP stop the workers too
         folders = c4.execute(runs, base, args.out, executor=executor, progress=not args.no_progress)
     tables = c4.assemble(runs, args.out)
     print(tables["readings"].to_string(index=False))
-    print(f"{len(folders)} result folders; {time.perf_counter() - started:.0f} s")
+    print(f"{len(folders)} result folders; {clock.text()}")
     print(f"wrote {args.out}/table_4_3.csv, table_4_4.csv, readings.csv, plan.json and the plots")
     return 0
 
 
 def _chapter_5(args: argparse.Namespace) -> int:
-    import time
-
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import chapter5
 
@@ -160,7 +152,7 @@ def _chapter_5(args: argparse.Namespace) -> int:
     if args.plan:
         print(chapter5.plan_text(runs))
         return 0
-    started = time.perf_counter()
+    clock = _clock(args)
     cfg = chapter5.config(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
                           train_tasks=args.train_tasks)
     with signals_interrupt(), executor_from_args(args) as executor:
@@ -173,7 +165,7 @@ def _chapter_5(args: argparse.Namespace) -> int:
         if example.is_file():
             print(f"Table 5.2, {run.folder}:\n{example.read_text()}")
             break
-    print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
+    print(f"{len(runs)} result folders; {clock.text()}")
     print(f"wrote {args.out}/table_5_1.csv, plan.json and, in each <reading>/theta_<train|thesis>/, results.csv, "
           "stats.csv (Table 5.1), and for the folders run turns.csv, theta.csv, curves.png (Fig. 5.2), "
           "table_5_2.txt, traces.txt")
@@ -181,8 +173,6 @@ def _chapter_5(args: argparse.Namespace) -> int:
 
 
 def _chapter_6(args: argparse.Namespace) -> int:
-    import time
-
     from itl.experiments.protocols.fruit import FruitConfig
     from itl.experiments.protocols.rearrangement import RearrangementConfig
     from itl.experiments.run.shutdown import signals_interrupt
@@ -192,7 +182,7 @@ def _chapter_6(args: argparse.Namespace) -> int:
     if args.plan:
         print(chapter6.plan_text(runs))
         return 0
-    started = time.perf_counter()
+    clock = _clock(args)
     rearrangement = RearrangementConfig(runs=args.runs, tasks=args.tasks, seed=args.seed, scenes=args.scenes,
                                         eig_samples=args.rearrangement_eig_samples)
     fruit = FruitConfig(seed=args.seed)
@@ -210,7 +200,7 @@ def _chapter_6(args: argparse.Namespace) -> int:
         t = tables["table_6_4"]
         print(t[[c for c in ("reading", "agent", "metric", "mean", "ci95", "thesis_mean", "thesis_ci95",
                              "finding_matched") if c in t.columns]].to_string(index=False))
-    print(f"{len(runs)} result folders; {time.perf_counter() - started:.0f} s")
+    print(f"{len(runs)} result folders; {clock.text()}")
     print(f"wrote {args.out}/rearrangement/table_6_2.csv, table_6_2_by_tasks.csv, {args.out}/fruit/table_6_4.csv, "
           "plan.json and, per "
           "reading, rearrangement/<reading>/ (priors_<setting>/, table_6_3.txt, curves, differences) and "
@@ -219,19 +209,17 @@ def _chapter_6(args: argparse.Namespace) -> int:
 
 
 def _relational(args: argparse.Namespace) -> int:
-    import time
-
     from itl.experiments.protocols.resolution import ResolutionConfig
     from itl.experiments.run.shutdown import signals_interrupt
     from itl.experiments.thesis import relational
 
-    started = time.perf_counter()
+    clock = _clock(args)
     cfg = relational.config(ResolutionConfig(runs=args.runs, tasks=args.tasks, scenes=args.scenes, seed=args.seed))
     with signals_interrupt(), executor_from_args(args) as executor:
         table = relational.reproduce(args.out, cfg, executor=executor, workers=args.workers,
                                      progress=not args.no_progress)
     cols = ["comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[[c for c in cols if c in table.columns]].to_string(index=False))
-    print(f"{time.perf_counter() - started:.0f} s; wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt, "
+    print(f"{clock.text()}; wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt, "
           "table_relational.csv")
     return 0

@@ -40,11 +40,12 @@ class HypotheticalEntropies:
     updates: int = 0
 
     def __call__(self, formula: Formula) -> float:
-        if formula not in self.values:
+        value = self.values.get(formula)
+        if value is None:
             hypothetical = self.belief.hypothetical(formula, source="hypothetical answer")
-            self.values[formula] = belief_entropy(hypothetical, self.entropy, self.symbols)
+            value = self.values[formula] = belief_entropy(hypothetical, self.entropy, self.symbols)
             self.updates += 1
-        return self.values[formula]
+        return value
 
 
 def expected_information_gain(h_now: float, answers: Sequence[PossibleAnswer], entropies: HypotheticalEntropies,

@@ -55,6 +55,10 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
     """Every D with CON_w(ψ ∧ ∧_{o∈D} φ[x/o] ∧ ∧_{o∉D} ¬φ[x/o] | b) > 0 whose size ``quantifier`` (default:
     r's) admits, in depth-first order (φ true before false, objects in scene order); ψ = ``given`` or ⊤."""
     q = quantifier or ref.quantifier
+    key = ("satisfier-sets", ref, q, kind, given)
+    known = belief.query_memo(key)
+    if known is not None:  # the act and the question on the same expression ask for the same sets
+        return list(known)
     objects = belief.objects
     lo, hi = size_bounds(q, len(objects))
     phis = [instantiate_ref(ref, o, objects) for o in objects]
@@ -74,6 +78,7 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
 
     root = belief.refinement(kind)
     search(0, (), root if given is None else root.conjoin(given))
+    belief.query_memo(key, tuple(out))
     return out
 
 

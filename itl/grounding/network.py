@@ -27,18 +27,36 @@ def _cosine(x: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
 
     Cosines do not depend on scale, so every row is first divided by its largest magnitude: huge finite
     embeddings (1e200) would otherwise overflow the norms to inf and the cosines to NaN."""
-    x, z = _rescaled(x), _rescaled(z)
+    return _cosine_of_rows(cosine_rows(x), z)
+
+
+def cosine_rows(x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """The embeddings' side of :func:`_cosine` (rescaled rows and their norms): a scene's embeddings do
+    not change while its labels do, so a belief computes this once per scene."""
+    r = _rescaled(x)
+    return r, torch.linalg.vector_norm(r, dim=1)
+
+
+def _cosine_of_rows(rows: tuple[torch.Tensor, torch.Tensor], z: torch.Tensor) -> torch.Tensor:
+    x, xn = rows
+    z = _rescaled(z)
     zn = torch.linalg.vector_norm(z, dim=1)
-    xn = torch.linalg.vector_norm(x, dim=1)
     dots = x @ z.T
-    denom = xn[:, None] * zn[None, :]
-    return torch.where(denom > 0, dots / torch.where(denom > 0, denom, torch.ones_like(denom)),
-                       torch.zeros_like(dots))
+    denom = torch.outer(xn, zn)
+    defined = denom > 0
+    return torch.where(defined, dots / torch.where(defined, denom, 1.0), 0.0)
 
 
 def _rescaled(v: torch.Tensor) -> torch.Tensor:
     peak = v.abs().amax(dim=1, keepdim=True)
-    return v / torch.where(peak > 0, peak, torch.ones_like(peak))
+    return v / torch.where(peak > 0, peak, 1.0)
+
+
+def grounded_probabilities(rows: tuple[torch.Tensor, torch.Tensor], positive: torch.Tensor,
+                           negative: torch.Tensor) -> torch.Tensor:
+    """σ(cos(x, z⁺) − cos(x, z⁻)) from :func:`cosine_rows` of the embeddings: the network's forward pass
+    without building the module (the belief's hypothetical updates call it many times per decision)."""
+    return torch.sigmoid(_cosine_of_rows(rows, positive) - _cosine_of_rows(rows, negative))
 
 
 class PrototypeGrounder(torch.nn.Module):
@@ -60,11 +78,18 @@ class PrototypeGrounder(torch.nn.Module):
         return cls(protos.symbols, protos.positive, protos.negative)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        x = x.to(torch.float64)
-        return torch.sigmoid(_cosine(x, self.positive) - _cosine(x, self.negative))
+        return grounded_probabilities(cosine_rows(x.to(torch.float64)), self.positive, self.negative)
 
     def predict(self, embeddings: np.ndarray) -> np.ndarray:
         """numpy in, numpy out; validates embeddings (zero / NaN rows are errors)."""
         x = check_embeddings(embeddings, dim=self.positive.shape[1])
         with torch.no_grad():
             return self.forward(torch.from_numpy(np.array(x))).numpy()
+
+
+def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor]) -> np.ndarray:
+    """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``rows``: the same
+    numbers as ``PrototypeGrounder.from_prototypes(protos).predict(x)``."""
+    pos = torch.from_numpy(np.array(protos.positive, dtype=np.float64))
+    neg = torch.from_numpy(np.array(protos.negative, dtype=np.float64))
+    return grounded_probabilities(rows, pos, neg).numpy()  # no tensor here asks for gradients

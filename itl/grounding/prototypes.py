@@ -19,7 +19,7 @@ import numpy as np
 
 from itl.grounding.fallback import SupportFallback
 from itl.grounding.support import SupportMemory, support_masks
-from itl.ties import tied_with_best
+from itl.ties import tied_with_best, tied_with_best_columns
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,25 +90,51 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
 
     ``draw`` numbers the update within the current scene (the belief passes |Δ|); with a ``random``
     fallback it selects the draw, so the same update point always makes the same choice."""
-    v, d = len(memory.symbols), memory.dim
     if len(memory) == 0:
         raise ValueError("cannot compute prototypes from an empty support memory")
     past = _past_sums(memory, tau)
     cur = _sums(memory.scene_x, memory.scene_y, tau)
     pos_sum, pos_cnt = past.pos_sum + cur.pos_sum, past.pos_cnt + cur.pos_cnt
     neg_sum, neg_cnt = past.neg_sum + cur.neg_sum, past.neg_cnt + cur.neg_cnt
-    positive = np.empty((v, d))
-    negative = np.empty((v, d))
-    pfb, nfb = [-1] * v, [-1] * v
-    for j in range(v):
-        if pos_cnt[j]:
-            positive[j] = pos_sum[j] / pos_cnt[j]
-        else:
-            pfb[j], positive[j] = _fallback(memory, j, True, fallback, draw)
-        if neg_cnt[j]:
-            negative[j] = neg_sum[j] / neg_cnt[j]
-        else:
-            nfb[j], negative[j] = _fallback(memory, j, False, fallback, draw)
+    with np.errstate(invalid="ignore", divide="ignore"):  # empty sets: rows replaced by their fallback below
+        positive = pos_sum / pos_cnt[:, None]
+        negative = neg_sum / neg_cnt[:, None]
+    pfb, nfb = [-1] * len(memory.symbols), [-1] * len(memory.symbols)
+    need_pos, need_neg = np.flatnonzero(pos_cnt == 0), np.flatnonzero(neg_cnt == 0)
+    if len(need_pos) or len(need_neg):
+        _fill_fallbacks(memory, (positive, negative), (pfb, nfb), (need_pos, need_neg), fallback, draw)
     positive.setflags(write=False)
     negative.setflags(write=False)
     return Prototypes(memory.symbols, positive, negative, tuple(pfb), tuple(nfb))
+
+
+def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[list[int], list[int]],
+                    need: tuple[np.ndarray, np.ndarray], rule: SupportFallback, draw: int) -> None:
+    """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry, all tie classes
+    in one pass; inside :func:`~itl.ties.perturbed` column by column, in symbol order, as the hook's
+    draws require."""
+    labels = np.concatenate([memory.past_y, memory.scene_y])
+    ties = [tied_with_best_columns(labels[:, cols], lowest=not positive) if len(cols) else []
+            for cols, positive in zip(need, (True, False), strict=True)]
+    if any(t is None for t in ties):
+        for j in sorted({int(j) for cols in need for j in cols}):
+            for k, positive in enumerate((True, False)):
+                if j in need[k]:
+                    used[k][j], protos[k][j] = _fallback(memory, j, positive, rule, draw)
+        return
+    entries = np.concatenate([memory.past_x, memory.scene_x])
+    for k, positive in enumerate((True, False)):
+        cols = need[k]
+        if not len(cols):
+            continue
+        mask = ties[k]
+        idx = mask.argmax(axis=0)  # the first tied entry: the choice of ``first`` and of a single tie
+        if rule.rule != "first":
+            for c, j in enumerate(cols):
+                tied = np.flatnonzero(mask[:, c])
+                if len(tied) > 1:
+                    idx[c] = rule.choose(tied, memory.symbols[j], positive, memory.scene, draw)
+        w = labels[idx, cols] if positive else 1.0 - labels[idx, cols]
+        protos[k][cols] = w[:, None] * entries[idx]
+        for j, i in zip(cols.tolist(), idx.tolist(), strict=True):
+            used[k][j] = i

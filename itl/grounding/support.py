@@ -137,7 +137,8 @@ class SupportMemory:
                              self.scene_objects, self.scene_x, _frozen(np.concatenate([self.scene_y, col_s], axis=1)))
 
     def _cache_for_past(self) -> dict[Any, Any]:
-        """Aggregates over the frozen past stay valid when only the scene labels change."""
+        """Aggregates over the frozen past, and anything of the scene's embeddings alone, stay valid when
+        only the scene labels change."""
         return self._cache
 
     # ---- views --------------------------------------------------------------------------------

@@ -62,6 +62,8 @@ class Compiler:
         self._dag = None
         self._dag_index: dict[int, int] = {}
         self.ad_groups = self._ad_groups()
+        self._layout: tuple[list[float], list[bool]] | None = None
+        self._lw_memo: list[tuple[dict[str, float], tuple[list[float], list[float]]]] = []
         self.base = self._base()
 
     # -- AD groups and weights ------------------------------------------------------------
@@ -77,36 +79,56 @@ class Compiler:
         """(log w(x), log w(¬x)) per variable (index 0 unused), ProbLog's AD convention:
         AD members weigh (p, 1) and the extra "none" atom (1 − Σp, 1) under an exactly-one
         constraint, so WMC sums to one and literal marginals are the AD probabilities."""
-        n = len(self.atomics)
-        p = [0.0] * (n + 1)
-        for i, at in enumerate(self.atomics, start=1):
-            p[i] = at.probability if at.probability is not None else 0.0
+        p0, in_ad = self._weight_layout()
+        p = list(p0)
         if overrides:
+            var_of_name = self.var_of_name
             for name, w in overrides.items():
-                v = self.var_of_name.get(name)
+                v = var_of_name.get(name)
                 if v is None:
                     continue
                 w = float(w)
                 if not 0.0 <= w <= 1.0 or math.isnan(w):
                     raise ValueError(f"weight of {name} must be a probability, got {w}")
                 p[v] = w
-        pos = [0.0] * (n + 1)
-        neg = [0.0] * (n + 1)
-        in_ad = set()
         for members, extra in self.ad_groups:
             total = sum(p[m] for m in members)
             if total > 1.0 + 1e-9:
                 names = ", ".join(self.atomics[m - 1].name for m in members)
                 raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names})")
-            for m in members:
-                in_ad.add(m)
             if extra is not None:
                 p[extra] = max(0.0, 1.0 - total)
-                in_ad.add(extra)
-        for v in range(1, n + 1):
-            pos[v] = _log(p[v])
-            neg[v] = 0.0 if v in in_ad else _log(1.0 - p[v])
+        pos = [_log(q) for q in p]
+        pos[0] = 0.0
+        neg = [0.0 if ad else _log(1.0 - q) for q, ad in zip(p, in_ad, strict=True)]
+        neg[0] = 0.0
         return pos, neg
+
+    def _weight_layout(self) -> tuple[list[float], list[bool]]:
+        """The atoms' own probabilities (index 0 unused) and which variables belong to an AD group;
+        fixed for the compiler's program, so computed once."""
+        if self._layout is None:
+            n = len(self.atomics)
+            p0 = [0.0] + [at.probability if at.probability is not None else 0.0 for at in self.atomics]
+            in_ad = [False] * (n + 1)
+            for members, extra in self.ad_groups:
+                for m in members:
+                    in_ad[m] = True
+                if extra is not None:
+                    in_ad[extra] = True
+            self._layout = (p0, in_ad)
+        return self._layout
+
+    def cached_log_weights(self, overrides: Mapping[str, float]) -> tuple[list[float], list[float]]:
+        """:meth:`log_weights`, remembered for the last few distinct weight maps (compared by value): the
+        theories of one decision's hypothetical updates share this compiler and ask for the same base
+        weights every time."""
+        for key, lw in self._lw_memo:
+            if key == overrides:
+                return lw
+        lw = self.log_weights(overrides)
+        self._lw_memo = [(dict(overrides), lw), *self._lw_memo[:3]]
+        return lw
 
     # -- compiling the ground program ---------------------------------------------------------
     def _base(self) -> SddNode:

@@ -38,7 +38,7 @@ class _Core:
         self.order_key = order_key
         self.compiler = Compiler(program, order_key)
         self.cache: dict[Formula, SddNode] = {}
-        self._plan: tuple[Compiler, list[tuple[int, str, int | None, bool]]] | None = None
+        self._plan: tuple[Compiler, list[tuple[int, str, int | None, bool]], list[tuple[str, int | None]]] | None = None
 
     def current(self) -> Compiler:
         """The compiler for the program as grounded so far (rebuilt if grounding added atoms)."""
@@ -67,8 +67,18 @@ class _Core:
                     continue
                 key = program.atom_node(at.name)
                 rows.append((v, at.name, key, key is None or _is_atom_node(program, key, at)))
-            self._plan = (comp, rows)
+            used = {name: key for _, name, key, _ in rows}
+            # a query's own grounding decides (evidence propagation may have made it, e.g., false)
+            own = [(name, key) for name, key in program.queries if name not in used or used[name] != key]
+            self._plan = (comp, rows, own)
         return self._plan[1]
+
+    def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
+        """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
+        atom of the plan, or whose grounding is not the plan's (evidence propagation may have made it,
+        e.g., false)."""
+        self.marginal_plan(comp)
+        return self._plan[2]
 
 
 class Theory:
@@ -231,7 +241,7 @@ class Theory:
             last = self._lw_last
             if last is not None and last[0] == weights:
                 return last[1]
-            lw = self._comp.log_weights({**self._overrides, **weights})
+            lw = self._comp.cached_log_weights({**self._overrides, **weights})
             self._lw_last = (dict(weights), lw)
             return lw
         if self._lw is None:
@@ -274,17 +284,15 @@ class Theory:
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
         out = {}
-        used: dict[str, int | None] = {}
+        literal_pr, exp = wmc.manager.literal_pr, math.exp
         for v, name, key, simple in plan:
-            used[name] = key
             if simple:
-                out[name] = _clip(wmc.marginal(v))
+                p = exp(literal_pr(v))  # Wmc.marginal, clipped as _clip does (inlined: the hot loop)
+                out[name] = 0.0 if p < 0.0 else 1.0 if p > 1.0 else p
             else:  # the atom has other clauses too: its probability is not its fact's
                 out[name] = self._query(name, key, lw, wmc)
-        for name, key in self._core.program.queries:
-            # a query's own grounding decides (evidence propagation may have made it, e.g., false)
-            if name not in out or used.get(name, key) != key:
-                out[name] = self._query(name, key, lw, wmc)
+        for name, key in self._core.own_queries(comp):
+            out[name] = self._query(name, key, lw, wmc)
         return out
 
     def _query(self, name: str, key: int | None, lw, wmc: Wmc) -> float:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import time
 import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -42,6 +43,7 @@ class RunOutput:
     frame: pd.DataFrame
     trace: str
     tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    cpu_seconds: float = field(default=0.0, compare=False)  # CPU time of the computing process on this job
 
 
 @dataclass(frozen=True)
@@ -61,11 +63,12 @@ def execute(job: Job, on_task: Callable[[], None] | None = None) -> RunOutput:
     """Compute one job: the protocol's optional train phase, then its evaluation run."""
     from itl.experiments.protocols.registry import get_protocol
 
+    started = time.process_time()
     proto = get_protocol(job.protocol)
     config = proto.make_config(job.config)
     trained = proto.train(config, job.run, on_task) if proto.train is not None else None
     frame, trace, *extra = proto.run(config, job.run, trained, on_task)
-    return RunOutput(frame, trace, dict(extra[0]) if extra else {})
+    return RunOutput(frame, trace, dict(extra[0]) if extra else {}, cpu_seconds=time.process_time() - started)
 
 
 def units(job: Job) -> int:

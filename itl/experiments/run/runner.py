@@ -6,8 +6,8 @@ by the driver when a run finishes, so an interrupted experiment resumes from its
 warning naming the file, so an edited value never reaches the merged results); then
 the merged ``results.csv``, ``stats.csv`` (paired t-tests over every pair of agents, beside the
 protocol's readings), ``curves.png`` and
-``traces.txt``; ``timing.json`` holds the wall time of the last invocation (kept out of the CSV, which
-depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.run.executors` executor.
+``traces.txt``; ``timing.json`` holds the wall time of the last invocation and the CPU time its runs took
+(kept out of the CSV, which depends on the seed alone).  Runs are computed by an :mod:`~itl.experiments.run.executors` executor.
 """
 
 from __future__ import annotations
@@ -90,8 +90,14 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     bar = progress_bar(total=config.runs * per_run, initial=(config.runs - len(todo)) * per_run, unit="task",
                        desc=f"{proto.name} → {out.name}", disable=not progress)
     jobs = [Job(proto.name, config.to_dict(), run) for run in todo]
+    cpu = [0.0]
+
+    def done(job: Job, output: RunOutput) -> None:
+        write_run(out, job.run, output)
+        cpu[0] += output.cpu_seconds
+
     try:
-        failures = executor.run(jobs, lambda job, output: write_run(out, job.run, output), bar.update)
+        failures = executor.run(jobs, done, bar.update)
     finally:
         bar.close()
     if failures:
@@ -102,7 +108,8 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
         seconds = time.perf_counter() - started
         updates = len(todo) * per_run
         atomic_write_json(out / "timing.json", {"runs_done": len(todo), "workers": workers, "seconds": seconds,
-                                                "belief_updates": updates, "updates_per_second": updates / seconds})
+                                                "cpu_seconds": cpu[0], "belief_updates": updates,
+                                                "updates_per_second": updates / seconds})
     return summarise(out, config, pairs)
 
 
