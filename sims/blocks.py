@@ -1,4 +1,5 @@
-"""The blocks domain: sample a scene description of 4-10 blocks from a seed.
+"""The blocks domain: sample a scene description of blocks from a seed (4-10 drawn at random; an explicit
+count up to 16).
 
 Each block gets exactly one colour, one shape and one texture label; the appearance varies within a label
 (shade from the colour's HSV range, size and yaw per shape, density and element size per texture).
@@ -13,7 +14,8 @@ from itl_sims.relations import sample_placement
 from itl_sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
 from itl_sims.textures import sample_colour
 
-MIN_OBJECTS, MAX_OBJECTS = 4, 10
+MIN_OBJECTS, MAX_OBJECTS = 4, 10  # the range a scene's size is drawn from when none is given
+LARGEST_SCENE = 16  # the most blocks an explicit n_objects may ask for (all placed without overlap on the table)
 
 
 def check_count(n: int, lo: int = MIN_OBJECTS, hi: int = MAX_OBJECTS) -> int:
@@ -59,7 +61,7 @@ def sample_blocks_scene(seed: int, n_objects: int | None = None,
     rng = rng_for(seed, 1)
     if labels is not None:
         n_objects = len(labels)
-    n = check_count(int(rng.integers(MIN_OBJECTS, MAX_OBJECTS + 1)) if n_objects is None else n_objects)
+    n = int(rng.integers(MIN_OBJECTS, MAX_OBJECTS + 1)) if n_objects is None else check_count(n_objects, hi=LARGEST_SCENE)
     labels = labels or [(None, None, None)] * n
     for attempt in range(20):
         placed: list[ObjectSpec] = []

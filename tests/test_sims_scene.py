@@ -117,8 +117,8 @@ def test_fruit_scene_has_basket_varieties_and_detector_scores():
 
 
 def test_bad_requests_raise_scene_errors():
-    with pytest.raises(SceneError):
-        sample_blocks_scene(0, 11)
+    with pytest.raises(SceneError, match=r"\[4, 16\], got 17"):
+        sample_blocks_scene(0, 17)
     with pytest.raises(SceneError):
         sample_blocks_scene(0, 3)
     with pytest.raises(SceneError):

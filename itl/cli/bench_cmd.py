@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "what",
         choices=["engine", "infer", "memory", "map", "scene", "separability", "decision"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
-        "as whole processes; memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
+        "as whole processes (--peers problog,aspmc: aspmc too, whole and in process); memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
         "rule) at --objects (first value) x --predicates; scene: simulation + featurizer time per "
         "scene and an executed pick-and-place; separability: nearest-prototype accuracy of the featurizer on "
         "rendered blocks, at each --feature-noise; decision: one dialogue decision (exact EIG over every candidate "
@@ -39,7 +39,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cap", type=float, default=60.0, help="seconds allowed to each ProbLog run")
     p.add_argument("--mem-cap", type=float, default=6.0, help="address-space limit (GiB) of each subprocess; 0: none")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--seeds", default="0-7", help="infer: seeds of the 8x6x3 files, e.g. 0-7 or 0,3,5")
+    p.add_argument("--seeds", default=None,
+                   help="infer: seeds of the 8x6x3 files, e.g. 0-7 or 0,3,5 (default 0-7; with aspmc in --peers: "
+                        "none, the files of the seeds given are added to the peers' workload)")
+    p.add_argument("--peers", default="problog", metavar="ENGINES",
+                   help="infer: comma-separated engines beside `itl infer`: problog (the default, `problog FILE`) "
+                        "and aspmc (an answer-set counter, the `peers` extra); with aspmc every file of the peers' "
+                        "workload (chapter-4 beliefs at 4, 8, 12, 16 objects x 13 symbols and classic ProbLog "
+                        "programs) is answered by each engine, timed as a whole process and in process; an engine "
+                        "not installed shows `absent`")
     p.add_argument("--vtree-order", default="alphabetical", metavar="ORDERS",
                    help="engine: comma-separated predicate orders within an object for the circuit's variables, "
                         "each row run once per order: alphabetical (the default) or first-use (order of first "
@@ -141,6 +149,51 @@ def _decision(args: argparse.Namespace) -> int:
     return 0
 
 
+def _peers(text: str) -> list[str]:
+    """``--peers`` as known engine names (comma-separated, each once)."""
+    from itl.benchmarking.peers import PEERS
+    from itl.errors import ItlError
+
+    names = [v.strip() for v in text.split(",") if v.strip()]
+    bad = [v for v in names if v not in PEERS]
+    if not names or bad or len(set(names)) < len(names):
+        raise ItlError(f"--peers: expected comma-separated names out of {', '.join(PEERS)} (each once), got {text!r}")
+    return names
+
+
+def _infer_peers(args: argparse.Namespace, peers: list[str], mem: float | None) -> int:
+    """``bench infer --peers ...`` with aspmc: every file of the peers' workload answered by each engine."""
+    from itl.benchmarking import infer, peer_bench, tables
+
+    text = args.format == "text"
+    extra = None
+    if args.seeds:
+        seeds = _seeds(args.seeds)
+
+        def extra(directory):
+            return infer.infer_files(seeds, directory)
+
+    if text:
+        print("files: chapter-4 beliefs (resolution protocol, agent pi_sem, MuJoCo blocks scenes, seed 0) at 4, 8, "
+              "12, 16 objects x 13 symbols; classic ProbLog programs" + (f"; 8x6x3 seeds {args.seeds}" if extra else ""),
+              flush=True)
+    header = [True]
+
+    def progress(row) -> None:
+        print(peer_bench.format_peer_table([row], peers, args.cap, header=header[0], file_width=16 if extra else 10),
+              flush=True)
+        header[0] = False
+
+    rows = peer_bench.bench_peers(peers, args.cap, mem, progress=progress if text else None, extra_files=extra)
+    summary = peer_bench.peer_summary(rows, peers)
+    if text:
+        print(peer_bench.format_peer_summary(summary))
+        print(peer_bench.FOOTNOTE.format(repeats=peer_bench.REPEATS))
+    else:
+        print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     if args.what == "decision":
         return _decision(args)
@@ -174,11 +227,14 @@ def run(args: argparse.Namespace) -> int:
                 print(f"  {kind} weights: median {res[kind + '_median_ms']:.1f} ms, min {res[kind + '_min_ms']:.1f} ms")
         return 0
     text = args.format == "text"
+    peers = _peers(args.peers) if args.what == "infer" else []
+    if args.what == "infer" and peers != ["problog"]:
+        return _infer_peers(args, peers, mem)
     if args.what == "infer":
         if text:
             print(infer.format_infer_table([], args.cap), flush=True)
         rows = infer.bench_infer(
-            _seeds(args.seeds),
+            _seeds(args.seeds or "0-7"),
             args.cap,
             mem,
             progress=(lambda r: print(infer.format_infer_table([r], args.cap, header=False), flush=True))
