@@ -20,13 +20,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="benchmark the inference engine against ProbLog")
     p.add_argument(
         "what",
-        choices=["engine", "infer", "memory", "map", "scene", "separability", "decision"],
+        choices=["engine", "infer", "memory", "map", "scene", "separability", "decision", "update"],
         help="engine: itl vs ProbLog's SDD paths (auto-gc and default); infer: `problog FILE` vs `itl infer FILE` "
         "as whole processes (--peers problog,aspmc: aspmc too, whole and in process); memory: RSS over many hypothetical updates; map: Belief.map_assignment (MAP with the tie "
         "rule) at --objects (first value) x --predicates; scene: simulation + featurizer time per "
         "scene and an executed pick-and-place; separability: nearest-prototype accuracy of the featurizer on "
         "rendered blocks, at each --feature-noise; decision: one dialogue decision (exact EIG over every candidate "
-        "action) at --objects (default here 6,8,10) x 13 symbols, with a sample of answer probabilities by ProbLog",
+        "action) at --objects (default here 6,8,10) x 13 symbols, with a sample of answer probabilities by ProbLog; "
+        "update: one whole belief Update (prototypes included) at --objects (default here 4,8,12,16) x 13 symbols "
+        "on chapter-4 beliefs and on the engine's synthetic workload, beside ProbLog on the updated program",
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")
@@ -130,6 +132,26 @@ def _separability(args: argparse.Namespace) -> int:
     return 0
 
 
+def _update(args: argparse.Namespace) -> int:
+    from itl.benchmarking.update import SIZES, WORKLOADS, bench_update, format_rows
+
+    sizes = list(SIZES) if args.objects == "4,6,8,10,16" else _counts(args.objects)
+    rows = []
+    if args.format == "text":
+        print(format_rows([]), flush=True)
+    for workload in WORKLOADS:
+        for n in sizes:
+            rows.append(bench_update(workload, n, seed=args.seed, problog=not args.no_problog, cap=args.cap))
+            if args.format == "text":
+                print(format_rows(rows[-1:]).splitlines()[1], flush=True)
+    if args.format == "json":
+        print(json.dumps(rows, indent=2))
+    else:
+        print("(wall time of one whole Update, median over the consistent utterances x 5; ratio = ProbLog s / "
+              "update + marginals; docs/commands.md, Benchmarks)")
+    return 0
+
+
 def _decision(args: argparse.Namespace) -> int:
     from itl.benchmarking.decision import bench_decision
 
@@ -197,6 +219,8 @@ def _infer_peers(args: argparse.Namespace, peers: list[str], mem: float | None) 
 def run(args: argparse.Namespace) -> int:
     if args.what == "decision":
         return _decision(args)
+    if args.what == "update":
+        return _update(args)
     if args.what == "scene":
         return _scene(args)
     if args.what == "separability":
