@@ -16,7 +16,7 @@ from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 from itl.experiments.run.clock import Clock, duration
 
-TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all")
+TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all", "timings")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
 PLANNED = ("chapter-4", "chapter-5", "chapter-6")  # the chapters run as a plan of readings
 
@@ -32,7 +32,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "chapter-4: the protocol under each reading and the three sweeps; relational: chapter 4's "
                    "protocol with PP instructions and π_head (§4.4, NAACL 2022); chapter-5: the dialogue "
                    "protocol (Table 5.1, Fig. 5.2); chapter-6: rearrangement under three priors and the fruit "
-                   "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out)")
+                   "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out); timings: the wall and CPU "
+                   "time of every result folder under --out, from their timing.json (Markdown; --format csv: CSV)")
     p.add_argument("--format", choices=("text", "csv"), default="text", help="text for people (default) or CSV")
     g = p.add_argument_group("chapters")
     g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
@@ -79,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
             parts.append(f"{chapter} {duration(clock.wall)} wall, {duration(clock.cpu)} CPU")
         print(f"all chapters: {total.text()}; {'; '.join(parts)}")
         return 0
+    if args.table == "timings":
+        return _timings(args)
     if args.table == "chapter-4":
         return _chapter_4(args)
     if args.table == "relational":
@@ -95,6 +98,16 @@ def run(args: argparse.Namespace) -> int:
     else:
         text = we.render_table_4_2(we.table_4_2(beliefs), beliefs, args.format)
     sys.stdout.write(text)
+    return 0
+
+
+def _timings(args: argparse.Namespace) -> int:
+    from itl.experiments.report.timings import timings, timings_markdown
+
+    if not args.out:
+        raise ItlError("timings needs --out DIR (a folder the chapter commands wrote)")
+    table = timings(args.out)
+    sys.stdout.write(table.to_csv(index=False) if args.format == "csv" else timings_markdown(table))
     return 0
 
 

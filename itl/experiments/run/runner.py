@@ -107,7 +107,8 @@ def run_experiment(config: Any, out: str | Path, workers: int = 1, progress: boo
     if todo:  # wall-clock figures stay out of results.csv, which must be identical for a seed
         seconds = time.perf_counter() - started
         updates = len(todo) * per_run
-        atomic_write_json(out / "timing.json", {"runs_done": len(todo), "workers": workers, "seconds": seconds,
+        atomic_write_json(out / "timing.json", {"runs_done": len(todo), "workers": getattr(executor, "workers", 1),
+                                                "seconds": seconds,
                                                 "cpu_seconds": cpu[0], "belief_updates": updates,
                                                 "updates_per_second": updates / seconds})
     return summarise(out, config, pairs)
