@@ -7,8 +7,18 @@ variable order), ``counting`` (DP encoding of Count), ``compile`` (ground progra
 ProbLog text), ``oracle`` (brute-force enumerator of programs, the test oracle).
 """
 
-from itl.reasoning.entropy import binary_entropy
+from typing import Any
+
 from itl.reasoning.render import formula_to_problog, render_program
 from itl.reasoning.theory import Theory
 
 __all__ = ["Theory", "binary_entropy", "formula_to_problog", "render_program"]
+
+
+def __getattr__(name: str) -> Any:
+    """``binary_entropy`` on first use: it needs numpy, which ``itl infer`` does not load."""
+    if name == "binary_entropy":
+        from itl.reasoning.entropy import binary_entropy
+
+        return binary_entropy
+    raise AttributeError(f"module 'itl.reasoning' has no attribute {name!r}")

@@ -13,6 +13,7 @@ import math
 import os
 import re
 from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 from pysdd.sdd import SddNode
 
@@ -20,11 +21,12 @@ from itl.errors import InconsistentEvidence
 from itl.logic.formula import Formula
 from itl.reasoning.circuit import Wmc
 from itl.reasoning.compile import Compiler
-from itl.reasoning.entropy import binary_entropy
 from itl.reasoning.ground_program import GroundProgram
-from itl.reasoning.maxproduct import FlatSdd, flatten, mpe
 from itl.reasoning.render import atom_text, render_program
 from itl.reasoning.vtree import OrderKey
+
+if TYPE_CHECKING:
+    from itl.reasoning.maxproduct import FlatSdd
 
 FORMULA_PREFIX = "itl_delta_"
 _FORMULA_CACHE_LIMIT = 4096
@@ -98,7 +100,7 @@ class Theory:
         self._wmc: Wmc | None = None
         self._wmc_lw: tuple[list[float], list[float]] | None = None  # the log weights _wmc holds
         self._qwmc: dict[str, Wmc] = {}
-        self._flat: FlatSdd | None = None
+        self._flat: FlatSdd | None = None  # the circuit as arrays, for MPE
 
     # -- construction ----------------------------------------------------------------------
     @classmethod
@@ -434,12 +436,16 @@ class Theory:
              tol: float) -> tuple[dict[str, bool], float]:
         comp = self._comp
         if self._flat is None:
+            from itl.reasoning.maxproduct import flatten  # numpy: loaded when MPE is asked, not by `itl infer`
+
             self._flat = flatten(comp.mgr, self._delta)
         unknown = [a for a in prefer_false if a not in comp.var_of_name]
         if unknown:
             raise KeyError(f"not atoms of the theory: {', '.join(unknown)}")
         priority = [comp.var_of_name[a] for a in prefer_false]
         log_tol = -math.log1p(-tol) if tol else 0.0  # p ≥ (1 − tol)·best  ⇔  log p ≥ log best − log_tol
+        from itl.reasoning.maxproduct import mpe
+
         assign, best = mpe(self._flat, *lw, priority=priority, tol=log_tol)
         out = {
             at.name: assign.get(v, lw[0][v] >= lw[1][v])
@@ -475,6 +481,8 @@ class Theory:
         """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms (each AD member counted as a
         binary atom; the hidden "none" atom excluded); derived queries are not included."""
         m = self.marginals(weights)
+        from itl.reasoning.entropy import binary_entropy
+
         return float(binary_entropy([m[a] for a in self.atoms]).sum())
 
     def __repr__(self) -> str:
