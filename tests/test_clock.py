@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from itl.experiments.run.clock import Clock, duration
+from itl.experiments.report.clock import Clock, duration
 from itl.experiments.run.executors import Job, execute
 
 

@@ -86,9 +86,9 @@ def test_import_graph_is_acyclic() -> None:
 FLOORS: tuple[tuple[str, ...], ...] = (
     ("errors", "inputs", "files", "ties", "progress", "figure_text"),
     ("logic",), ("language", "reasoning"), ("analysis", "grounding"), ("belief",), ("dialogue",),
-    ("interaction",), ("chat", "benchmarking", "experiments.report"), ("experiments.protocols",),
-    ("experiments.run",), ("experiments.thesis",), ("cli", "__main__", "itl"),
-)
+    ("interaction",), ("chat", "experiments.report"), ("experiments.protocols",),
+    ("experiments.run",), ("experiments.thesis", "benchmarking"), ("cli", "__main__", "itl"),
+)  # the benchmarks measure the protocols (chapter-4 beliefs), so they sit beside the thesis's chapters
 
 
 def floor_of(module: str) -> int | None:
@@ -98,7 +98,7 @@ def floor_of(module: str) -> int | None:
     name = "itl" if len(parts) == 1 else ".".join(parts[1:3]) if parts[1] == "experiments" else parts[1]
     for i, floor in enumerate(FLOORS):
         if name in floor or name == "experiments":
-            return i if name != "experiments" else FLOORS.index(("experiments.thesis",))
+            return i if name != "experiments" else next(j for j, f in enumerate(FLOORS) if "experiments.thesis" in f)
     raise AssertionError(f"{module} is on no floor of FLOORS")
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
-from itl.experiments.run.clock import Clock, duration
+from itl.experiments.report.clock import Clock, duration
 
 TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all", "timings")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")

@@ -37,7 +37,7 @@ def timings(root: str | Path) -> pd.DataFrame:
 
 def timings_markdown(table: pd.DataFrame) -> str:
     """The table as Markdown rows, with a total line (the folders run one after another)."""
-    from itl.experiments.run.clock import duration
+    from itl.experiments.report.clock import duration
 
     lines = ["| folder | runs | wall | CPU |", "|---|---|---|---|"]
     for r in table.itertuples(index=False):
