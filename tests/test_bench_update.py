@@ -31,3 +31,49 @@ def test_the_command_prints_one_row_per_workload_and_size(capsys) -> None:
     assert main(["bench", "update", "--objects", "4", "--no-problog"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in out[1:3]] == ["chapter4", "exactly"]
+
+
+@pytest.mark.parametrize(("argv", "fragment"), [
+    (["bench", "update", "--objects", "17"], "update measures scenes of 4 to 16 objects"),
+    (["bench", "update", "--objects", "3"], "update measures scenes of 4 to 16 objects"),
+    (["bench", "infer", "--cap", "-1"], "--cap: expected a positive number of seconds"),
+    (["bench", "decision", "--cap", "nan"], "--cap: expected a positive number of seconds"),
+    (["bench", "engine", "--mem-cap", "-2"], "--mem-cap: expected a non-negative number"),
+])
+def test_bad_limits_are_one_line_before_any_work(capsys, argv, fragment) -> None:
+    assert main(argv) == 1
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and fragment in err
+
+
+def test_an_interrupted_capped_run_leaves_no_child(tmp_path) -> None:
+    """Ctrl-C while a benchmark's subprocess runs (in its own session, so the terminal's signal does not
+    reach it): the child's process group is killed before the interrupt goes on."""
+    import os
+    import signal
+    import time
+
+    from itl.benchmarking.sandbox import run_capped
+
+    pid_file = tmp_path / "pid"
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, 1.0)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_capped(["sh", "-c", f"echo $$ > {pid_file}; exec sleep 30"], cap=60.0, mem_gib=None)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    pid = int(pid_file.read_text())
+    for _ in range(50):  # the reaper thread collects the killed child
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        raise AssertionError(f"child {pid} still running after the interrupt")

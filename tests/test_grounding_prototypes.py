@@ -148,3 +148,49 @@ def test_new_symbol_gets_its_base_weight_everywhere() -> None:
     np.testing.assert_array_equal(grown.all_y()[:, 0], mem.all_y()[:, 0])
     np.testing.assert_array_equal(grown.all_y()[:, 1], [0.7] * 4)
     assert grown.past_x is mem.past_x
+
+
+def _one_column_at_a_time(mem: SupportMemory, rule, draw: int) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """The fallback entries by the rule applied column by column (memory order, the one tie rule)."""
+    from itl.grounding.prototypes import fallback_ties
+    from itl.grounding.support import support_masks
+
+    y = mem.all_y()
+    pos, neg = support_masks(y, 0.7)
+    out = []
+    for positive, support in ((True, pos), (False, neg)):
+        out.append(tuple(-1 if support[:, j].any() else
+                         rule.choose(fallback_ties(y[:, j], positive), mem.symbols[j], positive, mem.scene, draw)
+                         for j in range(y.shape[1])))
+    return out[0], out[1]
+
+
+@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("rule", ["first", "random"])
+def test_fallbacks_of_all_columns_at_once_are_those_of_one_column_at_a_time(seed: int, rule: str) -> None:
+    """Labels at the base weight 0.5 and a few ulps off it tie: the vectorised pass picks the same entries,
+    also inside perturbed() (which draws noise per column) and with earlier scenes in memory."""
+    from itl.grounding.fallback import SupportFallback
+    from itl.ties import perturbed
+
+    rng = np.random.default_rng(seed)
+    d, v = int(rng.integers(2, 5)), int(rng.integers(1, 5))
+    symbols = tuple(f"p{j}" for j in range(v))
+    scenes = []
+    for _ in range(int(rng.integers(1, 4))):
+        n = int(rng.integers(1, 5))
+        y = rng.choice([0.5, 0.5 + 1e-16, 0.5 - 1e-16, 0.45, 0.55, 0.9, 0.1], size=(n, v))
+        scenes.append((rng.normal(size=(n, d)), y))
+    mem = memory_from(scenes, symbols)
+    fb = SupportFallback(rule, seed)
+    protos = compute_prototypes(mem, 0.7, fb, draw=seed % 3)
+    assert (protos.pos_fallback, protos.neg_fallback) == _one_column_at_a_time(mem, fb, seed % 3)
+    x, y = mem.all_x(), mem.all_y()
+    for j, (i, k) in enumerate(zip(protos.pos_fallback, protos.neg_fallback, strict=True)):
+        if i >= 0:
+            np.testing.assert_array_equal(protos.positive[j], y[i, j] * x[i])
+        if k >= 0:
+            np.testing.assert_array_equal(protos.negative[j], (1.0 - y[k, j]) * x[k])
+    with perturbed(seed, 1e-13):
+        shaken = compute_prototypes(mem, 0.7, fb, draw=seed % 3)
+    assert (shaken.pos_fallback, shaken.neg_fallback) == (protos.pos_fallback, protos.neg_fallback)

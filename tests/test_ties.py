@@ -9,9 +9,23 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from itl.ties import ATOL, RTOL, best, best_index, compared, counts, perturbed, tie, tied_with_best
+from itl.ties import (
+    ATOL,
+    RTOL,
+    best,
+    best_index,
+    compared,
+    counts,
+    perturbed,
+    tie,
+    tied_with_best,
+    tied_with_best_columns,
+)
 
 # Q of "every blue rectangle" and "every cyan cube" on another machine: equal in exact arithmetic
 ISSUE_QS = [-0.3, 0.04804705386570729, 0.04804705386570762, 0.01]
@@ -99,3 +113,18 @@ def test_the_audit_log_has_one_line_per_decision_the_rule_changed(tmp_path, monk
     assert lines[0].startswith("policy: Q over the candidates\tmax\tchosen #1 = 0.04804705386570729\t"
                                "float argmax #2 = 0.04804705386570762\tof 4")
     assert lines[1].startswith("lowest\tmin\tchosen #1 = 1.0000000000000004\tfloat argmin #2 = 1.0\tof 3")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 6), st.integers(1, 5), st.integers(0, 2**31 - 1), st.booleans())
+def test_tie_classes_of_columns_are_those_of_each_column(rows: int, cols: int, seed: int, lowest: bool) -> None:
+    """One vectorised pass gives every column the tie class tied_with_best gives it alone: values a few
+    ulps apart (another CPU's summation order) tie, values 1e-6 apart do not."""
+    rng = np.random.default_rng(seed)
+    base = rng.choice([0.0, 0.3, 0.5, 1.0, -2.0], size=(rows, cols))
+    m = base * (1.0 + rng.choice([0.0, 4e-16, -4e-16, 1e-6], size=(rows, cols))) + rng.choice([0.0, 1e-13], size=(rows, cols))
+    mask = tied_with_best_columns(m, lowest=lowest)
+    for j in range(cols):
+        assert np.flatnonzero(mask[:, j]).tolist() == tied_with_best(m[:, j], lowest=lowest).tolist()
+    with perturbed(seed, 1e-13):
+        assert tied_with_best_columns(m, lowest=lowest) is None  # the caller then asks column by column

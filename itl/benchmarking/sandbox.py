@@ -41,6 +41,13 @@ def _limit_as(mem_bytes: int | None):
     return set_limit
 
 
+def _kill_group(pid: int) -> None:
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
 def run_capped(
     cmd: list[str], cap: float, mem_gib: float | None = MEM_CAP_GIB, stdin_text: str = "", alarm_is_cap: bool = False
 ) -> Capped:
@@ -70,13 +77,14 @@ def run_capped(
 
         waiter = threading.Thread(target=reap, daemon=True)
         waiter.start()
-        waiter.join(cap + 60 if alarm_is_cap else cap)
+        try:
+            waiter.join(cap + 60 if alarm_is_cap else cap)
+        except BaseException:  # Ctrl-C: the child is in its own session, so it did not get the signal
+            _kill_group(proc.pid)
+            raise
         killed = waiter.is_alive()
         if killed:
-            try:
-                os.killpg(proc.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+            _kill_group(proc.pid)
             waiter.join()
         rc = os.waitstatus_to_exitcode(done["status"])
         proc.returncode = rc

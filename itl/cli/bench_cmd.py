@@ -133,9 +133,15 @@ def _separability(args: argparse.Namespace) -> int:
 
 
 def _update(args: argparse.Namespace) -> int:
+    from itl_sims.blocks import LARGEST_SCENE, MIN_OBJECTS
+
     from itl.benchmarking.update import SIZES, WORKLOADS, bench_update, format_rows
+    from itl.errors import ItlError
 
     sizes = list(SIZES) if args.objects == "4,6,8,10,16" else _counts(args.objects)
+    if not all(MIN_OBJECTS <= n <= LARGEST_SCENE for n in sizes):
+        raise ItlError(f"--objects: update measures scenes of {MIN_OBJECTS} to {LARGEST_SCENE} objects (the chapter-4 "
+                       f"beliefs are MuJoCo blocks scenes), got {args.objects}")
     rows = []
     if args.format == "text":
         print(format_rows([]), flush=True)
@@ -216,7 +222,20 @@ def _infer_peers(args: argparse.Namespace, peers: list[str], mem: float | None) 
     return 0
 
 
+def _check_limits(args: argparse.Namespace) -> None:
+    """--cap and --mem-cap as limits a subprocess can be given (one line before any work)."""
+    import math
+
+    from itl.errors import ItlError
+
+    if not (math.isfinite(args.cap) and args.cap > 0):
+        raise ItlError(f"--cap: expected a positive number of seconds, got {args.cap!r}")
+    if not (math.isfinite(args.mem_cap) and args.mem_cap >= 0):
+        raise ItlError(f"--mem-cap: expected a non-negative number of GiB (0: none), got {args.mem_cap!r}")
+
+
 def run(args: argparse.Namespace) -> int:
+    _check_limits(args)
     if args.what == "decision":
         return _decision(args)
     if args.what == "update":

@@ -73,17 +73,6 @@ def fallback_ties(labels: np.ndarray, positive: bool) -> np.ndarray:
     return tied_with_best(labels, lowest=not positive)
 
 
-def _fallback(memory: SupportMemory, j: int, positive: bool, rule: SupportFallback, draw: int
-              ) -> tuple[int, np.ndarray]:
-    """Index and weighted vector of the extreme entry for symbol column j chosen by ``rule``."""
-    labels = np.concatenate([memory.past_y[:, j], memory.scene_y[:, j]])
-    i = rule.choose(fallback_ties(labels, positive), memory.symbols[j], positive, memory.scene, draw)
-    w = labels[i] if positive else 1.0 - labels[i]
-    n_past = memory.past_x.shape[0]
-    x = memory.past_x[i] if i < n_past else memory.scene_x[i - n_past]
-    return i, w * x
-
-
 def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallback = FIRST,
                        draw: int = 0) -> Prototypes:
     """All prototypes of ``memory`` under threshold ``tau`` (nats).
@@ -110,31 +99,31 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
 
 def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[list[int], list[int]],
                     need: tuple[np.ndarray, np.ndarray], rule: SupportFallback, draw: int) -> None:
-    """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry, all tie classes
-    in one pass; inside :func:`~itl.ties.perturbed` column by column, in symbol order, as the hook's
-    draws require."""
-    labels = np.concatenate([memory.past_y, memory.scene_y])
-    ties = [tied_with_best_columns(labels[:, cols], lowest=not positive) if len(cols) else []
-            for cols, positive in zip(need, (True, False), strict=True)]
-    if any(t is None for t in ties):
-        for j in sorted({int(j) for cols in need for j in cols}):
-            for k, positive in enumerate((True, False)):
-                if j in need[k]:
-                    used[k][j], protos[k][j] = _fallback(memory, j, positive, rule, draw)
-        return
-    entries = np.concatenate([memory.past_x, memory.scene_x])
+    """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry: the extreme label's
+    tie class per column (one vectorised pass), then ``rule`` among the ties."""
+    labels = [np.concatenate([memory.past_y[:, cols], memory.scene_y[:, cols]]) for cols in need]
+    masks = [tied_with_best_columns(y, lowest=not positive) if y.shape[1] else np.zeros(y.shape, dtype=bool)
+             for y, positive in zip(labels, (True, False), strict=True)]
+    if any(m is None for m in masks):  # inside perturbed(): each column draws its own noise, in symbol order
+        masks = [np.zeros(y.shape, dtype=bool) for y in labels]
+        for _, k, c in sorted((int(j), k, c) for k, cols in enumerate(need) for c, j in enumerate(cols)):
+            masks[k][fallback_ties(labels[k][:, c], k == 0), c] = True
+    n_past = memory.past_x.shape[0]
     for k, positive in enumerate((True, False)):
-        cols = need[k]
+        cols, mask, y = need[k], masks[k], labels[k]
         if not len(cols):
             continue
-        mask = ties[k]
         idx = mask.argmax(axis=0)  # the first tied entry: the choice of ``first`` and of a single tie
         if rule.rule != "first":
             for c, j in enumerate(cols):
                 tied = np.flatnonzero(mask[:, c])
                 if len(tied) > 1:
                     idx[c] = rule.choose(tied, memory.symbols[j], positive, memory.scene, draw)
-        w = labels[idx, cols] if positive else 1.0 - labels[idx, cols]
-        protos[k][cols] = w[:, None] * entries[idx]
+        w = y[idx, np.arange(len(cols))]
+        past = idx < n_past
+        x = np.empty((len(idx), memory.dim))
+        x[past] = memory.past_x[idx[past]]
+        x[~past] = memory.scene_x[idx[~past] - n_past]
+        protos[k][cols] = (w if positive else 1.0 - w)[:, None] * x
         for j, i in zip(cols.tolist(), idx.tolist(), strict=True):
             used[k][j] = i

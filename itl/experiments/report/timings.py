@@ -18,7 +18,7 @@ def timings(root: str | Path) -> pd.DataFrame:
     ``cpu_s`` is empty for a folder computed before the CPU time was recorded."""
     root = Path(root)
     if not root.is_dir():
-        raise ItlError(f"{root}: no such folder")
+        raise ItlError(f"{root}: {'not a folder' if root.exists() else 'no such folder'}")
     rows = []
     for path in sorted(root.rglob("timing.json")):
         try:
