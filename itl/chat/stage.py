@@ -7,6 +7,7 @@ simulator's features); one of simulated scenes draws seed+1, seed+2, … on ``:s
 
 from __future__ import annotations
 
+import sys
 import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -37,17 +38,18 @@ def check_options(domain: str, view: str, seed: int, objects: int | None) -> Non
 def can_display() -> bool:
     try:
         import IPython.display  # noqa: F401
-    except ImportError:
+    except Exception:  # not installed, or unusable here (its import reads stdin's encoding: fails with no stdin)
         return False
     return True
 
 
 def in_notebook() -> bool:
-    try:
-        from IPython import get_ipython
-    except ImportError:
+    """True inside a Jupyter kernel.  A kernel has always imported IPython, so IPython is never imported
+    here just to ask (that import fails in a process started without standard input)."""
+    ipython = sys.modules.get("IPython")
+    if ipython is None:
         return False
-    shell = get_ipython()
+    shell = ipython.get_ipython()
     return shell is not None and hasattr(shell, "kernel")
 
 
