@@ -23,7 +23,7 @@ MAX_TASKS = 100_000  # tasks (evaluation or training) of one run
 MAX_SCENE_OBJECTS = 256  # objects of one scene file: relations are computed over every pair (a relational
 # expression is answered in a few seconds at 256; 1,000 objects take about a minute)
 MAX_EXPERIMENT_OBJECTS = 32  # objects per scene of an experiment (--objects); exact inference grows fast past that
-SIM_OBJECTS = (4, 10)  # what the MuJoCo blocks scenes (--scenes sim) hold
+SIM_OBJECTS = (4, 32)  # what the MuJoCo blocks scenes (--scenes sim) hold (itl_sims.blocks.LARGEST_SCENE)
 
 
 class InputError(ItlError, ValueError):

@@ -1,5 +1,5 @@
 """The blocks domain: sample a scene description of blocks from a seed (4-10 drawn at random; an explicit
-count up to 16).
+count up to 32, above 16 on a larger stretch of the table: ``itl_sims.scene.workspace_for``).
 
 Each block gets exactly one colour, one shape and one texture label; the appearance varies within a label
 (shade from the colour's HSV range, size and yaw per shape, density and element size per texture).
@@ -11,11 +11,11 @@ import numpy as np
 from itl_sims.concepts import COLOUR_RANGES, COLOURS, SHAPES, TEXTURES
 from itl_sims.errors import PlacementError
 from itl_sims.relations import sample_placement
-from itl_sims.scene import ObjectSpec, Pose, SceneSpec, rng_for
+from itl_sims.scene import CROWDED, ObjectSpec, Pose, SceneSpec, rng_for, workspace_for
 from itl_sims.textures import sample_colour
 
 MIN_OBJECTS, MAX_OBJECTS = 4, 10  # the range a scene's size is drawn from when none is given
-LARGEST_SCENE = 16  # the most blocks an explicit n_objects may ask for (all placed without overlap on the table)
+LARGEST_SCENE = 32  # the most blocks an explicit n_objects may ask for (all placed without overlap on the table)
 
 
 def check_count(n: int, lo: int = MIN_OBJECTS, hi: int = MAX_OBJECTS) -> int:
@@ -63,12 +63,14 @@ def sample_blocks_scene(seed: int, n_objects: int | None = None,
         n_objects = len(labels)
     n = int(rng.integers(MIN_OBJECTS, MAX_OBJECTS + 1)) if n_objects is None else check_count(n_objects, hi=LARGEST_SCENE)
     labels = labels or [(None, None, None)] * n
-    for attempt in range(20):
+    workspace = workspace_for(n)
+    for attempt in range(20 if n <= CROWDED else 200):  # a crowded table needs more fresh starts
         placed: list[ObjectSpec] = []
         try:
             for i, (c, s, t) in enumerate(labels):
                 obj = sample_block(rng, f"o{i + 1}", c, s, t)
-                pose = sample_placement(rng, obj, placed, yaw=None if obj.geom == "box" else float(rng.uniform(-np.pi, np.pi)), tries=400)
+                pose = sample_placement(rng, obj, placed, yaw=None if obj.geom == "box" else float(rng.uniform(-np.pi, np.pi)),
+                                        tries=400, workspace=workspace)
                 placed.append(obj.with_pose(pose))
         except PlacementError:
             rng = rng_for(seed, 1, attempt + 1)

@@ -63,9 +63,10 @@ def basket_inner(basket: ObjectSpec) -> tuple[float, float, float, float]:
     return (x - hx, y - hy, x + hx, y + hy)
 
 
-def _region(rel: str | None, landmark: ObjectSpec | None, hx: float, hy: float) -> tuple[float, float, float, float]:
+def _region(rel: str | None, landmark: ObjectSpec | None, hx: float, hy: float,
+            workspace: tuple[float, float, float, float] = WORKSPACE) -> tuple[float, float, float, float]:
     """World range of centres (x0, x1, y0, y1) in which the relation can hold; may be empty."""
-    wx0, wx1, wy0, wy1 = WORKSPACE
+    wx0, wx1, wy0, wy1 = workspace
     x0, x1, y0, y1 = wx0 + hx, wx1 - hx, wy0 + hy, wy1 - hy
     if rel is None:
         return (x0, x1, y0, y1)
@@ -107,6 +108,7 @@ def sample_placement(
     yaw: float | None = None,
     z: float | None = None,
     tries: int = 4000,
+    workspace: tuple[float, float, float, float] = WORKSPACE,
 ) -> Pose:
     """A collision-free pose for ``obj`` inside the workspace, satisfying ``relation(obj, landmark)`` if given.
 
@@ -125,7 +127,7 @@ def sample_placement(
     for _ in range(tries):
         th = float(rng.uniform(-np.pi / 2, np.pi / 2)) if yaw is None else yaw
         hx, hy = obj.half_extent(th)
-        x0, x1, y0, y1 = _region(rel, landmark, hx, hy)
+        x0, x1, y0, y1 = _region(rel, landmark, hx, hy, workspace)
         if x1 <= x0 or y1 <= y0:
             if yaw is not None:
                 break

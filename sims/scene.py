@@ -14,6 +14,16 @@ import numpy as np
 
 # Table top is the plane z = 0; objects are placed inside the workspace, the Panda stands behind it (+y).
 WORKSPACE: tuple[float, float, float, float] = (-0.27, 0.27, -0.19, 0.19)  # x0, x1, y0, y1 (metres)
+# Scenes of more than CROWDED blocks: the whole top view less a margin of ~8 px (0.65 × 0.48 m instead of
+# 0.54 × 0.38 m): random placement fits 17-32 blocks there without overlap, and none outside the picture.
+LARGE_WORKSPACE: tuple[float, float, float, float] = (-0.325, 0.325, -0.24, 0.24)
+CROWDED = 16
+
+
+def workspace_for(n_objects: int) -> tuple[float, float, float, float]:
+    """Where a scene of ``n_objects`` places its objects: :data:`WORKSPACE`, or :data:`LARGE_WORKSPACE`
+    above :data:`CROWDED` objects (scenes up to that size are laid out exactly as before)."""
+    return LARGE_WORKSPACE if n_objects > CROWDED else WORKSPACE
 TABLE_HALF: tuple[float, float] = (0.50, 0.65)
 TABLE_CENTRE_Y = 0.12
 GAP = 0.012  # minimum clearance between footprints' axis-aligned boxes (metres), ~15 px in the top view

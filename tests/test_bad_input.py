@@ -199,8 +199,8 @@ def test_scene_objects_are_capped(capsys, tmp_path) -> None:
 @pytest.mark.parametrize("argv, fragment", [
     (["--objects", "500", "--scenes", "synthetic"], "--objects 500 is above the limit of 32 objects per scene"),
     (["--objects", "30-33", "--scenes", "synthetic"], "--objects 30-33 is above the limit of 32 objects per scene"),
-    (["--objects", "11-12"], "--objects 11-12: the MuJoCo scenes hold 4 to 10 blocks"),
-    (["--objects", "3-5"], "--objects 3-5: the MuJoCo scenes hold 4 to 10 blocks"),
+    (["--objects", "30-33"], "--objects 30-33 is above the limit of 32 objects per scene"),
+    (["--objects", "3-5"], "--objects 3-5: the MuJoCo scenes hold 4 to 32 blocks"),
     (["--sweep", "objects=4-6,40-41", "--scenes", "synthetic"], "--objects 40-41 is above the limit"),
 ])
 def test_experiment_objects_are_capped(capsys, tmp_path, argv: list[str], fragment: str) -> None:

@@ -34,11 +34,12 @@ def test_the_command_prints_one_row_per_workload_and_size(capsys) -> None:
 
 
 @pytest.mark.parametrize(("argv", "fragment"), [
-    (["bench", "update", "--objects", "17"], "update measures scenes of 4 to 16 objects"),
-    (["bench", "update", "--objects", "3"], "update measures scenes of 4 to 16 objects"),
+    (["bench", "update", "--objects", "33"], "--objects 33 is above the limit of 32 objects per scene"),
+    (["bench", "update", "--objects", "3"], "update measures scenes of 4 to 32 objects"),
     (["bench", "infer", "--cap", "-1"], "--cap: expected a positive number of seconds"),
     (["bench", "decision", "--cap", "nan"], "--cap: expected a positive number of seconds"),
     (["bench", "engine", "--mem-cap", "-2"], "--mem-cap: expected a non-negative number"),
+    (["bench", "engine", "--objects", "8,40"], "--objects 40 is above the limit of 32 objects per scene"),
 ])
 def test_bad_limits_are_one_line_before_any_work(capsys, argv, fragment) -> None:
     assert main(argv) == 1

@@ -128,4 +128,78 @@ def test_engine_row_relational_agrees_with_problog():
     assert row.problog_gc_status == row.problog_default_status == "ok"
     assert row.max_abs_diff is not None and row.max_abs_diff <= 1e-9
     with pytest.raises(ValueError, match="workload"):
-        bench.bench_one(4, workload="nested", problog=False)
+        bench.bench_one(4, workload="spiral", problog=False)
+
+
+def _skeleton(w: workloads.Workload) -> list[tuple]:
+    """Each formula's counted predicate pairs, counts and literals (what make_nested keeps across sizes)."""
+    from itl.logic.formula import Count
+
+    out = []
+    for f in [*w.base, *w.utterances]:
+        parts = f.children()
+        count = next(g for g in parts if isinstance(g, Count))
+        out.append((sorted({a.pred for a in count.atoms()}), count.op, count.k,
+                    [str(g) for g in parts if not isinstance(g, Count)]))
+    return out
+
+
+def test_nested_workload_is_the_same_constraints_over_more_objects():
+    for seed in range(3):
+        w6, w9, w20 = (workloads.make_nested(n, 6, 13, seed=seed) for n in (6, 9, 20))
+        assert len(w6.base) == 5 and len(w6.utterances) == 8
+        assert _skeleton(w6) == _skeleton(w9) == _skeleton(w20)
+        assert all(w20.weights[a] == v for a, v in w6.weights.items())  # the shared atoms keep their weights
+        assert len(w20.weights) == 20 * 13
+    # make() draws anew per size: its 24- and 32-object Δ hold different constraints
+    assert _skeleton(workloads.make(24, 6, 13)) != _skeleton(workloads.make(32, 6, 13))
+
+
+def test_nested_circuits_grow_with_the_object_count_in_every_order():
+    from itl.reasoning import Theory
+    from itl.reasoning.vtree import VTREE_ORDERS, order_key
+
+    for order in VTREE_ORDERS:
+        sizes = []
+        for n in (6, 8, 10):
+            w = workloads.make_nested(n, 6, 13, seed=0)
+            th = Theory.from_problog(w.program, order_key=order_key(order, [*w.base, w.utterances[0]]))
+            for f in [*w.base, w.utterances[0]]:
+                th = th.conjoin(f)
+            sizes.append(th.size)
+        assert sizes == sorted(sizes) and sizes[0] < sizes[-1], (order, sizes)
+
+
+def test_nested_workload_marginals_equal_the_enumerator():
+    from itl.logic.enumeration import marginals_by_enumeration
+    from itl.logic.formula import conj
+    from itl.reasoning import Theory
+    from itl.reasoning.vtree import order_key
+
+    for seed in range(4):
+        w = workloads.make_nested(4, 3, 3, seed=seed, n_utterances=2)
+        for order in ("alphabetical", "components"):
+            for u in w.utterances:
+                th = Theory.from_problog(w.program, order_key=order_key(order, [*w.base, u]))
+                got = th.conjoin(conj(*w.base, u)).marginals()
+                want = marginals_by_enumeration(conj(*w.base, u), list(w.weights), w.weights)
+                assert max(abs(got[a] - want[a]) for a in w.weights) <= 1e-12
+
+
+def test_engine_row_nested_components_agrees_with_problog():
+    row = bench.bench_one(5, n_constraints=4, cap=60, workload="nested", vtree_order="components")
+    assert row.workload == "nested" and row.vtree_order == "components"
+    assert row.problog_gc_status == row.problog_default_status == "ok"
+    assert row.max_abs_diff is not None and row.max_abs_diff <= 1e-9
+
+
+def test_engine_command_runs_each_workload_and_order(capsys):
+    from itl.cli import main
+
+    argv = ["bench", "engine", "--no-problog", "--objects", "6", "--constraints", "3"]
+    assert main([*argv, "--workload", "exactly,nested", "--vtree-order", "alphabetical,components"]) == 0
+    rows = [ln.split()[:3] for ln in capsys.readouterr().out.splitlines()[2:6]]
+    assert rows == [["exactly", "alphabetical", "6"], ["exactly", "components", "6"],
+                    ["nested", "alphabetical", "6"], ["nested", "components", "6"]]
+    assert main([*argv, "--workload", "exactly,spiral"]) == 1
+    assert "--workload: expected comma-separated names out of exactly, nested, relational" in capsys.readouterr().err

@@ -48,14 +48,19 @@ def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
         assert len(diff) == 1 and all(r.reading.options[k] == to[k] for k in diff)
     assert dict(mains[8].reading.options) == {**c4.THESIS_OPTIONS, "feature_noise": c4.NOISE}
     assert len({r.reading.name for r in mains}) == len(mains) == 9
-    sweeps = [r for r in runs if r.sweep]
+    beyond = [r for r in runs if r.extension]
+    assert [(r.folder, r.reading.name, dict(r.overrides), r.setting, r.sweep) for r in beyond] == [
+        ("sweeps/thesis/objects/objects_14-16", "thesis", {"objects": (14, 16)}, "objects=14-16", "objects"),
+        ("sweeps/thesis/objects/objects_28-32", "thesis", {"objects": (28, 32)}, "objects=28-32", "objects")]
+    assert runs[-2:] == beyond and not any(r.extension for r in c4.plan(sweeps=("quantifier-prob",)))
+    sweeps = [r for r in runs if r.sweep and not r.extension]
     noisy = "thesis+feature-noise=0.1"
     assert len(sweeps) == 3 * 9 and [r.reading.name for r in sweeps] == ["thesis"] * 9 + ["previous"] * 9 + [noisy] * 9
     for name in ("thesis", "previous", noisy):
         shared = [r for r in sweeps if r.folder == f"readings/{name}"]
         assert [r.setting for r in shared] == ["tasks_per_scene=2", "objects=6-8", "quantifier_prob=0.7"]
         assert all(r.reading.name == name for r in shared)
-    assert len({r.folder for r in runs}) == 9 + 3 * 6
+    assert len({r.folder for r in runs}) == 9 + 3 * 6 + 2
     short = c4.plan(sweeps=("tasks-per-scene",), holds="scenes", base=ResolutionConfig(tasks=8, tasks_per_scene=2))
     assert [dict(r.overrides)["tasks"] for r in short if r.sweep] == [4, 8, 12] * 3  # 4 scenes held
 
@@ -118,11 +123,17 @@ def test_execute_runs_every_folder_once_and_assembles(tmp_path) -> None:
     t44 = tables["table_4_4"]
     assert list(dict.fromkeys(t44.reading)) == ["thesis", "previous", "thesis+feature-noise=0.1"]
     assert (t44[t44.reading == "thesis"].status == "ok").all()
+    beyond = t44[t44.finding == c4.EXTENSION_FINDING]  # the last rows: ours only, no thesis value
+    assert list(beyond.setting) == ["objects=14-16"] * 2 + ["objects=28-32"] * 2 and list(beyond.index) == list(t44.index[-4:])
+    assert (beyond.reading == "thesis").all() and beyond.thesis_p.isna().all() and (beyond.status == "ok").all()
+    assert not (t44.finding.iloc[:-4] == c4.EXTENSION_FINDING).any()
+    assert (tmp_path / "differences_objects_extension.png").is_file()
     missing = t44[t44.status != "ok"]
     assert set(missing.reading) == {"previous"} and set(missing.status) == {"not run: objects=4-6"}
     assert len(missing) == 2  # its cR and mF1 cells
     plan = json.loads((tmp_path / "plan.json").read_text())
     assert [p["status"] for p in plan if p["status"] != "ok"] == ["not run"]
+    assert [p["setting"] for p in plan if p.get("extension")] == ["objects=14-16", "objects=28-32"]
     for name in ("curves", "differences_objects", "differences_tasks-per-scene", "differences_quantifier-prob"):
         for suffix in ("", "_previous", "_thesis_feature-noise0.1"):
             assert (tmp_path / f"{name}{suffix}.png").is_file()

@@ -70,7 +70,12 @@ def test_relational_is_chapter_4_with_pps_and_the_head_agent(tmp_path) -> None:
     assert main(["reproduce", "relational", "--out", str(tmp_path), "--runs", "2", "--tasks", "4",
                  "--scenes", "synthetic", "--no-progress"]) == 0
     table = pd.read_csv(tmp_path / "table_relational.csv", keep_default_na=False)
-    assert list(table["comparison"]) == ["sem-head", "sem-head"]
+    assert list(table["comparison"]) == ["sem-head", "sem-head", "sem-head", "sem-head", "sem-base", "sem-base"]
+    beyond = table[table["setting"] == "objects=14-16"]
+    assert len(beyond) == 4 and set(beyond["finding"]) == {relational.EXTENSION_FINDING}
+    assert set(beyond["status"]) == {"ok"} and beyond["thesis_p"].eq("").all()
+    ran = json.loads((relational.extension_folder(tmp_path, (14, 16)) / "config.json").read_text())
+    assert ran["objects"] == [14, 16] and ran["relational"] == 0.5
     stats = pd.read_csv(tmp_path / "stats.csv", keep_default_na=False)
     got = stats[(stats["comparison"] == "sem-head")] if "comparison" in stats.columns else stats
     assert len(got) > 0

@@ -26,7 +26,7 @@ def test_fruit_scene_lists_basket(tmp_path):
     assert [o["id"] for o in objs if o["labels"] == ["basket"]] == ["basket"]
 
 
-@pytest.mark.parametrize("argv", [["--objects", "17"], ["--objects", "2"], ["--seed", "-1"]])
+@pytest.mark.parametrize("argv", [["--objects", "33"], ["--objects", "2"], ["--seed", "-1"]])
 def test_bad_arguments_one_line_error(tmp_path, capsys, argv):
     args = ["scene", "--seed", "1", "--out", str(tmp_path / "x"), *argv]
     assert main(args) == 1

@@ -117,11 +117,36 @@ def test_fruit_scene_has_basket_varieties_and_detector_scores():
 
 
 def test_bad_requests_raise_scene_errors():
-    with pytest.raises(SceneError, match=r"\[4, 16\], got 17"):
-        sample_blocks_scene(0, 17)
+    with pytest.raises(SceneError, match=r"\[4, 32\], got 33"):
+        sample_blocks_scene(0, 33)
     with pytest.raises(SceneError):
         sample_blocks_scene(0, 3)
     with pytest.raises(SceneError):
         TabletopEnv("kitchen")
     with pytest.raises(SceneError):
         TabletopEnv("blocks").records()
+
+
+@pytest.mark.parametrize("n", [17, 24, 32])
+def test_crowded_scenes_fit_the_larger_table_without_overlap_and_inside_the_picture(n):
+    from itl_sims.scene import IMAGE_SIZE, LARGE_WORKSPACE, pixel_bbox
+
+    for seed in range(4):
+        objs = sample_blocks_scene(seed, n).objects
+        assert len(objs) == n
+        boxes = [pixel_bbox(o) for o in objs]
+        assert not any(boxes_overlap(a, b) for i, a in enumerate(boxes) for b in boxes[:i])
+        assert all(0 <= x0 and 0 <= y0 and x1 <= IMAGE_SIZE[1] and y1 <= IMAGE_SIZE[0] for x0, y0, x1, y1 in boxes)
+        x0, x1, y0, y1 = LARGE_WORKSPACE
+        assert all(x0 <= f[0] and f[2] <= x1 and y0 <= f[1] and f[3] <= y1 for f in (o.footprint() for o in objs))
+
+
+def test_scenes_up_to_16_blocks_keep_the_table_they_always_had():
+    """Only crowded scenes use the larger stretch: a 16-block scene lies inside the usual workspace."""
+    from itl_sims.scene import LARGE_WORKSPACE, WORKSPACE, workspace_for
+
+    assert workspace_for(16) == WORKSPACE and workspace_for(17) == LARGE_WORKSPACE
+    x0, x1, y0, y1 = WORKSPACE
+    for seed in range(4):
+        feet = [o.footprint() for o in sample_blocks_scene(seed, 16).objects]
+        assert all(x0 <= f[0] and f[2] <= x1 and y0 <= f[1] and f[3] <= y1 for f in feet)

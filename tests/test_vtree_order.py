@@ -1,4 +1,4 @@
-"""The vtree's predicate order changes the circuit, never the numbers: both orders against brute force."""
+"""The vtree's predicate order changes the circuit, never the numbers: every order against brute force."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from itl.errors import InconsistentEvidence, UnknownVtreeOrder
 from itl.logic.formula import Atom, Const, Count, Not, conj
 from itl.reasoning import Theory
 from itl.reasoning.oracle import Oracle
-from itl.reasoning.vtree import VTREE_ORDERS, first_use_key, order_key
+from itl.reasoning.vtree import VTREE_ORDERS, components_key, first_use_key, order_key, predicate_groups
 
 TOL = 1e-9
 PREDS = ("blue", "cube", "red", "small")
@@ -100,11 +100,11 @@ def test_first_use_changes_the_variable_order():
 
 
 def test_unknown_order_is_one_clear_error():
-    with pytest.raises(UnknownVtreeOrder, match="vtree order: expected one of alphabetical, first-use, got 'size'"):
+    with pytest.raises(UnknownVtreeOrder, match="vtree order: expected one of alphabetical, first-use, components, got 'size'"):
         order_key("size")
 
 
-def test_engine_rows_of_both_orders_side_by_side():
+def test_engine_rows_of_every_order_side_by_side():
     from itl.benchmarking import engine as bench
 
     rows = [bench.bench_one(4, n_constraints=3, problog=False, vtree_order=o) for o in VTREE_ORDERS]
@@ -112,3 +112,47 @@ def test_engine_rows_of_both_orders_side_by_side():
     assert [ln.split()[0] for ln in lines[2:]] == list(VTREE_ORDERS)
     assert all(len(ln) < 120 for ln in lines)
     assert [r.vtree_order for r in rows] == list(VTREE_ORDERS)
+
+
+def _exactly(p: str, q: str, objs, c: int):
+    return Count(tuple(conj(A(p, o), A(q, o)) for o in objs), "==", c)
+
+
+def test_groups_are_what_non_literal_conjuncts_relate():
+    objs = ["o1", "o2"]
+    delta = [conj(_exactly("red", "cube", objs, 1), Not(A("small", "o1")), A("blue", "o2")),
+             _exactly("blue", "small", objs, 1)]
+    assert sorted(map(sorted, predicate_groups(delta))) == [["blue", "small"], ["cube", "red"]]  # literals relate nothing
+    from itl.logic.formula import Or
+    linked = [*delta, Or((A("cube", "o1"), A("small", "o2")))]  # a disjunction relates its predicates
+    assert sorted(map(sorted, predicate_groups(linked))) == [["blue", "cube", "red", "small"]]
+
+
+def test_components_give_each_group_its_own_stretch_object_major_within_it():
+    objs = ["o1", "o2", "o10"]
+    delta = [_exactly("small", "red", objs, 1), _exactly("green", "cube", objs, 1)]
+    names = [f"{p}({o})" for o in objs for p in ("red", "white", "cube", "green", "small")]
+    assert sorted(names, key=components_key(delta)) == [
+        *(f"{p}({o})" for o in ("o1", "o2", "o10") for p in ("small", "red")),
+        *(f"{p}({o})" for o in ("o1", "o2", "o10") for p in ("green", "cube")),
+        *(f"white({o})" for o in ("o1", "o2", "o10")),  # in no formula: last, object-major
+    ]
+
+
+def test_independent_constraints_add_their_circuit_sizes_under_components():
+    """Object-major orders track the product of the counts of independent constraints; grouped, the
+    circuit holds one group after the other, so its size is about the sum of the groups' sizes."""
+    objs = [f"o{i}" for i in range(1, 13)]
+    text = "".join(f"0.5::{p}({o}).\n" for o in objs for p in PREDS)
+    a, b = _exactly("red", "cube", objs, 3), _exactly("blue", "small", objs, 3)
+    both = {o: _theory(text, [a, b], o).size for o in VTREE_ORDERS}
+    alone = sum(_theory(text, [f], "components").size for f in (a, b))
+    assert both["components"] <= alone + 4  # joining two groups adds a node or two
+    assert both["alphabetical"] > 3 * both["components"] and both["first-use"] > 3 * both["components"]
+    small = objs[:4]  # the numbers are the same in every order: brute force on 4 objects (2^16 worlds)
+    text4 = "".join(f"0.5::{p}({o}).\n" for o in small for p in PREDS)
+    delta4 = [_exactly("red", "cube", small, 1), _exactly("blue", "small", small, 2)]
+    want = Oracle(text4, delta4).marginals()
+    for order in VTREE_ORDERS:
+        got = _theory(text4, delta4, order).marginals()
+        assert max(abs(got[k] - float(want[k])) for k in want) <= TOL

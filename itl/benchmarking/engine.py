@@ -4,8 +4,10 @@
 in its own capped subprocess -- ``get_evaluatable("sdd")`` with ``sdd_auto_gc=True``, and
 ``get_evaluatable()`` (what the ``problog`` command does: SDD without auto-gc).  Neither is always
 faster, so the speedup is taken against the faster of the two (subprocesses: :mod:`.sandbox`).
-Two workloads (:mod:`.workloads`): ``exactly`` ("exactly c" constraints over random conjunctions) and
-``relational`` (analyses of instructions whose PP has its own quantifier: nested quantifiers in Δ).
+Three workloads (:mod:`.workloads`): ``exactly`` ("exactly c" constraints over random conjunctions,
+drawn anew for each size), ``nested`` (the same constraints at every size, over more objects: a sweep
+over the object count) and ``relational`` (analyses of instructions whose PP has its own quantifier:
+nested quantifiers in Δ).
 ``bench_memory`` (``itl bench memory``): RSS over many hypothetical updates; ``bench_map`` (``itl
 bench map``): MAP with the tie rule.  Whole-process comparisons are :mod:`.infer`.
 """
@@ -78,7 +80,7 @@ class Row:
     vtree_order: str = "alphabetical"  # predicate order within an object (itl.reasoning.vtree.VTREE_ORDERS)
 
 
-WORKLOADS = ("exactly", "relational")
+WORKLOADS = ("exactly", "nested", "relational")
 
 
 def _ms(xs: list[float]) -> float:
@@ -96,10 +98,13 @@ def bench_one(
     workload: str = "exactly",
     vtree_order: str = "alphabetical",
 ) -> Row:
-    """One table row: itl timings on ``workloads.make(...)`` (``workload="relational"``:
-    ``workloads.make_relational``, whose 13 symbols are the blocks vocabulary); ProbLog both ways on
-    base + first utterance.  ``vtree_order="first-use"`` orders each object's predicates by their
-    first use in the workload's formulas (base and utterances, all known up front here)."""
+    """One table row: itl timings on ``workloads.make(...)`` (``workload="nested"``:
+    ``workloads.make_nested``; ``"relational"``: ``workloads.make_relational``, whose 13 symbols are the
+    blocks vocabulary); ProbLog both ways on base + first utterance.
+
+    An order that reads Δ (``first-use``, ``components``) is fitted to the base Δ and the utterance
+    measured, as a belief would be compiled for the Δ it holds after the update: each alternative
+    utterance is then timed on its own compilation of the base (compile time: the first's)."""
     from itl.benchmarking import workloads
     from itl.reasoning import Theory
     from itl.reasoning.vtree import order_key
@@ -109,16 +114,24 @@ def bench_one(
     if workload == "relational":
         w = workloads.make_relational(n_objects, n_constraints, seed=seed)
         n_predicates = len(w.predicates)
+    elif workload == "nested":
+        w = workloads.make_nested(n_objects, n_constraints, n_predicates, seed=seed)
     else:
         w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
-    key = order_key(vtree_order, [*w.base, *w.utterances])
-    t0 = time.perf_counter()
-    th = Theory.from_problog(w.program, order_key=key)
-    for f in w.base:
-        th = th.conjoin(f)
-    compile_s = time.perf_counter() - t0
+    fitted = order_key(vtree_order) is not None  # the order depends on the formulas it is given
+
+    def compiled(u) -> tuple[Theory, float]:
+        t0 = time.perf_counter()
+        th = Theory.from_problog(w.program, order_key=order_key(vtree_order, [*w.base, u]))
+        for f in w.base:
+            th = th.conjoin(f)
+        return th, time.perf_counter() - t0
+
+    th, compile_s = compiled(w.utterances[0])
     updates, hyps, first_marg = [], [], None
-    for u in w.utterances:
+    for i, u in enumerate(w.utterances):
+        if fitted and i:
+            th, _ = compiled(u)
         t = time.perf_counter()
         hyp = th.conjoin(u)
         marg = hyp.marginals()
@@ -186,15 +199,25 @@ def _add_problog(row: Row, text: str, marg: dict[str, float], cap: float, mem_gi
         row.speedup, row.speedup_lower_bound = max(failed) / row.itl_s, True
 
 
-def format_table(rows: list[Row], cap: float, header: bool = True, show_order: bool = False) -> str:
-    """Fixed-width table (< 120 columns); PL = ProbLog (gc: sdd_auto_gc=True, default: the problog command).
-    ``show_order``: a first column naming each row's vtree order (rows of several orders side by side)."""
-    fmt = "{:>3} {:>4} {:>4} {:>8} {:>8} {:>8} {:>7} {:>6} {:>8} {:>6} {:>9} {:>6} {:>8} {:>8}"
+def format_table(rows: list[Row], cap: float, header: bool = True, show_order: bool = False,
+                 show_workload: bool = False) -> str:
+    """Fixed-width table (< 120 columns without the lead columns); PL = ProbLog (gc: sdd_auto_gc=True,
+    default: the problog command).  ``show_order`` / ``show_workload``: first columns naming each row's
+    vtree order / workload (rows of several side by side)."""
+    fmt = "{:>3} {:>4} {:>4} {:>8} {:>8} {:>8} {:>7} {:>7} {:>8} {:>6} {:>9} {:>6} {:>8} {:>7}"
     if show_order:
         fmt = "{:<12} " + fmt
+    if show_workload:
+        fmt = "{:<10} " + fmt
     lines = []
+
+    def lead_of(r: Row | None) -> tuple[str, ...]:
+        if r is None:
+            return (*(("workload",) if show_workload else ()), *(("vtree",) if show_order else ()))
+        return (*((r.workload,) if show_workload else ()), *((r.vtree_order,) if show_order else ()))
+
     if header:
-        lead = ("vtree",) if show_order else ()
+        lead = lead_of(None)
         lines.append(
             fmt.format(
                 *lead,
@@ -214,7 +237,8 @@ def format_table(rows: list[Row], cap: float, header: bool = True, show_order: b
                 "max|d|",
             )
         )
-        lines.append(fmt.format(*(("order",) if show_order else ()), "", "", "", "ms", "ms", "ms", "ms", "", "", "",
+        lines.append(fmt.format(*(("",) if show_workload else ()), *(("order",) if show_order else ()),
+                                "", "", "", "ms", "ms", "ms", "ms", "", "", "",
                                 "", "", "vs best", ""))
     for r in rows:
         mb_gc = "-" if r.problog_gc_mb is None else f"{r.problog_gc_mb:.0f}"
@@ -222,7 +246,7 @@ def format_table(rows: list[Row], cap: float, header: bool = True, show_order: b
         df = "-" if r.max_abs_diff is None else f"{r.max_abs_diff:.0e}"
         lines.append(
             fmt.format(
-                *((r.vtree_order,) if show_order else ()),
+                *lead_of(r),
                 r.objects,
                 r.predicates,
                 r.constraints,

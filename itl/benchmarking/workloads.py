@@ -103,6 +103,58 @@ def make(
     return Workload(objs, preds, weights, base, utterances)
 
 
+NESTED_FROM = 6  # make_nested's draws are the same at every size from here on (a count's c is at most 3)
+
+
+def make_nested(
+    n_objects: int, n_constraints: int = 4, n_predicates: int = 13, seed: int = 0, n_utterances: int = 8
+) -> Workload:
+    """:func:`make` with every draw independent of ``n_objects``, so that a sweep over the object count
+    varies the object count only: the constraints' predicate pairs, counts and literals come from one
+    stream of ``seed`` alone, each atom's weight from a stream of its own.  (:func:`make` seeds its
+    stream with the size too: its 24-object Δ holds other counts than its 32-object Δ.)
+
+    Literals fall on o1..o4, which every scene has.  A draw is kept when it is consistent with the
+    kept ones in a scene of :data:`NESTED_FROM` objects; a larger scene extends any model of that
+    one (its added objects satisfy no counted conjunct), so from that size on every scene keeps the
+    same draws and its Δ is the smaller scene's Δ over more objects.  Below it, counts are capped
+    at ``n // 2`` and the draws kept are the scene's own."""
+    from itl.reasoning import Theory
+
+    check_at = max(n_objects, 4) if n_objects < NESTED_FROM else NESTED_FROM
+    stream = random.Random(f"nested-{seed}-{n_constraints}-{n_predicates}")
+    preds = list(PREDICATES[:n_predicates])
+
+    def weights(n: int) -> dict[str, float]:
+        return {atom(p, f"o{i}").key: round(random.Random(f"w-{seed}-{p}-o{i}").uniform(0.05, 0.95), 4)
+                for i in range(1, n + 1) for p in preds}
+
+    def formula(draw: tuple, n: int) -> Formula:
+        p, q, c, lits = draw
+        objs = [f"o{i}" for i in range(1, n + 1)]
+        literals = [atom(r, f"o{k}") if positive else Not(atom(r, f"o{k}")) for r, k, positive in lits]
+        return conj(Count(tuple(conj(atom(p, o), atom(q, o)) for o in objs), "==", min(c, max(1, n // 2))), *literals)
+
+    th = Theory.from_problog("".join(f"{w:.4f}::{a}.\n" for a, w in weights(check_at).items()))
+    kept: list[tuple] = []
+    for _ in range(20 * (n_constraints + n_utterances)):
+        if len(kept) == n_constraints - 1 + n_utterances:
+            break
+        p, q = stream.sample(preds, 2)
+        draw = (p, q, stream.randint(1, 3),
+                tuple((stream.choice(preds), stream.randint(1, 4), stream.random() < 0.5) for _ in range(stream.randint(1, 3))))
+        try:
+            conjoined = th.conjoin(formula(draw, check_at))
+        except InconsistentEvidence:
+            continue
+        if len(kept) < n_constraints - 1:
+            th = conjoined  # the base Δ; each utterance is checked against the base alone
+        kept.append(draw)
+    formulas = [formula(d, n_objects) for d in kept]
+    return Workload([f"o{i}" for i in range(1, n_objects + 1)], preds, weights(n_objects),
+                    formulas[: n_constraints - 1], formulas[n_constraints - 1:])
+
+
 def make_relational(n_objects: int, n_constraints: int = 4, seed: int = 0, n_utterances: int = 8,
                     symbols: tuple[str, ...] | None = None) -> Workload:
     """The relational workload: ``n_constraints - 1`` analyses in the base Δ, ``n_utterances`` more as

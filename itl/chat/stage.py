@@ -31,8 +31,11 @@ def check_options(domain: str, view: str, seed: int, objects: int | None) -> Non
         raise ItlError(f"unknown view {view!r}; expected one of {', '.join(VIEWS)}")
     if seed < 0:
         raise ItlError(f"the seed must be a non-negative integer, got {seed}")
-    if objects is not None and not 1 <= objects <= 10:
-        raise ItlError(f"objects must be between 1 and 10, got {objects}")
+    from itl_sims.blocks import LARGEST_SCENE, MAX_OBJECTS, MIN_OBJECTS
+
+    hi = LARGEST_SCENE if domain == "blocks" else MAX_OBJECTS  # fruit scenes hold up to 10 apples
+    if objects is not None and not MIN_OBJECTS <= objects <= hi:
+        raise ItlError(f"objects: a {domain} scene holds {MIN_OBJECTS} to {hi}, got {objects}")
 
 
 def can_display() -> bool:

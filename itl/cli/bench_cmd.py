@@ -32,10 +32,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")
-    p.add_argument("--workload", choices=["exactly", "relational"], default="exactly",
-                   help="engine: Δ of 'exactly c' constraints (default) or of analyses of relational instructions "
-                        "('the one red cube to the left of every dotted cylinder': nested quantifiers; objects "
-                        "default 8,16,32, 13 symbols)")
+    p.add_argument("--workload", default="exactly", metavar="WORKLOADS",
+                   help="engine: comma-separated workloads, each row run once per workload: exactly (the default: "
+                        "Δ of 'exactly c' constraints, drawn anew for each object count), nested (the same "
+                        "constraints at every object count from 6 on, over more objects: a sweep over the object "
+                        "count) or relational (analyses of relational instructions, 'the one red cube to the left "
+                        "of every dotted cylinder': nested quantifiers; objects default 8,16,32, 13 symbols)")
     p.add_argument("--constraints", type=int, default=4, help="counting constraints in Δ (incl. the new utterance)")
     p.add_argument("--predicates", type=int, default=13)
     p.add_argument("--cap", type=float, default=60.0, help="seconds allowed to each ProbLog run")
@@ -52,8 +54,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "not installed shows `absent`")
     p.add_argument("--vtree-order", default="alphabetical", metavar="ORDERS",
                    help="engine: comma-separated predicate orders within an object for the circuit's variables, "
-                        "each row run once per order: alphabetical (the default) or first-use (order of first "
-                        "use in the workload's counting constraints, then its other formulas)")
+                        "each row run once per order: alphabetical (the default), first-use (order of first "
+                        "use in the workload's counting constraints, then its other formulas) or components "
+                        "(predicates no formula relates get separate stretches of the order, so independent "
+                        "constraints add their circuit sizes instead of multiplying them); an order that reads "
+                        "Δ is fitted to the base Δ and each utterance measured")
     p.add_argument("--no-problog", action="store_true", help="engine: skip the ProbLog baseline")
     p.add_argument("--updates", type=int, default=10_000, help="memory: number of hypothetical updates")
     p.add_argument("--feature-noise", default="0", metavar="SIGMAS",
@@ -65,15 +70,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _counts(text: str) -> list[int]:
-    """``--objects`` as positive whole numbers (comma-separated)."""
+    """``--objects`` as positive whole numbers (comma-separated), each within the experiments' limit of
+    objects per scene (a larger scene is refused before any work, not found out of memory)."""
+    from itl.errors import ItlError
+    from itl.inputs import MAX_EXPERIMENT_OBJECTS
+
     try:
         values = [int(v) for v in text.split(",") if v.strip()]
     except ValueError:
         values = []
     if not values or min(values) < 1:
-        from itl.errors import ItlError
-
         raise ItlError(f"--objects: expected comma-separated positive whole numbers, got {text!r}")
+    if max(values) > MAX_EXPERIMENT_OBJECTS:
+        raise ItlError(f"--objects {max(values)} is above the limit of {MAX_EXPERIMENT_OBJECTS} objects per scene")
     return values
 
 
@@ -88,6 +97,16 @@ def _orders(text: str) -> list[str]:
         raise UnknownVtreeOrder(f"--vtree-order: expected comma-separated names out of {', '.join(VTREE_ORDERS)} "
                                 f"(each once), got {text!r}")
     return orders
+
+
+def _names(text: str, option: str, known: tuple[str, ...]) -> list[str]:
+    """A comma-separated option as a list of known names (each once)."""
+    from itl.errors import ItlError
+
+    names = [v.strip() for v in text.split(",") if v.strip()]
+    if not names or any(v not in known for v in names) or len(set(names)) < len(names):
+        raise ItlError(f"{option}: expected comma-separated names out of {', '.join(known)} (each once), got {text!r}")
+    return names
 
 
 def _scene(args: argparse.Namespace) -> int:
@@ -292,21 +311,23 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"rows": json.loads(tables.to_json(rows)), "summary": summary}, indent=2))
         return 0
     rows = []
-    sizes = [8, 16, 32] if args.workload == "relational" and args.objects == "4,6,8,10,16" else _counts(args.objects)
-    if text and args.workload == "relational":
-        print("relational workload: Δ = analyses Φ(t) ∧ ξ_sem of 'Show me Q X <rel> Q' Y.' (13 symbols)")
+    kinds = _names(args.workload, "--workload", bench.WORKLOADS)
     orders = _orders(args.vtree_order)
-    several = len(orders) > 1
-    for i, n in enumerate(sizes):
-        for j, order in enumerate(orders):
-            rows.append(
-                bench.bench_one(
-                    n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog,
-                    mem_gib=mem, workload=args.workload, vtree_order=order,
+    for k, workload in enumerate(kinds):
+        sizes = [8, 16, 32] if workload == "relational" and args.objects == "4,6,8,10,16" else _counts(args.objects)
+        if text and workload == "relational":
+            print("relational workload: Δ = analyses Φ(t) ∧ ξ_sem of 'Show me Q X <rel> Q' Y.' (13 symbols)")
+        for i, n in enumerate(sizes):
+            for j, order in enumerate(orders):
+                rows.append(
+                    bench.bench_one(
+                        n, args.constraints, args.predicates, args.cap, args.seed, problog=not args.no_problog,
+                        mem_gib=mem, workload=workload, vtree_order=order,
+                    )
                 )
-            )
-            if text:
-                print(bench.format_table(rows[-1:], args.cap, header=i == j == 0, show_order=several), flush=True)
+                if text:
+                    print(bench.format_table(rows[-1:], args.cap, header=k == i == j == 0, show_order=len(orders) > 1,
+                                             show_workload=len(kinds) > 1), flush=True)
     if text:
         print(
             "(PL gc: get_evaluatable('sdd') with sdd_auto_gc=True; PL dflt: get_evaluatable(), the problog command's "

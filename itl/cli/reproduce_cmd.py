@@ -29,8 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               "OUT/chapter5, OUT/chapter6).")
     p.add_argument("table", choices=TABLES, help="table-4.1: CON/MAP under base weights; "
                    "table-4.2: support, prototypes, grounded posteriors and MAP; "
-                   "chapter-4: the protocol under each reading and the three sweeps; relational: chapter 4's "
-                   "protocol with PP instructions and π_head (§4.4, NAACL 2022); chapter-5: the dialogue "
+                   "chapter-4: the protocol under each reading and the three sweeps (the objects sweep goes on "
+                   "to 14-16 and 28-32 objects, beyond the thesis); relational: chapter 4's "
+                   "protocol with PP instructions and π_head (§4.4, NAACL 2022), and at 14-16 objects; chapter-5: the dialogue "
                    "protocol (Table 5.1, Fig. 5.2); chapter-6: rearrangement under three priors and the fruit "
                    "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out); timings: the wall and CPU "
                    "time of every result folder under --out, from their timing.json (Markdown; --format csv: CSV)")
@@ -231,8 +232,8 @@ def _relational(args: argparse.Namespace) -> int:
     with signals_interrupt(), executor_from_args(args) as executor:
         table = relational.reproduce(args.out, cfg, executor=executor, workers=args.workers,
                                      progress=not args.no_progress)
-    cols = ["comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
+    cols = ["setting", "comparison", "metric", "thesis_p", "p_value", "mean_difference", "finding_matched"]
     print(table[[c for c in cols if c in table.columns]].to_string(index=False))
     print(f"{clock.text()}; wrote {args.out}/results.csv, stats.csv, curves.png, traces.txt, "
-          "table_relational.csv")
+          "table_relational.csv, and the runs beyond the thesis under beyond_thesis/")
     return 0

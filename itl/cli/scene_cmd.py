@@ -20,7 +20,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("scene", help="render a simulated tabletop scene (blocks or fruit) with ground truth",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--domain", choices=("blocks", "fruit"), default="blocks")
-    p.add_argument("--objects", type=int, default=None, metavar="N", help="number of blocks (4-16) / apples (4-10) (default: from the seed, 4-10 blocks)")
+    p.add_argument("--objects", type=int, default=None, metavar="N", help="number of blocks (4-32; above 16 on a larger stretch of the table) / apples (4-10) (default: from the seed, 4-10 blocks)")
     p.add_argument("--seed", type=int, required=True, metavar="S")
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--view", choices=("top", "side", "bird"), default="top", help="camera of scene.png (default top)")

@@ -7,7 +7,15 @@ Within one object the predicates come alphabetically (:func:`object_major_key`, 
 given the formulas Δ will hold, in order of first use (:func:`first_use_key`): the two predicates of
 a conjunct ``red(o)∧cube(o)`` then sit next to each other, which keeps the circuit smaller.  The
 order is fixed when a program is compiled, before Δ arrives, so first use needs the formulas up
-front (:func:`order_key`).  Either order gives the same numbers up to float rounding.
+front (:func:`order_key`).
+
+:func:`components_key` goes one step further: predicates that no formula of Δ relates (no counting
+constraint or other non-literal conjunct mentions both, directly or through a chain) form separate
+groups, each group gets its own stretch of the order (object-major within it).  An object-major
+order interleaves independent counting constraints, so the circuit tracks the product of all their
+partial counts; grouped, it tracks each group's counts one after the other, and the sizes add.
+
+Every order gives the same numbers up to float rounding.
 """
 
 from __future__ import annotations
@@ -28,7 +36,7 @@ _DIGITS = re.compile(r"(\d+)")
 
 OrderKey = Callable[[str], object]
 
-VTREE_ORDERS = ("alphabetical", "first-use")  # the predicate order within an object; the first is the default
+VTREE_ORDERS = ("alphabetical", "first-use", "components")  # the predicate order within an object; the first is the default
 
 
 def natural(text: str) -> tuple:
@@ -78,6 +86,67 @@ def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
     return key
 
 
+def _conjuncts(f: Formula) -> Iterable[Formula]:
+    """The top-level conjuncts of ``f`` (a conjunction does not relate its parts)."""
+    from itl.logic.formula import And
+
+    stack = [f]
+    while stack:
+        g = stack.pop()
+        if isinstance(g, And):
+            stack.extend(g.children())
+        else:
+            yield g
+
+
+def predicate_groups(formulas: Iterable[Formula]) -> list[set[str]]:
+    """Predicates related by ``formulas``: the connected components of "a conjunct that is not a
+    literal mentions both" (a counting constraint relates all the predicates it counts)."""
+    from itl.logic.formula import Atom, Not
+
+    parent: dict[str, str] = {}
+
+    def find(p: str) -> str:
+        parent.setdefault(p, p)
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    for f in formulas:
+        for part in _conjuncts(f):
+            preds = sorted({a.pred for a in part.atoms()}, key=natural)
+            for p in preds:
+                find(p)
+            if isinstance(part, Atom) or (isinstance(part, Not) and isinstance(part.arg, Atom)):
+                continue
+            for p in preds[1:]:
+                parent[find(p)] = find(preds[0])
+    groups: dict[str, set[str]] = {}
+    for p in parent:
+        groups.setdefault(find(p), set()).add(p)
+    return list(groups.values())
+
+
+def components_key(formulas: Iterable[Formula]) -> OrderKey:
+    """Sort key: the predicate's group (:func:`predicate_groups`, ranked by the group's first use),
+    then constant arguments (natural order), then first use within the group.  Predicates of no
+    formula come last, object-major, in natural order."""
+    formulas = list(formulas)
+    first = first_use_key(formulas)
+    groups = predicate_groups(formulas)
+    probe = {p: first(f"{p}(x)")[1] for g in groups for p in g}  # each predicate's first-use rank
+    ranked = sorted(groups, key=lambda g: min(probe[p] for p in g))
+    group_of = {p: i for i, g in enumerate(ranked) for p in g}
+    unused = len(ranked)
+
+    def key(name: str) -> tuple:
+        pred, args = split_atom(name)
+        return (group_of.get(pred, unused), first(name))
+
+    return key
+
+
 def order_key(order: str, formulas: Iterable[Formula] = ()) -> OrderKey | None:
     """The sort key of a named order (``None``: the default, alphabetical object-major);
     ``formulas`` are what first use reads."""
@@ -85,6 +154,8 @@ def order_key(order: str, formulas: Iterable[Formula] = ()) -> OrderKey | None:
         return None
     if order == "first-use":
         return first_use_key(formulas)
+    if order == "components":
+        return components_key(formulas)
     raise UnknownVtreeOrder(f"vtree order: expected one of {', '.join(VTREE_ORDERS)}, got {order!r}")
 
 

@@ -10,6 +10,11 @@ previous choice switched back alone; and under the thesis reading with harder pe
 (``--feature-noise 0.1``: not a reading of the thesis, but the remaining candidate for the thesis's
 falling cR curves).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
 thesis reading.  A sweep setting equal to the default protocol reuses that reading's default folder.
+
+Beyond the thesis, the objects sweep goes on under the thesis reading to 14-16 and 28-32 objects
+(:data:`EXTENSION`): scenes the thesis left out as too large for exact inference.  Their rows in
+``table_4_4.csv`` say so and carry no thesis value; ``differences_objects_extension.png`` draws the
+whole sweep.
 """
 
 from __future__ import annotations
@@ -38,6 +43,8 @@ SWEEP_VALUES: dict[str, tuple[str, tuple[Any, ...]]] = {
     "objects": ("objects", ((4, 6), (6, 8), (8, 10))),
     "quantifier-prob": ("quantifier_prob", (0.5, 0.7, 0.9)),
 }
+EXTENSION: tuple[tuple[int, int], ...] = ((14, 16), (28, 32))  # the objects sweep beyond the thesis's 8-10
+EXTENSION_FINDING = "beyond the thesis (no thesis value)"
 SWEEP_HOLDS = ("tasks", "scenes")
 HELD_TASKS, HELD_SCENES = 60, 30  # N = 60 tasks (the thesis) or the 30 scenes of the default protocol
 
@@ -78,6 +85,7 @@ class PlannedRun:
     overrides: Mapping[str, Any]
     setting: str  # thesis.MAIN or a sweep setting label such as "objects=4-6"
     sweep: str | None = None
+    extension: bool = False  # a setting beyond the thesis's (EXTENSION)
 
 
 def setting_label(field_name: str, value: Any) -> str:
@@ -104,10 +112,12 @@ def sweep_overrides(sweep: str, value: Any, holds: str = "tasks", tasks: int = H
 
 def plan(readings: Sequence[Reading] = READINGS, sweeps: Sequence[str] = tuple(SWEEP_VALUES),
          sweep_readings: Sequence[Reading] = SWEEP_READINGS, holds: str = "tasks",
-         base: ResolutionConfig | None = None) -> list[PlannedRun]:
+         base: ResolutionConfig | None = None, extension: Sequence[tuple[int, int]] = EXTENSION
+         ) -> list[PlannedRun]:
     """Every run of the chapter, default protocol first, then each sweep reading's sweeps; a sweep setting
     equal to the default protocol points at that reading's default folder (which is planned once even if
-    the reading is not among ``readings``)."""
+    the reading is not among ``readings``).  With the objects sweep, ``extension``'s object ranges follow
+    under the thesis reading."""
     base = base or ResolutionConfig()
     held = {"tasks": base.tasks, "scenes": math.ceil(base.tasks / base.tasks_per_scene)}
     runs = [PlannedRun(f"readings/{r.name}", r, {}, thesis.MAIN) for r in readings]
@@ -122,6 +132,11 @@ def plan(readings: Sequence[Reading] = READINGS, sweeps: Sequence[str] = tuple(S
                 else:
                     folder = f"sweeps/{reading.name}/{sweep}/{label.replace('=', '_')}"
                 runs.append(PlannedRun(folder, reading, overrides, label, sweep))
+    if "objects" in sweeps:
+        for value in extension:
+            label = setting_label("objects", value)
+            runs.append(PlannedRun(f"sweeps/{THESIS.name}/objects/{label.replace('=', '_')}", THESIS,
+                                   {"objects": value}, label, "objects", extension=True))
     return runs
 
 
@@ -185,7 +200,7 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
     by_reading = {r.reading.name: loaded[r.folder] for r in mains}
     t43 = pd.concat([thesis.table_4_3(by_reading[r.reading.name], r.reading.name) for r in mains],
                     ignore_index=True)
-    sweep_runs = [r for r in runs if r.sweep is not None]
+    sweep_runs = [r for r in runs if r.sweep is not None and not r.extension]
     sweep_readings = list(dict.fromkeys(r.reading.name for r in sweep_runs))
     t44_blocks = []
     for name in sweep_readings:
@@ -197,6 +212,14 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
             if settings:
                 difference_curves(settings, out / f"differences_{sweep}{_suffix(name)}.png",
                                   title=f"π_sem − π_base, sweep over {sweep} ({name} reading)")
+    beyond = [r for r in runs if r.extension]
+    if beyond:
+        t44_blocks.append(_extension_rows(beyond, loaded))
+        thesis_objects = {r.setting: loaded[r.folder] for r in runs if r.sweep == "objects"
+                          and r.reading.name == THESIS.name and loaded[r.folder] is not None}
+        if any(loaded[r.folder] is not None for r in beyond):
+            difference_curves(thesis_objects, out / "differences_objects_extension.png",
+                              title="π_sem − π_base over the object count, beyond the thesis's 8-10 (thesis reading)")
     t44 = (pd.concat(t44_blocks, ignore_index=True) if t44_blocks
            else pd.DataFrame(columns=thesis.TABLE_COLUMNS))
     for name in dict.fromkeys([THESIS.name, *sweep_readings]):
@@ -210,9 +233,21 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
     atomic_write_json(out / "plan.json", [
         {"folder": r.folder, "reading": r.reading.name, "options": dict(r.reading.options),
          "overrides": {k: list(v) if isinstance(v, tuple) else v for k, v in r.overrides.items()},
-         "setting": r.setting, "sweep": r.sweep,
+         "setting": r.setting, "sweep": r.sweep, **({"extension": True} if r.extension else {}),
          "status": "ok" if loaded[r.folder] is not None else "not run"} for r in runs])
     return {"table_4_3": t43, "table_4_4": t44, "readings": readings}
+
+
+def _extension_rows(runs: Sequence[PlannedRun], loaded: Mapping[str, pd.DataFrame | None]) -> pd.DataFrame:
+    """Table 4.4's rows of the settings beyond the thesis: ours only, labelled as such."""
+    frames = []
+    for name in dict.fromkeys(r.reading.name for r in runs):
+        mine = [r for r in runs if r.reading.name == name]
+        rows = thesis.findings_table((), {r.setting: loaded[r.folder] for r in mine if loaded[r.folder] is not None},
+                                     name, grid=[r.setting for r in mine], table="4.4")
+        rows["finding"] = EXTENSION_FINDING
+        frames.append(rows)
+    return pd.concat(frames, ignore_index=True)
 
 
 def plan_text(runs: Sequence[PlannedRun]) -> str:

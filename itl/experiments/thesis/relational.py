@@ -5,11 +5,16 @@ Chapter 4's protocol with ``relational = 0.5`` (half the instructions carry a PP
 reads the instruction and the answer without their PPs).  ``itl reproduce relational --out DIR`` writes
 the runner's artefacts and ``table_relational.csv``: the claim π_sem > π_head on cR and mF1 (p < 0.05)
 beside ours.
+
+Beyond the thesis, the same protocol runs at 14-16 objects (:data:`EXTENSION`, into
+``beyond_thesis/objects_14-16``); its rows in ``table_relational.csv`` compare π_sem with π_head and with
+π_base there, labelled as beyond the thesis, with no thesis value.
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from pathlib import Path
 
 import pandas as pd
@@ -22,6 +27,8 @@ from itl.experiments.run.runner import run_experiment
 
 RELATIONAL = 0.5
 AGENTS = ("sem", "base", "head")
+EXTENSION: tuple[tuple[int, int], ...] = ((14, 16),)  # object ranges beyond the thesis's scenes
+EXTENSION_FINDING = "beyond the thesis (no thesis value)"
 
 
 def config(base: ResolutionConfig | None = None) -> ResolutionConfig:
@@ -29,10 +36,26 @@ def config(base: ResolutionConfig | None = None) -> ResolutionConfig:
     return dataclasses.replace(base or ResolutionConfig(), relational=RELATIONAL, agents=AGENTS)
 
 
+def extension_folder(out: str | Path, objects: tuple[int, int]) -> Path:
+    return Path(out) / "beyond_thesis" / f"objects_{objects[0]}-{objects[1]}"
+
+
 def reproduce(out: str | Path, cfg: ResolutionConfig, executor: Executor | None = None, workers: int = 1,
-              progress: bool = True) -> pd.DataFrame:
-    """Run (or resume) the experiment into ``out``; writes and returns ``table_relational.csv``."""
+              progress: bool = True, extension: Sequence[tuple[int, int]] = EXTENSION) -> pd.DataFrame:
+    """Run (or resume) the experiment into ``out``, then at each of ``extension``'s object ranges; writes
+    and returns ``table_relational.csv``."""
     results = run_experiment(cfg, out, workers=workers, progress=progress, executor=executor)
-    table = thesis.relational_table(results, reading_text(cfg))
+    reading = reading_text(cfg)
+    blocks = [thesis.relational_table(results, reading)]
+    for objects in extension:
+        more = run_experiment(dataclasses.replace(cfg, objects=tuple(objects)), extension_folder(out, objects),
+                              workers=workers, progress=progress, executor=executor)
+        label = f"objects={objects[0]}-{objects[1]}"
+        for comparison in ("sem-head", "sem-base"):
+            rows = thesis.findings_table((), {label: more}, reading, grid=[label], table="4.4-relational",
+                                         comparison=comparison)
+            rows["finding"] = EXTENSION_FINDING
+            blocks.append(rows)
+    table = pd.concat(blocks, ignore_index=True)
     atomic_write_csv(Path(out) / "table_relational.csv", table)
     return table
