@@ -227,8 +227,8 @@ def test_blocks_scenes_take_an_explicit_size_up_to_the_largest():
     for seed in range(30):  # the random size is drawn as before, from 4-10
         want = int(rng_for(seed, 1).integers(MIN_OBJECTS, MAX_OBJECTS + 1))
         assert len(sample_blocks_scene(seed).objects) == want
-    assert LARGEST_SCENE == 16
-    for n in (12, 16):
+    assert LARGEST_SCENE == 32
+    for n in (12, 16, 32):
         assert len(sample_blocks_scene(3, n).objects) == n
-    with pytest.raises(SceneError, match=r"\[4, 16\], got 17"):
-        sample_blocks_scene(0, 17)
+    with pytest.raises(SceneError, match=r"\[4, 32\], got 33"):
+        sample_blocks_scene(0, 33)
