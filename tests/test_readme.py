@@ -74,6 +74,39 @@ def test_relative_links_resolve(page):
         assert len(targets) >= 10
 
 
+ANCHORED = re.compile(r"\]\(([^)#\s]*)#([^)\s]+)\)")
+HEADING = re.compile(r"^#{1,6}\s+(.+?)\s*$", re.M)
+
+
+def slug(heading: str) -> str:
+    """GitHub's anchor of a heading: lower case, code ticks and punctuation dropped, spaces as hyphens."""
+    text = heading.replace("`", "").strip().lower()
+    return re.sub(r"[^\w\- ]", "", text).replace(" ", "-")
+
+
+def _anchors(path: Path) -> set[str]:
+    body = FENCE.sub("", path.read_text(encoding="utf-8"))  # a "# comment" in a code block is no heading
+    return {slug(h) for h in HEADING.findall(body)}
+
+
+def test_slugs_are_githubs() -> None:
+    assert slug("Peers in `itl bench infer`") == "peers-in-itl-bench-infer"
+    assert slug("Beyond the thesis: larger scenes") == "beyond-the-thesis-larger-scenes"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_link_anchors_name_a_heading(page):
+    """``[x](page.md#part)`` and ``[x](#part)``: the part is a heading of that page."""
+    broken = []
+    for target, anchor in ANCHORED.findall(page.read_text(encoding="utf-8")):
+        if "://" in target or (target and not target.endswith(".md")):
+            continue
+        where = page.parent / target if target else page
+        if anchor not in _anchors(where):
+            broken.append(f"{target}#{anchor}")
+    assert not broken
+
+
 HISTORY = re.compile(r"\bissue\s*#?\d+|this session|before issue|DESIGN\s*§|\bcommit\s+`?[0-9a-f]{7}", re.I)
 
 
