@@ -518,3 +518,16 @@ def test_ctrl_c_says_interrupted(capsys, monkeypatch) -> None:
     monkeypatch.setattr(reproduce_cmd, "_chapter_5", interrupted)
     assert main(["reproduce", "chapter-5", "--out", "unused"]) == 130
     assert capsys.readouterr().err.strip() == "itl reproduce: interrupted"
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["--objects", "40"], "--objects: a blocks scene holds 4 to 32 objects, got 40"),
+    (["--objects", "3"], "--objects: a blocks scene holds 4 to 32 objects, got 3"),
+    (["--domain", "fruit", "--objects", "12"], "--objects: a fruit scene holds 4 to 10 objects, got 12"),
+])
+def test_chat_scene_size_is_checked_before_anything_starts(capsys, tmp_path, argv, fragment) -> None:
+    script = tmp_path / "lines.txt"
+    script.write_text("Show me the one red cube.\n")
+    out = tmp_path / "pictures"
+    one_line_error(capsys, ["chat", *argv, "--script", str(script), "--out", str(out)], fragment)
+    assert not out.exists()

@@ -35,7 +35,7 @@ def check_options(domain: str, view: str, seed: int, objects: int | None) -> Non
 
     hi = LARGEST_SCENE if domain == "blocks" else MAX_OBJECTS  # fruit scenes hold up to 10 apples
     if objects is not None and not MIN_OBJECTS <= objects <= hi:
-        raise ItlError(f"objects: a {domain} scene holds {MIN_OBJECTS} to {hi}, got {objects}")
+        raise ItlError(f"--objects: a {domain} scene holds {MIN_OBJECTS} to {hi} objects, got {objects}")
 
 
 def can_display() -> bool:

@@ -33,7 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("chat", help="teach the learner yourself in English (terminal; --script for a file)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--domain", choices=("blocks", "fruit"), default="blocks")
-    p.add_argument("--objects", type=int, default=None, metavar="N", help="objects per scene, 4-10 (default: from the seed)")
+    p.add_argument("--objects", type=int, default=None, metavar="N", help="objects per scene: blocks 4-32 (above 16 on a larger stretch of the table), apples 4-10 (default: from the seed)")
     p.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the first scene; :scene draws S+1, S+2, ... (default 0)")
     p.add_argument("--scene", default=None, metavar="SCENE.json",
                    help="start from a scene file (the one `itl scene` writes, or the logical form)")
@@ -66,8 +66,10 @@ def run(args: argparse.Namespace) -> int:
 
     if not args.out.strip():
         raise ItlError("--out is empty: name a folder for the pictures")
-    if args.objects is not None and not 4 <= args.objects <= 10:
-        raise ItlError(f"--objects must be between 4 and 10, got {args.objects}")
+    if args.objects is not None:
+        from itl.chat.stage import check_options
+
+        check_options(args.domain, args.view, args.seed, args.objects)  # the scene limits, before anything starts
     theta = None
     if args.theta is not None:
         from itl.chat.policy import theta_from_file
