@@ -203,3 +203,5 @@ def test_engine_command_runs_each_workload_and_order(capsys):
                     ["nested", "alphabetical", "6"], ["nested", "components", "6"]]
     assert main([*argv, "--workload", "exactly,spiral"]) == 1
     assert "--workload: expected comma-separated names out of exactly, nested, relational" in capsys.readouterr().err
+    assert main(["bench", "engine", "--no-problog", "--objects", "3", "--workload", "nested"]) == 1
+    assert "the nested workload needs at least 4 objects" in capsys.readouterr().err

@@ -53,6 +53,7 @@ def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
         ("sweeps/thesis/objects/objects_14-16", "thesis", {"objects": (14, 16)}, "objects=14-16", "objects"),
         ("sweeps/thesis/objects/objects_28-32", "thesis", {"objects": (28, 32)}, "objects=28-32", "objects")]
     assert runs[-2:] == beyond and not any(r.extension for r in c4.plan(sweeps=("quantifier-prob",)))
+    assert not any(r.extension for r in c4.plan(sweep_readings=(c4.PREVIOUS,)))  # the thesis reading's sweep only
     sweeps = [r for r in runs if r.sweep and not r.extension]
     noisy = "thesis+feature-noise=0.1"
     assert len(sweeps) == 3 * 9 and [r.reading.name for r in sweeps] == ["thesis"] * 9 + ["previous"] * 9 + [noisy] * 9

@@ -121,7 +121,9 @@ def make_nested(
     at ``n // 2`` and the draws kept are the scene's own."""
     from itl.reasoning import Theory
 
-    check_at = max(n_objects, 4) if n_objects < NESTED_FROM else NESTED_FROM
+    if n_objects < 4:
+        raise ValueError(f"the nested workload needs at least 4 objects (its literals fall on o1..o4), got {n_objects}")
+    check_at = n_objects if n_objects < NESTED_FROM else NESTED_FROM
     stream = random.Random(f"nested-{seed}-{n_constraints}-{n_predicates}")
     preds = list(PREDICATES[:n_predicates])
 

@@ -313,6 +313,10 @@ def run(args: argparse.Namespace) -> int:
     rows = []
     kinds = _names(args.workload, "--workload", bench.WORKLOADS)
     orders = _orders(args.vtree_order)
+    if "nested" in kinds and min(_counts(args.objects)) < 4:
+        from itl.errors import ItlError
+
+        raise ItlError("--objects: the nested workload needs at least 4 objects (its literals fall on o1..o4)")
     for k, workload in enumerate(kinds):
         sizes = [8, 16, 32] if workload == "relational" and args.objects == "4,6,8,10,16" else _counts(args.objects)
         if text and workload == "relational":

@@ -116,8 +116,8 @@ def plan(readings: Sequence[Reading] = READINGS, sweeps: Sequence[str] = tuple(S
          ) -> list[PlannedRun]:
     """Every run of the chapter, default protocol first, then each sweep reading's sweeps; a sweep setting
     equal to the default protocol points at that reading's default folder (which is planned once even if
-    the reading is not among ``readings``).  With the objects sweep, ``extension``'s object ranges follow
-    under the thesis reading."""
+    the reading is not among ``readings``).  When the thesis reading sweeps the objects, ``extension``'s
+    object ranges follow under it."""
     base = base or ResolutionConfig()
     held = {"tasks": base.tasks, "scenes": math.ceil(base.tasks / base.tasks_per_scene)}
     runs = [PlannedRun(f"readings/{r.name}", r, {}, thesis.MAIN) for r in readings]
@@ -132,7 +132,7 @@ def plan(readings: Sequence[Reading] = READINGS, sweeps: Sequence[str] = tuple(S
                 else:
                     folder = f"sweeps/{reading.name}/{sweep}/{label.replace('=', '_')}"
                 runs.append(PlannedRun(folder, reading, overrides, label, sweep))
-    if "objects" in sweeps:
+    if "objects" in sweeps and any(r.name == THESIS.name for r in sweep_readings):
         for value in extension:
             label = setting_label("objects", value)
             runs.append(PlannedRun(f"sweeps/{THESIS.name}/objects/{label.replace('=', '_')}", THESIS,
