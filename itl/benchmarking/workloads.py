@@ -49,7 +49,7 @@ class Workload:
 
     @property
     def program(self) -> str:
-        return "".join(f"{w:.4f}::{a}.\n" for a, w in self.weights.items())
+        return program_text(self.weights)
 
     def reweights(self, rng: random.Random) -> dict[str, float]:
         return {a: round(rng.uniform(0.05, 0.95), 4) for a in self.weights}
@@ -59,10 +59,20 @@ def atom(p: str, o: str) -> Atom:
     return Atom(p, (Const(o),))
 
 
+def program_text(weights: dict[str, float]) -> str:
+    """The ProbLog program of independent facts with these weights."""
+    return "".join(f"{w:.4f}::{a}.\n" for a, w in weights.items())
+
+
+def exactly(p: str, q: str, objs: list[str], c: int) -> Count:
+    """"Exactly c of the objects are p and q": the workloads' counting constraint."""
+    return Count(tuple(conj(atom(p, o), atom(q, o)) for o in objs), "==", c)
+
+
 def _constraint(rng: random.Random, objs: list[str], preds: list[str]) -> Formula:
     p, q = rng.sample(preds, 2)
     c = rng.randint(1, max(1, min(3, len(objs) // 2)))
-    cnt = Count(tuple(conj(atom(p, o), atom(q, o)) for o in objs), "==", c)
+    cnt = exactly(p, q, objs, c)
     lits = []
     for _ in range(rng.randint(1, 3)):
         a = atom(rng.choice(preds), rng.choice(objs))
@@ -80,8 +90,7 @@ def make(
     objs = [f"o{i}" for i in range(1, n_objects + 1)]
     preds = list(PREDICATES[:n_predicates])
     weights = {atom(p, o).key: round(rng.uniform(0.05, 0.95), 4) for o in objs for p in preds}
-    text = "".join(f"{w:.4f}::{a}.\n" for a, w in weights.items())
-    th = Theory.from_problog(text)
+    th = Theory.from_problog(program_text(weights))
     base: list[Formula] = []
     while len(base) < n_constraints - 1:
         f = _constraint(rng, objs, preds)
@@ -135,9 +144,9 @@ def make_nested(
         p, q, c, lits = draw
         objs = [f"o{i}" for i in range(1, n + 1)]
         literals = [atom(r, f"o{k}") if positive else Not(atom(r, f"o{k}")) for r, k, positive in lits]
-        return conj(Count(tuple(conj(atom(p, o), atom(q, o)) for o in objs), "==", min(c, max(1, n // 2))), *literals)
+        return conj(exactly(p, q, objs, min(c, max(1, n // 2))), *literals)
 
-    th = Theory.from_problog("".join(f"{w:.4f}::{a}.\n" for a, w in weights(check_at).items()))
+    th = Theory.from_problog(program_text(weights(check_at)))
     kept: list[tuple] = []
     for _ in range(20 * (n_constraints + n_utterances)):
         if len(kept) == n_constraints - 1 + n_utterances:

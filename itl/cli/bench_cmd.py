@@ -86,27 +86,23 @@ def _counts(text: str) -> list[int]:
     return values
 
 
-def _orders(text: str) -> list[str]:
-    """``--vtree-order`` as a list of known order names (comma-separated, no repeats)."""
-    from itl.errors import UnknownVtreeOrder
-    from itl.reasoning.vtree import VTREE_ORDERS
-
-    orders = [v.strip() for v in text.split(",") if v.strip()]
-    bad = [v for v in orders if v not in VTREE_ORDERS]
-    if not orders or bad or len(set(orders)) < len(orders):
-        raise UnknownVtreeOrder(f"--vtree-order: expected comma-separated names out of {', '.join(VTREE_ORDERS)} "
-                                f"(each once), got {text!r}")
-    return orders
-
-
-def _names(text: str, option: str, known: tuple[str, ...]) -> list[str]:
-    """A comma-separated option as a list of known names (each once)."""
+def _names(text: str, option: str, known: tuple[str, ...], error: type[Exception] | None = None) -> list[str]:
+    """A comma-separated option as a list of known names (each once); else one line naming the option."""
     from itl.errors import ItlError
 
     names = [v.strip() for v in text.split(",") if v.strip()]
     if not names or any(v not in known for v in names) or len(set(names)) < len(names):
-        raise ItlError(f"{option}: expected comma-separated names out of {', '.join(known)} (each once), got {text!r}")
+        raise (error or ItlError)(f"{option}: expected comma-separated names out of {', '.join(known)} (each once), "
+                                  f"got {text!r}")
     return names
+
+
+def _orders(text: str) -> list[str]:
+    """``--vtree-order`` as a list of known order names."""
+    from itl.errors import UnknownVtreeOrder
+    from itl.reasoning.vtree import VTREE_ORDERS
+
+    return _names(text, "--vtree-order", VTREE_ORDERS, UnknownVtreeOrder)
 
 
 def _scene(args: argparse.Namespace) -> int:

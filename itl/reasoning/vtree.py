@@ -55,13 +55,10 @@ def object_major_key(name: str) -> tuple:
     return (tuple(natural(a) for a in args), natural(pred))
 
 
-def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
-    """Sort key: constant arguments first (natural order), then the predicate's rank of first use.
-
-    The rank is the position of the predicate's first occurrence when the atoms under counting
-    constraints are read (formulas in order, each left to right: ``#[small(o1)∧red(o1), ...]`` ranks
-    small, then red), then the other atoms the same way; predicates never used come last, in
-    natural order.  Counted conjuncts are what couples predicates of one object in the circuit."""
+def first_use_ranks(formulas: Iterable[Formula]) -> dict[str, int]:
+    """Each predicate's rank of first use: the atoms under counting constraints read first (formulas in
+    order, each left to right: ``#[small(o1)∧red(o1), ...]`` ranks small, then red), then the other
+    atoms the same way.  Counted conjuncts are what couples predicates of one object in the circuit."""
     from itl.logic.formula import Count
 
     formulas = list(formulas)
@@ -77,6 +74,13 @@ def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
     for f in formulas:
         for a in f.atoms():
             rank.setdefault(a.pred, len(rank))
+    return rank
+
+
+def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
+    """Sort key: constant arguments first (natural order), then the predicate's rank of first use
+    (:func:`first_use_ranks`); predicates never used come last, in natural order."""
+    rank = first_use_ranks(formulas)
     unused = len(rank)
 
     def key(name: str) -> tuple:
@@ -133,16 +137,13 @@ def components_key(formulas: Iterable[Formula]) -> OrderKey:
     then constant arguments (natural order), then first use within the group.  Predicates of no
     formula come last, object-major, in natural order."""
     formulas = list(formulas)
-    first = first_use_key(formulas)
-    groups = predicate_groups(formulas)
-    probe = {p: first(f"{p}(x)")[1] for g in groups for p in g}  # each predicate's first-use rank
-    ranked = sorted(groups, key=lambda g: min(probe[p] for p in g))
+    first, rank = first_use_key(formulas), first_use_ranks(formulas)
+    ranked = sorted(predicate_groups(formulas), key=lambda g: min(rank[p] for p in g))
     group_of = {p: i for i, g in enumerate(ranked) for p in g}
     unused = len(ranked)
 
     def key(name: str) -> tuple:
-        pred, args = split_atom(name)
-        return (group_of.get(pred, unused), first(name))
+        return (group_of.get(split_atom(name)[0], unused), first(name))
 
     return key
 

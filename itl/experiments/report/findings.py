@@ -302,6 +302,19 @@ def findings_table(findings: Sequence[Finding], by_setting: Mapping[str, pd.Data
     return frame.iloc[idx].reset_index(drop=True)
 
 
+BEYOND_THESIS = "beyond the thesis (no thesis value)"
+
+
+def beyond_thesis_rows(by_setting: Mapping[str, pd.DataFrame | None], reading: str, table: str,
+                       comparison: str = "sem-base") -> pd.DataFrame:
+    """Rows of settings the thesis did not run (ours only, one per setting × metric), labelled as such;
+    a setting whose results are ``None`` is "not run"."""
+    rows = findings_table((), {s: r for s, r in by_setting.items() if r is not None}, reading,
+                          grid=list(by_setting), table=table, comparison=comparison)
+    rows["finding"] = BEYOND_THESIS
+    return rows
+
+
 def table_4_3(results: pd.DataFrame | None, reading: str) -> pd.DataFrame:
     """Table 4.3 (π_sem vs π_base, default protocol) with the thesis's p-values beside ours."""
     return findings_table(TABLE_4_3, {} if results is None else {MAIN: results}, reading)

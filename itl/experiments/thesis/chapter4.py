@@ -44,7 +44,7 @@ SWEEP_VALUES: dict[str, tuple[str, tuple[Any, ...]]] = {
     "quantifier-prob": ("quantifier_prob", (0.5, 0.7, 0.9)),
 }
 EXTENSION: tuple[tuple[int, int], ...] = ((14, 16), (28, 32))  # the objects sweep beyond the thesis's 8-10
-EXTENSION_FINDING = "beyond the thesis (no thesis value)"
+EXTENSION_FINDING = thesis.BEYOND_THESIS
 SWEEP_HOLDS = ("tasks", "scenes")
 HELD_TASKS, HELD_SCENES = 60, 30  # N = 60 tasks (the thesis) or the 30 scenes of the default protocol
 
@@ -240,14 +240,9 @@ def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFr
 
 def _extension_rows(runs: Sequence[PlannedRun], loaded: Mapping[str, pd.DataFrame | None]) -> pd.DataFrame:
     """Table 4.4's rows of the settings beyond the thesis: ours only, labelled as such."""
-    frames = []
-    for name in dict.fromkeys(r.reading.name for r in runs):
-        mine = [r for r in runs if r.reading.name == name]
-        rows = thesis.findings_table((), {r.setting: loaded[r.folder] for r in mine if loaded[r.folder] is not None},
-                                     name, grid=[r.setting for r in mine], table="4.4")
-        rows["finding"] = EXTENSION_FINDING
-        frames.append(rows)
-    return pd.concat(frames, ignore_index=True)
+    return pd.concat([thesis.beyond_thesis_rows({r.setting: loaded[r.folder] for r in runs if r.reading.name == name},
+                                                name, table="4.4")
+                      for name in dict.fromkeys(r.reading.name for r in runs)], ignore_index=True)
 
 
 def plan_text(runs: Sequence[PlannedRun]) -> str:

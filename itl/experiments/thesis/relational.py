@@ -28,7 +28,7 @@ from itl.experiments.run.runner import run_experiment
 RELATIONAL = 0.5
 AGENTS = ("sem", "base", "head")
 EXTENSION: tuple[tuple[int, int], ...] = ((14, 16),)  # object ranges beyond the thesis's scenes
-EXTENSION_FINDING = "beyond the thesis (no thesis value)"
+EXTENSION_FINDING = thesis.BEYOND_THESIS
 
 
 def config(base: ResolutionConfig | None = None) -> ResolutionConfig:
@@ -51,11 +51,8 @@ def reproduce(out: str | Path, cfg: ResolutionConfig, executor: Executor | None 
         more = run_experiment(dataclasses.replace(cfg, objects=tuple(objects)), extension_folder(out, objects),
                               workers=workers, progress=progress, executor=executor)
         label = f"objects={objects[0]}-{objects[1]}"
-        for comparison in ("sem-head", "sem-base"):
-            rows = thesis.findings_table((), {label: more}, reading, grid=[label], table="4.4-relational",
-                                         comparison=comparison)
-            rows["finding"] = EXTENSION_FINDING
-            blocks.append(rows)
+        blocks += [thesis.beyond_thesis_rows({label: more}, reading, "4.4-relational", comparison)
+                   for comparison in ("sem-head", "sem-base")]
     table = pd.concat(blocks, ignore_index=True)
     atomic_write_csv(Path(out) / "table_relational.csv", table)
     return table
