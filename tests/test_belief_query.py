@@ -171,6 +171,22 @@ def test_derived_atoms_reported(b23) -> None:
     assert "clash" not in m  # an evidence atom: its value is fixed by the evidence
 
 
+@pytest.mark.parametrize("with_rules", [False, True])
+def test_marginals_of_some_atoms_are_those_of_all(b23, with_rules: bool) -> None:
+    """The entropy of a decision reads the task's atoms only; the numbers are the full query's, bit for
+    bit, also beside the derived atoms of rules (which the full query evaluates too)."""
+    if with_rules:
+        b23.add_rules("s :- red(X), cube(X).\nrc(X) :- red(X), \\+ cube(X).\n")
+        assert {"s", "rc(o1)"} <= set(b23.marginals())
+    some = list(reversed(b23.atoms()))[::3]
+    part = b23.marginals("base", atoms=some)
+    whole = b23.marginals("base")
+    assert list(part) == some and part == {a: whole[a] for a in some}
+    assert b23.marginals("grounded", atoms=some) == {a: b23.marginals("grounded")[a] for a in some}
+    with pytest.raises(ItlError, match=r"marginals of s, red\(o9\): not grounded atoms of the belief"):
+        b23.marginals(atoms=["s", "red(o9)", some[0]])
+
+
 def test_rule_errors_point_into_the_users_text(b23) -> None:
     before = b23.marginals()
     with pytest.raises(ParseError) as exc:

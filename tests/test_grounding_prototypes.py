@@ -110,6 +110,27 @@ def test_zero_prototype_has_cosine_zero() -> None:
     np.testing.assert_allclose(w[:, 0], expected, atol=1e-15)
 
 
+@pytest.mark.parametrize("seed", range(60))
+def test_the_beliefs_grounding_is_the_torch_module_bit_for_bit(seed: int) -> None:
+    """ground_scene (numpy for the exact element-wise steps) returns the module's very bytes: zero
+    prototypes, huge and tiny scales, one symbol (a matrix-vector product inside torch) included."""
+    from itl.grounding.network import cosine_rows, ground_scene
+    from itl.grounding.prototypes import Prototypes
+
+    rng = np.random.default_rng(seed)
+    n, v, d = int(rng.integers(1, 17)), int(rng.integers(1, 20)), int(rng.choice([2, 4, 16, 68, 384]))
+    x = rng.normal(size=(n, d)) * rng.choice([1e-150, 1e-3, 1.0, 1e200])
+    zp, zn = rng.normal(size=(v, d)), rng.normal(size=(v, d)) * rng.choice([1e-3, 1.0, 1e100])
+    zp[rng.random(v) < 0.3] = 0.0
+    if seed % 4 == 0:
+        zn[:] = 0.0
+    protos = Prototypes(tuple(f"p{j}" for j in range(v)), zp, zn, (-1,) * v, (-1,) * v)
+    got = ground_scene(protos, cosine_rows(torch.from_numpy(x)))
+    want = PrototypeGrounder.from_prototypes(protos).predict(x)
+    assert got.dtype == want.dtype and got.shape == want.shape
+    assert got.tobytes() == want.tobytes()
+
+
 def test_grounder_is_a_torch_module_in_float64() -> None:
     g = PrototypeGrounder(("red",), np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]))
     assert isinstance(g, torch.nn.Module)

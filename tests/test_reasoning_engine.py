@@ -98,6 +98,9 @@ def test_random_programs_match_oracle_and_problog(data):
         if k in want:
             assert abs(v - float(want[k])) <= TOL, (k, v, want[k])
     assert set(th.queries) <= set(got)
+    # the marginals of some atoms only, in a drawn order: the very same numbers
+    some = data.draw(st.permutations(th.atoms)).copy()[: data.draw(st.integers(0, len(th.atoms)))]
+    assert th.marginals(atoms=some) == {a: got[a] for a in some}
     # CON of a random formula
     q = formulas(atoms, derived, objs, data.draw)
     assert abs(th.probability(q) - float(oracle.probability(q))) <= TOL
@@ -115,6 +118,13 @@ def test_random_programs_match_oracle_and_problog(data):
     pl = problog_marginals(th.program_text, named)
     for k in named:
         assert abs(pl[k] - got[k]) <= TOL, (k, pl[k], got[k])
+
+
+def test_marginals_of_atoms_refuses_a_name_that_is_no_probabilistic_atom():
+    th = Theory.from_problog("0.3::red(a).\nrc(X) :- red(X).\nquery(rc(a)).\n")
+    assert th.marginals(atoms=["red(a)"]) == {"red(a)": th.marginals()["red(a)"]}
+    with pytest.raises(KeyError, match=r"not probabilistic atoms of the theory: rc\(a\), blue\(a\)"):
+        th.marginals(atoms=["rc(a)", "blue(a)"])
 
 
 def test_a_rule_head_is_not_reweighted_as_a_fact():

@@ -52,5 +52,21 @@ def xi_sem(ref: RefExpr, designated: Iterable[str], objects: Sequence[str]) -> F
 
 
 def xi(ref: RefExpr, designated: Iterable[str], objects: Sequence[str], semantic: bool = True) -> Formula:
-    """ξ_sem when ``semantic`` (an agent with FSA), else ξ_base."""
-    return (xi_sem if semantic else xi_base)(ref, designated, objects)
+    """ξ_sem when ``semantic`` (an agent with FSA), else ξ_base.
+
+    Remembered for an object *tuple* (as ``Belief.objects``): a decision builds ξ for every candidate
+    referent of the act and again for the question on the same expression."""
+    if not isinstance(objects, tuple):
+        return (xi_sem if semantic else xi_base)(ref, designated, objects)
+    d = tuple(designated)
+    key = (ref, d, objects, semantic)
+    hit = _XI.get(key)
+    if hit is None:
+        if len(_XI) >= _XI_LIMIT:
+            _XI.clear()
+        hit = _XI[key] = (xi_sem if semantic else xi_base)(ref, d, objects)
+    return hit
+
+
+_XI: dict[tuple[RefExpr, tuple[str, ...], tuple[str, ...], bool], Formula] = {}
+_XI_LIMIT = 4096

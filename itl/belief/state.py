@@ -46,6 +46,9 @@ class _Scene:
     objects: tuple[str, ...]
     relations: frozenset[str]  # keys of the true observed relation atoms
     index: dict[str, int]
+    # (formula, V) -> what _prepare makes of it against this scene, for beliefs without rule blocks:
+    # a decision prepares each possible answer for its probability and again for its hypothetical update
+    prepared: dict[Any, tuple[Formula, tuple[str, ...]]] = field(default_factory=dict, repr=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +65,15 @@ class _Snapshot:
     base_weights: dict[str, float]
     grounded_weights: dict[str, float]
     cache: dict[Any, Any] = field(default_factory=dict)
+
+    def weights_of(self, kind: WeightKind) -> dict[str, float]:
+        """The weights of ``kind`` themselves (not a copy: for the belief's own queries, which never
+        change them)."""
+        if kind == "grounded":
+            return self.grounded_weights
+        if kind == "base":
+            return self.base_weights
+        raise ValueError(f"weights must be 'grounded' or 'base', not {kind!r}")
 
 
 def _make_theory(scene: _Scene, vocabulary: Sequence[str], rules: Sequence[RuleSource],
@@ -203,11 +215,7 @@ class Belief:
                 for j, p in enumerate(self.vocabulary)}
 
     def weights(self, kind: WeightKind = "grounded") -> dict[str, float]:
-        if kind == "grounded":
-            return dict(self._s.grounded_weights)
-        if kind == "base":
-            return dict(self._s.base_weights)
-        raise ValueError(f"weights must be 'grounded' or 'base', not {kind!r}")
+        return dict(self._s.weights_of(kind))
 
     # ---- updates ---------------------------------------------------------------------------------
     def extend_vocabulary(self, symbols: Iterable[str]) -> Belief:
@@ -317,15 +325,31 @@ class Belief:
         return self
 
     # ---- queries ------------------------------------------------------------------------------------
-    def marginals(self, kind: WeightKind = "grounded") -> dict[str, float]:
-        """CON_w(A | b) for every grounded atom (and every derived atom of the user rules)."""
-        key = ("marginals", kind)
+    def marginals(self, kind: WeightKind = "grounded", *, atoms: Sequence[str] | None = None) -> dict[str, float]:
+        """CON_w(A | b) for every grounded atom (and every derived atom of the user rules); ``atoms``: only
+        these grounded atoms, in this order (the same values without the derived ones: what an entropy
+        over some symbols reads)."""
         cache = self._s.cache
-        if key not in cache:
-            from itl.belief.display import reported_marginals
+        full = cache.get(("marginals", kind))
+        if atoms is None:
+            if full is None:
+                from itl.belief.display import reported_marginals
 
-            cache[key] = reported_marginals(self.atoms(), self._s.theory.marginals(weights=self.weights(kind)))
-        return dict(cache[key])
+                full = cache[("marginals", kind)] = reported_marginals(
+                    self.atoms(), self._s.theory.marginals(weights=self._s.weights_of(kind)))
+            return dict(full)
+        atoms = tuple(atoms)
+        key = ("marginals", kind, atoms)
+        got = cache.get(key)
+        if got is None:
+            known = _atom_key_set(self._s.scene.objects, self._s.vocabulary)
+            missing = [a for a in atoms if a not in known]
+            if missing:
+                raise ItlError(f"marginals of {', '.join(missing[:5])}: not grounded atoms of the belief "
+                               f"(atoms are p(o) for a symbol p of V and an object o of the scene)")
+            got = cache[key] = ({a: full[a] for a in atoms} if full is not None else
+                                self._s.theory.marginals(weights=self._s.weights_of(kind), atoms=atoms))
+        return dict(got)
 
     def query_memo(self, key: Any, value: Any = None) -> Any:
         """A value derived from this belief as it is now, remembered under ``key`` (a hashable tuple
@@ -350,13 +374,13 @@ class Belief:
             return 1.0
         if isinstance(f, Bottom):
             return 0.0
-        return float(self._s.theory.probability(f, weights=self.weights(kind)))
+        return float(self._s.theory.probability(f, weights=self._s.weights_of(kind)))
 
     def refinement(self, kind: WeightKind = "grounded") -> Refinement:
         """CON_w of a growing conjunction: ``belief.refinement().conjoin(φ1).conjoin(φ2).probability`` =
         ``belief.con(φ1 ∧ φ2)``, each step one apply on the previous step's circuit instead of compiling
         the whole conjunction again (what a depth-first search over partial assignments needs)."""
-        return Refinement(self, self._s.theory.refinement(weights=self.weights(kind)), ())
+        return Refinement(self, self._s.theory.refinement(weights=self._s.weights_of(kind)), ())
 
     def query(self, query: str, evidence: str | Mapping[str, bool] | Sequence[Any] | Formula | None = None,
               kind: WeightKind = "grounded") -> Any:
@@ -467,8 +491,8 @@ class Belief:
 
     def entropy(self, kind: WeightKind = "grounded") -> float:
         """H[b] = Σ_A H(CON_w(A | b)) over the grounded atoms, in nats."""
-        m = self.marginals(kind)
-        return float(binary_entropy(np.array([m[a] for a in self.atoms()], dtype=np.float64)).sum())
+        m = self.marginals(kind, atoms=_atom_keys(self._s.scene.objects, self._s.vocabulary))
+        return float(binary_entropy(np.fromiter(m.values(), dtype=np.float64, count=len(m))).sum())
 
     # ---- the program as text --------------------------------------------------------------------
     def program(self, *, resolved: bool = False, kind: WeightKind = "grounded") -> str:
@@ -612,7 +636,25 @@ def _new_scene(objects: Sequence[str], relations: Iterable[str | Atom]) -> _Scen
 
 def _prepare(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
     """Validate a ground formula against the scene, substitute the observed atoms; return it with the
-    new symbols it introduces (in order of first occurrence)."""
+    new symbols it introduces (in order of first occurrence).  Remembered per scene when no rule block
+    takes part (the rules' constants and derived atoms would make it depend on more than the scene and V)."""
+    if s.rules or not isinstance(formula, Formula) or isinstance(formula, Quantified):
+        return _prepare_now(s, formula)
+    memo = s.scene.prepared
+    key = (formula, s.vocabulary)
+    hit = memo.get(key)
+    if hit is None:
+        f, new = _prepare_now(s, formula)
+        if len(memo) >= _PREPARED_LIMIT:
+            memo.clear()
+        hit = memo[key] = (f, tuple(new))
+    return hit[0], list(hit[1])
+
+
+_PREPARED_LIMIT = 4096
+
+
+def _prepare_now(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
     if isinstance(formula, RefExpr | Quantified) or not isinstance(formula, Formula):
         raise ItlError("a belief is updated with a ground formula (run the semantic analysis on the "
                        f"message first), got {type(formula).__name__}")
@@ -709,9 +751,9 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     # step 2: labels from the *base* weights replace the current scene's entries
     objects, vocab = s.scene.objects, s.vocabulary
     if vocab:
-        marg = theory.marginals(weights=base)
         keys = _atom_keys(objects, vocab)
-        y = np.array([marg[k] for k in keys], dtype=np.float64).reshape(len(objects), len(vocab))
+        marg = theory.marginals(weights=base, atoms=keys)
+        y = np.fromiter(marg.values(), dtype=np.float64, count=len(keys)).reshape(len(objects), len(vocab))
     else:
         y = np.zeros((len(objects), 0))
     memory = s.memory.with_scene_labels(np.clip(y, 0.0, 1.0))
@@ -730,6 +772,11 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
 def _atom_keys(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> tuple[str, ...]:
     """Keys of the grounded atoms p(o), object-major (asked for on every update and query)."""
     return tuple(atom_key(p, o) for o in objects for p in vocabulary)
+
+
+@functools.lru_cache(maxsize=64)
+def _atom_key_set(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> frozenset[str]:
+    return frozenset(_atom_keys(objects, vocabulary))
 
 
 def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:

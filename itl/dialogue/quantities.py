@@ -51,12 +51,13 @@ def belief_entropy(belief: Belief, entropy: str = "marginals", symbols: Collecti
     if entropy == "marginals":
         if symbols is None:
             return belief.entropy("grounded")
-        values = belief.marginals("grounded")
+        atoms = scoped_atoms(belief, symbols)
+        values = belief.marginals("grounded", atoms=atoms)
     else:
         check_choice("entropy", entropy, ENTROPIES)
+        atoms = scoped_atoms(belief, symbols)
         values = belief.weights("grounded")
-    return float(binary_entropy(np.array([values[a] for a in scoped_atoms(belief, symbols)],
-                                         dtype=np.float64)).sum())
+    return float(binary_entropy(np.array([values[a] for a in atoms], dtype=np.float64)).sum())
 
 
 def referent_value(belief: Belief, ref, predicted: Sequence[str], a_referent: str = "set") -> float:

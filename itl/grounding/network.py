@@ -89,7 +89,25 @@ class PrototypeGrounder(torch.nn.Module):
 
 def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor]) -> np.ndarray:
     """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``rows``: the same
-    numbers as ``PrototypeGrounder.from_prototypes(protos).predict(x)``."""
-    pos = torch.from_numpy(np.array(protos.positive, dtype=np.float64))
-    neg = torch.from_numpy(np.array(protos.negative, dtype=np.float64))
-    return grounded_probabilities(rows, pos, neg).numpy()  # no tensor here asks for gradients
+    numbers, bit for bit, as ``PrototypeGrounder.from_prototypes(protos).predict(x)``.
+
+    The belief calls this for every hypothetical update of a decision, where torch's per-call overhead
+    dominated: the exact element-wise steps (rescaling, the outer product of the norms, the division,
+    the zero-prototype guard) run in numpy, whose IEEE operations round exactly as torch's; the steps
+    whose rounding depends on the kernel (the norms, the dot products, the sigmoid) stay torch's own,
+    on tensors of the same shape, layout and allocator."""
+    x, xn = rows
+    norms = xn.numpy()
+    difference = _cosines_np(x, norms, protos.positive) - _cosines_np(x, norms, protos.negative)
+    return torch.sigmoid(torch.from_numpy(difference)).numpy()
+
+
+def _cosines_np(x: torch.Tensor, xn: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """:func:`_cosine_of_rows` with numpy for the exact element-wise steps (see :func:`ground_scene`)."""
+    z = np.asarray(z, dtype=np.float64)
+    peak = np.abs(z).max(axis=1, keepdims=True)
+    zt = torch.tensor(z / np.where(peak > 0, peak, 1.0))  # a torch-allocated copy, as _rescaled's result
+    dots = (x @ zt.T).numpy()
+    denom = np.multiply.outer(xn, torch.linalg.vector_norm(zt, dim=1).numpy())
+    defined = denom > 0
+    return np.where(defined, dots / np.where(defined, denom, 1.0), 0.0)

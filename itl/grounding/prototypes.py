@@ -100,30 +100,36 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
 def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[list[int], list[int]],
                     need: tuple[np.ndarray, np.ndarray], rule: SupportFallback, draw: int) -> None:
     """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry: the extreme label's
-    tie class per column (one vectorised pass), then ``rule`` among the ties."""
-    labels = [np.concatenate([memory.past_y[:, cols], memory.scene_y[:, cols]]) for cols in need]
-    masks = [tied_with_best_columns(y, lowest=not positive) if y.shape[1] else np.zeros(y.shape, dtype=bool)
-             for y, positive in zip(labels, (True, False), strict=True)]
-    if any(m is None for m in masks):  # inside perturbed(): each column draws its own noise, in symbol order
-        masks = [np.zeros(y.shape, dtype=bool) for y in labels]
-        for _, k, c in sorted((int(j), k, c) for k, cols in enumerate(need) for c, j in enumerate(cols)):
-            masks[k][fallback_ties(labels[k][:, c], k == 0), c] = True
-    n_past = memory.past_x.shape[0]
-    for k, positive in enumerate((True, False)):
-        cols, mask, y = need[k], masks[k], labels[k]
-        if not len(cols):
+    tie class per column (one vectorised pass), then ``rule`` among the ties.
+
+    Both sides are gathered and compared at once (this runs for every hypothetical update of a
+    decision): the − side's labels are negated, so its lowest label is the highest of the negated
+    column, and negation is exact, so every comparison of the tie rule is the one it makes on the labels."""
+    n_pos = len(need[0])
+    cols = np.concatenate(need)
+    past_n = memory.past_x.shape[0]
+    y = np.concatenate([memory.past_y[:, cols], memory.scene_y[:, cols]]) if past_n else memory.scene_y[:, cols]
+    signed = np.concatenate([y[:, :n_pos], -y[:, n_pos:]], axis=1)
+    mask = tied_with_best_columns(signed)
+    if mask is None:  # inside perturbed(): each column draws its own noise, in symbol order
+        mask = np.zeros(y.shape, dtype=bool)
+        for _, c in sorted((int(j), c) for c, j in enumerate(cols)):
+            mask[fallback_ties(y[:, c], c < n_pos), c] = True
+    idx = mask.argmax(axis=0)  # the first tied entry: the choice of ``first`` and of a single tie
+    if rule.rule != "first":
+        for c, j in enumerate(cols):
+            tied = np.flatnonzero(mask[:, c])
+            if len(tied) > 1:
+                idx[c] = rule.choose(tied, memory.symbols[j], c < n_pos, memory.scene, draw)
+    w = y[idx, np.arange(len(cols))]
+    past = idx < past_n
+    x = np.empty((len(idx), memory.dim))
+    x[past] = memory.past_x[idx[past]]
+    x[~past] = memory.scene_x[idx[~past] - past_n]
+    for k, part in enumerate((slice(0, n_pos), slice(n_pos, len(cols)))):
+        if part.start == part.stop:
             continue
-        idx = mask.argmax(axis=0)  # the first tied entry: the choice of ``first`` and of a single tie
-        if rule.rule != "first":
-            for c, j in enumerate(cols):
-                tied = np.flatnonzero(mask[:, c])
-                if len(tied) > 1:
-                    idx[c] = rule.choose(tied, memory.symbols[j], positive, memory.scene, draw)
-        w = y[idx, np.arange(len(cols))]
-        past = idx < n_past
-        x = np.empty((len(idx), memory.dim))
-        x[past] = memory.past_x[idx[past]]
-        x[~past] = memory.scene_x[idx[~past] - n_past]
-        protos[k][cols] = (w if positive else 1.0 - w)[:, None] * x
-        for j, i in zip(cols.tolist(), idx.tolist(), strict=True):
+        wk = w[part] if k == 0 else 1.0 - w[part]
+        protos[k][cols[part]] = wk[:, None] * x[part]
+        for j, i in zip(cols[part].tolist(), idx[part].tolist(), strict=True):
             used[k][j] = i

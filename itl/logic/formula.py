@@ -9,7 +9,7 @@ hashable so they can be used as cache keys by the reasoning engine.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 from typing import Any, Literal
 
 from itl.logic.atoms import atom_key, parse_atom_key
@@ -36,6 +36,35 @@ class Const:
 
 
 Term = Var | Const
+
+
+def _hash_cached(cls: type) -> type:
+    """Remember a node's hash once computed (the dataclass's own value, over the compared fields).
+
+    Formulas are dictionary keys all the way down (the compiler's memo, the decision's hypothetical
+    entropies, the simplifier's de-duplication); a frozen dataclass recomputes its hash over the whole
+    subtree on every lookup, which made hashing a large share of an update.  The remembered hash is
+    not pickled: string hashes differ between processes (a worker recomputes it)."""
+    plain = cls.__hash__
+    names = tuple(f.name for f in fields(cls) if f.name != "_hash")
+
+    def __hash__(self: Any) -> int:
+        h = self._hash
+        if h is None:
+            h = plain(self)
+            object.__setattr__(self, "_hash", h)
+        return h
+
+    def __getstate__(self: Any) -> list[Any]:
+        return [getattr(self, n) for n in names]
+
+    def __setstate__(self: Any, state: Sequence[Any]) -> None:
+        for n, v in zip(names, state, strict=True):
+            object.__setattr__(self, n, v)
+        object.__setattr__(self, "_hash", None)
+
+    cls.__hash__, cls.__getstate__, cls.__setstate__ = __hash__, __getstate__, __setstate__  # type: ignore[method-assign]
+    return cls
 
 
 class Formula:
@@ -121,10 +150,12 @@ TRUE = Top()
 FALSE = Bottom()
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Atom(Formula):
     pred: str
     args: tuple[Term, ...]
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def free_vars(self) -> frozenset[Var]:
         return frozenset(t for t in self.args if isinstance(t, Var))
@@ -150,9 +181,11 @@ class Atom(Formula):
         return f"{self.pred}({', '.join(t.name for t in self.args)})" if self.args else self.pred
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Not(Formula):
     arg: Formula
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return (self.arg,)
@@ -169,9 +202,11 @@ class Not(Formula):
         return sym["not"] + _operand(self.arg, 4, sym)
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class And(Formula):
     args: tuple[Formula, ...]
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return self.args
@@ -188,9 +223,11 @@ class And(Formula):
         return _nary(self, sym["and"], sym["true"], sym)
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Or(Formula):
     args: tuple[Formula, ...]
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return self.args
@@ -207,10 +244,12 @@ class Or(Formula):
         return _nary(self, sym["or"], sym["false"], sym)
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Implies(Formula):
     left: Formula
     right: Formula
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
@@ -227,10 +266,12 @@ class Implies(Formula):
         return f"{_operand(self.left, 2, sym)} {sym['implies']} {_operand(self.right, 2, sym)}"
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Iff(Formula):
     left: Formula
     right: Formula
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
@@ -247,6 +288,7 @@ class Iff(Formula):
         return f"{_operand(self.left, 1, sym)} {sym['iff']} {_operand(self.right, 1, sym)}"
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Quantified(Formula):
     """Generalized quantifier sentence ``Q x.(rstr, body)``."""
@@ -255,6 +297,7 @@ class Quantified(Formula):
     var: Var
     rstr: Formula
     body: Formula
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def children(self) -> tuple[Formula, ...]:
         return (self.rstr, self.body)
@@ -276,6 +319,7 @@ class Quantified(Formula):
 CountOp = Literal["==", ">=", "<="]
 
 
+@_hash_cached
 @dataclass(frozen=True, slots=True)
 class Count(Formula):
     """Ground counting constraint: the number of true ``args`` compares to ``k`` by ``op``.
@@ -287,6 +331,7 @@ class Count(Formula):
     args: tuple[Formula, ...]
     op: CountOp
     k: int
+    _hash: int | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.op not in ("==", ">=", "<="):

@@ -12,8 +12,24 @@ from __future__ import annotations
 
 import math
 from array import array
+from functools import cached_property
 
 from pysdd.sdd import SddNode, WmcManager
+
+
+class LogWeights(tuple):
+    """(log w(x), log w(¬x)) per variable (index 0 unused) as one value, with the array a WMC manager
+    loads built once: a decision weights every hypothetical circuit with the same base weights, and
+    packing them anew for each circuit cost as much as the pass itself."""
+
+    def __new__(cls, pos: list[float], neg: list[float]) -> LogWeights:
+        return super().__new__(cls, (pos, neg))
+
+    @cached_property
+    def packed(self) -> array:
+        """The layout ``set_literal_weights_from_array`` expects: literals -n..-1, then 1..n."""
+        pos, neg = self
+        return array("d", neg[:0:-1] + pos[1:])
 
 
 class Wmc:
@@ -21,10 +37,10 @@ class Wmc:
 
     __slots__ = ("manager", "log_z", "n")
 
-    def __init__(self, root: SddNode, pos: list[float], neg: list[float]):
+    def __init__(self, root: SddNode, lw: LogWeights):
         self.manager = WmcManager(root, log_mode=True)
-        self.n = len(pos) - 1
-        self.load(pos, neg)
+        self.n = len(lw[0]) - 1
+        self.load(lw)
 
     def __del__(self) -> None:
         # Free the C WMC manager now, while its SDD manager is certainly alive: in a cyclic garbage
@@ -33,9 +49,8 @@ class Wmc:
         # memory.  Finalizers run before any tp_clear (PEP 442), so releasing here is always safe.
         self.manager = None
 
-    def load(self, pos: list[float], neg: list[float]) -> float:
-        # layout expected by set_literal_weights_from_array: literals -n..-1, then 1..n
-        self.manager.set_literal_weights_from_array(array("d", neg[:0:-1] + pos[1:]))
+    def load(self, lw: LogWeights) -> float:
+        self.manager.set_literal_weights_from_array(lw.packed)
         self.log_z = self.manager.propagate()
         return self.log_z
 

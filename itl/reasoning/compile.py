@@ -22,6 +22,7 @@ from pysdd.sdd import SddManager, SddNode
 from itl.logic.formula import And as AndF
 from itl.logic.formula import Atom, Bottom, Count, Formula, Iff, Implies, Not, Or, Top
 from itl.reasoning import counting
+from itl.reasoning.circuit import LogWeights
 from itl.reasoning.ground_program import Atomic, GroundProgram, ProgramError
 from itl.reasoning.render import atom_text
 from itl.reasoning.vtree import OrderKey, build_vtree, object_major_key
@@ -63,7 +64,7 @@ class Compiler:
         self._dag_index: dict[int, int] = {}
         self.ad_groups = self._ad_groups()
         self._layout: tuple[list[float], list[bool]] | None = None
-        self._lw_memo: list[tuple[dict[str, float], tuple[list[float], list[float]]]] = []
+        self._lw_memo: list[tuple[dict[str, float], LogWeights]] = []
         self.base = self._base()
 
     # -- AD groups and weights ------------------------------------------------------------
@@ -75,7 +76,7 @@ class Compiler:
     def _var_of_node(self, index: int) -> int:
         return self.var_of[self.program.lf.get_node(index).identifier]
 
-    def log_weights(self, overrides: Mapping[str, float] | None = None) -> tuple[list[float], list[float]]:
+    def log_weights(self, overrides: Mapping[str, float] | None = None) -> LogWeights:
         """(log w(x), log w(¬x)) per variable (index 0 unused), ProbLog's AD convention:
         AD members weigh (p, 1) and the extra "none" atom (1 − Σp, 1) under an exactly-one
         constraint, so WMC sums to one and literal marginals are the AD probabilities."""
@@ -88,7 +89,7 @@ class Compiler:
                 if v is None:
                     continue
                 w = float(w)
-                if not 0.0 <= w <= 1.0 or math.isnan(w):
+                if not 0.0 <= w <= 1.0:  # NaN too
                     raise ValueError(f"weight of {name} must be a probability, got {w}")
                 p[v] = w
         for members, extra in self.ad_groups:
@@ -98,11 +99,12 @@ class Compiler:
                 raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names})")
             if extra is not None:
                 p[extra] = max(0.0, 1.0 - total)
-        pos = [_log(q) for q in p]
+        log, inf = math.log, -math.inf  # log 0 = -inf; bound once: this runs for every hypothetical update
+        pos = [log(q) if q > 0.0 else inf for q in p]
         pos[0] = 0.0
-        neg = [0.0 if ad else _log(1.0 - q) for q, ad in zip(p, in_ad, strict=True)]
+        neg = [0.0 if ad else log(1.0 - q) if 1.0 - q > 0.0 else inf for q, ad in zip(p, in_ad, strict=True)]
         neg[0] = 0.0
-        return pos, neg
+        return LogWeights(pos, neg)
 
     def _weight_layout(self) -> tuple[list[float], list[bool]]:
         """The atoms' own probabilities (index 0 unused) and which variables belong to an AD group;
@@ -119,7 +121,7 @@ class Compiler:
             self._layout = (p0, in_ad)
         return self._layout
 
-    def cached_log_weights(self, overrides: Mapping[str, float]) -> tuple[list[float], list[float]]:
+    def cached_log_weights(self, overrides: Mapping[str, float]) -> LogWeights:
         """:meth:`log_weights`, remembered for the last few distinct weight maps (compared by value): the
         theories of one decision's hypothetical updates share this compiler and ask for the same base
         weights every time."""
@@ -313,6 +315,3 @@ def _balanced(parts: list[SddNode], op, unit: SddNode, absorbed) -> SddNode:
 class _Cycle(Exception):
     pass
 
-
-def _log(p: float) -> float:
-    return math.log(p) if p > 0.0 else -math.inf

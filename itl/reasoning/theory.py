@@ -19,7 +19,7 @@ from pysdd.sdd import SddNode
 
 from itl.errors import InconsistentEvidence
 from itl.logic.formula import Formula
-from itl.reasoning.circuit import Wmc
+from itl.reasoning.circuit import LogWeights, Wmc
 from itl.reasoning.compile import Compiler
 from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.render import atom_text, render_program
@@ -41,6 +41,7 @@ class _Core:
         self.compiler = Compiler(program, order_key)
         self.cache: dict[Formula, SddNode] = {}
         self._plan: tuple[Compiler, list[tuple[int, str, int | None, bool]], list[tuple[str, int | None]]] | None = None
+        self._rows: tuple[list, tuple[dict[str, tuple[int, str, int | None, bool]], dict[str, int | None]]] | None = None
 
     def current(self) -> Compiler:
         """The compiler for the program as grounded so far (rebuilt if grounding added atoms)."""
@@ -75,6 +76,13 @@ class _Core:
             self._plan = (comp, rows, own)
         return self._plan[1]
 
+    def plan_rows(self, comp: Compiler) -> tuple[dict[str, tuple[int, str, int | None, bool]], dict[str, int | None]]:
+        """:meth:`marginal_plan` by atom name, and :meth:`own_queries` as a map (name -> key)."""
+        plan = self.marginal_plan(comp)
+        if self._rows is None or self._rows[0] is not plan:
+            self._rows = (plan, ({row[1]: row for row in plan}, dict(self._plan[2])))
+        return self._rows[1]
+
     def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
         """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
         atom of the plan, or whose grounding is not the plan's (evidence propagation may have made it,
@@ -93,12 +101,12 @@ class Theory:
         self._core, self._comp, self._delta = core, comp, delta
         self._formulas: tuple[tuple[str, Formula, str | None], ...] = formulas
         self._overrides = dict(overrides)
-        self._lw: tuple[list[float], list[float]] | None = None
+        self._lw: LogWeights | None = None
         # the last weights given and their log weights: a belief queries one theory many times under
         # the same grounded weights, and recomputing them costs more than the WMC pass
-        self._lw_last: tuple[dict[str, float], tuple[list[float], list[float]]] | None = None
+        self._lw_last: tuple[dict[str, float], LogWeights] | None = None
         self._wmc: Wmc | None = None
-        self._wmc_lw: tuple[list[float], list[float]] | None = None  # the log weights _wmc holds
+        self._wmc_lw: LogWeights | None = None  # the log weights _wmc holds
         self._qwmc: dict[str, Wmc] = {}
         self._flat: FlatSdd | None = None  # the circuit as arrays, for MPE
 
@@ -238,29 +246,29 @@ class Theory:
         return render_program(base, named)
 
     # -- weights and WMC ------------------------------------------------------------------------
-    def _log_weights(self, weights: Mapping[str, float] | None) -> tuple[list[float], list[float]]:
+    def _log_weights(self, weights: Mapping[str, float] | None) -> LogWeights:
         if weights:
             last = self._lw_last
             if last is not None and last[0] == weights:
                 return last[1]
-            lw = self._comp.cached_log_weights({**self._overrides, **weights})
+            lw = self._comp.cached_log_weights({**self._overrides, **weights} if self._overrides else weights)
             self._lw_last = (dict(weights), lw)
             return lw
         if self._lw is None:
             self._lw = self._comp.log_weights(self._overrides)
         return self._lw
 
-    def _root_wmc(self, lw: tuple[list[float], list[float]]) -> Wmc:
+    def _root_wmc(self, lw: LogWeights) -> Wmc:
         if self._wmc is None:
-            self._wmc = Wmc(self._delta, *lw)
+            self._wmc = Wmc(self._delta, lw)
         elif lw is not self._wmc_lw:
-            self._wmc.load(*lw)
+            self._wmc.load(lw)
         self._wmc_lw = lw
         if self._wmc.log_z == -math.inf:
             raise self._zero_error(lw)
         return self._wmc
 
-    def _zero_error(self, lw: tuple[list[float], list[float]]) -> InconsistentEvidence:
+    def _zero_error(self, lw: LogWeights) -> InconsistentEvidence:
         """Name the first evidence or conjoined formula after which Δ has probability zero."""
         comp = self._comp
         acc = comp.ad_base
@@ -271,29 +279,41 @@ class Theory:
                   for _, f, source in self._formulas]
         for culprit, node in steps:
             acc = comp.mgr.conjoin(acc, node)
-            if Wmc(acc, *lw).log_z == -math.inf:
+            if Wmc(acc, lw).log_z == -math.inf:
                 return InconsistentEvidence(f"{culprit} has probability zero under these weights", culprit=culprit)
         return InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
 
-    def marginals(self, weights: Mapping[str, float] | None = None) -> dict[str, float]:
+    def marginals(self, weights: Mapping[str, float] | None = None, *,
+                  atoms: Sequence[str] | None = None) -> dict[str, float]:
         """P(A | Δ, evidence) for every probabilistic atom and every query, in one WMC pass
-        (derived queries: one extra pass each).  ``weights`` override the theory's for this call."""
+        (derived queries: one extra pass each).  ``weights`` override the theory's for this call.
+        ``atoms``: only these probabilistic atoms, in this order (the same values; no derived query is
+        evaluated) — what a belief's update and entropy read, once per hypothetical belief."""
         comp = self._comp
         plan = self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
         if self._core.current() is not comp:  # grounding an atom's other clauses grew the program
             comp, delta = self._migrate()
-            return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights)
+            return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights, atoms=atoms)
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
         out = {}
         literal_pr, exp = wmc.manager.literal_pr, math.exp
+        own = self._core.own_queries(comp)
+        if atoms is not None:
+            rows, own_keys = self._core.plan_rows(comp)
+            try:
+                plan = [rows[a] for a in atoms]
+            except KeyError:
+                unknown = [a for a in atoms if a not in rows]
+                raise KeyError(f"not probabilistic atoms of the theory: {', '.join(unknown[:5])}") from None
+            own = [(a, own_keys[a]) for a in atoms if a in own_keys]
         for v, name, key, simple in plan:
             if simple:
                 p = exp(literal_pr(v))  # Wmc.marginal, clipped as _clip does (inlined: the hot loop)
                 out[name] = 0.0 if p < 0.0 else 1.0 if p > 1.0 else p
             else:  # the atom has other clauses too: its probability is not its fact's
                 out[name] = self._query(name, key, lw, wmc)
-        for name, key in self._core.own_queries(comp):
+        for name, key in own:  # a query's own grounding decides
             out[name] = self._query(name, key, lw, wmc)
         return out
 
@@ -309,9 +329,9 @@ class Theory:
             return 1.0
         q = self._qwmc.get(name)
         if q is None:
-            q = self._qwmc[name] = Wmc(comp.mgr.conjoin(self._delta, node), *lw)
+            q = self._qwmc[name] = Wmc(comp.mgr.conjoin(self._delta, node), lw)
         else:
-            q.load(*lw)
+            q.load(lw)
         return _clip(math.exp(q.log_z - wmc.log_z)) if q.log_z > -math.inf else 0.0
 
     def probability(self, formula: Formula | str, weights: Mapping[str, float] | None = None, *,
@@ -331,7 +351,7 @@ class Theory:
         else:  # grounding grew: evaluate on the migrated circuit
             comp, delta = self._migrate()
             lw = comp.log_weights({**self._overrides, **(weights or {})})
-            z = Wmc(delta, *lw).log_z
+            z = Wmc(delta, lw).log_z
             if z == -math.inf:
                 raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
         joint = comp.mgr.conjoin(delta, fnode)
@@ -339,7 +359,7 @@ class Theory:
             return 0.0
         if joint == delta:
             return 1.0
-        jz = Wmc(joint, *lw).log_z
+        jz = Wmc(joint, lw).log_z
         return _clip(math.exp(jz - z)) if jz > -math.inf else 0.0
 
     def refinement(self, weights: Mapping[str, float] | None = None) -> ConjunctionCircuit:
@@ -350,7 +370,7 @@ class Theory:
         comp, delta = self._migrate()
         lw = self._log_weights(weights) if comp is self._comp else comp.log_weights({**self._overrides,
                                                                                      **(weights or {})})
-        z = self._root_wmc(lw).log_z if comp is self._comp else Wmc(delta, *lw).log_z
+        z = self._root_wmc(lw).log_z if comp is self._comp else Wmc(delta, lw).log_z
         if z == -math.inf:
             raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
         return ConjunctionCircuit(self, weights, comp, delta, delta, lw, z, (), 1.0)
@@ -432,7 +452,7 @@ class Theory:
             raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
         return out
 
-    def _mpe(self, lw: tuple[list[float], list[float]], prefer_false: Sequence[str],
+    def _mpe(self, lw: LogWeights, prefer_false: Sequence[str],
              tol: float) -> tuple[dict[str, bool], float]:
         comp = self._comp
         if self._flat is None:
@@ -474,7 +494,7 @@ class Theory:
             if not certain and key in (0, None):
                 continue
             node = comp.lf_node(key)
-            out[name] = node.is_true() or (not node.is_false() and Wmc(node, pos, neg).log_z > -math.inf)
+            out[name] = node.is_true() or (not node.is_false() and Wmc(node, LogWeights(pos, neg)).log_z > -math.inf)
         return out
 
     def entropy(self, weights: Mapping[str, float] | None = None) -> float:
@@ -504,7 +524,7 @@ class ConjunctionCircuit:
     __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "probability")
 
     def __init__(self, theory: Theory, weights: Mapping[str, float] | None, comp: Compiler, delta: SddNode,
-                 node: SddNode, lw: tuple[list[float], list[float]], log_z: float,
+                 node: SddNode, lw: LogWeights, log_z: float,
                  formulas: tuple[Formula, ...], probability: float):
         self._theory, self._weights, self._comp, self._delta, self.node = theory, weights, comp, delta, node
         self._lw, self._log_z, self.formulas, self.probability = lw, log_z, formulas, probability
@@ -527,7 +547,7 @@ class ConjunctionCircuit:
         elif joint == self._delta:
             p = 1.0
         else:
-            jz = Wmc(joint, *self._lw).log_z
+            jz = Wmc(joint, self._lw).log_z
             p = _clip(math.exp(jz - self._log_z)) if jz > -math.inf else 0.0
         return ConjunctionCircuit(self._theory, self._weights, comp, self._delta, joint, self._lw, self._log_z,
                                   formulas, p)
