@@ -185,6 +185,8 @@ def test_marginals_of_some_atoms_are_those_of_all(b23, with_rules: bool) -> None
     assert b23.marginals("grounded", atoms=some) == {a: b23.marginals("grounded")[a] for a in some}
     with pytest.raises(ItlError, match=r"marginals of s, red\(o9\): not grounded atoms of the belief"):
         b23.marginals(atoms=["s", "red(o9)", some[0]])
+    with pytest.raises(ItlError, match="takes a list of atom names, not the string 'red"):
+        b23.marginals(atoms="red(o1)")
 
 
 def test_rule_errors_point_into_the_users_text(b23) -> None:

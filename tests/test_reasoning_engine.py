@@ -125,6 +125,8 @@ def test_marginals_of_atoms_refuses_a_name_that_is_no_probabilistic_atom():
     assert th.marginals(atoms=["red(a)"]) == {"red(a)": th.marginals()["red(a)"]}
     with pytest.raises(KeyError, match=r"not probabilistic atoms of the theory: rc\(a\), blue\(a\)"):
         th.marginals(atoms=["rc(a)", "blue(a)"])
+    with pytest.raises(TypeError, match="not the string 'red"):
+        th.marginals(atoms="red(a)")
 
 
 def test_a_rule_head_is_not_reweighted_as_a_fact():

@@ -338,18 +338,26 @@ class Belief:
                 full = cache[("marginals", kind)] = reported_marginals(
                     self.atoms(), self._s.theory.marginals(weights=self._s.weights_of(kind)))
             return dict(full)
+        if isinstance(atoms, str):
+            raise ItlError(f"marginals(atoms=...) takes a list of atom names, not the string {atoms!r}")
         atoms = tuple(atoms)
+        known = _atom_key_set(self._s.scene.objects, self._s.vocabulary)
+        missing = [a for a in atoms if a not in known]
+        if missing:
+            raise ItlError(f"marginals of {', '.join(missing[:5])}: not grounded atoms of the belief "
+                           f"(atoms are p(o) for a symbol p of V and an object o of the scene)")
+        return dict(self._marginals_of(kind, atoms))
+
+    def _marginals_of(self, kind: WeightKind, atoms: tuple[str, ...]) -> dict[str, float]:
+        """:meth:`marginals` of grounded ``atoms`` (unchecked: the belief's own), remembered; not a copy."""
+        cache = self._s.cache
         key = ("marginals", kind, atoms)
         got = cache.get(key)
         if got is None:
-            known = _atom_key_set(self._s.scene.objects, self._s.vocabulary)
-            missing = [a for a in atoms if a not in known]
-            if missing:
-                raise ItlError(f"marginals of {', '.join(missing[:5])}: not grounded atoms of the belief "
-                               f"(atoms are p(o) for a symbol p of V and an object o of the scene)")
+            full = cache.get(("marginals", kind))
             got = cache[key] = ({a: full[a] for a in atoms} if full is not None else
                                 self._s.theory.marginals(weights=self._s.weights_of(kind), atoms=atoms))
-        return dict(got)
+        return got
 
     def query_memo(self, key: Any, value: Any = None) -> Any:
         """A value derived from this belief as it is now, remembered under ``key`` (a hashable tuple
@@ -491,7 +499,7 @@ class Belief:
 
     def entropy(self, kind: WeightKind = "grounded") -> float:
         """H[b] = Σ_A H(CON_w(A | b)) over the grounded atoms, in nats."""
-        m = self.marginals(kind, atoms=_atom_keys(self._s.scene.objects, self._s.vocabulary))
+        m = self._marginals_of(kind, _atom_keys(self._s.scene.objects, self._s.vocabulary))
         return float(binary_entropy(np.fromiter(m.values(), dtype=np.float64, count=len(m))).sum())
 
     # ---- the program as text --------------------------------------------------------------------

@@ -48,14 +48,13 @@ def scoped_atoms(belief: Belief, symbols: Collection[str] | None) -> list[str]:
 def belief_entropy(belief: Belief, entropy: str = "marginals", symbols: Collection[str] | None = None) -> float:
     """H[b] in nats over every grounded atom, or only over the atoms of ``symbols`` (the ``task`` scope);
     see the module docstring for the readings."""
+    if entropy == "marginals" and symbols is None:
+        return belief.entropy("grounded")
+    atoms = scoped_atoms(belief, symbols)
     if entropy == "marginals":
-        if symbols is None:
-            return belief.entropy("grounded")
-        atoms = scoped_atoms(belief, symbols)
         values = belief.marginals("grounded", atoms=atoms)
     else:
         check_choice("entropy", entropy, ENTROPIES)
-        atoms = scoped_atoms(belief, symbols)
         values = belief.weights("grounded")
     return float(binary_entropy(np.array([values[a] for a in atoms], dtype=np.float64)).sum())
 

@@ -32,6 +32,11 @@ FORMULA_PREFIX = "itl_delta_"
 _FORMULA_CACHE_LIMIT = 4096
 
 
+_PlanRow = tuple[int, str, int | None, bool]  # (variable, atom name, LogicFormula key, the key is the fact)
+# (compiler, rows, own queries, rows by name, own queries by name)
+_Plan = tuple[Compiler, list[_PlanRow], list[tuple[str, int | None]], dict[str, _PlanRow], dict[str, int | None]]
+
+
 class _Core:
     """What theories of one program share: the ground program and the current compiler."""
 
@@ -40,8 +45,7 @@ class _Core:
         self.order_key = order_key
         self.compiler = Compiler(program, order_key)
         self.cache: dict[Formula, SddNode] = {}
-        self._plan: tuple[Compiler, list[tuple[int, str, int | None, bool]], list[tuple[str, int | None]]] | None = None
-        self._rows: tuple[list, tuple[dict[str, tuple[int, str, int | None, bool]], dict[str, int | None]]] | None = None
+        self._plan: _Plan | None = None
 
     def current(self) -> Compiler:
         """The compiler for the program as grounded so far (rebuilt if grounding added atoms)."""
@@ -58,7 +62,7 @@ class _Core:
             self.cache = {}
         return comp, comp.formula(f, self.cache)
 
-    def marginal_plan(self, comp: Compiler) -> list[tuple[int, str, int | None, bool]]:
+    def marginal_plan(self, comp: Compiler) -> list[_PlanRow]:
         """(variable, atom name, LogicFormula key, whether the key is the fact itself) per probabilistic
         atom of ``comp``, computed once per compiler: :meth:`Theory.marginals` runs for every hypothetical
         belief of a decision."""
@@ -73,15 +77,14 @@ class _Core:
             used = {name: key for _, name, key, _ in rows}
             # a query's own grounding decides (evidence propagation may have made it, e.g., false)
             own = [(name, key) for name, key in program.queries if name not in used or used[name] != key]
-            self._plan = (comp, rows, own)
+            self._plan = (comp, rows, own, {row[1]: row for row in rows}, dict(own))
         return self._plan[1]
 
-    def plan_rows(self, comp: Compiler) -> tuple[dict[str, tuple[int, str, int | None, bool]], dict[str, int | None]]:
-        """:meth:`marginal_plan` by atom name, and :meth:`own_queries` as a map (name -> key)."""
-        plan = self.marginal_plan(comp)
-        if self._rows is None or self._rows[0] is not plan:
-            self._rows = (plan, ({row[1]: row for row in plan}, dict(self._plan[2])))
-        return self._rows[1]
+    def plan_by_name(self, comp: Compiler) -> tuple[dict[str, _PlanRow], dict[str, int | None]]:
+        """:meth:`marginal_plan` by atom name, and :meth:`own_queries` as a map (name -> key): what
+        :meth:`Theory.marginals` reads for some atoms only."""
+        self.marginal_plan(comp)
+        return self._plan[3], self._plan[4]
 
     def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
         """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
@@ -294,19 +297,21 @@ class Theory:
         if self._core.current() is not comp:  # grounding an atom's other clauses grew the program
             comp, delta = self._migrate()
             return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights, atoms=atoms)
-        lw = self._log_weights(weights)
-        wmc = self._root_wmc(lw)
-        out = {}
-        literal_pr, exp = wmc.manager.literal_pr, math.exp
         own = self._core.own_queries(comp)
         if atoms is not None:
-            rows, own_keys = self._core.plan_rows(comp)
+            if isinstance(atoms, str):
+                raise TypeError(f"atoms must be a sequence of atom names, not the string {atoms!r}")
+            rows, own_keys = self._core.plan_by_name(comp)
             try:
                 plan = [rows[a] for a in atoms]
             except KeyError:
                 unknown = [a for a in atoms if a not in rows]
                 raise KeyError(f"not probabilistic atoms of the theory: {', '.join(unknown[:5])}") from None
             own = [(a, own_keys[a]) for a in atoms if a in own_keys]
+        lw = self._log_weights(weights)
+        wmc = self._root_wmc(lw)
+        out = {}
+        literal_pr, exp = wmc.manager.literal_pr, math.exp
         for v, name, key, simple in plan:
             if simple:
                 p = exp(literal_pr(v))  # Wmc.marginal, clipped as _clip does (inlined: the hot loop)
