@@ -149,7 +149,13 @@ def tied_with_best_columns(matrix: np.ndarray, *, lowest: bool = False, atol: fl
     if _active_perturbation() is not None:
         return None
     vals = np.asarray(matrix, dtype=np.float64)
-    if vals.ndim != 2 or vals.shape[0] == 0 or np.isnan(vals).any():
+    if vals.ndim != 2 or vals.shape[0] == 0:
+        raise ValueError(f"tie classes of a {vals.shape} matrix: empty or NaN")
+    if np.isfinite(vals).all():  # (the usual case, and the hot one) equality is within the tolerance and
+        # the finiteness terms below are true: the mask is the tolerance test alone, the same comparisons
+        m = vals.min(axis=0) if lowest else vals.max(axis=0)
+        return np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), np.abs(m)), atol)
+    if np.isnan(vals).any():
         raise ValueError(f"tie classes of a {vals.shape} matrix: empty or NaN")
     m = vals.min(axis=0) if lowest else vals.max(axis=0)
     with np.errstate(invalid="ignore"):  # inf - inf

@@ -593,6 +593,14 @@ class Refinement:
     def probability(self) -> float:
         return 0.0 if self._chain is None else float(self._chain.probability)
 
+    @property
+    def excluded(self) -> bool:
+        """Whether the probability is known to be 0 without a WMC pass (a false circuit, or a formula that is
+        false in the scene); under weights with a zero literal weight, whether it is 0.  A chain that is
+        not excluded may still have probability 0 through an underflowing exponent, which reading
+        :attr:`probability` at its end decides (its extensions underflow too)."""
+        return self._chain is None or self._chain.excluded
+
     def conjoin(self, formula: Formula) -> Refinement:
         formulas = (*self.formulas, formula)
         if self._chain is None:
@@ -735,7 +743,9 @@ def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
         recompile = True
     # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a
     # later move must not change what an earlier message meant)
-    return _relabel(replace(s, delta=s.delta + ((f, source),), cache={}), recompile=recompile,
+    s = _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta + ((f, source),), s.theory, s.memory,
+                  s.prototypes, s.base_weights, s.grounded_weights, {})
+    return _relabel(s, recompile=recompile,
                     conjoin=None if recompile else f, base=None if recompile else s.base_weights)
 
 
@@ -772,8 +782,9 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
         grounded = dict(zip(keys, wg.ravel().tolist(), strict=True))
     else:
         protos, grounded = None, {}
-    return replace(s, theory=theory, memory=memory, prototypes=protos, base_weights=base,
-                   grounded_weights=grounded, cache={})
+    # (the constructor, not dataclasses.replace: this runs for every hypothetical update of a decision)
+    return _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta, theory, memory, protos, base,
+                     grounded, {})
 
 
 @functools.lru_cache(maxsize=64)
@@ -787,13 +798,14 @@ def _atom_key_set(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> froz
     return frozenset(_atom_keys(objects, vocabulary))
 
 
-def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:
-    """The scene embeddings' side of the network's cosines, once per scene (the memory's cache is kept
-    while only the scene's labels change)."""
+def _scene_rows(memory: SupportMemory) -> tuple[Any, Any, Any]:
+    """The scene embeddings' side of the network's cosines (rows, norms and the norms' numpy view), once per
+    scene (the memory's cache is kept while only the scene's labels change)."""
     key = "cosine-rows"
     rows = memory._cache.get(key)
     if rows is None:
-        rows = memory._cache[key] = cosine_rows(torch.from_numpy(np.array(memory.scene_x, dtype=np.float64)))
+        x, xn = cosine_rows(torch.from_numpy(np.array(memory.scene_x, dtype=np.float64)))
+        rows = memory._cache[key] = (x, xn, xn.numpy())
     return rows
 
 

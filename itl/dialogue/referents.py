@@ -6,8 +6,10 @@ decided object by object — φ[x/o] true or false — and a branch is cut as so
 its partial assignment probability zero (exactly: the conjoined SDD is false) or the quantifier's
 size bounds rule it out.  The leaves are exactly the designations D with CON_{w}(ξ_sem(r, D) | b) > 0
 (for `every` / `the n`: D is the set of satisfiers; for `a` read as a set: likewise), each with
-that probability.  The search costs two applies and WMC passes per visited node (each child conjoins one literal
-onto its parent's circuit, :meth:`Belief.refinement`), i.e. O(|leaves|·|O|).
+that probability.  The search costs an apply per visited node (each child conjoins one literal onto its
+parent's circuit, :meth:`Belief.refinement`), i.e. O(|leaves|·|O|), and a WMC pass per leaf: when every
+literal has a non-zero weight a circuit that is not false has a non-zero WMC, so inner nodes need no pass
+(under other weights each node has its pass).
 
 For an expression answered by one object (exploration with `a`, `a` under the ``member`` reading)
 the candidates are the objects o with CON(φ[x/o] | b) > 0.
@@ -69,11 +71,13 @@ def satisfier_sets(belief: Belief, ref: RefExpr, quantifier: Quantifier | None =
         if len(chosen) > hi or len(chosen) + (len(objects) - i) < lo:
             return
         if i == len(objects):
-            out.append(CandidateReferent(chosen, prefix.probability))
+            p = prefix.probability  # 0 if any prefix's is: the leaves of pruning at every step
+            if p > 0.0:
+                out.append(CandidateReferent(chosen, p))
             return
         for truth in (True, False):
             nxt = prefix.conjoin(phis[i] if truth else negs[i])
-            if nxt.probability > 0.0:
+            if not nxt.excluded:  # the WMC pass is left to the leaves
                 search(i + 1, (*chosen, objects[i]) if truth else chosen, nxt)
 
     root = belief.refinement(kind)

@@ -87,8 +87,10 @@ class PrototypeGrounder(torch.nn.Module):
             return self.forward(torch.from_numpy(np.array(x))).numpy()
 
 
-def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor]) -> np.ndarray:
-    """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``rows``: the same
+def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor] | tuple[torch.Tensor, torch.Tensor, np.ndarray]
+                 ) -> np.ndarray:
+    """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``rows`` (optionally with
+    the norms' numpy view as a third item): the same
     numbers, bit for bit, as ``PrototypeGrounder.from_prototypes(protos).predict(x)``.
 
     The belief calls this for every hypothetical update of a decision, where torch's per-call overhead
@@ -96,8 +98,7 @@ def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor]) ->
     the zero-prototype guard) run in numpy, whose IEEE operations round exactly as torch's; the steps
     whose rounding depends on the kernel (the norms, the dot products, the sigmoid) stay torch's own,
     on tensors of the same shape, layout and allocator."""
-    x, xn = rows
-    norms = xn.numpy()
+    x, norms = rows[0], rows[2] if len(rows) > 2 else rows[1].numpy()  # a belief keeps the norms' view
     difference = _cosines_np(x, norms, protos.positive) - _cosines_np(x, norms, protos.negative)
     return torch.sigmoid(torch.from_numpy(difference)).numpy()
 
@@ -106,8 +107,11 @@ def _cosines_np(x: torch.Tensor, xn: np.ndarray, z: np.ndarray) -> np.ndarray:
     """:func:`_cosine_of_rows` with numpy for the exact element-wise steps (see :func:`ground_scene`)."""
     z = np.asarray(z, dtype=np.float64)
     peak = np.abs(z).max(axis=1, keepdims=True)
-    zt = torch.tensor(z / np.where(peak > 0, peak, 1.0))  # a torch-allocated copy, as _rescaled's result
+    zt = torch.empty(z.shape, dtype=torch.float64)  # torch-allocated, as _rescaled's result
+    np.divide(z, peak if (peak > 0).all() else np.where(peak > 0, peak, 1.0), out=zt.numpy())
     dots = (x @ zt.T).numpy()
     denom = np.multiply.outer(xn, torch.linalg.vector_norm(zt, dim=1).numpy())
     defined = denom > 0
+    if defined.all():  # no zero prototype: the guard selects every quotient
+        return np.divide(dots, denom, out=dots)
     return np.where(defined, dots / np.where(defined, denom, 1.0), 0.0)

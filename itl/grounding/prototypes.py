@@ -85,9 +85,9 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
     cur = _sums(memory.scene_x, memory.scene_y, tau)
     pos_sum, pos_cnt = past.pos_sum + cur.pos_sum, past.pos_cnt + cur.pos_cnt
     neg_sum, neg_cnt = past.neg_sum + cur.neg_sum, past.neg_cnt + cur.neg_cnt
-    with np.errstate(invalid="ignore", divide="ignore"):  # empty sets: rows replaced by their fallback below
-        positive = pos_sum / pos_cnt[:, None]
-        negative = neg_sum / neg_cnt[:, None]
+    # an empty set's row is replaced by its fallback below: dividing it by 1 instead of 0 spares the warning
+    positive = pos_sum / np.maximum(pos_cnt, 1)[:, None]
+    negative = neg_sum / np.maximum(neg_cnt, 1)[:, None]
     pfb, nfb = [-1] * len(memory.symbols), [-1] * len(memory.symbols)
     need_pos, need_neg = np.flatnonzero(pos_cnt == 0), np.flatnonzero(neg_cnt == 0)
     if len(need_pos) or len(need_neg):
@@ -109,7 +109,8 @@ def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray]
     cols = np.concatenate(need)
     past_n = memory.past_x.shape[0]
     y = np.concatenate([memory.past_y[:, cols], memory.scene_y[:, cols]]) if past_n else memory.scene_y[:, cols]
-    signed = np.concatenate([y[:, :n_pos], -y[:, n_pos:]], axis=1)
+    positive = np.arange(len(cols)) < n_pos
+    signed = y * np.where(positive, 1.0, -1.0)  # multiplying by ±1 is exact: -y on the − side
     mask = tied_with_best_columns(signed)
     if mask is None:  # inside perturbed(): each column draws its own noise, in symbol order
         mask = np.zeros(y.shape, dtype=bool)
@@ -122,14 +123,16 @@ def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray]
             if len(tied) > 1:
                 idx[c] = rule.choose(tied, memory.symbols[j], c < n_pos, memory.scene, draw)
     w = y[idx, np.arange(len(cols))]
-    past = idx < past_n
-    x = np.empty((len(idx), memory.dim))
-    x[past] = memory.past_x[idx[past]]
-    x[~past] = memory.scene_x[idx[~past] - past_n]
-    for k, part in enumerate((slice(0, n_pos), slice(n_pos, len(cols)))):
-        if part.start == part.stop:
-            continue
-        wk = w[part] if k == 0 else 1.0 - w[part]
-        protos[k][cols[part]] = wk[:, None] * x[part]
-        for j, i in zip(cols[part].tolist(), idx[part].tolist(), strict=True):
+    if past_n:
+        past = idx < past_n
+        x = np.empty((len(idx), memory.dim))
+        x[past] = memory.past_x[idx[past]]
+        x[~past] = memory.scene_x[idx[~past] - past_n]
+    else:
+        x = memory.scene_x[idx]
+    rows = np.where(positive, w, 1.0 - w)[:, None] * x  # w·x on the + side, (1 − w)·x on the − side
+    protos[0][cols[:n_pos]] = rows[:n_pos]
+    protos[1][cols[n_pos:]] = rows[n_pos:]
+    for k, (js, ids) in enumerate(((cols[:n_pos], idx[:n_pos]), (cols[n_pos:], idx[n_pos:]))):
+        for j, i in zip(js.tolist(), ids.tolist(), strict=True):
             used[k][j] = i

@@ -26,6 +26,13 @@ class LogWeights(tuple):
         return super().__new__(cls, (pos, neg))
 
     @cached_property
+    def all_finite(self) -> bool:
+        """Whether every literal has a non-zero weight: then a circuit that is not false has WMC > 0."""
+        inf = -math.inf
+        pos, neg = self
+        return inf not in pos and inf not in neg
+
+    @cached_property
     def packed(self) -> array:
         """The layout ``set_literal_weights_from_array`` expects: literals -n..-1, then 1..n."""
         pos, neg = self

@@ -45,7 +45,20 @@ class _Core:
         self.order_key = order_key
         self.compiler = Compiler(program, order_key)
         self.cache: dict[Formula, SddNode] = {}
+        self._ground: dict[Formula, bool] = {}
         self._plan: _Plan | None = None
+        self._atoms_plans: list[tuple[Sequence[str], tuple[Compiler, list[_PlanRow]], list]] = []
+        self._simple: dict[int, tuple[list[_PlanRow], tuple[list[int], list[str]] | None]] = {}
+
+    def is_ground(self, f: Formula) -> bool:
+        """``f.is_ground()``, remembered: the decisions of a scene conjoin the same possible answers again
+        and again, and the check walks the whole formula."""
+        got = self._ground.get(f)
+        if got is None:
+            if len(self._ground) > _FORMULA_CACHE_LIMIT:
+                self._ground = {}
+            got = self._ground[f] = f.is_ground()
+        return got
 
     def current(self) -> Compiler:
         """The compiler for the program as grounded so far (rebuilt if grounding added atoms)."""
@@ -55,6 +68,11 @@ class _Core:
         return self.compiler
 
     def compile(self, f: Formula) -> tuple[Compiler, SddNode]:
+        comp = self.compiler
+        if comp.version == self.program.version and len(self.cache) <= _FORMULA_CACHE_LIMIT:
+            got = self.cache.get(f)  # compiled on this compiler, so its atoms are resolved already
+            if got is not None:
+                return comp, got
         for a in f.atoms():  # ground any new derived atom before compiling anything
             self.program.resolve(atom_text(a))
         comp = self.current()
@@ -85,6 +103,36 @@ class _Core:
         :meth:`Theory.marginals` reads for some atoms only."""
         self.marginal_plan(comp)
         return self._plan[3], self._plan[4]
+
+    def atoms_plan(self, comp: Compiler, atoms: Sequence[str]) -> tuple[list[_PlanRow], list[tuple[str, int | None]]]:
+        """The plan rows and own queries of ``atoms`` (in their order); KeyError naming atoms that are no
+        probabilistic atom of ``comp``.  Remembered for the last few sequences by identity: a belief asks
+        with the same tuple of its atoms at every update and entropy."""
+        for held, rows, own in self._atoms_plans:
+            if held is atoms and rows[0] is comp:
+                return rows[1], own
+        by_name, own_keys = self.plan_by_name(comp)
+        try:
+            plan = [by_name[a] for a in atoms]
+        except KeyError:
+            unknown = [a for a in atoms if a not in by_name]
+            raise KeyError(f"not probabilistic atoms of the theory: {', '.join(unknown[:5])}") from None
+        own = [(a, own_keys[a]) for a in atoms if a in own_keys]
+        if isinstance(atoms, tuple):  # immutable: safe to remember by identity (the entry keeps it alive)
+            self._atoms_plans = [(atoms, (comp, plan), own), *self._atoms_plans[:3]]
+        return plan, own
+
+    def simple_vars(self, plan: list[_PlanRow]) -> tuple[list[int], list[str]] | None:
+        """(variables, names) of ``plan`` when every row's atom is its fact alone (its marginal is its
+        literal's), else None; remembered by the plan's identity."""
+        held = self._simple.get(id(plan))
+        if held is not None and held[0] is plan:
+            return held[1]
+        got = ([v for v, _, _, _ in plan], [name for _, name, _, _ in plan]) if all(row[3] for row in plan) else None
+        if len(self._simple) > 8:
+            self._simple = {}
+        self._simple[id(plan)] = (plan, got)  # the entry keeps the plan alive, so its id is not reused
+        return got
 
     def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
         """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
@@ -151,7 +199,7 @@ class Theory:
         no model, the error names the unknown predicate instead."""
         if isinstance(formula, str):
             formula = self._text_formula(formula, "formula")
-        if not formula.is_ground():
+        if not self._core.is_ground(formula):
             raise ValueError(f"conjoin needs a ground formula, got {formula}")
         comp, fnode = self._core.compile(formula)
         base_comp, delta = self._migrate()
@@ -297,21 +345,21 @@ class Theory:
         if self._core.current() is not comp:  # grounding an atom's other clauses grew the program
             comp, delta = self._migrate()
             return Theory(self._core, comp, delta, self._formulas, self._overrides).marginals(weights, atoms=atoms)
-        own = self._core.own_queries(comp)
-        if atoms is not None:
+        if atoms is None:
+            own = self._core.own_queries(comp)
+        else:
             if isinstance(atoms, str):
                 raise TypeError(f"atoms must be a sequence of atom names, not the string {atoms!r}")
-            rows, own_keys = self._core.plan_by_name(comp)
-            try:
-                plan = [rows[a] for a in atoms]
-            except KeyError:
-                unknown = [a for a in atoms if a not in rows]
-                raise KeyError(f"not probabilistic atoms of the theory: {', '.join(unknown[:5])}") from None
-            own = [(a, own_keys[a]) for a in atoms if a in own_keys]
+            plan, own = self._core.atoms_plan(comp, atoms)
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
-        out = {}
         literal_pr, exp = wmc.manager.literal_pr, math.exp
+        simple_vars = self._core.simple_vars(plan)
+        if simple_vars is not None and not own:  # every atom is its fact: one comprehension (the hot path)
+            # Wmc.marginal, clipped as _clip does (exp is never negative; NaN stays NaN)
+            values = [1.0 if p > 1.0 else p for p in [exp(literal_pr(v)) for v in simple_vars[0]]]
+            return dict(zip(simple_vars[1], values, strict=True))
+        out = {}
         for v, name, key, simple in plan:
             if simple:
                 p = exp(literal_pr(v))  # Wmc.marginal, clipped as _clip does (inlined: the hot loop)
@@ -524,20 +572,56 @@ def _is_atom_node(program: GroundProgram, key: int, at: object) -> bool:
 
 class ConjunctionCircuit:
     """The circuit of Δ ∧ φ1 ∧ … ∧ φk of one theory under fixed weights, with its probability (see
-    :meth:`Theory.refinement`); :class:`itl.belief.state.Refinement` is the belief-level chain built on it."""
+    :meth:`Theory.refinement`); :class:`itl.belief.state.Refinement` is the belief-level chain built on it.
 
-    __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "probability")
+    The probability is computed when first read: a depth-first search reads it only where it needs a
+    number, and asks :attr:`possible` elsewhere, which a non-false circuit under weights that give every
+    literal a non-zero weight answers without a WMC pass."""
+
+    __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "_parent", "_p")
 
     def __init__(self, theory: Theory, weights: Mapping[str, float] | None, comp: Compiler, delta: SddNode,
-                 node: SddNode, lw: LogWeights, log_z: float,
-                 formulas: tuple[Formula, ...], probability: float):
+                 node: SddNode, lw: LogWeights, log_z: float, formulas: tuple[Formula, ...],
+                 probability: float | None, parent: ConjunctionCircuit | None = None):
         self._theory, self._weights, self._comp, self._delta, self.node = theory, weights, comp, delta, node
-        self._lw, self._log_z, self.formulas, self.probability = lw, log_z, formulas, probability
+        self._lw, self._log_z, self.formulas = lw, log_z, formulas
+        self._p, self._parent = probability, parent
+
+    @property
+    def probability(self) -> float:
+        """CON_w(φ1 ∧ … ∧ φk | Δ); 0 once a prefix's probability is 0 (as if the chain had stopped there)."""
+        p = self._p
+        if p is None:
+            joint = self.node
+            if joint.is_false():
+                p = 0.0
+            elif joint == self._delta:
+                p = 1.0
+            else:
+                jz = Wmc(joint, self._lw).log_z
+                p = _clip(math.exp(jz - self._log_z)) if jz > -math.inf else 0.0
+            # the parent's probability is at least this one's, up to rounding far below _TINY: only a tiny
+            # value needs the parent's own, which is zero when its exponent underflowed
+            if p < _TINY and self._parent is not None and self._parent.probability == 0.0:
+                p = 0.0
+            self._p = p
+            self._parent = None
+        return p
+
+    @property
+    def excluded(self) -> bool:
+        """Whether the probability is known to be 0: a false circuit is, with no WMC pass; under weights
+        that give every literal a non-zero weight a circuit that is not false has WMC > 0, so only an
+        underflowing exponent could make it 0, which :attr:`probability` at the chain's end decides; under
+        other weights the pass decides."""
+        if self._p is not None:
+            return self._p == 0.0
+        return self.node.is_false() or not self._lw.all_finite and self.probability == 0.0
 
     def conjoin(self, formula: Formula) -> ConjunctionCircuit:
         """This conjunction ∧ ``formula`` (a ground formula; atoms the program never defines are false)."""
         formulas = (*self.formulas, formula)
-        if self.probability == 0.0:
+        if self._p == 0.0:
             return ConjunctionCircuit(self._theory, self._weights, self._comp, self._delta, self.node, self._lw,
                                       self._log_z, formulas, 0.0)
         comp, fnode = self._theory._core.compile(formula)
@@ -547,15 +631,11 @@ class ConjunctionCircuit:
                 again = again.conjoin(f)
             return again
         joint = comp.mgr.conjoin(self.node, fnode)
-        if joint.is_false():
-            p = 0.0
-        elif joint == self._delta:
-            p = 1.0
-        else:
-            jz = Wmc(joint, self._lw).log_z
-            p = _clip(math.exp(jz - self._log_z)) if jz > -math.inf else 0.0
         return ConjunctionCircuit(self._theory, self._weights, comp, self._delta, joint, self._lw, self._log_z,
-                                  formulas, p)
+                                  formulas, 0.0 if joint.is_false() else None, self)
+
+
+_TINY = 1e-250
 
 
 def _clip(p: float) -> float:
