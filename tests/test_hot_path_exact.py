@@ -7,7 +7,6 @@ not within a tolerance.
 
 from __future__ import annotations
 
-import math
 from dataclasses import fields
 
 import numpy as np
@@ -145,32 +144,6 @@ def test_marginals_are_each_literals_own_marginal_bit_for_bit():
     want = {at.name: min(wmc.marginal(v), 1.0) for v, at in enumerate(th._comp.atomics, start=1)}
     assert list(got) == list(want) and hexes(got.values()) == hexes(want.values())
     assert th.marginals(weights=weights, atoms=("d", "a")) == {"d": got["d"], "a": got["a"]}
-
-
-# ---- log weights of a program without annotated disjunctions --------------------------------------------
-
-@settings(max_examples=200, deadline=None)
-@given(st.lists(st.sampled_from([0.0, -0.0, 1.0, 1e-300, 1 - 2**-53, 0.5]) | st.floats(0.0, 1.0), min_size=4,
-                max_size=4),
-       st.lists(st.booleans(), min_size=4, max_size=4))
-def test_log_weights_of_a_plain_program_are_the_general_paths(values, given_):
-    th = Theory.from_problog("0.3::a. 0.6::b. 0.25::c. 1.0::d.\n")
-    comp = th._comp
-    overrides = {n: v for n, v, g in zip("abcd", values, given_, strict=True) if g}
-    overrides["unknown"] = 0.5  # a name the program does not have is skipped by both
-    assert not comp.ad_groups
-    plain, general = comp.log_weights(overrides), comp._log_weights_general(overrides)
-    assert hexes(plain[0]) == hexes(general[0]) and hexes(plain[1]) == hexes(general[1])
-
-
-@pytest.mark.parametrize("bad", [1.5, -0.1, math.nan])
-def test_log_weights_of_a_plain_program_refuse_what_the_general_path_refuses(bad):
-    comp = Theory.from_problog("0.3::a. 0.6::b.\n")._comp
-    with pytest.raises(ValueError, match="weight of b must be a probability") as plain:
-        comp.log_weights({"a": 0.5, "b": bad})
-    with pytest.raises(ValueError) as general:
-        comp._log_weights_general({"a": 0.5, "b": bad})
-    assert str(plain.value) == str(general.value)
 
 
 # ---- the tie mask and the entropy: the general formula where every value is finite -------------------

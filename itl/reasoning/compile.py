@@ -65,7 +65,6 @@ class Compiler:
         self.ad_groups = self._ad_groups()
         self._layout: tuple[list[float], list[bool]] | None = None
         self._lw_memo: list[tuple[dict[str, float], LogWeights]] = []
-        self._plain_lw: LogWeights | None = None  # the atoms' own log weights, for _log_weights_plain
         self.base = self._base()
 
     # -- AD groups and weights ------------------------------------------------------------
@@ -78,12 +77,6 @@ class Compiler:
         return self.var_of[self.program.lf.get_node(index).identifier]
 
     def log_weights(self, overrides: Mapping[str, float] | None = None) -> LogWeights:
-        """(log w(x), log w(¬x)) per variable (index 0 unused); see :meth:`_log_weights_general`."""
-        if not self.ad_groups:
-            return self._log_weights_plain(overrides)
-        return self._log_weights_general(overrides)
-
-    def _log_weights_general(self, overrides: Mapping[str, float] | None = None) -> LogWeights:
         """(log w(x), log w(¬x)) per variable (index 0 unused), ProbLog's AD convention:
         AD members weigh (p, 1) and the extra "none" atom (1 − Σp, 1) under an exactly-one
         constraint, so WMC sums to one and literal marginals are the AD probabilities."""
@@ -111,27 +104,6 @@ class Compiler:
         pos[0] = 0.0
         neg = [0.0 if ad else log(1.0 - q) if 1.0 - q > 0.0 else inf for q, ad in zip(p, in_ad, strict=True)]
         neg[0] = 0.0
-        return LogWeights(pos, neg)
-
-    def _log_weights_plain(self, overrides: Mapping[str, float] | None) -> LogWeights:
-        """:meth:`log_weights` of a program without annotated disjunctions, in one pass over the overrides:
-        the same expression per variable (the atoms' own log weights are computed once)."""
-        if self._plain_lw is None:
-            self._plain_lw = self._log_weights_general(None)
-        pos0, neg0 = self._plain_lw
-        if not overrides:
-            return LogWeights(list(pos0), list(neg0))
-        pos, neg = list(pos0), list(neg0)
-        log, inf, var_of_name = math.log, -math.inf, self.var_of_name
-        for name, w in overrides.items():
-            v = var_of_name.get(name)
-            if v is None:
-                continue
-            w = float(w)
-            if not 0.0 <= w <= 1.0:  # NaN too
-                raise ValueError(f"weight of {name} must be a probability, got {w}")
-            pos[v] = log(w) if w > 0.0 else inf
-            neg[v] = log(1.0 - w) if 1.0 - w > 0.0 else inf
         return LogWeights(pos, neg)
 
     def _weight_layout(self) -> tuple[list[float], list[bool]]:
