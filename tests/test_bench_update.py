@@ -38,6 +38,7 @@ def test_the_command_prints_one_row_per_workload_and_size(capsys) -> None:
     (["bench", "update", "--objects", "3"], "update measures scenes of 4 to 32 objects"),
     (["bench", "infer", "--cap", "-1"], "--cap: expected a positive number of seconds"),
     (["bench", "decision", "--cap", "nan"], "--cap: expected a positive number of seconds"),
+    (["bench", "decision", "--repeats", "0"], "--repeats must be at least 1, got 0"),
     (["bench", "engine", "--mem-cap", "-2"], "--mem-cap: expected a non-negative number"),
     (["bench", "engine", "--objects", "8,40"], "--objects 40 is above the limit of 32 objects per scene"),
 ])
@@ -78,3 +79,11 @@ def test_an_interrupted_capped_run_leaves_no_child(tmp_path) -> None:
         time.sleep(0.1)
     else:
         raise AssertionError(f"child {pid} still running after the interrupt")
+
+
+def test_the_decision_bench_times_as_many_decisions_as_asked(capsys) -> None:
+    import json
+
+    assert main(["bench", "decision", "--objects", "4", "--no-problog", "--repeats", "2", "--format", "json"]) == 0
+    (row,) = json.loads(capsys.readouterr().out)
+    assert row["objects"] == 4 and row["repeats"] == 2 and 0 < row["min_s"] <= row["median_s"]

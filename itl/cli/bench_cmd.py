@@ -61,6 +61,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "Δ is fitted to the base Δ and each utterance measured")
     p.add_argument("--no-problog", action="store_true", help="engine: skip the ProbLog baseline")
     p.add_argument("--updates", type=int, default=10_000, help="memory: number of hypothetical updates")
+    p.add_argument("--repeats", type=int, default=5,
+                   help="decision: timed decisions per object count, each on a fresh copy of the belief (the "
+                        "median and min are over them; the first is cold)")
     p.add_argument("--feature-noise", default="0", metavar="SIGMAS",
                    help="separability: comma-separated noise levels, e.g. 0,0.02,0.05")
     p.add_argument("--scene-seeds", default="100-139", help="separability: scenes to render (8 blocks each)")
@@ -175,9 +178,13 @@ def _update(args: argparse.Namespace) -> int:
 
 def _decision(args: argparse.Namespace) -> int:
     from itl.benchmarking.decision import bench_decision
+    from itl.errors import ItlError
 
     sizes = [6, 8, 10] if args.objects == "4,6,8,10,16" else _counts(args.objects)
-    rows = [bench_decision(n, seed=args.seed, problog=not args.no_problog, cap=args.cap) for n in sizes]
+    if args.repeats < 1:
+        raise ItlError(f"--repeats must be at least 1, got {args.repeats}")
+    rows = [bench_decision(n, repeats=args.repeats, seed=args.seed, problog=not args.no_problog, cap=args.cap)
+            for n in sizes]
     if args.format == "json":
         print(json.dumps(rows, indent=2))
         return 0
