@@ -151,16 +151,20 @@ def tied_with_best_columns(matrix: np.ndarray, *, lowest: bool = False, atol: fl
     vals = np.asarray(matrix, dtype=np.float64)
     if vals.ndim != 2 or vals.shape[0] == 0:
         raise ValueError(f"tie classes of a {vals.shape} matrix: empty or NaN")
-    if np.isfinite(vals).all():  # (the usual case, and the hot one) equality is within the tolerance and
-        # the finiteness terms below are true: the mask is the tolerance test alone, the same comparisons
-        m = vals.min(axis=0) if lowest else vals.max(axis=0)
-        return np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), np.abs(m)), atol)
-    if np.isnan(vals).any():
+    finite = bool(np.isfinite(vals).all())
+    if not finite and np.isnan(vals).any():
         raise ValueError(f"tie classes of a {vals.shape} matrix: empty or NaN")
     m = vals.min(axis=0) if lowest else vals.max(axis=0)
+    if finite:  # (the usual case, and the hot one) equality is within the tolerance and the finiteness
+        return _close(vals, m, atol)  # terms below are true: the mask is the tolerance test alone
     with np.errstate(invalid="ignore"):  # inf - inf
-        close = np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), np.abs(m)), atol)
+        close = _close(vals, m, atol)
     return (vals == m) | (close & np.isfinite(vals) & np.isfinite(m))
+
+
+def _close(vals: np.ndarray, m: np.ndarray | float, atol: float) -> np.ndarray:
+    """|v − m| ≤ max(RTOL·max(|v|, |m|), atol), element-wise: the tolerance of :func:`tie`."""
+    return np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), np.abs(m)), atol)
 
 
 def tied_with_best(values: Sequence[float] | np.ndarray, *, lowest: bool = False, atol: float = ATOL) -> np.ndarray:
@@ -175,5 +179,5 @@ def tied_with_best(values: Sequence[float] | np.ndarray, *, lowest: bool = False
         vals = vals * (1.0 + rng.uniform(-scale, scale, vals.size))
     m = vals.min() if lowest else vals.max()
     with np.errstate(invalid="ignore"):  # inf - inf
-        close = np.abs(vals - m) <= np.maximum(RTOL * np.maximum(np.abs(vals), abs(m)), atol)
+        close = _close(vals, m, atol)
     return np.flatnonzero((vals == m) | (close & np.isfinite(vals) & bool(np.isfinite(m))))

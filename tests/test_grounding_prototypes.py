@@ -125,7 +125,8 @@ def test_the_beliefs_grounding_is_the_torch_module_bit_for_bit(seed: int) -> Non
     if seed % 4 == 0:
         zn[:] = 0.0
     protos = Prototypes(tuple(f"p{j}" for j in range(v)), zp, zn, (-1,) * v, (-1,) * v)
-    got = ground_scene(protos, cosine_rows(torch.from_numpy(x)))
+    rows, norms = cosine_rows(torch.from_numpy(x))
+    got = ground_scene(protos, rows, norms.numpy())
     want = PrototypeGrounder.from_prototypes(protos).predict(x)
     assert got.dtype == want.dtype and got.shape == want.shape
     assert got.tobytes() == want.tobytes()

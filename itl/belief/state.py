@@ -778,7 +778,7 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     # steps 3–4: prototypes from the whole memory, grounded weights for the scene
     if vocab:
         protos = compute_prototypes(memory, s.config.tau, s.config.fallback, draw=len(s.delta))
-        wg = ground_scene(protos, _scene_rows(memory))
+        wg = ground_scene(protos, *_scene_rows(memory))
         grounded = dict(zip(keys, wg.ravel().tolist(), strict=True))
     else:
         protos, grounded = None, {}
@@ -798,14 +798,14 @@ def _atom_key_set(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> froz
     return frozenset(_atom_keys(objects, vocabulary))
 
 
-def _scene_rows(memory: SupportMemory) -> tuple[Any, Any, Any]:
-    """The scene embeddings' side of the network's cosines (rows, norms and the norms' numpy view), once per
+def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:
+    """The scene embeddings' side of the network's cosines (rescaled rows, their norms as numpy), once per
     scene (the memory's cache is kept while only the scene's labels change)."""
     key = "cosine-rows"
     rows = memory._cache.get(key)
     if rows is None:
         x, xn = cosine_rows(torch.from_numpy(np.array(memory.scene_x, dtype=np.float64)))
-        rows = memory._cache[key] = (x, xn, xn.numpy())
+        rows = memory._cache[key] = (x, xn.numpy())
     return rows
 
 

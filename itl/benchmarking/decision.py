@@ -64,8 +64,8 @@ def bench_decision(n_objects: int, repeats: int = 5, seed: int = 0, sample: int 
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     assert decision is not None
-    out = {"objects": n_objects, "repeats": repeats, "symbols": len(b.vocabulary), "candidates": len(decision.candidates),
-           "answers": sum(c.answers for c in decision.candidates), "hypothetical_updates": decision.updates,
+    out = {"objects": n_objects, "repeats": repeats, "symbols": len(b.vocabulary),
+           "candidates": len(decision.candidates), "answers": sum(c.answers for c in decision.candidates), "hypothetical_updates": decision.updates,
            "median_s": statistics.median(times), "min_s": min(times),
            "median_cpu_s": statistics.median(cpu), "chosen": decision.chosen.text}
     if problog:

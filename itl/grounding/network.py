@@ -87,18 +87,16 @@ class PrototypeGrounder(torch.nn.Module):
             return self.forward(torch.from_numpy(np.array(x))).numpy()
 
 
-def ground_scene(protos: Prototypes, rows: tuple[torch.Tensor, torch.Tensor] | tuple[torch.Tensor, torch.Tensor, np.ndarray]
-                 ) -> np.ndarray:
-    """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``rows`` (optionally with
-    the norms' numpy view as a third item): the same
-    numbers, bit for bit, as ``PrototypeGrounder.from_prototypes(protos).predict(x)``.
+def ground_scene(protos: Prototypes, x: torch.Tensor, norms: np.ndarray) -> np.ndarray:
+    """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``x`` and the norms
+    ``norms`` (as a numpy array): the same numbers, bit for bit, as
+    ``PrototypeGrounder.from_prototypes(protos).predict(embeddings)``.
 
     The belief calls this for every hypothetical update of a decision, where torch's per-call overhead
     dominated: the exact element-wise steps (rescaling, the outer product of the norms, the division,
     the zero-prototype guard) run in numpy, whose IEEE operations round exactly as torch's; the steps
     whose rounding depends on the kernel (the norms, the dot products, the sigmoid) stay torch's own,
     on tensors of the same shape, layout and allocator."""
-    x, norms = rows[0], rows[2] if len(rows) > 2 else rows[1].numpy()  # a belief keeps the norms' view
     difference = _cosines_np(x, norms, protos.positive) - _cosines_np(x, norms, protos.negative)
     return torch.sigmoid(torch.from_numpy(difference)).numpy()
 

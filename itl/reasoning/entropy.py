@@ -16,8 +16,7 @@ def binary_entropy(y: np.ndarray | Sequence[float] | float) -> np.ndarray:
     """H(y) elementwise (a 0-d array for a scalar)."""
     y = np.asarray(y, dtype=np.float64)
     inside = (y > 0.0) & (y < 1.0)
-    if y.ndim and inside.all():  # every value inside: the same formula on y itself (the updates' hot path)
-        return -y * np.log(y) + -(1.0 - y) * np.log(1.0 - y)
-    safe = np.where(inside, y, 0.5)
+    every = bool(y.ndim and inside.all())  # the updates' hot path: no value to guard (a scalar stays 0-d)
+    safe = y if every else np.where(inside, y, 0.5)
     h = -safe * np.log(safe) + -(1.0 - safe) * np.log(1.0 - safe)
-    return np.where(inside, h, 0.0)
+    return h if every else np.where(inside, h, 0.0)

@@ -48,7 +48,6 @@ class _Core:
         self._ground: dict[Formula, bool] = {}
         self._plan: _Plan | None = None
         self._atoms_plans: list[tuple[Sequence[str], tuple[Compiler, list[_PlanRow]], list]] = []
-        self._simple: dict[int, tuple[list[_PlanRow], tuple[list[int], list[str]] | None]] = {}
 
     def is_ground(self, f: Formula) -> bool:
         """``f.is_ground()``, remembered: the decisions of a scene conjoin the same possible answers again
@@ -121,18 +120,6 @@ class _Core:
         if isinstance(atoms, tuple):  # immutable: safe to remember by identity (the entry keeps it alive)
             self._atoms_plans = [(atoms, (comp, plan), own), *self._atoms_plans[:3]]
         return plan, own
-
-    def simple_vars(self, plan: list[_PlanRow]) -> tuple[list[int], list[str]] | None:
-        """(variables, names) of ``plan`` when every row's atom is its fact alone (its marginal is its
-        literal's), else None; remembered by the plan's identity."""
-        held = self._simple.get(id(plan))
-        if held is not None and held[0] is plan:
-            return held[1]
-        got = ([v for v, _, _, _ in plan], [name for _, name, _, _ in plan]) if all(row[3] for row in plan) else None
-        if len(self._simple) > 8:
-            self._simple = {}
-        self._simple[id(plan)] = (plan, got)  # the entry keeps the plan alive, so its id is not reused
-        return got
 
     def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
         """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
@@ -354,11 +341,10 @@ class Theory:
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
         literal_pr, exp = wmc.manager.literal_pr, math.exp
-        simple_vars = self._core.simple_vars(plan)
-        if simple_vars is not None and not own:  # every atom is its fact: one comprehension (the hot path)
+        if not own and all(row[3] for row in plan):  # every atom is its fact: one comprehension (the hot path)
             # Wmc.marginal, clipped as _clip does (exp is never negative; NaN stays NaN)
-            values = [1.0 if p > 1.0 else p for p in [exp(literal_pr(v)) for v in simple_vars[0]]]
-            return dict(zip(simple_vars[1], values, strict=True))
+            values = [exp(literal_pr(row[0])) for row in plan]
+            return {row[1]: 1.0 if p > 1.0 else p for row, p in zip(plan, values, strict=True)}
         out = {}
         for v, name, key, simple in plan:
             if simple:
@@ -575,7 +561,7 @@ class ConjunctionCircuit:
     :meth:`Theory.refinement`); :class:`itl.belief.state.Refinement` is the belief-level chain built on it.
 
     The probability is computed when first read: a depth-first search reads it only where it needs a
-    number, and asks :attr:`possible` elsewhere, which a non-false circuit under weights that give every
+    number, and asks :attr:`excluded` elsewhere, which a non-false circuit under weights that give every
     literal a non-zero weight answers without a WMC pass."""
 
     __slots__ = ("_theory", "_weights", "_comp", "_delta", "node", "_lw", "_log_z", "formulas", "_parent", "_p")
