@@ -87,3 +87,25 @@ def test_the_decision_bench_times_as_many_decisions_as_asked(capsys) -> None:
     assert main(["bench", "decision", "--objects", "4", "--no-problog", "--repeats", "2", "--format", "json"]) == 0
     (row,) = json.loads(capsys.readouterr().out)
     assert row["objects"] == 4 and row["repeats"] == 2 and 0 < row["min_s"] <= row["median_s"]
+
+
+def test_the_engine_share_is_the_updates_own_conjunction() -> None:
+    """What the first-Update column times apart is the Update's engine work: its marginals are the labels the
+    hypothetical belief takes for its scene, bit for bit, and the belief it ran on is left unchanged."""
+    import numpy as np
+
+    from itl.benchmarking.update import engine_update
+
+    belief, utterances = cases("chapter4", 4)
+    before = belief.marginals()
+    for f in utterances:
+        labels = belief.hypothetical(f, source="test")._s.memory.scene_y
+        engine = np.clip(list(engine_update(belief, f).values()), 0.0, 1.0).reshape(labels.shape)
+        assert engine.tobytes() == labels.tobytes()
+    assert belief.marginals() == before
+
+
+def test_a_row_reports_the_first_update_and_its_engine_share() -> None:
+    row = bench_update("chapter4", 4, repeats=1, problog=False)
+    assert 0 < row["first_engine_median_ms"] and 0 < row["first_median_ms"]
+    assert f"{row['first_median_ms']:>14.1f} (" in format_rows([row]).splitlines()[1]

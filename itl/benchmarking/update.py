@@ -11,7 +11,13 @@ Two workloads:
   constraints over random conjunctions) with its alternative utterances; the heaviest Δ per object.
 
 An utterance Δ contradicts is skipped (it is no update).  ``update ms`` is the Update alone (what the dialogue
-policy does per hypothetical answer); ``+ marginals ms`` adds CON_{w_g} of every atom (what a real update is
+policy does per hypothetical answer), repeated: from the second time on, an utterance finds its analysis, its
+circuit and the library's apply results where the earlier Update left them; ``first ms`` is each utterance's
+first Update of the belief (a decision's hypothetical answers are each updated once), and ``engine alone`` the
+engine's part of those first Updates, timed by itself on a second copy of the belief: Δ ∧ φ compiled and every
+scene atom's marginal under the base weights (the rest is the belief's own work: checking φ against the scene,
+the labels, the prototypes, the grounded weights).  The two come from separate runs, so where an Update is
+nearly all circuit work the engine's median may come out above the whole one's by the machine's noise.  ``+ marginals ms`` adds CON_{w_g} of every atom (what a real update is
 followed by); the ProbLog column is ``create_from`` + ``evaluate`` of the updated belief's ``to_problog()`` text
 in a capped subprocess, and ``max |d|`` compares its marginals with the belief's.
 """
@@ -46,20 +52,48 @@ def cases(workload: str, n_objects: int, seed: int = 0) -> tuple[Any, list[Any]]
     raise ValueError(f"unknown workload {workload!r}; expected one of {', '.join(WORKLOADS)}")
 
 
+def engine_update(belief: Any, formula: Any) -> dict[str, float]:
+    """The engine's part of ``belief.hypothetical(formula)``: Δ ∧ φ compiled, and the scene atoms' marginals
+    under the base weights (from which the Update takes the scene's labels)."""
+    from itl.belief.state import _atom_keys, _prepare
+
+    s = belief._s
+    g, new = _prepare(s, formula)
+    if new:  # a new symbol recompiles the theory: no conjunction with this Δ to time apart
+        raise ValueError(f"the utterance {formula} adds the symbols {', '.join(new)}")
+    keys = _atom_keys(s.scene.objects, s.vocabulary)
+    return s.theory.conjoin(g, source="bench").marginals(weights=s.base_weights, atoms=keys)
+
+
+def first_engine_times(workload: str, n_objects: int, seed: int, updates: list[Any]) -> list[float]:
+    """:func:`engine_update` of each utterance once, in order, on a freshly built copy of the workload's belief."""
+    belief, _ = cases(workload, n_objects, seed)
+    times = []
+    for f in updates:
+        t = time.perf_counter()
+        engine_update(belief, f)
+        times.append(time.perf_counter() - t)
+    return times
+
+
 def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5, problog: bool = True,
                  cap: float = 60.0) -> dict:
     """Median and minimum wall time of a whole Update over the workload's consistent utterances, ``repeats``
-    times each; the same with every marginal; ProbLog on the first updated belief."""
+    times each; the median first Update of each and the engine's share of it; the same with every marginal;
+    ProbLog on the first updated belief."""
     belief, candidates = cases(workload, n_objects, seed)
-    updates = []
+    updates, first = [], []
     for f in candidates:
+        t = time.perf_counter()
         try:
             belief.hypothetical(f, source="bench")
         except InconsistentEvidence:
             continue
+        first.append(time.perf_counter() - t)
         updates.append(f)
     if not updates:
         raise ValueError(f"{workload} at {n_objects} objects: every utterance contradicts Δ")
+    engine = first_engine_times(workload, n_objects, seed, updates)
     alone, with_marginals = [], []
     for _ in range(repeats):
         for f in updates:
@@ -70,7 +104,9 @@ def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5,
             with_marginals.append(time.perf_counter() - t)
     out = {"workload": workload, "objects": n_objects, "symbols": len(belief.vocabulary),
            "delta": len(belief.delta) + 1, "utterances": len(updates), "median_ms": 1000 * statistics.median(alone),
-           "min_ms": 1000 * min(alone), "marginals_median_ms": 1000 * statistics.median(with_marginals)}
+           "min_ms": 1000 * min(alone), "first_median_ms": 1000 * statistics.median(first),
+           "first_engine_median_ms": 1000 * statistics.median(engine),
+           "marginals_median_ms": 1000 * statistics.median(with_marginals)}
     if problog:
         from itl.benchmarking.engine import run_problog
 
@@ -87,11 +123,12 @@ def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5,
 
 
 def format_rows(rows: list[dict]) -> str:
-    lines = ["workload  objects  symbols  |Δ|  utterances  update ms (median, min)  + marginals ms  "
-             "ProbLog s  ratio  max |d|"]
+    lines = ["workload  objects  symbols  |Δ|  utterances  update ms (median, min)  first ms (engine alone)  "
+             "+ marginals ms  ProbLog s  ratio  max |d|"]
     for r in rows:
         pl = (f"{r['problog_s']:>9.3f}  {r['ratio']:>4.0f}x  {r['max_abs_diff']:.0e}" if "problog_s" in r
               else f"{r.get('problog_status', '-'):>9}")
         lines.append(f"{r['workload']:<8}  {r['objects']:>7}  {r['symbols']:>7}  {r['delta']:>3}  {r['utterances']:>10}  "
-                     f"{r['median_ms']:>14.1f}, {r['min_ms']:>6.1f}  {r['marginals_median_ms']:>13.1f}  {pl}")
+                     f"{r['median_ms']:>14.1f}, {r['min_ms']:>6.1f}  {r['first_median_ms']:>14.1f} "
+                     f"({r['first_engine_median_ms']:>6.1f})  {r['marginals_median_ms']:>14.1f}  {pl}")
     return "\n".join(lines)

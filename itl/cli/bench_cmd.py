@@ -171,8 +171,9 @@ def _update(args: argparse.Namespace) -> int:
     if args.format == "json":
         print(json.dumps(rows, indent=2))
     else:
-        print("(wall time of one whole Update, median over the consistent utterances x 5; ratio = ProbLog s / "
-              "update + marginals; docs/commands.md, Benchmarks)")
+        print("(wall time of one whole Update, median over the consistent utterances x 5; first: each utterance's "
+              "first Update, and in brackets the engine's part of it timed alone; ratio = ProbLog s / update + marginals; "
+              "docs/commands.md, Benchmarks)")
     return 0
 
 
