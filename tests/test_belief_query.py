@@ -23,6 +23,7 @@ from itl.experiments.thesis import worked_example as we
 from itl.logic.formula import Atom, Const, Not, Or, conj
 from itl.logic.lf_parser import parse_formula
 from itl.reasoning import Theory
+from itl.reasoning.entropy import binary_entropy
 from itl.reasoning.query import UnknownName
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -183,6 +184,23 @@ def test_marginals_of_some_atoms_are_those_of_all(b23, with_rules: bool) -> None
     whole = b23.marginals("base")
     assert list(part) == some and part == {a: whole[a] for a in some}
     assert b23.marginals("grounded", atoms=some) == {a: b23.marginals("grounded")[a] for a in some}
+    # the entropy reads the grounded atoms' values, bit for bit those of the marginals, whichever comes first
+    grounded = list(b23.weights("grounded"))  # the scene's atoms, in the order the entropy sums them
+    for first in ("entropy", "marginals"):
+        b = b23.hypothetical(b23.delta[0][0]) if first == "entropy" else b23
+        if first == "marginals":
+            b.marginals("grounded")
+        h = b.entropy()
+        m = b.marginals("grounded", atoms=grounded)
+        assert h.hex() == float(binary_entropy(np.array([m[a] for a in grounded])).sum()).hex()
+    some_h = b23.entropy(atoms=some)  # over some atoms, summed in their order: the same formula on those values
+    m = b23.marginals("grounded", atoms=some)
+    assert some_h.hex() == float(binary_entropy(np.array([m[a] for a in some])).sum()).hex()
+    assert b23.entropy(atoms=[]) == 0.0
+    with pytest.raises(ItlError, match=r"entropy of red\(o9\): not grounded atoms of the belief"):
+        b23.entropy(atoms=["red(o9)"])
+    with pytest.raises(ItlError, match="takes a list of atom names, not the string 'red"):
+        b23.entropy(atoms="red(o1)")
     with pytest.raises(ItlError, match=r"marginals of s, red\(o9\): not grounded atoms of the belief"):
         b23.marginals(atoms=["s", "red(o9)", some[0]])
     with pytest.raises(ItlError, match="takes a list of atom names, not the string 'red"):

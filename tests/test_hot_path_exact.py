@@ -144,6 +144,16 @@ def test_marginals_are_each_literals_own_marginal_bit_for_bit():
     want = {at.name: min(wmc.marginal(v), 1.0) for v, at in enumerate(th._comp.atomics, start=1)}
     assert list(got) == list(want) and hexes(got.values()) == hexes(want.values())
     assert th.marginals(weights=weights, atoms=("d", "a")) == {"d": got["d"], "a": got["a"]}
+    assert hexes(th.marginal_values(weights, ("d", "a"))) == hexes([got["d"], got["a"]])
+
+
+def test_marginal_values_take_the_general_path_where_an_atom_is_no_fact():
+    """An atom with clauses of its own, or a query with its own grounding, is read as marginals reads it."""
+    th = Theory.from_problog("0.3::a. 0.6::b.\na :- b.\nquery(a).\n")
+    got = th.marginals()
+    assert th._core.fact_variables(th._comp, ("a", "b")) is None
+    assert hexes(th.marginal_values(None, ("a", "b"))) == hexes([got["a"], got["b"]])
+    assert got["a"] == pytest.approx(1 - 0.7 * 0.4, abs=1e-15)
 
 
 # ---- the tie mask and the entropy: the general formula where every value is finite -------------------
@@ -200,3 +210,38 @@ def test_the_snapshot_fields_are_in_the_order_the_update_builds_them():
     h = b.hypothetical(A("red", "o1"), source="hypothetical")
     assert h._s.config is b._s.config and h._s.scene is b._s.scene and h._s.rules is b._s.rules
     assert h.delta[-1][0] == A("red", "o1") and h._s.memory.scene_y[0, 0] == 1.0
+
+
+# ---- log weights: the comprehension without AD members ----------------------------------------------------
+
+EDGES = [0.0, 5e-324, 1e-300, 0.25, 0.5, 0.5 + 2.0**-53, 1.0 - 2.0**-53, 1.0]
+
+
+@given(st.lists(st.one_of(st.sampled_from(EDGES), st.floats(0.0, 1.0)), min_size=1, max_size=12))
+def test_log_weights_without_ads_are_the_general_formulas(ps: list[float]) -> None:
+    """Without AD members every ¬x weighs 1 − p: the shorter test q < 1 selects exactly the values the
+    general formula's 1 − q > 0 does, and the logs are the same calls."""
+    import math
+
+    names = [f"a{i}" for i in range(len(ps))]
+    th = Theory.from_problog("".join(f"0.5::{n}.\n" for n in names))
+    comp = th._comp
+    assert not comp.ad_groups
+    pos, neg = comp.log_weights(dict(zip(names, ps, strict=True)))
+    p = [0.0] * len(pos)
+    for n, q in zip(names, ps, strict=True):
+        p[comp.var_of_name[n]] = q
+    want_pos = [0.0] + [math.log(q) if q > 0.0 else -math.inf for q in p[1:]]
+    want_neg = [0.0] + [math.log(1.0 - q) if 1.0 - q > 0.0 else -math.inf for q in p[1:]]
+    assert hexes(pos) == hexes(want_pos) and hexes(neg) == hexes(want_neg)
+
+
+def test_log_weights_of_ad_members_keep_their_unit_negation() -> None:
+    import math
+
+    th = Theory.from_problog("0.2::red(a); 0.3::blue(a).\n0.4::cube(a).\n")
+    comp = th._comp
+    pos, neg = comp.log_weights({"cube(a)": 1.0})
+    v = comp.var_of_name
+    assert neg[v["red(a)"]] == 0.0 and neg[v["blue(a)"]] == 0.0 and neg[v["cube(a)"]] == -np.inf
+    assert pos[v["red(a)"]] == math.log(0.2)

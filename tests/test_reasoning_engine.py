@@ -101,6 +101,8 @@ def test_random_programs_match_oracle_and_problog(data):
     # the marginals of some atoms only, in a drawn order: the very same numbers
     some = data.draw(st.permutations(th.atoms)).copy()[: data.draw(st.integers(0, len(th.atoms)))]
     assert th.marginals(atoms=some) == {a: got[a] for a in some}
+    for _ in range(2):  # the list a belief reads (remembered for a tuple the second time): the same bits
+        assert [v.hex() for v in th.marginal_values(None, tuple(some))] == [got[a].hex() for a in some]
     # CON of a random formula
     q = formulas(atoms, derived, objs, data.draw)
     assert abs(th.probability(q) - float(oracle.probability(q))) <= TOL

@@ -38,6 +38,7 @@ from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom, Bottom, Formula, Quantified, RefExpr, Top, Var
 from itl.logic.propositional import condition
 from itl.reasoning.entropy import binary_entropy
+from itl.reasoning.weights import WeightVector
 
 WeightKind = Literal["grounded", "base"]
 
@@ -63,10 +64,10 @@ class _Snapshot:
     memory: SupportMemory
     prototypes: Prototypes | None
     base_weights: dict[str, float]
-    grounded_weights: dict[str, float]
+    grounded_weights: Mapping[str, float]  # a WeightVector once grounded (the engine loads it by position)
     cache: dict[Any, Any] = field(default_factory=dict)
 
-    def weights_of(self, kind: WeightKind) -> dict[str, float]:
+    def weights_of(self, kind: WeightKind) -> Mapping[str, float]:
         """The weights of ``kind`` themselves (not a copy: for the belief's own queries, which never
         change them)."""
         if kind == "grounded":
@@ -338,15 +339,19 @@ class Belief:
                 full = cache[("marginals", kind)] = reported_marginals(
                     self.atoms(), self._s.theory.marginals(weights=self._s.weights_of(kind)))
             return dict(full)
+        return dict(self._marginals_of(kind, self._grounded_atoms(atoms, "marginals")))
+
+    def _grounded_atoms(self, atoms: Sequence[str], what: str) -> tuple[str, ...]:
+        """``atoms`` as a tuple, each checked to be a grounded atom of the belief (an error naming the others)."""
         if isinstance(atoms, str):
-            raise ItlError(f"marginals(atoms=...) takes a list of atom names, not the string {atoms!r}")
-        atoms = tuple(atoms)
+            raise ItlError(f"{what}(atoms=...) takes a list of atom names, not the string {atoms!r}")
+        atoms = atoms if isinstance(atoms, tuple) else tuple(atoms)
         known = _atom_key_set(self._s.scene.objects, self._s.vocabulary)
-        missing = [a for a in atoms if a not in known]
-        if missing:
-            raise ItlError(f"marginals of {', '.join(missing[:5])}: not grounded atoms of the belief "
+        if not known.issuperset(atoms):
+            missing = [a for a in atoms if a not in known]
+            raise ItlError(f"{what} of {', '.join(missing[:5])}: not grounded atoms of the belief "
                            f"(atoms are p(o) for a symbol p of V and an object o of the scene)")
-        return dict(self._marginals_of(kind, atoms))
+        return atoms
 
     def _marginals_of(self, kind: WeightKind, atoms: tuple[str, ...]) -> dict[str, float]:
         """:meth:`marginals` of grounded ``atoms`` (unchecked: the belief's own), remembered; not a copy."""
@@ -357,6 +362,18 @@ class Belief:
             full = cache.get(("marginals", kind))
             got = cache[key] = ({a: full[a] for a in atoms} if full is not None else
                                 self._s.theory.marginals(weights=self._s.weights_of(kind), atoms=atoms))
+        return got
+
+    def _marginal_values_of(self, kind: WeightKind, atoms: tuple[str, ...]) -> list[float]:
+        """The values of :meth:`_marginals_of` in the atoms' order, remembered; read from the marginals when
+        those are already known (a hypothetical belief's entropy reads only these)."""
+        cache = self._s.cache
+        key = ("marginal-values", kind, atoms)
+        got = cache.get(key)
+        if got is None:
+            known = cache.get(("marginals", kind, atoms)) or cache.get(("marginals", kind))
+            got = cache[key] = ([known[a] for a in atoms] if known is not None else
+                                self._s.theory.marginal_values(self._s.weights_of(kind), atoms))
         return got
 
     def query_memo(self, key: Any, value: Any = None) -> Any:
@@ -497,10 +514,13 @@ class Belief:
 
         return {o: self._con(instantiate_ref(ref, o, self.objects), kind) for o in self.objects}
 
-    def entropy(self, kind: WeightKind = "grounded") -> float:
-        """H[b] = Σ_A H(CON_w(A | b)) over the grounded atoms, in nats."""
-        m = self._marginals_of(kind, _atom_keys(self._s.scene.objects, self._s.vocabulary))
-        return float(binary_entropy(np.fromiter(m.values(), dtype=np.float64, count=len(m))).sum())
+    def entropy(self, kind: WeightKind = "grounded", *, atoms: Sequence[str] | None = None) -> float:
+        """H[b] = Σ_A H(CON_w(A | b)) over the grounded atoms, in nats; ``atoms``: over these grounded atoms
+        only, summed in this order (an entropy over some symbols)."""
+        atoms = (_atom_keys(self._s.scene.objects, self._s.vocabulary) if atoms is None
+                 else self._grounded_atoms(atoms, "entropy"))
+        values = self._marginal_values_of(kind, atoms)
+        return float(np.add.reduce(binary_entropy(np.array(values, dtype=np.float64)), axis=None))  # = .sum()
 
     # ---- the program as text --------------------------------------------------------------------
     def program(self, *, resolved: bool = False, kind: WeightKind = "grounded") -> str:
@@ -770,8 +790,7 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     objects, vocab = s.scene.objects, s.vocabulary
     if vocab:
         keys = _atom_keys(objects, vocab)
-        marg = theory.marginals(weights=base, atoms=keys)
-        y = np.fromiter(marg.values(), dtype=np.float64, count=len(keys)).reshape(len(objects), len(vocab))
+        y = np.array(theory.marginal_values(base, keys), dtype=np.float64).reshape(len(objects), len(vocab))
     else:
         y = np.zeros((len(objects), 0))
     memory = s.memory.with_scene_labels(np.clip(y, 0.0, 1.0))
@@ -779,7 +798,7 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     if vocab:
         protos = compute_prototypes(memory, s.config.tau, s.config.fallback, draw=len(s.delta))
         wg = ground_scene(protos, *_scene_rows(memory))
-        grounded = dict(zip(keys, wg.ravel().tolist(), strict=True))
+        grounded = WeightVector.from_array(keys, wg)
     else:
         protos, grounded = None, {}
     # (the constructor, not dataclasses.replace: this runs for every hypothetical update of a decision)

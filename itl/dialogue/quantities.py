@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Collection, Sequence
 
 import numpy as np
@@ -36,13 +37,19 @@ def check_choice(name: str, value: str, choices: Sequence[str]) -> str:
     return value
 
 
-def scoped_atoms(belief: Belief, symbols: Collection[str] | None) -> list[str]:
+def scoped_atoms(belief: Belief, symbols: Collection[str] | None) -> tuple[str, ...]:
     """The atoms H[b] sums over: every grounded atom (``symbols`` None), else those of ``symbols`` (object-major,
     as :meth:`Belief.atoms`; a symbol the belief does not ground has none)."""
     if symbols is None:
-        return belief.atoms()
-    wanted = set(symbols)
-    return [atom_key(p, o) for o in belief.objects for p in belief.vocabulary if p in wanted]
+        return tuple(belief.atoms())
+    return _scoped(tuple(belief.objects), tuple(belief.vocabulary), frozenset(symbols))
+
+
+@functools.lru_cache(maxsize=64)
+def _scoped(objects: tuple[str, ...], vocabulary: tuple[str, ...], wanted: frozenset[str]) -> tuple[str, ...]:
+    """One tuple per scene, vocabulary and scope: every hypothetical belief of a decision asks for it, and the
+    engine remembers an atoms sequence's plan by identity."""
+    return tuple(atom_key(p, o) for o in objects for p in vocabulary if p in wanted)
 
 
 def belief_entropy(belief: Belief, entropy: str = "marginals", symbols: Collection[str] | None = None) -> float:
@@ -52,10 +59,9 @@ def belief_entropy(belief: Belief, entropy: str = "marginals", symbols: Collecti
         return belief.entropy("grounded")
     atoms = scoped_atoms(belief, symbols)
     if entropy == "marginals":
-        values = belief.marginals("grounded", atoms=atoms)
-    else:
-        check_choice("entropy", entropy, ENTROPIES)
-        values = belief.weights("grounded")
+        return belief.entropy("grounded", atoms=atoms)
+    check_choice("entropy", entropy, ENTROPIES)
+    values = belief.weights("grounded")
     return float(binary_entropy(np.array([values[a] for a in atoms], dtype=np.float64)).sum())
 
 

@@ -97,19 +97,21 @@ def ground_scene(protos: Prototypes, x: torch.Tensor, norms: np.ndarray) -> np.n
     the zero-prototype guard) run in numpy, whose IEEE operations round exactly as torch's; the steps
     whose rounding depends on the kernel (the norms, the dot products, the sigmoid) stay torch's own,
     on tensors of the same shape, layout and allocator."""
-    difference = _cosines_np(x, norms, protos.positive) - _cosines_np(x, norms, protos.negative)
+    difference = _cosines_np(x, norms, protos.positive)
+    difference -= _cosines_np(x, norms, protos.negative)
     return torch.sigmoid(torch.from_numpy(difference)).numpy()
 
 
 def _cosines_np(x: torch.Tensor, xn: np.ndarray, z: np.ndarray) -> np.ndarray:
     """:func:`_cosine_of_rows` with numpy for the exact element-wise steps (see :func:`ground_scene`)."""
     z = np.asarray(z, dtype=np.float64)
-    peak = np.abs(z).max(axis=1, keepdims=True)
+    # (the ufuncs' own reductions and torch.mm, the kernel x @ z.T reaches: this runs twice per hypothetical update)
+    peak = np.maximum.reduce(np.abs(z), axis=1, keepdims=True)
     zt = torch.empty(z.shape, dtype=torch.float64)  # torch-allocated, as _rescaled's result
-    np.divide(z, peak if (peak > 0).all() else np.where(peak > 0, peak, 1.0), out=zt.numpy())
-    dots = (x @ zt.T).numpy()
+    np.divide(z, peak if np.minimum.reduce(peak, axis=None) > 0 else np.where(peak > 0, peak, 1.0), out=zt.numpy())
+    dots = torch.mm(x, zt.t()).numpy()
     denom = np.multiply.outer(xn, torch.linalg.vector_norm(zt, dim=1).numpy())
-    defined = denom > 0
-    if defined.all():  # no zero prototype: the guard selects every quotient
+    if np.minimum.reduce(denom, axis=None) > 0:  # no zero prototype: the guard selects every quotient
         return np.divide(dots, denom, out=dots)
+    defined = denom > 0
     return np.where(defined, dots / np.where(defined, denom, 1.0), 0.0)

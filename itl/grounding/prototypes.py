@@ -88,16 +88,16 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
     # an empty set's row is replaced by its fallback below: dividing it by 1 instead of 0 spares the warning
     positive = pos_sum / np.maximum(pos_cnt, 1)[:, None]
     negative = neg_sum / np.maximum(neg_cnt, 1)[:, None]
-    pfb, nfb = [-1] * len(memory.symbols), [-1] * len(memory.symbols)
+    pfb, nfb = np.full(len(memory.symbols), -1), np.full(len(memory.symbols), -1)
     need_pos, need_neg = np.flatnonzero(pos_cnt == 0), np.flatnonzero(neg_cnt == 0)
     if len(need_pos) or len(need_neg):
         _fill_fallbacks(memory, (positive, negative), (pfb, nfb), (need_pos, need_neg), fallback, draw)
     positive.setflags(write=False)
     negative.setflags(write=False)
-    return Prototypes(memory.symbols, positive, negative, tuple(pfb), tuple(nfb))
+    return Prototypes(memory.symbols, positive, negative, tuple(pfb.tolist()), tuple(nfb.tolist()))
 
 
-def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[list[int], list[int]],
+def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[np.ndarray, np.ndarray],
                     need: tuple[np.ndarray, np.ndarray], rule: SupportFallback, draw: int) -> None:
     """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry: the extreme label's
     tie class per column (one vectorised pass), then ``rule`` among the ties.
@@ -133,6 +133,5 @@ def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray]
     rows = np.where(positive, w, 1.0 - w)[:, None] * x  # w·x on the + side, (1 − w)·x on the − side
     protos[0][cols[:n_pos]] = rows[:n_pos]
     protos[1][cols[n_pos:]] = rows[n_pos:]
-    for k, (js, ids) in enumerate(((cols[:n_pos], idx[:n_pos]), (cols[n_pos:], idx[n_pos:]))):
-        for j, i in zip(js.tolist(), ids.tolist(), strict=True):
-            used[k][j] = i
+    used[0][cols[:n_pos]] = idx[:n_pos]
+    used[1][cols[n_pos:]] = idx[n_pos:]

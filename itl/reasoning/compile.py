@@ -26,6 +26,7 @@ from itl.reasoning.circuit import LogWeights
 from itl.reasoning.ground_program import Atomic, GroundProgram, ProgramError
 from itl.reasoning.render import atom_text
 from itl.reasoning.vtree import OrderKey, build_vtree, object_major_key
+from itl.reasoning.weights import WeightVector
 
 GC_DEAD_NODES = 200_000  # collect garbage when this many dead nodes accumulated
 
@@ -65,6 +66,8 @@ class Compiler:
         self.ad_groups = self._ad_groups()
         self._layout: tuple[list[float], list[bool]] | None = None
         self._lw_memo: list[tuple[dict[str, float], LogWeights]] = []
+        # the variables of the last weight vector's names: all of them, or None, and (position, variable) pairs
+        self._vector_vars: tuple[tuple[str, ...], list[int] | None, list[tuple[int, int]]] | None = None
         self.base = self._base()
 
     # -- AD groups and weights ------------------------------------------------------------
@@ -82,7 +85,9 @@ class Compiler:
         constraint, so WMC sums to one and literal marginals are the AD probabilities."""
         p0, in_ad = self._weight_layout()
         p = list(p0)
-        if overrides:
+        if isinstance(overrides, WeightVector):  # checked when built: loaded by position
+            self._load_vector(p, overrides)
+        elif overrides:
             var_of_name = self.var_of_name
             for name, w in overrides.items():
                 v = var_of_name.get(name)
@@ -102,9 +107,29 @@ class Compiler:
         log, inf = math.log, -math.inf  # log 0 = -inf; bound once: this runs for every hypothetical update
         pos = [log(q) if q > 0.0 else inf for q in p]
         pos[0] = 0.0
-        neg = [0.0 if ad else log(1.0 - q) if 1.0 - q > 0.0 else inf for q, ad in zip(p, in_ad, strict=True)]
+        if self.ad_groups:
+            neg = [0.0 if ad else log(1.0 - q) if 1.0 - q > 0.0 else inf for q, ad in zip(p, in_ad, strict=True)]
+        else:  # no AD member to weigh 1 (the hot path; for every float, q < 1 exactly when 1 − q > 0)
+            neg = [log(1.0 - q) if q < 1.0 else inf for q in p]
         neg[0] = 0.0
         return LogWeights(pos, neg)
+
+    def _load_vector(self, p: list[float], weights: WeightVector) -> None:
+        """``p[v] = w`` for the vector's atoms that are variables here (the others are skipped, as by name), with
+        the variables of its names tuple looked up once (a scene's updates share the tuple)."""
+        held = self._vector_vars
+        if held is None or held[0] is not weights.names:
+            found = [self.var_of_name.get(n) for n in weights.names]
+            held = self._vector_vars = (weights.names, found if None not in found else None,
+                                        [(i, v) for i, v in enumerate(found) if v is not None])
+        _, every, some = held
+        if every is not None:
+            for v, w in zip(every, weights.values, strict=True):
+                p[v] = w
+        else:
+            values = weights.values
+            for i, v in some:
+                p[v] = values[i]
 
     def _weight_layout(self) -> tuple[list[float], list[bool]]:
         """The atoms' own probabilities (index 0 unused) and which variables belong to an AD group;
@@ -125,6 +150,8 @@ class Compiler:
         """:meth:`log_weights`, remembered for the last few distinct weight maps (compared by value): the
         theories of one decision's hypothetical updates share this compiler and ask for the same base
         weights every time."""
+        if isinstance(overrides, WeightVector):  # a hypothetical update's grounding: new every time
+            return self.log_weights(overrides)
         for key, lw in self._lw_memo:
             if key == overrides:
                 return lw

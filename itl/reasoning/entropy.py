@@ -16,7 +16,8 @@ def binary_entropy(y: np.ndarray | Sequence[float] | float) -> np.ndarray:
     """H(y) elementwise (a 0-d array for a scalar)."""
     y = np.asarray(y, dtype=np.float64)
     inside = (y > 0.0) & (y < 1.0)
-    every = bool(y.ndim and inside.all())  # the updates' hot path: no value to guard (a scalar stays 0-d)
+    # the updates' hot path: no value to guard (a scalar stays 0-d; the ufunc's own reduction, as .all() runs it)
+    every = bool(y.ndim and np.logical_and.reduce(inside, axis=None))
     safe = y if every else np.where(inside, y, 0.5)
     h = -safe * np.log(safe) + -(1.0 - safe) * np.log(1.0 - safe)
     return h if every else np.where(inside, h, 0.0)

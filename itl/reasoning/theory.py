@@ -24,6 +24,7 @@ from itl.reasoning.compile import Compiler
 from itl.reasoning.ground_program import GroundProgram
 from itl.reasoning.render import atom_text, render_program
 from itl.reasoning.vtree import OrderKey
+from itl.reasoning.weights import WeightVector
 
 if TYPE_CHECKING:
     from itl.reasoning.maxproduct import FlatSdd
@@ -33,8 +34,22 @@ _FORMULA_CACHE_LIMIT = 4096
 
 
 _PlanRow = tuple[int, str, int | None, bool]  # (variable, atom name, LogicFormula key, the key is the fact)
+# (atoms, compiler, their plan rows, their own queries, their variables when every one is its fact)
+_AtomsPlan = tuple[Sequence[str], Compiler, list[_PlanRow], list[tuple[str, int | None]], tuple[int, ...] | None]
 # (compiler, rows, own queries, rows by name, own queries by name)
 _Plan = tuple[Compiler, list[_PlanRow], list[tuple[str, int | None]], dict[str, _PlanRow], dict[str, int | None]]
+
+
+def _equal_dicts(a: Mapping[str, float], b: Mapping[str, float]) -> bool:
+    """Two plain weight dicts with the same items (a weight vector is matched by identity: comparing it with
+    a dict by value would cost more than its log weights)."""
+    return type(a) is dict and type(b) is dict and a == b
+
+
+def _fact_marginals(wmc: Wmc, variables: Sequence[int]) -> list[float]:
+    """P(v | Δ) per variable after ``wmc``'s pass: :meth:`Wmc.marginal`, clipped as ``_clip`` does (exp is
+    never negative; NaN stays NaN), in one pass over the literals (the hot path of every update)."""
+    return [1.0 if p > 1.0 else p for p in map(math.exp, map(wmc.manager.literal_pr, variables))]
 
 
 class _Core:
@@ -47,7 +62,7 @@ class _Core:
         self.cache: dict[Formula, SddNode] = {}
         self._ground: dict[Formula, bool] = {}
         self._plan: _Plan | None = None
-        self._atoms_plans: list[tuple[Sequence[str], tuple[Compiler, list[_PlanRow]], list]] = []
+        self._atoms_plans: list[_AtomsPlan] = []
 
     def is_ground(self, f: Formula) -> bool:
         """``f.is_ground()``, remembered: the decisions of a scene conjoin the same possible answers again
@@ -105,11 +120,21 @@ class _Core:
 
     def atoms_plan(self, comp: Compiler, atoms: Sequence[str]) -> tuple[list[_PlanRow], list[tuple[str, int | None]]]:
         """The plan rows and own queries of ``atoms`` (in their order); KeyError naming atoms that are no
-        probabilistic atom of ``comp``.  Remembered for the last few sequences by identity: a belief asks
-        with the same tuple of its atoms at every update and entropy."""
-        for held, rows, own in self._atoms_plans:
-            if held is atoms and rows[0] is comp:
-                return rows[1], own
+        probabilistic atom of ``comp``."""
+        entry = self._atoms_entry(comp, atoms)
+        return entry[2], entry[3]
+
+    def fact_variables(self, comp: Compiler, atoms: Sequence[str]) -> tuple[int, ...] | None:
+        """The variables of ``atoms`` (in their order) when each atom is its own fact and none is a query
+        with a grounding of its own, so its marginal is its variable's literal marginal; else None."""
+        return self._atoms_entry(comp, atoms)[4]
+
+    def _atoms_entry(self, comp: Compiler, atoms: Sequence[str]) -> _AtomsPlan:
+        """Remembered for the last few sequences by identity: a belief asks with the same tuple of its atoms
+        at every update and entropy."""
+        for entry in self._atoms_plans:
+            if entry[0] is atoms and entry[1] is comp:
+                return entry
         by_name, own_keys = self.plan_by_name(comp)
         try:
             plan = [by_name[a] for a in atoms]
@@ -117,9 +142,11 @@ class _Core:
             unknown = [a for a in atoms if a not in by_name]
             raise KeyError(f"not probabilistic atoms of the theory: {', '.join(unknown[:5])}") from None
         own = [(a, own_keys[a]) for a in atoms if a in own_keys]
+        facts = tuple(row[0] for row in plan) if not own and all(row[3] for row in plan) else None
+        entry = (atoms, comp, plan, own, facts)
         if isinstance(atoms, tuple):  # immutable: safe to remember by identity (the entry keeps it alive)
-            self._atoms_plans = [(atoms, (comp, plan), own), *self._atoms_plans[:3]]
-        return plan, own
+            self._atoms_plans = [entry, *self._atoms_plans[:3]]
+        return entry
 
     def own_queries(self, comp: Compiler) -> list[tuple[str, int | None]]:
         """The queries :meth:`Theory.marginals` answers from their own grounding: those that are no
@@ -287,10 +314,11 @@ class Theory:
     def _log_weights(self, weights: Mapping[str, float] | None) -> LogWeights:
         if weights:
             last = self._lw_last
-            if last is not None and last[0] == weights:
+            if last is not None and (last[0] is weights or _equal_dicts(last[0], weights)):
                 return last[1]
             lw = self._comp.cached_log_weights({**self._overrides, **weights} if self._overrides else weights)
-            self._lw_last = (dict(weights), lw)
+            # (a weight vector is immutable: remembered as it is, and matched by identity)
+            self._lw_last = (weights if isinstance(weights, WeightVector) else dict(weights), lw)
             return lw
         if self._lw is None:
             self._lw = self._comp.log_weights(self._overrides)
@@ -340,11 +368,9 @@ class Theory:
             plan, own = self._core.atoms_plan(comp, atoms)
         lw = self._log_weights(weights)
         wmc = self._root_wmc(lw)
+        if not own and all(row[3] for row in plan):  # every atom is its fact: their literals in one pass
+            return dict(zip([row[1] for row in plan], _fact_marginals(wmc, [row[0] for row in plan]), strict=True))
         literal_pr, exp = wmc.manager.literal_pr, math.exp
-        if not own and all(row[3] for row in plan):  # every atom is its fact: one comprehension (the hot path)
-            # Wmc.marginal, clipped as _clip does (exp is never negative; NaN stays NaN)
-            values = [exp(literal_pr(row[0])) for row in plan]
-            return {row[1]: 1.0 if p > 1.0 else p for row, p in zip(plan, values, strict=True)}
         out = {}
         for v, name, key, simple in plan:
             if simple:
@@ -355,6 +381,17 @@ class Theory:
         for name, key in own:  # a query's own grounding decides
             out[name] = self._query(name, key, lw, wmc)
         return out
+
+    def marginal_values(self, weights: Mapping[str, float] | None, atoms: Sequence[str]) -> list[float]:
+        """``marginals(weights, atoms=atoms)`` as a list in the atoms' order (the same values), without the
+        dict: what a belief reads for its labels and its entropy, once per hypothetical update."""
+        comp = self._comp
+        self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
+        facts = self._core.fact_variables(comp, atoms) if self._core.current() is comp else None
+        if facts is None:  # an atom with other clauses, a query's own grounding, or a grown program
+            m = self.marginals(weights, atoms=atoms)
+            return [m[a] for a in atoms]
+        return _fact_marginals(self._root_wmc(self._log_weights(weights)), facts)
 
     def _query(self, name: str, key: int | None, lw, wmc: Wmc) -> float:
         comp = self._comp
