@@ -359,20 +359,18 @@ class Belief:
         key = ("marginals", kind, atoms)
         got = cache.get(key)
         if got is None:
-            full = cache.get(("marginals", kind))
-            got = cache[key] = ({a: full[a] for a in atoms} if full is not None else
-                                self._s.theory.marginals(weights=self._s.weights_of(kind), atoms=atoms))
+            got = cache[key] = dict(zip(atoms, self._marginal_values_of(kind, atoms), strict=True))
         return got
 
     def _marginal_values_of(self, kind: WeightKind, atoms: tuple[str, ...]) -> list[float]:
-        """The values of :meth:`_marginals_of` in the atoms' order, remembered; read from the marginals when
-        those are already known (a hypothetical belief's entropy reads only these)."""
+        """The same as a list in the atoms' order, remembered (what the labels and the entropy read); taken
+        from the full marginals when those are already known."""
         cache = self._s.cache
         key = ("marginal-values", kind, atoms)
         got = cache.get(key)
         if got is None:
-            known = cache.get(("marginals", kind, atoms)) or cache.get(("marginals", kind))
-            got = cache[key] = ([known[a] for a in atoms] if known is not None else
+            full = cache.get(("marginals", kind))
+            got = cache[key] = ([full[a] for a in atoms] if full is not None else
                                 self._s.theory.marginal_values(self._s.weights_of(kind), atoms))
         return got
 
