@@ -1,6 +1,7 @@
 """Exact inference: ProbLog grounds, we compile to SDD (PySDD) and answer CON / MPE / entropy.
 
-Modules: ``ground_program`` (ProbLog front end: parse and ground once), ``vtree`` (object-major
+Modules: ``ground_program`` (ProbLog front end: parse and ground once), ``program_text`` (a program's
+leading plain facts read as ProbLog's parser reads them, without its tokenizer), ``vtree`` (object-major
 variable order), ``counting`` (DP encoding of Count), ``compile`` (ground program / formula -> SDD),
 ``circuit`` (WMC: all marginals in one pass), ``maxproduct`` (MPE by max-product, with a tie rule),
 ``entropy`` (binary entropy), ``theory`` (the immutable :class:`Theory` API), ``render`` (formula ->

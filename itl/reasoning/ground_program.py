@@ -20,11 +20,11 @@ from problog.engine import DefaultEngine, UnknownClause
 from problog.errors import ProbLogError
 from problog.formula import LogicFormula
 from problog.logic import Constant, Term, Var
-from problog.program import PrologString
 
 from itl.errors import ItlError, ParseError
 from itl.logic.atoms import parse_atom_key
 from itl.reasoning.engine_state import engine_call
+from itl.reasoning.program_text import ProgramText
 
 LABEL = "itl"  # label of the names we ground ourselves (kept by cycle breaking)
 
@@ -128,7 +128,7 @@ class GroundProgram:
             path = os.path.abspath(os.fspath(source))
             where = {"source_root": os.path.dirname(path), "source_files": [path]}
         try:
-            self.db = self.engine.prepare(PrologString(self.text, **where))
+            self.db = self.engine.prepare(ProgramText(self.text, **where))
             self._ground()
             if relevant_only:
                 self._complete, self._nodes = set(), {}
@@ -305,12 +305,33 @@ class GroundProgram:
                     continue
                 if (node.functor, node.arity) in skip:
                     continue
-                if node.children and all(self._is_plain(db.get_node(c)) for c in node.children):
+                if not node.children:
+                    continue
+                facts = [db.get_node(c) for c in node.children]
+                if not self._add_facts(node.functor, node.children, facts):
+                    if not all(map(self._is_plain, facts)):
+                        continue
                     term = Term(node.functor, *[Var(f"V{i}") for i in range(node.arity)])
                     self.engine.ground(db, term, target=self.lf, label=LABEL)
-                    self._complete.add((node.functor, node.arity))
+                self._complete.add((node.functor, node.arity))
         for name, key in self.lf.get_names(LABEL):
             self._nodes[str(name)] = key
+
+    def _add_facts(self, functor: str, ids: Sequence[int], facts: list) -> bool:
+        """What ``engine.ground`` does for a predicate made of facts (ProbLog keeps one with variables as a
+        clause), such as a belief's objects, observed relations and grounded atoms, a thousand at 16 objects,
+        without its engine: each fact's atom in the facts' order, added as the engine adds it (no node for a
+        certain fact), and its name.  False, with nothing added, for a predicate the engine must ground: one with
+        a clause or an annotated disjunction, or a repeated fact with a probability."""
+        if not all(type(f).__name__ == "fact" for f in facts):
+            return False
+        if any(f.probability is not None for f in facts) and len({f.args for f in facts}) < len(facts):
+            return False  # the engine joins a repeated fact's atoms in an or-node
+        lf = self.lf  # no semiring: a zero weight is an atom too, and no fact goes without an answer
+        for i, f in zip(ids, facts, strict=True):
+            name = Term(functor, *f.args)
+            lf.add_name(name, lf.add_atom(i, f.probability, name=name), LABEL)
+        return True
 
     def _is_plain(self, node: object) -> bool:
         """A ground fact, or a ground head of an annotated disjunction without body."""
