@@ -12,7 +12,7 @@ def test_the_updated_belief_agrees_with_problog() -> None:
     row = bench_update("exactly", 4, repeats=1, cap=60.0)
     assert row["problog_status"] == "ok" and row["max_abs_diff"] <= 1e-12
     assert row["utterances"] >= 1 and row["symbols"] == 13 and row["delta"] == 5
-    assert format_rows([row]).splitlines()[1].startswith("exactly         4       13")
+    assert format_rows([row]).splitlines()[1].startswith("exactly           4       13")
 
 
 def test_the_utterances_are_updates_of_the_belief() -> None:
@@ -30,7 +30,7 @@ def test_unknown_workload_is_refused() -> None:
 def test_the_command_prints_one_row_per_workload_and_size(capsys) -> None:
     assert main(["bench", "update", "--objects", "4", "--no-problog"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in out[1:3]] == ["chapter4", "exactly"]
+    assert [line.split()[0] for line in out[1:4]] == ["chapter4", "new-symbol", "exactly"]
 
 
 @pytest.mark.parametrize(("argv", "fragment"), [
@@ -109,3 +109,15 @@ def test_a_row_reports_the_first_update_and_its_engine_share() -> None:
     row = bench_update("chapter4", 4, repeats=1, problog=False)
     assert 0 < row["first_engine_median_ms"] and 0 < row["first_median_ms"]
     assert f"{row['first_median_ms']:>14.1f} (" in format_rows([row]).splitlines()[1]
+
+
+def test_the_new_symbol_workload_recompiles_and_agrees_with_problog() -> None:
+    """Every utterance of ``new-symbol`` brings a word the belief does not know: the Update adds it (a new
+    theory, so no engine-alone time), and the updated program answers as ProbLog's pipeline does."""
+    belief, utterances = cases("new-symbol", 4)
+    for f in utterances:
+        assert len(belief.hypothetical(f, source="test").vocabulary) == len(belief.vocabulary) + 1
+    row = bench_update("new-symbol", 4, repeats=1, cap=60.0)
+    assert row["first_engine_median_ms"] is None and row["utterances"] >= 1
+    assert row["problog_status"] == "ok" and row["max_abs_diff"] <= 1e-12
+    assert format_rows([row]).splitlines()[1].split()[:3] == ["new-symbol", "4", "13"]

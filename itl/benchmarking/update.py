@@ -7,13 +7,17 @@ Two workloads:
 * ``chapter4``: the π_sem agent's belief after a seeded chapter-4 stream (the beliefs ``itl bench infer
   --peers`` exports, :func:`itl.benchmarking.peer_workloads.chapter4_belief`); the new utterances are the task
   analyses Φ(t) of four instructions over the blocks vocabulary ("Show me the one red cube.", …);
+* ``new-symbol``: the same chapter-4 beliefs, told instructions with a word the belief has not heard ("Show me
+  the one shiny cube.", …): the Update adds the symbol, so the belief program is written, parsed, grounded and
+  compiled anew and Δ conjoined again (what every new word and every new scene costs a learner);
 * ``exactly``: the engine benchmark's synthetic belief (:func:`itl.benchmarking.workloads.belief`: "exactly c"
   constraints over random conjunctions) with its alternative utterances; the heaviest Δ per object.
 
 An utterance Δ contradicts is skipped (it is no update).  ``update ms`` is the Update alone (what the dialogue
 policy does per hypothetical answer), repeated: from the second time on, an utterance finds its analysis, its
 circuit and the library's apply results where the earlier Update left them; ``first ms`` is each utterance's
-first Update of the belief (a decision's hypothetical answers are each updated once), and ``engine alone`` the
+first Update of the belief (a decision's hypothetical answers are each updated once), and ``engine alone`` (not
+for ``new-symbol``, whose Update is a new theory) the
 engine's part of those first Updates, timed by itself on a second copy of the belief: Δ ∧ φ compiled and every
 scene atom's marginal under the base weights (the rest is the belief's own work: checking φ against the scene,
 the labels, the prototypes, the grounded weights).  The two come from separate runs, so where an Update is
@@ -30,20 +34,22 @@ from typing import Any
 
 from itl.errors import InconsistentEvidence
 
-WORKLOADS = ("chapter4", "exactly")
+WORKLOADS = ("chapter4", "new-symbol", "exactly")
 SIZES = (4, 8, 12, 16)
 INSTRUCTIONS = ("the one red cube", "every blue object", "the two green cylinders", "a dotted cube")
+NEW_WORDS = ("the one shiny cube", "every wooden object", "the two tiny cylinders", "a glossy cube")
 
 
 def cases(workload: str, n_objects: int, seed: int = 0) -> tuple[Any, list[Any]]:
     """(belief, candidate utterances) of a workload."""
-    if workload == "chapter4":
+    if workload in ("chapter4", "new-symbol"):
         from itl.analysis.task import task_theory
         from itl.benchmarking.peer_workloads import chapter4_belief
         from itl.language import parse_refexpr
 
         belief, _ = chapter4_belief(n_objects, seed)
-        return belief, [task_theory(parse_refexpr(text), belief.objects) for text in INSTRUCTIONS]
+        texts = INSTRUCTIONS if workload == "chapter4" else NEW_WORDS
+        return belief, [task_theory(parse_refexpr(text), belief.objects) for text in texts]
     if workload == "exactly":
         from itl.benchmarking import workloads
 
@@ -93,7 +99,7 @@ def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5,
         updates.append(f)
     if not updates:
         raise ValueError(f"{workload} at {n_objects} objects: every utterance contradicts Δ")
-    engine = first_engine_times(workload, n_objects, seed, updates)
+    engine = first_engine_times(workload, n_objects, seed, updates) if workload != "new-symbol" else None
     alone, with_marginals = [], []
     for _ in range(repeats):
         for f in updates:
@@ -105,7 +111,7 @@ def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5,
     out = {"workload": workload, "objects": n_objects, "symbols": len(belief.vocabulary),
            "delta": len(belief.delta) + 1, "utterances": len(updates), "median_ms": 1000 * statistics.median(alone),
            "min_ms": 1000 * min(alone), "first_median_ms": 1000 * statistics.median(first),
-           "first_engine_median_ms": 1000 * statistics.median(engine),
+           "first_engine_median_ms": None if engine is None else 1000 * statistics.median(engine),
            "marginals_median_ms": 1000 * statistics.median(with_marginals)}
     if problog:
         from itl.benchmarking.engine import run_problog
@@ -122,13 +128,17 @@ def bench_update(workload: str, n_objects: int, seed: int = 0, repeats: int = 5,
     return out
 
 
+def _ms(value: float | None) -> str:
+    return f"{value:>6.1f}" if value is not None else f"{'-':>6}"
+
+
 def format_rows(rows: list[dict]) -> str:
-    lines = ["workload  objects  symbols  |Δ|  utterances  update ms (median, min)  first ms (engine alone)  "
+    lines = ["workload    objects  symbols  |Δ|  utterances  update ms (median, min)  first ms (engine alone)  "
              "+ marginals ms  ProbLog s  ratio  max |d|"]
     for r in rows:
         pl = (f"{r['problog_s']:>9.3f}  {r['ratio']:>4.0f}x  {r['max_abs_diff']:.0e}" if "problog_s" in r
               else f"{r.get('problog_status', '-'):>9}")
-        lines.append(f"{r['workload']:<8}  {r['objects']:>7}  {r['symbols']:>7}  {r['delta']:>3}  {r['utterances']:>10}  "
+        lines.append(f"{r['workload']:<10}  {r['objects']:>7}  {r['symbols']:>7}  {r['delta']:>3}  {r['utterances']:>10}  "
                      f"{r['median_ms']:>14.1f}, {r['min_ms']:>6.1f}  {r['first_median_ms']:>14.1f} "
-                     f"({r['first_engine_median_ms']:>6.1f})  {r['marginals_median_ms']:>14.1f}  {pl}")
+                     f"({_ms(r['first_engine_median_ms'])})  {r['marginals_median_ms']:>14.1f}  {pl}")
     return "\n".join(lines)
