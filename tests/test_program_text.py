@@ -34,12 +34,13 @@ def dump(t: object) -> object:
             type(t.value).__name__ if isinstance(t, Constant) else None, [dump(a) for a in t.args])
 
 
+_OPERATOR_WORDS = ["is", "as", "not", "xor", "rdiv", "mod", "rem", "div"]  # words ProbLog's parser knows as operators
 _OBJ = st.sampled_from(["o1", "o2", "o10", "a_b", "x9Y"])
 _PROB = st.one_of(st.floats(0, 1, allow_nan=False).map(repr), st.sampled_from(["0.5", "1.0", "1e-05", "5e-324",
                                                                                "1", "-0.0", "1.5", ".5"]))
 _FACT = st.builds(lambda p, f, args: (f"{p}::" if p else "") + f + (f"({','.join(args)})" if args else "") + ".",
-                  st.one_of(st.none(), _PROB), st.sampled_from(["red", "left", "object", "not", "is", "mod", "q_2"]),
-                  st.lists(st.one_of(_OBJ, st.sampled_from(["X", "_", "3", "is", "'a b'"])), max_size=3))
+                  st.one_of(st.none(), _PROB), st.sampled_from(["red", "left", "object", "q_2", *_OPERATOR_WORDS]),
+                  st.lists(st.one_of(_OBJ, st.sampled_from(["X", "_", "3", "'a b'", *_OPERATOR_WORDS])), max_size=3))
 _PLAIN = st.builds(lambda p, f, args: (f"{p!r}::" if p is not None else "") + f + (f"({','.join(args)})" if args else "")
                    + ".", st.one_of(st.none(), st.floats(0, 1)), st.sampled_from(["red", "left", "q_2"]),
                    st.lists(_OBJ, max_size=3))
@@ -81,6 +82,14 @@ def test_the_block_is_taken_where_it_is_one() -> None:
     assert facts[2].args[1].location == (0, text.index("o2)"))
     assert leading_facts("red(o1). % why\nblue(o1).\n") == ([], 0)
     assert leading_facts("red(o1).")[1] == 0  # no newline: ProbLog's to read
+
+
+@pytest.mark.parametrize("word", _OPERATOR_WORDS)
+def test_operator_words_in_the_block_are_read_as_problog_reads_them(word: str) -> None:
+    text = f"{word}.\n0.5::{word}.\n{word}(o1).\nred({word}).\nleft(o1,{word}).\n0.25::{word}({word},o2).\nb :- {word}.\n"
+    assert leading_facts(text)[1] == text.index("b :-")  # the whole block taken
+    assert statements(text, ProgramText) == statements(text, PrologString)
+    assert statements(text, PrologString)[0] != "error"
 
 
 def test_negated_heads_rename_the_block_as_problog_does() -> None:

@@ -7,8 +7,9 @@ a recompilation on them at 16 objects.  :class:`ProgramText` builds those facts 
 the rest of the text to ProbLog's parser with every offset unchanged.
 
 Only lines that are whole statements by themselves are taken, from the top of the text down to the first line
-that is not one: a ``%`` comment, a blank line, or ``[P::]name[(arg,...)].`` with lower-case names that are no
-operator words and ``P`` a plain decimal float.  Anything else, and any program that uses ProbLog's negated
+that is not one: a ``%`` comment, a blank line, or ``[P::]name[(arg,...)].`` with lower-case names (operator
+words such as ``is`` or ``mod`` too: in these places ProbLog reads them as plain names) and ``P`` a plain
+decimal float.  Anything else, and any program that uses ProbLog's negated
 heads (which rename facts across the whole program), goes through ProbLog's parser whole.
 """
 
@@ -21,7 +22,6 @@ from problog.program import PrologString
 
 _NAME = r"[a-z][A-Za-z0-9_]*"
 _FACT = re.compile(rf"(?:(\d+\.\d+(?:[eE][-+]?\d+)?|\d+[eE][-+]?\d+)::)?({_NAME})(?:\(({_NAME}(?:,{_NAME})*)\))?\.")
-_WORDS = frozenset({"is", "as", "not", "xor", "rdiv", "mod", "rem", "div"})  # ProbLog's operator words
 
 
 def leading_facts(text: str, identifier: int = 0) -> tuple[list[Term], int]:
@@ -40,16 +40,11 @@ def leading_facts(text: str, identifier: int = 0) -> tuple[list[Term], int]:
         if m is None:
             break
         prob, functor, args = m.group(1), m.group(2), m.group(3)
-        if functor in _WORDS:
-            break
         if args is None:
             term = Term(functor, location=(identifier, m.start(2)))
         else:
-            at, parts = m.start(3), args.split(",")
-            if not _WORDS.isdisjoint(parts):
-                break
-            built = []
-            for a in parts:
+            at, built = m.start(3), []
+            for a in args.split(","):
                 built.append(Term(a, location=(identifier, at)))
                 at += len(a) + 1
             term = Term(functor, *built, location=(identifier, m.start(2)))
