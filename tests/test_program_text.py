@@ -2,7 +2,7 @@
 without its engine: the statements, the database, the ground formula and the errors are ProbLog's own.
 
 Each test builds the same text both ways (ProbLog's ``PrologString`` and engine against
-:class:`itl.reasoning.program_text.ProgramText` and ``GroundProgram._name_certain``) and compares everything
+:class:`itl.reasoning.program_text.ProgramText` and ``GroundProgram._add_facts``) and compares everything
 that reaches the circuit or a message: the terms with their locations, the database nodes, the formula's nodes,
 names (in order), constraints and the atoms resolved on demand afterwards.
 """
@@ -14,6 +14,7 @@ import re
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from problog.engine import DefaultEngine
 from problog.logic import Constant, Term
 from problog.program import PrologString
 
@@ -160,6 +161,7 @@ def test_ground_formula_is_problogs(case: tuple[str, list[str]]) -> None:
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(gp_module, "ProgramText", PrologString)
         mp.setattr(GroundProgram, "_add_facts", _engine_only)
+        mp.setattr(gp_module, "Engine", DefaultEngine)
         theirs = GroundProgram(text)
     assert formula_state(ours) == formula_state(theirs)
     for key in asks:  # grounded on demand afterwards, through rules over the certain facts
@@ -177,6 +179,7 @@ def test_marginals_bit_for_bit_on_a_belief_program() -> None:
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(gp_module, "ProgramText", PrologString)
         mp.setattr(GroundProgram, "_add_facts", _engine_only)
+        mp.setattr(gp_module, "Engine", DefaultEngine)
         theirs = Theory.from_problog(text).conjoin("red(o2), \\+ red(o3)")
     assert ours.marginals() == theirs.marginals()
     assert ours.size == theirs.size

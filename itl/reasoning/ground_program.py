@@ -16,13 +16,14 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from problog.engine import DefaultEngine, UnknownClause
+from problog.engine import UnknownClause
 from problog.errors import ProbLogError
 from problog.formula import LogicFormula
 from problog.logic import Constant, Term, Var
 
 from itl.errors import ItlError, ParseError
 from itl.logic.atoms import parse_atom_key
+from itl.reasoning.clause_db import Engine
 from itl.reasoning.engine_state import engine_call
 from itl.reasoning.program_text import ProgramText
 
@@ -105,6 +106,12 @@ def _probability(prob: object, atom: object, text: str = "") -> float:
     return min(1.0, max(0.0, value))
 
 
+def _is_name(arg: object) -> bool:
+    """Whether ProbLog prints the argument as its functor alone: a plain atom (no number, string, variable,
+    operator or compound term)."""
+    return type(arg) is Term and not arg.args and arg.probability is None and arg.op_spec is None
+
+
 class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
@@ -120,7 +127,7 @@ class GroundProgram:
         does; otherwise every ground fact predicate is enumerated too (a belief's atoms).
         """
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
-        self.engine = DefaultEngine(label_all=True)
+        self.engine = Engine(label_all=True)
         self.relevant_only = relevant_only
         self._resolved: set[int] = set()  # nodes grounded on demand: relevant, as queries are
         where = {}
@@ -298,6 +305,7 @@ class GroundProgram:
         """Ground every predicate that consists of ground facts / unconditional ADs only."""
         self._complete: set[tuple[str, int]] = set()
         self._nodes: dict[str, int | None] = {}
+        self._shared_names: dict[str, Term] = {}
         db = self.db
         with self._unpropagated():
             for _, node in db.enum_nodes():
@@ -328,8 +336,15 @@ class GroundProgram:
         if any(f.probability is not None for f in facts) and len({f.args for f in facts}) < len(facts):
             return False  # the engine joins a repeated fact's atoms in an or-node
         lf = self.lf  # no semiring: a zero weight is an atom too, and no fact goes without an answer
+        plain, shared = functor != ".", self._shared_names  # (a list cell prints as a list)
         for i, f in zip(ids, facts, strict=True):
-            name = Term(functor, *f.args)
+            if plain and all(map(_is_name, f.args)):
+                # equal plain atoms as one term, whose hash is computed once, and the text ProbLog prints
+                name = Term(functor, *[shared.setdefault(a.functor, a) for a in f.args])
+                name.repr = f"{functor}({','.join(a.functor for a in f.args)})" if f.args else functor
+                name.reprhash = hash(name.repr)
+            else:
+                name = Term(functor, *f.args)
             lf.add_name(name, lf.add_atom(i, f.probability, name=name), LABEL)
         return True
 
