@@ -56,7 +56,7 @@ class ClauseDatabase(ClauseDB):
         # ProbLog counts the fact's variables by copying it (with its probability) through a substitution; a
         # fact without variables anywhere (arguments and probability) takes the same fact node without it
         p = term.probability
-        if scope is None and term.is_ground() and (p is None or p.is_ground()):
+        if scope is None and term.is_ground() and (p is None or isinstance(p, Term) and p.is_ground()):
             node = self._append_node(self._fact(term.functor, term.args, p, term.location))
             return self._add_define_node(term, node)
         return super().add_fact(term, scope)
