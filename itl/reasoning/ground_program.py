@@ -333,11 +333,9 @@ class GroundProgram:
         a clause or an annotated disjunction, or a repeated fact with a probability."""
         if not all(type(f).__name__ == "fact" for f in facts):
             return False
-        if any(f.probability is not None for f in facts) and len({f.args for f in facts}) < len(facts):
-            return False  # the engine joins a repeated fact's atoms in an or-node
-        lf = self.lf  # no semiring: a zero weight is an atom too, and no fact goes without an answer
         plain, shared = functor != ".", self._shared_names  # (a list cell prints as a list)
-        for i, f in zip(ids, facts, strict=True):
+        names = []
+        for f in facts:
             if plain and all(map(_is_name, f.args)):
                 # equal plain atoms as one term, whose hash is computed once, and the text ProbLog prints
                 name = Term(functor, *[shared.setdefault(a.functor, a) for a in f.args])
@@ -345,6 +343,11 @@ class GroundProgram:
                 name.reprhash = hash(name.repr)
             else:
                 name = Term(functor, *f.args)
+            names.append(name)
+        if any(f.probability is not None for f in facts) and len(set(names)) < len(names):
+            return False  # the engine joins a repeated fact's atoms in an or-node (the names' hashes are kept)
+        lf = self.lf  # no semiring: a zero weight is an atom too, and no fact goes without an answer
+        for i, f, name in zip(ids, facts, names, strict=True):
             lf.add_name(name, lf.add_atom(i, f.probability, name=name), LABEL)
         return True
 
