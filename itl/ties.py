@@ -90,6 +90,12 @@ def _active_perturbation() -> tuple[np.random.Generator, float] | None:
     return _perturbation
 
 
+def perturbation_active() -> bool:
+    """Whether the comparisons of the rule are perturbed now (inside :func:`perturbed`, or in a worker process
+    started inside it)."""
+    return _active_perturbation() is not None
+
+
 def compared(values: Sequence[float]) -> list[float]:
     """The values as the rule compares them: unchanged, or inside :func:`perturbed` times ``1 + u``
     (fresh noise on every call)."""

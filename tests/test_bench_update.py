@@ -30,7 +30,14 @@ def test_unknown_workload_is_refused() -> None:
 def test_the_command_prints_one_row_per_workload_and_size(capsys) -> None:
     assert main(["bench", "update", "--objects", "4", "--no-problog"]) == 0
     out = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in out[1:4]] == ["chapter4", "new-symbol", "exactly"]
+    assert [line.split()[0] for line in out[1:5]] == ["chapter4", "new-symbol", "relational", "exactly"]
+
+
+def test_the_relational_updates_agree_with_problog() -> None:
+    """Large analysed formulas (nested quantifiers, counting): the updated belief answers as ProbLog's pipeline."""
+    row = bench_update("relational", 4, repeats=1, cap=60.0)
+    assert row["problog_status"] == "ok" and row["max_abs_diff"] <= 1e-12
+    assert row["utterances"] >= 1 and row["symbols"] == 13 and row["delta"] == 4
 
 
 @pytest.mark.parametrize(("argv", "fragment"), [

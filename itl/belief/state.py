@@ -31,8 +31,8 @@ from itl.belief.mpe import MpeWorld, canonical_mpe, mpe_world
 from itl.belief.persistence import MemoryFileError, read_belief, save_belief
 from itl.belief.program import RuleSource, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneDescriptionError
-from itl.grounding.network import PrototypeGrounder, cosine_rows, ground_scene
-from itl.grounding.prototypes import Prototypes, compute_prototypes
+from itl.grounding.network import PrototypeGrounder, cosine_rows, ground_scenes
+from itl.grounding.prototypes import Prototypes, prototypes_of_labels
 from itl.grounding.support import SupportMemory, check_embeddings
 from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom, Bottom, Formula, Quantified, RefExpr, Top, Var
@@ -258,6 +258,20 @@ class Belief:
         """Update(b, φ) as a new Belief; this one is untouched.  Shares the compiled base program and
         the frozen memory, so it is cheap enough for the dialogue policy."""
         return Belief._wrap(_update(self._s, formula, source))
+
+    def hypotheticals(self, formulas: Iterable[Formula], *, source: str | None = None) -> list[Belief]:
+        """``[self.hypothetical(f) for f in formulas]``, the same beliefs bit for bit, with the prototypes and
+        grounded weights of all of them computed in one vectorised pass: what a decision asks of the
+        answers of its candidate actions."""
+        batch = HypotheticalUpdates(self._s, source)
+        for f in formulas:
+            batch.add(f)
+        return batch.beliefs()
+
+    def hypothetical_updates(self, *, source: str | None = None) -> HypotheticalUpdates:
+        """A :class:`HypotheticalUpdates` of this belief: ``add`` formulas as they come (each compiled then, in
+        that order), then ``beliefs()`` builds them all at once (what :meth:`hypotheticals` does in one go)."""
+        return HypotheticalUpdates(self._s, source)
 
     def new_scene(self, objects: Sequence[str], embeddings: Any, *, relations: Iterable[str | Atom] = ()) -> Belief:
         """A new environment: Δ is reset and the objects replaced; V and S persist (the current scene's
@@ -694,7 +708,7 @@ def _prepare_now(s: _Snapshot, formula: Formula) -> tuple[Formula, list[str]]:
                        f"message first), got {type(formula).__name__}")
     new: list[str] = []
     index = s.scene.index
-    for a in formula.atoms():
+    for a in dict.fromkeys(formula.atoms()):  # each atom once, in order of first occurrence
         for t in a.args:
             if isinstance(t, Var):
                 raise ItlError(f"formula is not ground: {a.key} has the variable {t}")
@@ -748,23 +762,61 @@ def _rule_constant(s: _Snapshot, atom: Atom, value: str) -> bool:
 
 
 def _update(s: _Snapshot, formula: Formula, source: str | None) -> _Snapshot:
-    f, new = _prepare(s, formula)
-    label = f" from {source!r}" if source else ""
-    if isinstance(f, Bottom):
-        raise InconsistentEvidence(f"the formula{label} is false in the observed scene", culprit=source or formula)
-    recompile = False
-    if new:
-        memory = s.memory
-        for p in new:
-            memory = memory.with_symbol(p, s.config.new_symbol_weight(p))
-        s = replace(s, vocabulary=s.vocabulary + tuple(new), memory=memory)
-        recompile = True
-    # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a
-    # later move must not change what an earlier message meant)
-    s = _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta + ((f, source),), s.theory, s.memory,
-                  s.prototypes, s.base_weights, s.grounded_weights, {})
-    return _relabel(s, recompile=recompile,
-                    conjoin=None if recompile else f, base=None if recompile else s.base_weights)
+    batch = HypotheticalUpdates(s, source)
+    batch.add(formula)
+    return batch.snapshots()[0]
+
+
+class HypotheticalUpdates:
+    """Updates of one snapshot by formulas each on its own (a decision's possible answers, not a sequence), in
+    two steps: :meth:`add` compiles Δ ∧ φ and takes the scene's labels at once, :meth:`snapshots` then runs
+    steps 3–4 of all of them in one vectorised pass (:func:`_ground`).  Each result is, bit for bit, the
+    update alone, and the circuit work happens in the order of the :meth:`add` calls, as one by one."""
+
+    def __init__(self, s: _Snapshot, source: str | None):
+        self._s, self._source = s, source
+        self._done: list[_Snapshot | None] = []
+        self._pending: list[tuple[int, _Snapshot, np.ndarray]] = []
+
+    def __len__(self) -> int:
+        return len(self._done)
+
+    def add(self, formula: Formula) -> int:
+        """Δ ∧ ``formula`` and its labels now (an error names the formula's source, as the update alone);
+        returns the update's position among the results."""
+        s, source = self._s, self._source
+        f, new = _prepare(s, formula)
+        if isinstance(f, Bottom):
+            label = f" from {source!r}" if source else ""
+            raise InconsistentEvidence(f"the formula{label} is false in the observed scene", culprit=source or formula)
+        if new:  # a new theory, which the others do not share: complete at once
+            memory = s.memory
+            for p in new:
+                memory = memory.with_symbol(p, s.config.new_symbol_weight(p))
+            grown = replace(s, vocabulary=s.vocabulary + tuple(new), memory=memory, delta=s.delta + ((f, source),),
+                            cache={})
+            self._done.append(_relabel(grown, recompile=True))
+            return len(self._done) - 1
+        # Δ stores the formula grounded against the relations observed *now* (relations are fluents: a
+        # later move must not change what an earlier message meant)
+        item = _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta + ((f, source),), s.theory,
+                         s.memory, s.prototypes, s.base_weights, s.grounded_weights, {})
+        item = _with_theory(item, recompile=False, conjoin=f, base=s.base_weights)
+        self._pending.append((len(self._done), item, _labels(item)))
+        self._done.append(None)
+        return len(self._done) - 1
+
+    def snapshots(self) -> list[_Snapshot]:
+        """The updated snapshots, in the order added."""
+        if self._pending:
+            pending, self._pending = self._pending, []
+            for (i, _, _), snap in zip(pending, _ground([(item, y) for _, item, y in pending]), strict=True):
+                self._done[i] = snap
+        return list(self._done)  # type: ignore[arg-type]
+
+    def beliefs(self) -> list[Belief]:
+        """The updated beliefs, in the order added (the ones added since the last call are built now)."""
+        return [Belief._wrap(s) for s in self.snapshots()]
 
 
 def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
@@ -772,6 +824,13 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
     """Steps 2–4 of Algorithm 1 on a snapshot whose Δ (and possibly V) has just changed.  ``base``: the
     base weights when the caller knows they are unchanged (same scene, V and priors; an update that
     adds no symbol), so that a hypothetical update does not rebuild them."""
+    s = _with_theory(s, recompile=recompile, conjoin=conjoin, base=base)
+    return _ground([(s, _labels(s))])[0]
+
+
+def _with_theory(s: _Snapshot, *, recompile: bool, conjoin: Formula | None, base: dict[str, float] | None
+                 ) -> _Snapshot:
+    """``s`` with the theory of its Δ (compiled anew, or the current one ∧ ``conjoin``) and its base weights."""
     if base is None:
         base = {atom_key(p, o): s.config.prior(p, o) for o in s.scene.objects for p in s.vocabulary}
     if recompile or s.theory is None:
@@ -784,24 +843,43 @@ def _relabel(s: _Snapshot, *, recompile: bool, conjoin: Formula | None = None,
         theory = s.theory
         if conjoin is not None and not isinstance(conjoin, Top):
             theory = _conjoin(theory, conjoin, s.delta[-1][1] if s.delta else None)
-    # step 2: labels from the *base* weights replace the current scene's entries
-    objects, vocab = s.scene.objects, s.vocabulary
-    if vocab:
-        keys = _atom_keys(objects, vocab)
-        y = np.array(theory.marginal_values(base, keys), dtype=np.float64).reshape(len(objects), len(vocab))
-    else:
-        y = np.zeros((len(objects), 0))
-    memory = s.memory.with_scene_labels(np.clip(y, 0.0, 1.0))
-    # steps 3–4: prototypes from the whole memory, grounded weights for the scene
-    if vocab:
-        protos = compute_prototypes(memory, s.config.tau, s.config.fallback, draw=len(s.delta))
-        wg = ground_scene(protos, *_scene_rows(memory))
-        grounded = WeightVector.from_array(keys, wg)
-    else:
-        protos, grounded = None, {}
     # (the constructor, not dataclasses.replace: this runs for every hypothetical update of a decision)
-    return _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta, theory, memory, protos, base,
-                     grounded, {})
+    return _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta, theory, s.memory, s.prototypes,
+                     base, s.grounded_weights, {})
+
+
+def _labels(s: _Snapshot) -> np.ndarray:
+    """Step 2: the scene's labels, CON under the *base* weights, as an (n, |V|) array."""
+    objects, vocab = s.scene.objects, s.vocabulary
+    if not vocab:
+        return np.zeros((len(objects), 0))
+    y = np.array(s.theory.marginal_values(s.base_weights, _atom_keys(objects, vocab)), dtype=np.float64)
+    return y.reshape(len(objects), len(vocab))
+
+
+def _ground(items: Sequence[tuple[_Snapshot, np.ndarray]]) -> list[_Snapshot]:
+    """Steps 2–4 from the labels of each snapshot, for snapshots that differ in Δ (and so in their theory and
+    labels) only: the labels replace the scene's entries, then the prototypes and grounded weights of all of
+    them in one vectorised pass (:func:`prototypes_of_labels`, :func:`ground_scenes`), each bit for bit
+    what it would be alone."""
+    s = items[0][0]
+    y = np.stack([labels for _, labels in items])
+    # (the engine's marginals are probabilities already: the clip is for anything else)
+    if not (np.minimum.reduce(y, axis=None, initial=0.0) >= 0.0 and np.maximum.reduce(y, axis=None, initial=1.0) <= 1.0):
+        y = np.clip(y, 0.0, 1.0)
+    vocab = s.vocabulary
+    if not vocab:
+        return [_Snapshot(t.config, t.scene, t.vocabulary, t.rules, t.derived, t.delta, t.theory,
+                          t.memory.with_scene_labels(y[h]), None, t.base_weights, {}, {})
+                for h, (t, _) in enumerate(items)]
+    # steps 3–4: prototypes from the whole memory, grounded weights for the scene
+    stack = prototypes_of_labels(s.memory, y, s.config.tau, s.config.fallback, draw=len(s.delta))
+    wg = ground_scenes(stack.positive, stack.negative, *_scene_rows(s.memory))
+    keys = _atom_keys(s.scene.objects, vocab)
+    return [_Snapshot(t.config, t.scene, t.vocabulary, t.rules, t.derived, t.delta, t.theory,
+                      t.memory.with_scene_labels(y[h]), stack[h], t.base_weights,
+                      WeightVector.from_array(keys, wg[h]), {})
+            for h, (t, _) in enumerate(items)]
 
 
 @functools.lru_cache(maxsize=64)
@@ -828,7 +906,7 @@ def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:
 
 def _conjoin(theory: Any, f: Formula, source: str | None) -> Any:
     try:
-        return theory.conjoin(f, source=source)
+        return theory.conjoin(f, source=source, checked=True)  # _prepare checked every atom: no variable
     except InconsistentEvidence as exc:
         if source and source not in str(exc):
             raise InconsistentEvidence(f"{exc} (message: {source!r})", culprit=source) from exc

@@ -10,6 +10,10 @@ Two workloads:
 * ``new-symbol``: the same chapter-4 beliefs, told instructions with a word the belief has not heard ("Show me
   the one shiny cube.", …): the Update adds the symbol, so the belief program is written, parsed, grounded and
   compiled anew and Δ conjoined again (what every new word and every new scene costs a learner);
+* ``relational``: the engine benchmark's relational workload (:func:`itl.benchmarking.workloads.relational_belief`:
+  the analyses Φ(t) ∧ ξ_sem of sampled relational instructions, "the one red cube to the left of every dotted
+  cylinder", over a synthetic blocks scene with 13 symbols) in a belief, told its alternative instructions: large
+  analysed formulas with nested quantifiers and counting;
 * ``exactly``: the engine benchmark's synthetic belief (:func:`itl.benchmarking.workloads.belief`: "exactly c"
   constraints over random conjunctions) with its alternative utterances; the heaviest Δ per object.
 
@@ -34,7 +38,7 @@ from typing import Any
 
 from itl.errors import InconsistentEvidence
 
-WORKLOADS = ("chapter4", "new-symbol", "exactly")
+WORKLOADS = ("chapter4", "new-symbol", "relational", "exactly")
 SIZES = (4, 8, 12, 16)
 INSTRUCTIONS = ("the one red cube", "every blue object", "the two green cylinders", "a dotted cube")
 NEW_WORDS = ("the one shiny cube", "every wooden object", "the two tiny cylinders", "a glossy cube")
@@ -50,6 +54,11 @@ def cases(workload: str, n_objects: int, seed: int = 0) -> tuple[Any, list[Any]]
         belief, _ = chapter4_belief(n_objects, seed)
         texts = INSTRUCTIONS if workload == "chapter4" else NEW_WORDS
         return belief, [task_theory(parse_refexpr(text), belief.objects) for text in texts]
+    if workload == "relational":
+        from itl.benchmarking import workloads
+
+        return workloads.relational_belief(n_objects, 4, seed=seed), list(workloads.make_relational(
+            n_objects, 4, seed=seed).utterances)
     if workload == "exactly":
         from itl.benchmarking import workloads
 

@@ -231,6 +231,21 @@ def belief(n_objects: int, n_constraints: int = 4, n_predicates: int = 13, seed:
     return b
 
 
+def relational_belief(n_objects: int, n_constraints: int = 4, seed: int = 0, dim: int = 8):
+    """A :class:`~itl.belief.Belief` aware of the relational workload's 13 symbols (prior 0.5) whose Δ is
+    ``make_relational(...)``'s base; embeddings are seeded Gaussian rows.  The analyses are conditioned on the
+    scene's relations already, so the belief needs none."""
+    import numpy as np
+
+    from itl.belief import Belief
+
+    w = make_relational(n_objects, n_constraints, seed=seed)
+    b = Belief(w.objects, np.random.default_rng(seed).normal(size=(n_objects, dim)), vocabulary=w.predicates)
+    for f in w.base:
+        b.update(f)
+    return b
+
+
 def query_text(th) -> str:
     """``th.program_text`` plus ``query/1`` for every probabilistic atom: a file for ``problog``/``itl infer``."""
     return th.program_text + "".join(f"query({a}).\n" for a in th.atoms)

@@ -28,7 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "rendered blocks, at each --feature-noise; decision: one dialogue decision (exact EIG over every candidate "
         "action) at --objects (default here 6,8,10) x 13 symbols, with a sample of answer probabilities by ProbLog; "
         "update: one whole belief Update (prototypes included) at --objects (default here 4,8,12,16) x 13 symbols "
-        "on chapter-4 beliefs and on the engine's synthetic workload, beside ProbLog on the updated program",
+        "on chapter-4 beliefs (with known words and with new ones) and on the engine's relational and synthetic "
+        "workloads, beside ProbLog on the updated program",
     )
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.add_argument("--objects", default="4,6,8,10,16", help="engine: comma-separated object counts")

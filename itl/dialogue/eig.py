@@ -4,7 +4,10 @@ Each H[Update(b, φ)] is a *hypothetical* Update through Algorithm 1 (:meth:`Bel
 relabel the support, refresh the prototypes, re-ground) — the belief itself never changes.  A
 :class:`HypotheticalEntropies` memo is shared by every candidate action of one decision, so an answer
 two actions have in common (the act on "the one red cube" and the question "show me the one red cube")
-is updated once; ``updates`` counts the hypothetical beliefs built.
+is updated once; ``updates`` counts the hypothetical beliefs built.  The policy :meth:`~HypotheticalEntropies.request`\ s
+every answer's update as its action's answers come (Δ ∧ φ compiled then, in the order of one by one) and
+:meth:`~HypotheticalEntropies.resolve`\ s them together: the prototypes and grounded weights of all of them in
+one vectorised pass, the same bits as one by one.
 
 Exact by default.  With ``samples = K`` the expectation is estimated from K answers drawn i.i.d. from
 P(φ) with the decision's seeded RNG (the answers are enumerated — CON queries only — but only the
@@ -22,9 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from itl.belief.state import Belief
+from itl.belief.state import Belief, HypotheticalUpdates
 from itl.dialogue.answers import PerExpression, PossibleAnswer
-from itl.dialogue.quantities import belief_entropy
+from itl.dialogue.quantities import belief_entropy, scoped_atoms
 from itl.logic.formula import Formula
 
 
@@ -38,8 +41,49 @@ class HypotheticalEntropies:
     symbols: Collection[str] | None = None
     values: dict[Formula, float] = field(default_factory=dict)
     updates: int = 0
+    chunk: int = 64  # requested updates built together at most (their circuits are alive until then)
+    _batch: HypotheticalUpdates | None = field(default=None, init=False, repr=False)
+    _pending: dict[Formula, int] = field(default_factory=dict, init=False, repr=False)
+    _literals: bool | None = field(default=None, init=False, repr=False)
+
+    def request(self, formula: Formula) -> None:
+        """H[Update(b, φ)] will be asked for: Δ ∧ φ is compiled now (the circuit work in the order of the
+        requests, as one by one), the rest of the update when :meth:`resolve` builds every requested one at
+        once (:meth:`Belief.hypothetical_updates`)."""
+        if formula in self.values or formula in self._pending:
+            return
+        if not self._batchable():
+            self(formula)
+            return
+        if self._batch is None:
+            self._batch = self.belief.hypothetical_updates(source="hypothetical answer")
+        self._pending[formula] = self._batch.add(formula)
+        if len(self._pending) >= self.chunk:
+            self.resolve()
+
+    def _batchable(self) -> bool:
+        """Whether building the updates together keeps the circuit work in the order of one by one: the entropy
+        of each must read its marginals off the literals of its circuit, building no query circuit (else
+        :meth:`request` builds each at once, whole)."""
+        if self._literals is None:
+            b = self.belief
+            self._literals = self.entropy != "marginals" or (
+                b.theory is not None and b.theory.reads_literals(scoped_atoms(b, self.symbols)))
+        return self._literals
+
+    def resolve(self) -> None:
+        """Complete the requested updates and remember their entropies."""
+        if self._batch is None:
+            return
+        beliefs, pending = self._batch.beliefs(), self._pending
+        self._batch, self._pending = None, {}
+        for formula, i in pending.items():
+            self.values[formula] = belief_entropy(beliefs[i], self.entropy, self.symbols)
+            self.updates += 1
 
     def __call__(self, formula: Formula) -> float:
+        if formula in self._pending:
+            self.resolve()
         value = self.values.get(formula)
         if value is None:
             hypothetical = self.belief.hypothetical(formula, source="hypothetical answer")

@@ -20,7 +20,7 @@ exploration), using the policy's seeded RNG.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,7 +34,7 @@ from itl.dialogue.eig import HypotheticalEntropies, act_information_gain, expect
 from itl.dialogue.quantities import ACT_EIGS, ACT_VALUES, ENTROPIES, ENTROPY_SCOPES, belief_entropy, check_choice
 from itl.dialogue.quantities import act_value as reference_act_value
 from itl.errors import ItlError
-from itl.ties import best_index
+from itl.ties import best_index, perturbation_active
 
 THESIS_THETA: dict[str, tuple[float, float]] = {"sem": (0.2, 1.5), "base": (0.2, 1.0)}  # thesis §5.4
 THETA0: tuple[float, float] = (1.0, 1.0)  # not in the thesis (ours)
@@ -154,22 +154,37 @@ class Policy:
         h_now = belief_entropy(belief, s.entropy, scope)
         memo = HypotheticalEntropies(belief, s.entropy, scope)
         out = []
-        for action in actions:
-            answers: Sequence[PossibleAnswer] | PerExpression
+        if s.eig_samples == 0 and not perturbation_active():
+            # exact EIG updates on every answer: each answer's circuit right after its action's answers (the
+            # order of one by one), the rest of all the updates at once (Monte Carlo updates the sampled answers
+            # only; inside perturbed() the tie rule draws its noise in the order of one by one)
+            outcomes = []
+            for action in actions:
+                outcomes.append(self._outcomes(belief, action, act_value, act_answers))
+                for a in _each_answer(outcomes[-1][1]):
+                    memo.request(a.formula)
+            memo.resolve()
+        else:
+            outcomes = (self._outcomes(belief, action, act_value, act_answers) for action in actions)
+        for action, answers, reward, cost in outcomes:
             if is_question(action):
-                answers = question_answers(belief, action, s.analysis)
-                cost = expected_cost(action, len(belief.objects), s.costs)
-                reward = -cost
                 gain = expected_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
-            elif isinstance(action, Act):
-                answers, reward = self._act(belief, action, act_value, act_answers)
-                cost = 0.0
-                gain = act_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
             else:
-                raise TypeError(f"not a candidate action: {action!r}")
+                gain = act_information_gain(h_now, answers, memo, s.eig_samples, self.rng)
             h = np.array([gain, reward])
             out.append(CandidateScore(action, gain, reward, self.q(h), cost, len(answers)))
         return out, h_now, memo.updates
+
+    def _outcomes(self, belief: Belief, action: Action, act_value: ActValue | None, act_answers: ActAnswers | None
+                  ) -> tuple[Action, Sequence[PossibleAnswer] | PerExpression, float, float]:
+        """(action, its possible answers, E[R], cost) of one candidate."""
+        if is_question(action):
+            cost = expected_cost(action, len(belief.objects), self.settings.costs)
+            return action, question_answers(belief, action, self.settings.analysis), -cost, cost
+        if isinstance(action, Act):
+            answers, reward = self._act(belief, action, act_value, act_answers)
+            return action, answers, reward, 0.0
+        raise TypeError(f"not a candidate action: {action!r}")
 
     def _act(self, belief: Belief, act: Act, value: ActValue | None, answers: ActAnswers | None
              ) -> tuple[list[PossibleAnswer] | PerExpression, float]:
@@ -208,3 +223,11 @@ def _scope(scope: str, symbols: Collection[str] | None) -> Collection[str] | Non
     if symbols is None:
         raise ItlError("entropy scope task: the decision needs the task's content symbols")
     return tuple(symbols)
+
+
+def _each_answer(answers: Sequence[PossibleAnswer] | PerExpression) -> Iterator[PossibleAnswer]:
+    if isinstance(answers, PerExpression):
+        for group in answers.groups:
+            yield from group
+    else:
+        yield from answers

@@ -90,27 +90,41 @@ class PrototypeGrounder(torch.nn.Module):
 def ground_scene(protos: Prototypes, x: torch.Tensor, norms: np.ndarray) -> np.ndarray:
     """(n, |V|) grounded probabilities of the scene whose :func:`cosine_rows` are ``x`` and the norms
     ``norms`` (as a numpy array): the same numbers, bit for bit, as
-    ``PrototypeGrounder.from_prototypes(protos).predict(embeddings)``.
+    ``PrototypeGrounder.from_prototypes(protos).predict(embeddings)``."""
+    return ground_scenes(protos.positive[None], protos.negative[None], x, norms)[0]
+
+
+def ground_scenes(positive: np.ndarray, negative: np.ndarray, x: torch.Tensor, norms: np.ndarray) -> np.ndarray:
+    """(H, n, |V|): :func:`ground_scene` of each h of (H, |V|, d) prototype stacks (a decision's
+    hypothetical updates of one scene, see :func:`~itl.grounding.prototypes.prototypes_of_labels`).
 
     The belief calls this for every hypothetical update of a decision, where torch's per-call overhead
     dominated: the exact element-wise steps (rescaling, the outer product of the norms, the division,
-    the zero-prototype guard) run in numpy, whose IEEE operations round exactly as torch's; the steps
-    whose rounding depends on the kernel (the norms, the dot products, the sigmoid) stay torch's own,
-    on tensors of the same shape, layout and allocator."""
-    difference = _cosines_np(x, norms, protos.positive)
-    difference -= _cosines_np(x, norms, protos.negative)
-    return torch.sigmoid(torch.from_numpy(difference)).numpy()
+    the zero-prototype guard) run in numpy on the whole stack, whose IEEE operations round exactly as
+    torch's whatever the shape; the steps whose rounding may depend on the kernel (the norms, the dot
+    products, the sigmoid) stay torch's own, once per h, on tensors of a single scene's shape, layout
+    and allocator."""
+    difference = _cosines_np(x, norms, positive)
+    difference -= _cosines_np(x, norms, negative)
+    for h in range(len(difference)):
+        difference[h] = torch.sigmoid(torch.from_numpy(difference[h])).numpy()
+    return difference
 
 
 def _cosines_np(x: torch.Tensor, xn: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """:func:`_cosine_of_rows` with numpy for the exact element-wise steps (see :func:`ground_scene`)."""
+    """:func:`_cosine_of_rows` of each (|V|, d) prototype matrix of the stack ``z``, with numpy for the exact
+    element-wise steps (see :func:`ground_scenes`)."""
     z = np.asarray(z, dtype=np.float64)
-    # (the ufuncs' own reductions and torch.mm, the kernel x @ z.T reaches: this runs twice per hypothetical update)
-    peak = np.maximum.reduce(np.abs(z), axis=1, keepdims=True)
-    zt = torch.empty(z.shape, dtype=torch.float64)  # torch-allocated, as _rescaled's result
-    np.divide(z, peak if np.minimum.reduce(peak, axis=None) > 0 else np.where(peak > 0, peak, 1.0), out=zt.numpy())
-    dots = torch.mm(x, zt.t()).numpy()
-    denom = np.multiply.outer(xn, torch.linalg.vector_norm(zt, dim=1).numpy())
+    peak = np.maximum.reduce(np.abs(z), axis=2, keepdims=True)
+    scale = peak if np.minimum.reduce(peak, axis=None) > 0 else np.where(peak > 0, peak, 1.0)
+    dots = np.empty((len(z), len(xn), z.shape[1]))
+    zn = np.empty(z.shape[:2])
+    for h in range(len(z)):
+        zt = torch.empty(z.shape[1:], dtype=torch.float64)  # torch-allocated, as _rescaled's result
+        np.divide(z[h], scale[h], out=zt.numpy())
+        dots[h] = torch.mm(x, zt.t()).numpy()
+        zn[h] = torch.linalg.vector_norm(zt, dim=1).numpy()
+    denom = np.multiply(xn[:, None], zn[:, None, :])  # the outer product of the norms, per h
     if np.minimum.reduce(denom, axis=None) > 0:  # no zero prototype: the guard selects every quotient
         return np.divide(dots, denom, out=dots)
     defined = denom > 0

@@ -8,7 +8,8 @@ tolerance of docs/method.md (Decisions and ties)) are broken by a
 then object order; the default) or a seeded uniform draw.
 
 Sums over the frozen past of the memory are cached per τ, so recomputing prototypes after an update
-(or a hypothetical one) touches only the current scene's entries.
+(or a hypothetical one) touches only the current scene's entries; :func:`prototypes_of_labels` computes them
+for many labellings of the scene at once (a decision's hypothetical updates), bit for bit as one by one.
 """
 
 from __future__ import annotations
@@ -38,6 +39,25 @@ class Prototypes:
     def of(self, symbol: str) -> tuple[np.ndarray, np.ndarray]:
         j = self.symbols.index(symbol)
         return self.positive[j], self.negative[j]
+
+
+@dataclass(frozen=True, eq=False)
+class PrototypeStack:
+    """The prototypes of H labellings of one memory's scene (:func:`prototypes_of_labels`): (H, |V|, d)
+    stacks, and the fallback entries per h; ``stack[h]`` is the :class:`Prototypes` of labelling h."""
+
+    symbols: tuple[str, ...]
+    positive: np.ndarray
+    negative: np.ndarray
+    pos_fallback: list[list[int]]
+    neg_fallback: list[list[int]]
+
+    def __len__(self) -> int:
+        return len(self.positive)
+
+    def __getitem__(self, h: int) -> Prototypes:
+        return Prototypes(self.symbols, self.positive[h], self.negative[h], tuple(self.pos_fallback[h]),
+                          tuple(self.neg_fallback[h]))
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,50 +99,75 @@ def compute_prototypes(memory: SupportMemory, tau: float, fallback: SupportFallb
 
     ``draw`` numbers the update within the current scene (the belief passes |Δ|); with a ``random``
     fallback it selects the draw, so the same update point always makes the same choice."""
+    return prototypes_of_labels(memory, memory.scene_y[None], tau, fallback, draw)[0]
+
+
+def prototypes_of_labels(memory: SupportMemory, labels: np.ndarray, tau: float, fallback: SupportFallback = FIRST,
+                         draw: int = 0) -> PrototypeStack:
+    """``compute_prototypes(memory.with_scene_labels(labels[h]), …)`` for every h of an (H, n, |V|) stack of
+    scene labels, bit for bit, in one vectorised pass: a decision's hypothetical updates differ in the
+    scene's labels only, and their cost was numpy's per-call overhead on small arrays.
+
+    Every step is element-wise, a comparison or a max/min (exact whatever the array's shape), except the
+    weighted sums over the scene's entries, which stay one matrix product per h of the same shape and
+    layout as a single scene's."""
     if len(memory) == 0:
         raise ValueError("cannot compute prototypes from an empty support memory")
-    past = _past_sums(memory, tau)
-    cur = _sums(memory.scene_x, memory.scene_y, tau)
-    pos_sum, pos_cnt = past.pos_sum + cur.pos_sum, past.pos_cnt + cur.pos_cnt
-    neg_sum, neg_cnt = past.neg_sum + cur.neg_sum, past.neg_cnt + cur.neg_cnt
+    y = np.asarray(labels, dtype=np.float64)
+    if y.ndim != 3 or y.shape[1:] != memory.scene_y.shape:
+        raise ValueError(f"scene labels have shape {y.shape[1:]}, expected {memory.scene_y.shape}")
+    past, x = _past_sums(memory, tau), memory.scene_x
+    pos, neg = support_masks(y, tau)
+    wp = np.where(pos, y, 0.0)
+    wn = np.where(neg, 1.0 - y, 0.0)
+    pos_sum = np.empty((len(y), *past.pos_sum.shape))
+    neg_sum = np.empty_like(pos_sum)
+    for h in range(len(y)):  # (each h a C-ordered (n, |V|) slice, as a single scene's array)
+        pos_sum[h] = past.pos_sum + wp[h].T @ x
+        neg_sum[h] = past.neg_sum + wn[h].T @ x
+    pos_cnt = past.pos_cnt + np.add.reduce(pos, axis=1)
+    neg_cnt = past.neg_cnt + np.add.reduce(neg, axis=1)
     # an empty set's row is replaced by its fallback below: dividing it by 1 instead of 0 spares the warning
-    positive = pos_sum / np.maximum(pos_cnt, 1)[:, None]
-    negative = neg_sum / np.maximum(neg_cnt, 1)[:, None]
-    pfb, nfb = np.full(len(memory.symbols), -1), np.full(len(memory.symbols), -1)
-    need_pos, need_neg = np.flatnonzero(pos_cnt == 0), np.flatnonzero(neg_cnt == 0)
-    if len(need_pos) or len(need_neg):
-        _fill_fallbacks(memory, (positive, negative), (pfb, nfb), (need_pos, need_neg), fallback, draw)
+    positive = np.divide(pos_sum, np.maximum(pos_cnt, 1)[..., None], out=pos_sum)
+    negative = np.divide(neg_sum, np.maximum(neg_cnt, 1)[..., None], out=neg_sum)
+    used = (np.full(pos_cnt.shape, -1), np.full(neg_cnt.shape, -1))
+    need = (np.nonzero(pos_cnt == 0), np.nonzero(neg_cnt == 0))
+    if len(need[0][0]) or len(need[1][0]):
+        _fill_fallbacks(memory, y, (positive, negative), used, need, fallback, draw)
     positive.setflags(write=False)
     negative.setflags(write=False)
-    return Prototypes(memory.symbols, positive, negative, tuple(pfb.tolist()), tuple(nfb.tolist()))
+    return PrototypeStack(memory.symbols, positive, negative, used[0].tolist(), used[1].tolist())
 
 
-def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray], used: tuple[np.ndarray, np.ndarray],
-                    need: tuple[np.ndarray, np.ndarray], rule: SupportFallback, draw: int) -> None:
-    """Replace the rows of the symbols with an empty S⁺ (S⁻) by their fallback entry: the extreme label's
-    tie class per column (one vectorised pass), then ``rule`` among the ties.
+def _fill_fallbacks(memory: SupportMemory, labels: np.ndarray, protos: tuple[np.ndarray, np.ndarray],
+                    used: tuple[np.ndarray, np.ndarray], need: tuple[tuple[np.ndarray, np.ndarray], ...],
+                    rule: SupportFallback, draw: int) -> None:
+    """Replace the rows (h, j) with an empty S⁺ (S⁻) by their fallback entry: the extreme label's tie class
+    per column (one vectorised pass), then ``rule`` among the ties.
 
-    Both sides are gathered and compared at once (this runs for every hypothetical update of a
-    decision): the − side's labels are negated, so its lowest label is the highest of the negated
+    Every (h, symbol, side) needing one is a column of entries (the past's, then the scene's of h), gathered
+    and compared at once: the − side's labels are negated, so its lowest label is the highest of the negated
     column, and negation is exact, so every comparison of the tie rule is the one it makes on the labels."""
-    n_pos = len(need[0])
-    cols = np.concatenate(need)
+    (hp, jp), (hn, jn) = need
+    n_pos = len(hp)
+    hs, js = np.concatenate([hp, hn]), np.concatenate([jp, jn])
     past_n = memory.past_x.shape[0]
-    y = np.concatenate([memory.past_y[:, cols], memory.scene_y[:, cols]]) if past_n else memory.scene_y[:, cols]
-    positive = np.arange(len(cols)) < n_pos
+    scene = labels[hs, :, js].T  # (entries of the scene, columns)
+    y = np.concatenate([memory.past_y[:, js], scene]) if past_n else scene
+    positive = np.arange(len(js)) < n_pos
     signed = y * np.where(positive, 1.0, -1.0)  # multiplying by ±1 is exact: -y on the − side
     mask = tied_with_best_columns(signed)
-    if mask is None:  # inside perturbed(): each column draws its own noise, in symbol order
+    if mask is None:  # inside perturbed(): each column draws its own noise, per h in symbol order (+ before −)
         mask = np.zeros(y.shape, dtype=bool)
-        for _, c in sorted((int(j), c) for c, j in enumerate(cols)):
+        for c in sorted(range(len(js)), key=lambda c: (int(hs[c]), int(js[c]), c >= n_pos)):
             mask[fallback_ties(y[:, c], c < n_pos), c] = True
     idx = mask.argmax(axis=0)  # the first tied entry: the choice of ``first`` and of a single tie
     if rule.rule != "first":
-        for c, j in enumerate(cols):
+        for c, j in enumerate(js):
             tied = np.flatnonzero(mask[:, c])
             if len(tied) > 1:
                 idx[c] = rule.choose(tied, memory.symbols[j], c < n_pos, memory.scene, draw)
-    w = y[idx, np.arange(len(cols))]
+    w = y[idx, np.arange(len(js))]
     if past_n:
         past = idx < past_n
         x = np.empty((len(idx), memory.dim))
@@ -131,7 +176,7 @@ def _fill_fallbacks(memory: SupportMemory, protos: tuple[np.ndarray, np.ndarray]
     else:
         x = memory.scene_x[idx]
     rows = np.where(positive, w, 1.0 - w)[:, None] * x  # w·x on the + side, (1 − w)·x on the − side
-    protos[0][cols[:n_pos]] = rows[:n_pos]
-    protos[1][cols[n_pos:]] = rows[n_pos:]
-    used[0][cols[:n_pos]] = idx[:n_pos]
-    used[1][cols[n_pos:]] = idx[n_pos:]
+    protos[0][hp, jp] = rows[:n_pos]
+    protos[1][hn, jn] = rows[n_pos:]
+    used[0][hp, jp] = idx[:n_pos]
+    used[1][hn, jn] = idx[n_pos:]

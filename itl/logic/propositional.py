@@ -112,16 +112,24 @@ def condition(formula: Formula, facts: Mapping[str, bool] | Callable[[Atom], boo
     ``facts`` maps atom keys to truth values, or is a function of the atom returning None when unknown.
     """
     lookup = facts if callable(facts) else (lambda a: facts.get(a.key))
+    done: dict[Formula, Formula] = {}  # a subformula met again (analyses repeat atoms and whole conjunctions)
 
     def go(f: Formula) -> Formula:
+        got = done.get(f)
+        if got is not None:
+            return got
         if isinstance(f, Atom):
             if f.pred == OBJECT and len(f.args) == 1:
-                return TRUE
-            value = lookup(f)
-            return f if value is None else (TRUE if value else FALSE)
-        if isinstance(f, Quantified):
+                out = TRUE
+            else:
+                value = lookup(f)
+                out = f if value is None else (TRUE if value else FALSE)
+        elif isinstance(f, Quantified):
             raise ItlError("condition() needs a propositional formula; propositionalise it first")
-        return mk_rebuild(f, tuple(go(c) for c in f.children()))
+        else:
+            out = mk_rebuild(f, tuple(go(c) for c in f.children()))
+        done[f] = out
+        return out
 
     return go(formula)
 

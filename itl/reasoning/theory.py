@@ -87,7 +87,7 @@ class _Core:
             got = self.cache.get(f)  # compiled on this compiler, so its atoms are resolved already
             if got is not None:
                 return comp, got
-        for a in f.atoms():  # ground any new derived atom before compiling anything
+        for a in dict.fromkeys(f.atoms()):  # ground any new derived atom before compiling anything (each once)
             self.program.resolve(atom_text(a))
         comp = self.current()
         if len(self.cache) > _FORMULA_CACHE_LIMIT:
@@ -205,15 +205,17 @@ class Theory:
             delta = comp.mgr.conjoin(delta, comp.formula(f, self._core.cache))
         return comp, delta
 
-    def conjoin(self, formula: Formula | str, *, source: str | None = None) -> Theory:
+    def conjoin(self, formula: Formula | str, *, source: str | None = None, checked: bool = False) -> Theory:
         """A new theory with Δ ∧ formula; raises InconsistentEvidence (naming ``source`` or the
         formula) if that has no model, and this theory is unchanged either way.  ``formula`` may be
         ground ProbLog text (``"red(a), \\+ cube(b)"``), whose predicates must be defined.  Atoms of a
         Formula that the program never defines are false (closed world); when that is what leaves
-        no model, the error names the unknown predicate instead."""
+        no model, the error names the unknown predicate instead.  ``checked``: the caller has checked
+        that the formula is ground (a belief checks every atom of a message against its scene), so it
+        is not walked again."""
         if isinstance(formula, str):
             formula = self._text_formula(formula, "formula")
-        if not self._core.is_ground(formula):
+        if not checked and not self._core.is_ground(formula):
             raise ValueError(f"conjoin needs a ground formula, got {formula}")
         comp, fnode = self._core.compile(formula)
         base_comp, delta = self._migrate()
@@ -381,6 +383,13 @@ class Theory:
         for name, key in own:  # a query's own grounding decides
             out[name] = self._query(name, key, lw, wmc)
         return out
+
+    def reads_literals(self, atoms: Sequence[str]) -> bool:
+        """Whether :meth:`marginal_values` of ``atoms`` reads each off its variable's literal after one WMC pass
+        (each atom is its own fact): then it builds no circuit of its own (a query's would be a new SDD node)."""
+        comp = self._comp
+        self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
+        return self._core.current() is comp and self._core.fact_variables(comp, atoms) is not None
 
     def marginal_values(self, weights: Mapping[str, float] | None, atoms: Sequence[str]) -> list[float]:
         """``marginals(weights, atoms=atoms)`` as a list in the atoms' order (the same values), without the
