@@ -4,10 +4,10 @@ Each H[Update(b, φ)] is a *hypothetical* Update through Algorithm 1 (:meth:`Bel
 relabel the support, refresh the prototypes, re-ground) — the belief itself never changes.  A
 :class:`HypotheticalEntropies` memo is shared by every candidate action of one decision, so an answer
 two actions have in common (the act on "the one red cube" and the question "show me the one red cube")
-is updated once; ``updates`` counts the hypothetical beliefs built.  The policy :meth:`~HypotheticalEntropies.request`\ s
-every answer's update as its action's answers come (Δ ∧ φ compiled then, in the order of one by one) and
-:meth:`~HypotheticalEntropies.resolve`\ s them together: the prototypes and grounded weights of all of them in
-one vectorised pass, the same bits as one by one.
+is updated once; ``updates`` counts the hypothetical beliefs built.  The policy requests every answer's
+update as its action's answers come (:meth:`HypotheticalEntropies.request`: Δ ∧ φ compiled then, in the order
+of one by one) and then builds them together (:meth:`HypotheticalEntropies.resolve`: the prototypes and
+grounded weights of all of them in one vectorised pass), the same bits as one by one.
 
 Exact by default.  With ``samples = K`` the expectation is estimated from K answers drawn i.i.d. from
 P(φ) with the decision's seeded RNG (the answers are enumerated — CON queries only — but only the
