@@ -67,8 +67,9 @@ class HypotheticalEntropies:
         :meth:`request` builds each at once, whole)."""
         if self._literals is None:
             b = self.belief
-            self._literals = self.entropy != "marginals" or (
-                b.theory is not None and b.theory.reads_literals(scoped_atoms(b, self.symbols)))
+            # (every atom as a list: the engine remembers the plans of tuples, the belief's own among them)
+            atoms = scoped_atoms(b, self.symbols) if self.symbols is not None else b.atoms()
+            self._literals = self.entropy != "marginals" or (b.theory is not None and b.theory.reads_literals(atoms))
         return self._literals
 
     def resolve(self) -> None:
