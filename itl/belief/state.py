@@ -778,9 +778,6 @@ class HypotheticalUpdates:
         self._done: list[_Snapshot | None] = []
         self._pending: list[tuple[int, _Snapshot, np.ndarray]] = []
 
-    def __len__(self) -> int:
-        return len(self._done)
-
     def add(self, formula: Formula) -> int:
         """Δ ∧ ``formula`` and its labels now (an error names the formula's source, as the update alone);
         returns the update's position among the results."""

@@ -13,9 +13,7 @@ predictable).
 from __future__ import annotations
 
 import math
-import operator
 from collections.abc import Mapping
-from itertools import repeat
 
 from problog.cycles import break_cycles
 from problog.formula import LogicDAG
@@ -106,19 +104,12 @@ class Compiler:
                 raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names})")
             if extra is not None:
                 p[extra] = max(0.0, 1.0 - total)
-        if not self.ad_groups:  # the hot path: every hypothetical update of a decision weighs its circuit
-            try:  # math.log itself, element by element, where no weight is 0 or 1 (then log 0 raises)
-                rest = p[1:]
-                return LogWeights([0.0, *map(math.log, rest)], [0.0, *map(math.log, map(operator.sub, repeat(1.0),
-                                                                                           rest))])
-            except ValueError:
-                pass
-        log, inf = math.log, -math.inf  # log 0 = -inf
+        log, inf = math.log, -math.inf  # log 0 = -inf; bound once: this runs for every hypothetical update
         pos = [log(q) if q > 0.0 else inf for q in p]
         pos[0] = 0.0
         if self.ad_groups:
             neg = [0.0 if ad else log(1.0 - q) if 1.0 - q > 0.0 else inf for q, ad in zip(p, in_ad, strict=True)]
-        else:  # no AD member to weigh 1 (for every float, q < 1 exactly when 1 − q > 0)
+        else:  # no AD member to weigh 1 (the hot path; for every float, q < 1 exactly when 1 − q > 0)
             neg = [log(1.0 - q) if q < 1.0 else inf for q in p]
         neg[0] = 0.0
         return LogWeights(pos, neg)

@@ -387,17 +387,20 @@ class Theory:
     def reads_literals(self, atoms: Sequence[str]) -> bool:
         """Whether :meth:`marginal_values` of ``atoms`` reads each off its variable's literal after one WMC pass
         (each atom is its own fact): then it builds no circuit of its own (a query's would be a new SDD node)."""
+        return self._literal_variables(atoms) is not None
+
+    def _literal_variables(self, atoms: Sequence[str]) -> tuple[int, ...] | None:
+        """The variables whose literals are ``atoms``' marginals, or None (an atom with other clauses, a query's
+        own grounding, or a grown program)."""
         comp = self._comp
         self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
-        return self._core.current() is comp and self._core.fact_variables(comp, atoms) is not None
+        return self._core.fact_variables(comp, atoms) if self._core.current() is comp else None
 
     def marginal_values(self, weights: Mapping[str, float] | None, atoms: Sequence[str]) -> list[float]:
         """``marginals(weights, atoms=atoms)`` as a list in the atoms' order (the same values), without the
         dict: what a belief reads for its labels and its entropy, once per hypothetical update."""
-        comp = self._comp
-        self._core.marginal_plan(comp)  # (may ground an atom's other clauses)
-        facts = self._core.fact_variables(comp, atoms) if self._core.current() is comp else None
-        if facts is None:  # an atom with other clauses, a query's own grounding, or a grown program
+        facts = self._literal_variables(atoms)
+        if facts is None:
             m = self.marginals(weights, atoms=atoms)
             return [m[a] for a in atoms]
         return _fact_marginals(self._root_wmc(self._log_weights(weights)), facts)
