@@ -1,17 +1,34 @@
-"""Writes the notebooks 01_exploring_inferences, 02_writing_rules, 03_reference_resolution, 04_dialogue_strategies, 05_rearrangement (python notebooks/make_notebooks.py).
+"""Writes the notebooks (python notebooks/make_notebooks.py); with ``--execute`` also runs them and stores
+their outputs (``--execute 03_reference_resolution.ipynb`` for some only).
 
 The notebooks are generated so that their code stays reviewable as plain Python; every cell that
 shows a number also asserts it, and tests/test_notebooks.py executes them (figures must come out as
-images: the notebooks use the inline backend, which works headless).
+images: the notebooks use the inline backend, which works headless).  The committed notebooks carry
+their outputs, so that their figures show on the repository's web page; without ``--execute`` the
+outputs of unchanged cells are kept (see notebooks/stored_outputs.py for what is stored and how the
+test checks that it is current).
 """
 
 from __future__ import annotations
 
+import argparse
+import copy
+import importlib.util
+import sys
+import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 
 import nbformat as nbf
 
 HERE = Path(__file__).resolve().parent
+
+
+def stored_outputs():  # noqa: ANN201 - the module beside this script (notebooks/ is not a package)
+    spec = importlib.util.spec_from_file_location("stored_outputs", Path(__file__).resolve().parent / "stored_outputs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def md(text: str) -> nbf.NotebookNode:
@@ -61,7 +78,8 @@ The teacher points at o2.  The base analysis only says o2 is a red cube; the ful
     code("""
 phi = xi_sem(ref, ["o2"], we.OBJECTS)
 assert "¬(red(o1) ∧ cube(o1))" in str(phi)
-pd.DataFrame({"analysis": ["ξ_base", "ξ_sem"], "formula": [str(xi_base(ref, ["o2"], we.OBJECTS)), str(phi)]})
+formulas = pd.DataFrame({"analysis": ["ξ_base", "ξ_sem"], "formula": [str(xi_base(ref, ["o2"], we.OBJECTS)), str(phi)]})
+formulas.style.hide(axis="index").set_uuid("formulas").set_properties(**{"text-align": "left", "white-space": "normal"})
 """),
     md("## 3. The belief and its ProbLog program\n\nIn a notebook a belief shows itself as a grid: objects × symbols, "
        "each cell CON under the grounded weights with the base weight w_b and grounded weight w_g below it."),
@@ -147,34 +165,37 @@ e
 """),
     md("## 8. The embeddings and the prototypes of b23"),
     code("""
-fig, axes = plt.subplots(1, len(b23.vocabulary), figsize=(4 * len(b23.vocabulary), 4))
+fig, axes = plt.subplots(1, len(b23.vocabulary), figsize=(4.6 * len(b23.vocabulary), 4))
 for ax, p in zip(axes, b23.vocabulary, strict=True):
     zp, zn = b23.prototypes.of(p)
-    ax.scatter(x[:, 0], x[:, 1], c=[b23.labels()[f"{p}({o})"] for o in we.OBJECTS], cmap="coolwarm", vmin=0, vmax=1, s=80)
+    dots = ax.scatter(x[:, 0], x[:, 1], c=[b23.labels()[f"{p}({o})"] for o in we.OBJECTS], cmap="coolwarm",
+                      vmin=0, vmax=1, s=80, zorder=2)
     for i, o in enumerate(we.OBJECTS):
         ax.annotate(f"{o} ({b23.grounded_weights[f'{p}({o})']:.2f})", x[i], textcoords="offset points", xytext=(5, 5))
-    ax.scatter(*zp, marker="+", s=200, c="red", label="z+")
-    ax.scatter(*zn, marker="x", s=120, c="blue", label="z-")
+    ax.scatter(*zp, marker="+", s=260, c="black", linewidths=2.5, label="z⁺", zorder=4)  # above the dots
+    ax.scatter(*zn, marker="x", s=140, c="dimgrey", linewidths=2, label="z⁻", zorder=4)
+    fig.colorbar(dots, ax=ax, shrink=0.8, label=f"label y = CON_w_b({p}(o))")
     ax.set_title(f"{p}: labels (colour), w_g (text)")
-    ax.set_xlim(0, 1.1)
+    ax.set_xlim(0, 1.3)  # room for the labels of the objects on the right
     ax.set_ylim(0, 1.0)
     ax.legend()
 fig.tight_layout()
 assert len(axes) == 3
 plt.show()
 """),
-    md("## 9. The circuit\n\n`to_dot()` gives the compiled SDD of Δ as Graphviz text, literals named by their atoms; "
-       "with the `graphviz` package and Graphviz's `dot` program installed it renders as a picture."),
+    md("## 9. The circuit\n\n`to_dot()` gives the compiled SDD of Δ as Graphviz text, literals named by their atoms. "
+       "`dot_figure` draws that text with matplotlib, so the picture shows wherever the notebook runs; with the "
+       "`graphviz` package and Graphviz's `dot` program installed, `render_dot(small.to_dot())` gives Graphviz's layout."),
     code("""
-from itl.reasoning.dot import graphviz_missing, render_dot
+from itl.reasoning.dot_figure import dot_figure, parse_dot
 
 small = Belief(["o1", "o2"], we.EMBEDDINGS[:2], tau=we.TAU)
 small.update(xi_sem(parse_refexpr("the one red cube"), ["o2"], small.objects))
 print(f"circuit size {small.theory.size}, {small.theory.node_count} decision nodes")
-missing = graphviz_missing()
-if missing:
-    print(missing, "- the DOT text:", small.to_dot()[:300], "...", sep="\\n")
-render_dot(small.to_dot()) if not missing else None
+fig = dot_figure(small.to_dot())
+nodes, edges = parse_dot(small.to_dot())
+assert len(fig.axes[0].texts) == len(nodes) + len(edges)  # every node and edge of the DOT text is drawn
+plt.show()
 """),
 ]
 
@@ -230,7 +251,7 @@ m = b.marginals()
 for o in we.OBJECTS:
     assert abs(m[f"cuboid({o})"] - m[f"cube({o})"]) < 1e-12
     assert abs(m[f"big({o})"] - 0.8 * m[f"cube({o})"]) < 1e-12  # one 0.8 rule, not two
-assert m["red_cube_present"] == 1.0
+assert abs(m["red_cube_present"] - 1.0) < 1e-12
 assert b.map_model().unary["cuboid"] == frozenset({"o2", "o4"})
 pd.Series({k: v for k, v in m.items() if k.startswith(("cuboid", "big", "red_cube"))}, name="CON_w_g")
 """),
@@ -326,7 +347,9 @@ results = run_experiment(config, out, workers=2 if FULL else 1, progress=False)
 assert len(results) == config.runs * config.tasks * len(config.agents)
 results.head()
 """),
-    md("## Fig. 4.3: cumulative reward and running mean F1, mean and 95% CI over runs"),
+    md("## Fig. 4.3: cumulative reward and running mean F1\n\n"
+       "Mean over runs; the band is the 95% bootstrap interval of that mean (the runs resampled), so it stays "
+       "within the runs' own values and the metric's range: cR within [−t, t] after t tasks, mF1 within [0, 1]."),
     code("""
 display(Image(filename=str(out / "curves.png")))
 """),
@@ -335,9 +358,9 @@ display(Image(filename=str(out / "curves.png")))
 rows = []
 for agent in config.agents:
     row = {"agent": f"π_{agent}"}
-    for metric in ("cum_reward", "mean_f1"):  # mF1's interval clipped to [0, 1], as in the figure
+    for metric in ("cum_reward", "mean_f1"):  # the bootstrap interval of the figure's bands, at the last task
         mean, lower, upper = band(curve_matrix(results, agent, metric)[:, -1:], METRIC_RANGES.get(metric))
-        row[metric] = f"{mean[0]:.2f} (95% CI {lower[0]:.2f} to {upper[0]:.2f})"
+        row[metric] = f"{mean[0]:.2f} (95% bootstrap interval {lower[0]:.2f} to {upper[0]:.2f})"
     rows.append(row)
 table = pd.DataFrame(rows).set_index("agent")
 stats = pd.read_csv(out / "stats.csv")
@@ -346,7 +369,7 @@ stats
 """),
     code("""
 # the curves are consistent with the per-task rows, whatever the configuration
-for (run, agent), g in results.groupby(["run", "agent"]):
+for _, g in results.groupby(["run", "agent"]):
     g = g.sort_values("task")
     assert g["cum_reward"].tolist() == g["reward"].cumsum().tolist()
 assert set(stats["metric"]) >= {"cum_reward", "mean_f1"}
@@ -368,13 +391,25 @@ from itl.experiments.report import findings as thesis
 from itl.experiments.protocols.resolution import reading_text
 
 pd.options.display.float_format = "{:.3g}".format
-pd.options.display.max_colwidth = 60
 SIDE = ["reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value", "p_value_final",
         "significant", "finding_matched"]
+
+
+def readable(frame, name):
+    \"\"\"The frame as a table that fits the page: numbers on one line (a p-value such as 4.62e‑19 never breaks
+    inside: its exponent's hyphen is a non-breaking one), text wrapped between words.\"\"\"
+    numbers = list(frame.select_dtypes("number").columns)
+    words = [c for c in frame.columns if c not in numbers]
+    return (frame.style.format(lambda v: f"{v:.3g}".replace("e-", "e\\u2011"), subset=numbers, na_rep="")
+            .hide(axis="index").set_uuid(name)  # a fixed id: the stored output is the same on every run
+            .set_properties(subset=numbers, **{"white-space": "nowrap"})
+            .set_properties(subset=words, **{"white-space": "normal", "max-width": "16em", "text-align": "left"}))
+
+
 ours = thesis.table_4_3(results, "thesis")
 assert len(ours) == len(thesis.TABLE_4_3) and (ours["status"] == "ok").all()
 print("this run's reading:", reading_text(config))
-ours[SIDE]
+readable(ours[SIDE], "ours")
 """),
     code("""
 import itl
@@ -382,9 +417,11 @@ committed = Path(itl.__file__).resolve().parents[1] / "docs" / "results" / "chap
 if (committed / "table_4_3.csv").is_file():
     t43 = pd.read_csv(committed / "table_4_3.csv")
     t44 = pd.read_csv(committed / "table_4_4.csv")
-    display(thesis.rows_run(t43[t43["reading"].isin(["thesis", "previous"])])[SIDE + ["final_mean"]])
-    display(thesis.rows_run(t44[t44["finding_matched"].notna()])[SIDE + ["ours"]])  # cells with a thesis finding
-    display(thesis.rows_run(pd.read_csv(committed / "readings.csv")))
+    display(readable(thesis.rows_run(t43[t43["reading"].isin(["thesis", "previous"])])[SIDE + ["final_mean"]], "t43"))
+    display(readable(thesis.rows_run(t44[t44["finding_matched"].notna()])[SIDE + ["ours"]], "t44"))  # thesis findings
+    readings = thesis.rows_run(pd.read_csv(committed / "readings.csv"))  # the reading's name says its settings
+    display(readable(readings[["reading", "metric", "mean_difference", "p_value", "p_value_runs", "final_difference",
+                               "p_value_final", "significant"]], "readings"))
 else:
     print(f"no committed tables under {committed} (not a source checkout)")
 """),
@@ -424,8 +461,10 @@ from itl.dialogue import Act, DecisionSettings, Policy, candidate_questions
 from itl.dialogue.plots import decision_bars
 from itl.experiments.protocols.dialogue import DialogueConfig
 from itl.experiments.run.runner import run_experiment
+from itl.figure_data import save_figure
 from itl.language import parse_refexpr
 from itl.language.messages import PointAnswer
+from itl.ties import tie
 import numpy as np
 
 pd.options.display.max_colwidth = 100  # whole action texts, object ids included
@@ -451,11 +490,14 @@ ax = decision_bars(decision)  # labels wrapped between words; the figure as tall
 ax.set_title(f"H[b] = {decision.entropy:.2f} nats; {decision.updates} hypothetical updates")
 fig = ax.figure
 fig.tight_layout()
-picture = Path(tempfile.mkdtemp(prefix="itl-decision-")) / "decision.png"
-fig.savefig(picture, dpi=100)
+picture = save_figure(fig, Path(tempfile.mkdtemp(prefix="itl-decision-")) / "decision.png", dpi=100)  # with its data
 plt.close(fig)
 display(Image(filename=str(picture)))
-assert decision.chosen.q == table["Q"].max()
+# the tie rule (docs/method.md, Decisions and ties): the chosen action ties with the best Q, and no
+# candidate before it does; which float is largest in the last bits depends on the CPU
+best_q = table["Q"].max()
+first_tied = next(i for i, q in enumerate(table["Q"]) if tie(q, best_q))
+assert tie(decision.chosen.q, best_q) and decision.chosen is decision.candidates[first_tied]
 table
 """),
     md("## The protocol: four agents"),
@@ -467,7 +509,10 @@ results = run_experiment(config, out, workers=2 if FULL else 1, progress=False)
 assert len(results) == config.runs * config.tasks * len(config.agents)
 results.groupby("agent")[["reward", "f1", "questions", "question_cost"]].mean()
 """),
-    md("## Fig. 5.2: cumulative reward and running mean F1, mean and 95% CI over runs"),
+    md("## Fig. 5.2: cumulative reward and running mean F1\n\n"
+       "Mean over runs with its 95% bootstrap interval (the runs resampled: the band stays within the runs' values). "
+       "Each agent has its own colour, line style and marker; on a CI-sized run the agents' mF1 curves often "
+       "coincide, and the staggered markers show each of them."),
     code("""
 display(Image(filename=str(out / "curves.png")))
 """),
@@ -478,7 +523,9 @@ turns = pd.read_csv(out / "turns.csv", keep_default_na=False)
 per_task = turns.groupby(["run", "agent", "task"])["reward"].sum()
 assert np.allclose(per_task.sort_index().to_numpy(),
                    results.set_index(["run", "agent", "task"]).sort_index()["reward"].to_numpy())
-stats[["comparison", "metric", "thesis_p", "p_value", "mean_difference", "significant", "finding_matched"]]
+numbers = ["thesis_p", "p_value", "mean_difference"]  # on one line each: the exponent's hyphen does not break
+(stats[["comparison", "metric", *numbers, "significant", "finding_matched"]].style.hide(axis="index").set_uuid("t51")
+ .format(lambda v: f"{v:.3g}".replace("e-", "e\\u2011"), subset=numbers, na_rep=""))
 """),
     md("## Table 5.2: the four agents' conversations on one task"),
     code("""
@@ -550,15 +597,33 @@ compact[cols]
 """),
     code("""
 # the per-task rows add up to the curves, and every episode ends correct or after at most 5 corrections
-for (_, _, agent), g in results.groupby(["priors", "run", "agent"]):
+for _, g in results.groupby(["priors", "run", "agent"]):
     g = g.sort_values("task")
     assert abs(g["cum_reward"].iloc[-1] - g["reward"].sum()) < 1e-9
 assert results["attempts"].max() <= config.max_attempts
 assert ((results["correct"] == 1) | (results["attempts"] == config.max_attempts)).all()
 """),
-    md("## Table 6.3: one task as each agent played it"),
+    md("## Table 6.3: one task as each agent played it\n\n"
+       "Before each attempt the trace lists every candidate's Q (I, E[R]), the chosen one starred; here one per line."),
     code("""
-print((out / "table_6_3.txt").read_text())
+import textwrap
+
+
+def readable_trace(text):
+    \"\"\"A trace with each "[Q: a | b | …]" line as one candidate per line, other long lines wrapped between words.\"\"\"
+    lines = []
+    for line in text.splitlines():
+        if line.strip().startswith("[Q: "):
+            lines.append("  Q (I, E[R]) of each candidate, * the chosen one:")
+            lines += ["    " + item for item in line.strip().removeprefix("[Q: ").removesuffix("]").split(" | ")]
+        else:
+            lines += textwrap.wrap(line, 100, subsequent_indent="    ", break_long_words=False) or [""]
+    return "\\n".join(lines)
+
+
+trace = readable_trace((out / "table_6_3.txt").read_text())
+assert max(map(len, trace.splitlines())) <= 100
+print(trace)
 """),
     md("""
 ## Table 6.4: "Put the two granny smiths inside the basket."
@@ -582,22 +647,118 @@ else:  # the committed table: the protocol's defaults, every ordering
     fruit = FruitConfig(questions=QUESTIONS)
     assert (fruit_table["runs"] == fruit.runs).all()
 assert set(fruit_table["agent"]) == set(fruit.agents)
-fruit_table
+
+
+def compact(table):
+    \"\"\"One row per metric and agent, one column per reading: mean ± 95% CI half-width, mF1 on 0–1 as in the rest of
+    the notebook (the table stores it in percent, the thesis's unit), the thesis's value first.\"\"\"
+    t = table.copy()
+    t["reading"] = t["reading"] if "reading" in t else "this run"
+    f1 = t["metric"] == "mF1"
+    if t.loc[f1, "mean"].abs().max() > 1:
+        t.loc[f1, ["mean", "ci95", "thesis_mean", "thesis_ci95"]] /= 100
+    cell = lambda m, c: "" if pd.isna(m) else f"{m:.2f}" if pd.isna(c) else f"{m:.2f} ± {c:.2f}"  # noqa: E731
+    t["ours"] = [cell(m, c) for m, c in zip(t["mean"], t["ci95"], strict=True)]
+    wide = t.pivot_table(index=["metric", "agent"], columns="reading", values="ours", aggfunc="first")
+    first = t.groupby(["metric", "agent"]).first()
+    wide.insert(0, "thesis", [cell(m, c) for m, c in zip(first["thesis_mean"], first["thesis_ci95"], strict=True)])
+    return wide
+
+
+wide = compact(fruit_table)
+assert len(wide) == fruit_table["metric"].nunique() * len(fruit.agents)
+for (metric, finding), g in fruit_table.dropna(subset=["finding"]).groupby(["metric", "finding"]):
+    matched = sorted(set(g.loc[g["finding_matched"].astype(str) == "True", "reading"]))
+    print(f"{metric}: {finding} — matched by {', '.join(matched) or 'none'}")
+wide
 """),
 ]
 
 
-def main() -> None:
+NB6 = [
+    md("""
+# The scoreboard: how much of the thesis is reproduced
+
+`itl reproduce scoreboard` scores every quantitative finding of the thesis's chapters 4–6 from the result CSVs
+in `docs/results` (docs/results/README.md, "Scoreboard"): the thesis's value, ours under the chapter's main
+reading with the curve test and the run-level test, and whether the finding is matched (a significant gap the
+wrong way never is; `calibrated` marks a value the protocol was tuned to reach).  This notebook recomputes it
+from the committed CSVs, checks it against the committed `scoreboard.csv`, and draws the matched fraction per table.
+"""),
+    code("""
+%matplotlib inline
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import pandas as pd
+from IPython.display import display
+
+import itl
+from itl.experiments.report.equivalence import compare_text_files
+from itl.experiments.thesis.scoreboard import scoreboard, summary
+
+results = Path(itl.__file__).resolve().parents[1] / "docs" / "results"
+board = scoreboard(results)  # computed here from the result CSVs
+# the committed file is what the CSVs give (under the reproducibility contract: floats within its tolerance)
+verdict = compare_text_files("scoreboard.csv", (results / "scoreboard.csv").read_text(encoding="utf-8"),
+                             board.to_csv(index=False, lineterminator="\\n"))
+assert verdict.ok, verdict.line()
+table = summary(board)
+assert (table["matched"] <= table["scored"]).all()
+assert table["matched"].sum() == (board["matched"] == "yes").sum()  # exact: counts
+print(f"matched {table['matched'].sum()} of {table['scored'].sum()} findings scored; "
+      f"{(board['matched'] == 'calibrated').sum()} calibrated (not counted)")
+display(table)
+"""),
+    md("The matched fraction per table (the bar's label: matched / scored):"),
+    code("""
+fraction = table["matched"] / table["scored"]
+fig, ax = plt.subplots(figsize=(8, 4))
+ax.barh(table["table"], fraction, color="tab:green")
+ax.barh(table["table"], 1 - fraction, left=fraction, color="lightgray")
+for y, (m, n) in enumerate(zip(table["matched"], table["scored"], strict=True)):
+    ax.text(1.01, y, f"{m}/{n}", va="center")
+ax.set_xlim(0, 1.15)
+ax.invert_yaxis()
+ax.set_xlabel("findings matched (of those scored)")
+ax.set_title("The thesis's findings of chapters 4-6, reproduced")
+plt.tight_layout()
+plt.show()
+"""),
+    md("The findings not matched under the main reading, with the cause class and its evidence:"),
+    code("""
+missed = board[board["matched"] == "no"]
+assert len(missed) == (table["scored"] - table["matched"]).sum()  # exact: counts
+assert (missed["cause"] != "").all()  # every miss has a cause class
+with pd.option_context("display.max_colwidth", 80, "display.max_rows", 100):
+    display(missed[["id", "finding", "thesis_value", "ours", "cause"]])
+"""),
+]
+
+
+def main(argv: Sequence[str] = ()) -> None:
+    parser = argparse.ArgumentParser(description="write the notebooks; --execute also runs them and stores their outputs")
+    parser.add_argument("--execute", nargs="*", metavar="NOTEBOOK", default=None,
+                        help="execute (all, or the notebooks named) headless and store the outputs")
+    args = parser.parse_args(list(argv))
+    outputs = stored_outputs()
     for name, cells in (("01_exploring_inferences.ipynb", NB1), ("02_writing_rules.ipynb", NB2),
                         ("03_reference_resolution.ipynb", NB3), ("04_dialogue_strategies.ipynb", NB4),
-                        ("05_rearrangement.ipynb", NB5)):
+                        ("05_rearrangement.ipynb", NB5), ("06_scoreboard.ipynb", NB6)):
         nb = nbf.v4.new_notebook()
         nb.cells = cells
         for i, cell in enumerate(cells):
             cell.id = f"cell-{i:02d}"  # stable ids: regenerating an unchanged notebook changes nothing
         nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        nb = copy.deepcopy(nb)  # executing fills the cells' outputs: not those of the lists above
+        if args.execute is not None and (not args.execute or name in args.execute):
+            print(f"executing {name}", flush=True)
+            with tempfile.TemporaryDirectory(prefix="itl-notebook-") as work:
+                outputs.execute(nb, Path(work), HERE.parent)
+        else:
+            outputs.keep_outputs(nb, HERE / name)
         nbf.write(nb, HERE / name)
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

@@ -1,9 +1,11 @@
 """Small runs of every protocol and of scripted chats, whose outputs are kept as fixtures in tests/data/golden.
 
 The fixtures were written by ``python -m tests.golden`` before the conversation layer was renovated; the test
-``tests/test_conversation_golden.py`` reruns the same settings and compares byte for byte, so a restructuring of
-the layers above the belief that changes any result, turn, trace or chat line fails.  Rewrite the fixtures only
-for a change that is meant to alter the outputs, and say so in its commit.
+``tests/test_conversation_golden.py`` reruns the same settings and compares them under the reproducibility contract
+(every text line, decision and integer identical, floats within the tie rule's tolerance; docs/method.md,
+"Reproducibility"), so a restructuring of the layers above the belief that changes any result, turn, trace or
+chat line fails, on any CPU.  Rewrite the fixtures only for a change that is meant to alter the outputs, and say
+so in its commit.
 """
 
 from __future__ import annotations

@@ -59,7 +59,7 @@ def test_mean_is_the_mean_of_each_expressions_gain_by_brute_force(seed):
     mean, _ = act_score(session, "mean")
     pairs, _ = act_score(session, "pairs")
     assert mean.info_gain == pytest.approx(want, abs=TOL)
-    assert mean.expected_reward == pairs.expected_reward  # E[R] of the act does not depend on the reading
+    assert mean.expected_reward == pytest.approx(pairs.expected_reward, rel=1e-9, abs=1e-12)  # E[R] of the act does not depend on the reading
 
 
 def test_mean_answers_are_each_expressions_own_candidates():

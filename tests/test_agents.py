@@ -43,7 +43,7 @@ def test_correct_keeps_own_pointing_and_priors_apply():
         agent.start_scene(_world())
         assert content_symbols(ref) == ["red"]
         pointed = agent.predict(ref)
-        assert agent.belief.base_weights["red(o1)"] == 0.7
+        assert agent.belief.base_weights["red(o1)"] == 0.7  # exact: the configured prior read back
         in_map = candidates(ref, agent.belief.map_model("grounded", given=task_theory(ref, agent.belief.objects)))
         if reading == "member":
             assert len(pointed) == 1 and pointed <= in_map

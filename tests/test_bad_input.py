@@ -88,7 +88,7 @@ def test_mpe_without_probabilistic_atoms(capsys, tmp_path, text: str) -> None:  
     prog = tmp_path / "p.pl"
     prog.write_text(text)
     code, out, _ = run(capsys, "infer", str(prog), "--mpe", "--format", "json")
-    assert code == 0 and json.loads(out) == {"assignment": {}, "probability": 1.0, "conditional": 1.0}
+    assert code == 0 and json.loads(out) == {"assignment": {}, "probability": 1.0, "conditional": 1.0}  # exact: an empty world's probability is the empty product
 
 
 def test_map_assignment_without_vocabulary() -> None:
@@ -289,7 +289,7 @@ def test_resume_redoes_runs_edited_after_they_finished(tmp_path, capsys) -> None
     err = capsys.readouterr().err
     assert f"warning: {csv} differs from its checksum in run_000.sha256; redoing run 0" in err
     pd.testing.assert_frame_equal(first, again)
-    assert (out / "results.csv").read_bytes() == results
+    assert (out / "results.csv").read_bytes() == results  # exact: same machine, same arithmetic: the contract's byte-identity
     assert subprocess.run(["sha256sum", "--quiet", "-c", "run_000.sha256", "run_001.sha256"],
                           cwd=out / "runs").returncode == 0
 
@@ -366,7 +366,7 @@ def test_sigkilled_driver_leaves_no_workers(tmp_path) -> None:
         deadline = time.time() + 120
         while time.time() < deadline:
             children = driver.children(recursive=True)
-            if sum("spawn_main" in " ".join(c.cmdline()) for c in children) == 2 and len(children) >= 3:
+            if sum("spawn_main" in " ".join(c.cmdline()) for c in children) == 2 and len(children) >= 3:  # exact: a count of worker processes
                 break
             time.sleep(0.3)
         assert len(children) >= 3, f"workers did not start: {children}"

@@ -31,9 +31,11 @@ def test_belief_mpe_equals_enumeration(seed: int) -> None:
         got = b.mpe(kind)
         oracle = Oracle(b.theory.program_text, weights=b.weights(kind))
         assert got.assignment == oracle.mpe_tie_rule(b.atoms()) == b.map_assignment(kind)
-        assert got.probability == pytest.approx(float(oracle.weight_of(got.assignment)), rel=1e-9)
-        assert got.derived == oracle.queries_in(got.assignment)
+        # conditional P(world | Δ); joint P(world, Δ) = conditional · P(Δ), what `problog mpe` prints
+        assert got.conditional == pytest.approx(float(oracle.weight_of(got.assignment)), rel=1e-9)
+        assert got.probability == pytest.approx(float(oracle.weight_of(got.assignment) * oracle.z), rel=1e-9)
+        assert got.derived == oracle.queries_in(got.assignment) and got.facts == {}
         assert set(got.derived) == {f"{p}({o})" for p in ("cuboid", "stack") for o in objs}
-        assert got.probability == pytest.approx(float(oracle.mpe_value()), rel=1e-9)
+        assert got.conditional == pytest.approx(float(oracle.mpe_value()), rel=1e-9)
         shown.update(k for k, v in got.derived.items() if v)
     assert shown  # some derived atom is true in some MPE world (the check above is not vacuous)

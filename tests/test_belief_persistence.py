@@ -51,7 +51,7 @@ def test_file_is_open_json(tmp_path) -> None:
     trained().save(path, scene=False)
     doc = json.loads(path.read_text())
     assert doc["format"] == "itl-belief" and doc["version"] == 1
-    assert doc["vocabulary"] == ["red", "cube"] and doc["config"]["priors"] == {"dotted": 0.3}
+    assert doc["vocabulary"] == ["red", "cube"] and doc["config"]["priors"] == {"dotted": 0.3}  # exact: a configured prior read back
     assert "scene" not in doc
     with pytest.raises(MemoryFileError, match="holds no scene"):
         Belief.load(path)
@@ -79,7 +79,7 @@ def test_interrupted_save_leaves_old_file_loadable(tmp_path, monkeypatch, where)
     with pytest.raises(OSError, match="simulated"):
         newer.save(path)
     monkeypatch.undo()
-    assert path.read_bytes() == old_bytes
+    assert path.read_bytes() == old_bytes  # exact: the file a failed save must leave untouched
     assert predictions(Belief.load(path)) == predictions(old)
     assert [p.name for p in tmp_path.iterdir()] == ["memory.json"]  # no temp file left behind
 

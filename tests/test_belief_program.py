@@ -40,9 +40,9 @@ def test_user_rules_take_part_in_every_query(b23, tmp_path) -> None:
     assert "cuboid(X) :- cube(X)." in b23.program()
     # derived atoms can be used in later messages and survive vocabulary growth
     b23.update(Not(Atom("cuboid", (Const("o1"),))), source="o1 is no cuboid")
-    assert b23.marginals()["cube(o1)"] == 0.0
+    assert b23.marginals()["cube(o1)"] == 0.0  # exact: Δ excludes cube(o1): the engine's 0 (its literal's log derivative is -inf)
     b23.update(Atom("sphere", (Const("o1"),)))
-    assert b23.marginals()["cube(o1)"] == 0.0 and "cuboid" not in b23.vocabulary
+    assert b23.marginals()["cube(o1)"] == 0.0 and "cuboid" not in b23.vocabulary  # exact: Δ excludes cube(o1): the engine's 0
 
 
 def test_constraint_rule_changes_marginals(b23) -> None:

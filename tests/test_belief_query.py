@@ -86,7 +86,7 @@ def test_theory_query_equals_problog(tmp_path, evidence) -> None:
         want = {k: v for k, v in ref.items() if k.startswith(pred + "(")}
         # ProbLog drops instances that its evidence propagation makes impossible; we keep them, at 0
         assert set(want) <= set(got) and list(table.columns) == ["X", "query", "probability"]
-        assert all(got[k] == 0.0 for k in set(got) - set(want))
+        assert all(got[k] == 0.0 for k in set(got) - set(want))  # exact: instances the evidence rules out: the engine's 0
         if evidence is None:
             assert set(got) == set(want)
         for k, v in want.items():
@@ -110,7 +110,7 @@ def test_belief_query_equals_problog(b23, tmp_path) -> None:
     # ground text and LF formulas agree; con takes ProbLog text
     assert b23.con("\\+ red(o1), cube(o2)") == pytest.approx(
         b23.con(conj(Not(Atom("red", (Const("o1"),))), Atom("cube", (Const("o2"),)))), abs=1e-15)
-    assert b23.query("cube(o4)") == 1.0
+    assert b23.query("cube(o4)") == 1.0  # exact: Δ entails cube(o4): the engine returns 1.0 when φ ∧ Δ is Δ
     # a unary derived predicate reports only the instances ProbLog derives
     assert b23.query("supported(X)")["query"].tolist() == ["supported(o1)"]
 
@@ -167,7 +167,7 @@ def test_derived_atoms_reported(b23) -> None:
     b23.add_rules("s :- red(X), cube(X).\nsupported(X) :- on(_, X).\non(o4, o1).\n"
                   "clash :- object(X), red(X), blue(X).\nevidence(clash, false).\n")
     m = b23.marginals()
-    assert m["s"] == 1.0  # no arguments; red(o2) ∧ cube(o2) is known
+    assert m["s"] == pytest.approx(1.0, rel=1e-9, abs=1e-12)  # no arguments; red(o2) ∧ cube(o2) is known
     assert [k for k in m if k.startswith("supported")] == ["supported(o1)"]
     assert "clash" not in m  # an evidence atom: its value is fixed by the evidence
 
@@ -196,7 +196,7 @@ def test_marginals_of_some_atoms_are_those_of_all(b23, with_rules: bool) -> None
     some_h = b23.entropy(atoms=some)  # over some atoms, summed in their order: the same formula on those values
     m = b23.marginals("grounded", atoms=some)
     assert some_h.hex() == float(binary_entropy(np.array([m[a] for a in some])).sum()).hex()
-    assert b23.entropy(atoms=[]) == 0.0
+    assert b23.entropy(atoms=[]) == 0.0  # exact: the sum over no atoms is 0
     with pytest.raises(ItlError, match=r"entropy of red\(o9\): not grounded atoms of the belief"):
         b23.entropy(atoms=["red(o9)"])
     with pytest.raises(ItlError, match="takes a list of atom names, not the string 'red"):
@@ -295,8 +295,8 @@ def test_explain(b23) -> None:
     e = b23.explain("cube(o4)")
     effects = {i: eff for i, _, eff, _ in e.messages}
     assert effects[2] == "forces true" and effects[1] == "constrains"
-    assert e.base_weight == 0.5 and e.grounded_weight == b23.grounded_weights["cube(o4)"]
-    assert e.con_grounded == 1.0 and e.map_value is True and e.disagreement is None
+    assert e.base_weight == 0.5 and e.grounded_weight == b23.grounded_weights["cube(o4)"]  # exact: the configured prior and the stored grounded weight, read back
+    assert e.con_grounded == pytest.approx(1.0, rel=1e-9, abs=1e-12) and e.map_value is True and e.disagreement is None
     assert "Δ2 'the one blue cube -> {o4}': forces true" in str(e)
     # where MAP and the thresholded marginal differ, the two competing joint assignments are given
     m, mp = b23.marginals(), b23.map_assignment()
@@ -325,7 +325,7 @@ def test_theory_inspection_and_frames(b23) -> None:
     frame = b23.to_frame()
     assert set(frame["atom"]) == set(b23.marginals())
     row = frame.set_index("atom").loc["red(o1)"]
-    assert row.con_base == pytest.approx(0.4, abs=1e-12) and row.base_weight == 0.5
+    assert row.con_base == pytest.approx(0.4, abs=1e-12) and row.base_weight == 0.5  # exact: the configured prior read back
     assert row.grounded_weight == b23.grounded_weights["red(o1)"] and frame["map"].dtype == bool
     mem = b23.to_frame("memory")
     assert list(mem.columns) == ["scene", "object", "x_1", "x_2", "y_red", "y_cube", "y_blue"] and len(mem) == 4
@@ -367,7 +367,7 @@ def test_derived_atoms_over_other_constants_are_queryable(tmp_path) -> None:
         exact = sum(math.prod(w[i] if bits >> i & 1 else 1 - w[i] for i in range(4))
                     for bits in range(16) if bin(bits).count("1") == k)
         assert b.query(f"n({k})") == pytest.approx(exact, abs=1e-12) == pytest.approx(m[f"n({k})"], abs=1e-12)
-    assert b.query("n(7)") == 0.0  # a number is never an object; n(7) is simply not derivable
+    assert b.query("n(7)") == 0.0  # exact: the engine's 0 of an underivable goal; a number is never an object; n(7) is simply not derivable
     assert str(b.explain("size(o1,big)")).startswith("size(o1,big): CON_w_b = 0.5000")
     frame = b.to_frame()
     assert frame.set_index("atom").loc["size(o1,big)", "con_grounded"] == pytest.approx(0.5, abs=1e-12)
@@ -422,12 +422,12 @@ def test_closed_world_relation_in_a_body_and_unknown_fail(capfd) -> None:
     b = _small()
     # above/2 is a spatial relation with no fact in this scene: the rule is never derived, nothing breaks
     b.add_rules("high(X) :- above(X, Y).\nz(X) :- cube(X).", name="h")
-    assert b.query("high(o1)") == 0.0 and b.query("z(o1)") == pytest.approx(b.query("cube(o1)"), abs=1e-12)
-    assert b.query("high(o2)") == 0.0 and len(b.query("z(X)")) == 4
+    assert b.query("high(o1)") == 0.0 and b.query("z(o1)") == pytest.approx(b.query("cube(o1)"), abs=1e-12)  # exact: high(o1) is underivable: the engine's 0
+    assert b.query("high(o2)") == 0.0 and len(b.query("z(X)")) == 4  # exact: high(o2) is underivable: the engine's 0
     with pytest.raises(UnknownName, match=r"'blue/1' \(did you mean cube/1\?; or, .*extend_vocabulary\(\['blue'\]\)"):
         b.add_rules("clash :- object(X), red(X), blue(X).")
     b.add_rules(":- unknown(fail).\nzz :- nothing.", name="u")  # undefined calls fail, as ProbLog is told
-    assert b.query("zz") == 0.0
+    assert b.query("zz") == 0.0  # exact: zz is underivable: the engine's 0
     assert capfd.readouterr() == ("", "")
 
 
@@ -471,7 +471,7 @@ def test_extend_vocabulary_with_a_derived_symbol_warns() -> None:
     b.add_rules("blue(o1).", name="facts")
     with pytest.warns(UserWarning, match=r"'blue' is defined by rules 'facts', so it is derived, not grounded"):
         b.extend_vocabulary(["blue", "green"])
-    assert b.vocabulary == ("red", "cube", "green") and b.query("blue(o1)") == 1.0
+    assert b.vocabulary == ("red", "cube", "green") and b.query("blue(o1)") == 1.0  # exact: a fact of the rules: the engine's 1.0 (φ ∧ Δ is Δ)
 
 
 def test_render_dot_without_graphviz_says_what_is_missing(monkeypatch) -> None:

@@ -276,7 +276,7 @@ def test_new_symbol_leaves_grounded_weights_of_existing_symbols_unchanged() -> N
     # the new symbol starts at its base weight in every memory entry of earlier scenes too
     b.new_scene(["o1", "o2"], [[1.0, 0.0], [0.0, 1.0]])
     b.update(cube("o1"))
-    assert b.memory.past_y[:, b.vocabulary.index("cube")].tolist() == [0.5, 0.5, 0.5]
+    assert b.memory.past_y[:, b.vocabulary.index("cube")].tolist() == [0.5, 0.5, 0.5]  # exact: the new symbol's base weight, copied in
 
 
 def test_scene_change_resets_delta_and_keeps_memory() -> None:
@@ -284,7 +284,7 @@ def test_scene_change_resets_delta_and_keeps_memory() -> None:
     b.update(red("o1"))
     b.new_scene(["o7", "o8"], [[1.0, 0.2], [0.1, 1.0]])
     assert b.delta == () and b.vocabulary == ("red",) and len(b.memory) == 5
-    assert b.labels() == {"red(o7)": 0.5, "red(o8)": 0.5}
+    assert b.labels() == pytest.approx({"red(o7)": 0.5, "red(o8)": 0.5}, rel=1e-9, abs=1e-12)
     # the remembered positive example grounds the new scene
     assert b.grounded_weights["red(o7)"] > 0.5 > b.grounded_weights["red(o8)"]
 
@@ -292,9 +292,9 @@ def test_scene_change_resets_delta_and_keeps_memory() -> None:
 def test_prior_overrides() -> None:
     b = Belief(["o1", "o2"], [[1.0, 0.0], [0.0, 1.0]], priors={"plain": 0.7, "dotted": 0.3})
     b.update(Or((Atom("plain", (Const("o1"),)), Atom("dotted", (Const("o2"),)))))
-    assert b.base_weights == {"plain(o1)": 0.7, "dotted(o1)": 0.3, "plain(o2)": 0.7, "dotted(o2)": 0.3}
+    assert b.base_weights == {"plain(o1)": 0.7, "dotted(o1)": 0.3, "plain(o2)": 0.7, "dotted(o2)": 0.3}  # exact: configured priors read back
     b.set_prior("dotted", 0.5)
-    assert b.base_weights["dotted(o2)"] == 0.5
+    assert b.base_weights["dotted(o2)"] == 0.5  # exact: the prior set just above, read back
     # CON of the disjunction's atoms under the new base weights
     assert b.labels()["plain(o1)"] == pytest.approx(0.7 / (1 - 0.3 * 0.5), abs=1e-12)
 
@@ -332,7 +332,7 @@ def test_relations_are_observed_closed_world() -> None:
     b = Belief(["o1", "o2"], [[1.0, 0.0], [0.0, 1.0]], relations=["left(o1,o2)"])
     left = Atom("left", (Const("o2"), Const("o1")))
     b.update(Or((left, red("o1"))))  # left(o2,o1) is false, so red(o1) must hold
-    assert b.labels()["red(o1)"] == 1.0
+    assert b.labels()["red(o1)"] == pytest.approx(1.0, rel=1e-9, abs=1e-12)
     with pytest.raises(InconsistentEvidence):
         b.update(left, source="o2 is left of o1")
 
@@ -360,7 +360,7 @@ def test_refinement_equals_con_and_brute_force(seed: int) -> None:
     atoms = [f"{p}({o})" for o in objects for p in ref.vocab]
     for kind, w in (("grounded", ref.wg), ("base", ref.wb)):
         chain = b.refinement(kind)
-        assert chain.probability == 1.0
+        assert chain.probability == 1.0  # exact: the empty conjunction's probability is the literal 1.0
         conjuncts: list[Formula] = []
         for _ in range(rng.randint(1, 4)):
             g = random_formula(rng, objects, list(ref.vocab), depth=1)
@@ -369,7 +369,7 @@ def test_refinement_equals_con_and_brute_force(seed: int) -> None:
             whole = conjuncts[0]
             for h in conjuncts[1:]:
                 whole = whole & h
-            assert chain.probability == b.con(whole, kind)
+            assert chain.probability == b.con(whole, kind)  # exact: the same WMC of the same canonical circuit, by the same operations
             ms = models(ref.delta, atoms, w)
             z = sum(p for _, p in ms)
             expected = sum(p for bits, p in ms if holds(whole, dict(zip(atoms, bits, strict=True)))) / z

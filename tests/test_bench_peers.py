@@ -91,7 +91,7 @@ def test_rewrite_weights_comments_and_a_taken_name():
     assert "%" not in prepared and "1e-05" not in prepared
     weights = re.findall(r"([0-9.]+)::", prepared)
     assert weights and all(re.fullmatch(r"1(\.0*)?|0\.[0-9]+", w) for w in weights)  # what aspmc's reader takes
-    assert float(peers._decimal("1e-05")) == 1e-05 and peers._decimal("1") == "1.0"
+    assert float(peers._decimal("1e-05")) == 1e-05 and peers._decimal("1") == "1.0"  # exact: the exact decimal expansion reads back to the same double
     assert ":- \\+ y." in prepared
 
 
@@ -137,13 +137,13 @@ ASPMC_STDERR = """\
 
 def test_parse_aspmc_output_full_precision():
     raw = peers.parse_aspmc(ASPMC_STDERR)
-    assert raw == {"itl_peer_true": 0.01377244115079495, "blue(o4)": 0.01377244115079495, "red(o4)": 0.0,
+    assert raw == {"itl_peer_true": 0.01377244115079495, "blue(o4)": 0.01377244115079495, "red(o4)": 0.0,  # exact: numbers parsed from fixed text
                    "blue(o1)": 0.005593009304746894, "edge(a,'b c')": 0.002735464896090415}
     cond = peers.conditional(raw, "itl_peer_true", ["blue(o1)", "blue(o4)", "red(o4)", "never(o9)"])
     assert cond["blue(o1)"] == 0.005593009304746894 / 0.01377244115079495  # 0.40610152..., as itl infer prints
     assert f"{cond['blue(o1)']:.8g}" == "0.40610152"
-    assert cond["blue(o4)"] == 1.0 and cond["red(o4)"] == 0.0
-    assert cond["never(o9)"] == 0.0  # a query aspmc's grounder dropped: false in every answer set
+    assert cond["blue(o4)"] == 1.0 and cond["red(o4)"] == 0.0  # exact: parsed values: P(e) / P(e) and 0 / P(e)
+    assert cond["never(o9)"] == 0.0  # exact: the literal 0 of a query aspmc's grounder dropped: false in every answer set
     assert "itl_peer_true" not in cond
 
 

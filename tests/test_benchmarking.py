@@ -26,7 +26,7 @@ def test_engine_row_problog_both_modes_agree():
     row = bench.bench_one(4, cap=60)
     assert row.problog_gc_status == row.problog_default_status == "ok"
     assert row.problog_best in bench.MODES and not row.speedup_lower_bound
-    assert row.problog_s == min(row.problog_gc_s, row.problog_default_s)
+    assert row.problog_s == min(row.problog_gc_s, row.problog_default_s)  # exact: min picks one of the two timings
     assert row.problog_peak_mb == (row.problog_gc_mb if row.problog_best == "auto-gc" else row.problog_default_mb)
     assert row.max_abs_diff is not None and row.max_abs_diff <= 1e-9
     assert row.speedup == pytest.approx(row.problog_s / row.itl_s)
@@ -57,9 +57,9 @@ def test_run_capped_statuses():
 
 def test_parse_and_compare_outputs():
     a = "a:\t0.14634146\nb:\t0.51219512\n"
-    assert infer.parse_marginals(a) == {"a": 0.14634146, "b": 0.51219512}
-    assert infer.parse_marginals("count(x,1):\t0.5\n") == {"count(x,1)": 0.5}
-    assert infer.compare_outputs(a, a) == ("bytes", 0.0)
+    assert infer.parse_marginals(a) == {"a": 0.14634146, "b": 0.51219512}  # exact: numbers parsed from fixed text
+    assert infer.parse_marginals("count(x,1):\t0.5\n") == {"count(x,1)": 0.5}  # exact: a number parsed from fixed text
+    assert infer.compare_outputs(a, a) == ("bytes", 0.0)  # exact: identical text gives the literal 0
     assert infer.compare_outputs(a, "  a:\t0.14634146 \nb:\t0.51219512\n")[0] == "tol"
     status, d = infer.compare_outputs(a, "a:\t0.14634146\nb:\t0.51219513\n")
     assert status == "no" and d == pytest.approx(1e-8)
@@ -87,8 +87,8 @@ def test_infer_summary_slow_files_and_lower_bounds():
         infer.InferRow("f3", 120.0, 3000, "cap", 0.25, 30, "ok", 480.0, True, "-", None),
     ]
     s = infer.infer_summary(rows)
-    assert s["median_ratio"] == 24.0 and s["ratio_is_lower_bound"]
-    assert s["slow_files"] == {"f2": 24.0, "f3": 480.0} and not s["all_identical"]
+    assert s["median_ratio"] == 24.0 and s["ratio_is_lower_bound"]  # exact: the median of three ratios is the middle one
+    assert s["slow_files"] == {"f2": 24.0, "f3": 480.0} and not s["all_identical"]  # exact: the ratios the test gave, passed through
     assert ">120" in infer.format_infer_table(rows, 120) and ">480x" in infer.format_infer_table(rows, 120)
 
 

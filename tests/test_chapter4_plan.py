@@ -156,7 +156,7 @@ def test_execute_with_the_real_runner(tmp_path) -> None:
     assert {k: config[k] for k in c4.OPTIONS} == c4.PREVIOUS_OPTIONS
     tables = c4.assemble(runs, tmp_path)
     assert tables["table_4_3"].status.eq("ok").all()
-    assert tables["readings"].feature_noise.tolist() == [0.0, 0.0]  # from the folder's config.json
+    assert tables["readings"].feature_noise.tolist() == [0.0, 0.0]  # exact: configured, read from the folder's config.json
 
 
 def test_cli_errors_are_one_line(tmp_path, capsys) -> None:

@@ -95,9 +95,9 @@ def test_learner_points_at_its_map_referent_and_learns_from_corrections(tmp_path
     assert r.picture is not None and r.picture.exists() and str(r.picture) in r.text
     if set(r.said.pointing) != {"o3"}:
         r = s.say("No. Here it is. o3")
-        assert r.accepted and s.reward == -1.0
+        assert r.accepted and s.reward == -1.0  # exact: rewards are ±1
     else:
-        assert s.say("Correct.").accepted and s.reward == 1.0
+        assert s.say("Correct.").accepted and s.reward == 1.0  # exact: rewards are ±1
     b = s.belief
     # ξ_sem of "the one cyan cube" at o3: exact, against the enumerator over Δ
     exact = exact_base_marginals(b)

@@ -39,7 +39,7 @@ def test_unset_options_leave_the_config_defaults() -> None:
     from itl.cli.dialogue_options import dialogue_fields
 
     args = build_parser().parse_args(["experiment", "dialogue", "--out", "x", "--c-ref", "0.3"])
-    assert dialogue_fields(args) == {"c_ref": 0.3}
+    assert dialogue_fields(args) == {"c_ref": 0.3}  # exact: an option parsed
 
 
 def test_shared_checks_name_the_failing_field() -> None:

@@ -24,7 +24,7 @@ def test_same_seed_same_bytes_and_resume(tmp_path) -> None:
     a = run_experiment(cfg, tmp_path / "a", progress=False)
     run_experiment(cfg, tmp_path / "b", progress=False)
     for name in FILES:
-        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name  # exact: same machine, same arithmetic: the contract's byte-identity
     # interrupted: run 1's turns table and result CSV never written -> only run 1 is redone, same bytes
     runs = tmp_path / "a" / "runs"
     kept = (runs / "run_000.csv").stat().st_mtime_ns
@@ -35,7 +35,7 @@ def test_same_seed_same_bytes_and_resume(tmp_path) -> None:
     assert (runs / "run_000.csv").stat().st_mtime_ns == kept
     pd.testing.assert_frame_equal(a, again)
     for name in FILES:
-        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name  # exact: same machine, same arithmetic: the contract's byte-identity
     results = pd.read_csv(tmp_path / "a" / "results.csv")
     turns = pd.read_csv(tmp_path / "a" / "turns.csv")
     assert len(results) == 2 * 2 * 2

@@ -64,7 +64,7 @@ def test_sweep_over_an_arbitrary_field(tmp_path):
     assert set(table["comparison"]) == {"sem-base"} and set(table["metric"]) == {"cum_reward", "mean_f1"}
     for v in (0.5, 0.8):  # each setting is exactly the experiment with that field replaced
         alone = run_experiment(replace(CFG, tau=v), tmp_path / f"alone_{v}", progress=False)
-        assert (tmp_path / "sw" / f"tau_{v}" / "results.csv").read_bytes() == (
+        assert (tmp_path / "sw" / f"tau_{v}" / "results.csv").read_bytes() == (  # exact: same machine, same arithmetic: the contract's byte-identity
             tmp_path / f"alone_{v}" / "results.csv").read_bytes()
         assert len(alone) == CFG.runs * CFG.tasks * 2
     assert (tmp_path / "sw" / "differences.png").exists()

@@ -17,7 +17,7 @@ CFG = ResolutionConfig(runs=3, tasks=6, tasks_per_scene=2, objects=(4, 5), scene
 def test_same_seed_same_csv(tmp_path):
     a = run_experiment(CFG, tmp_path / "a", progress=False)
     run_experiment(CFG, tmp_path / "b", progress=False)
-    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     assert len(a) == CFG.runs * CFG.tasks * len(CFG.agents)
     assert set(a.columns) >= {"run", "agent", "task", "scene", "instruction", "predicted", "truth", "reward",
                               "f1", "cum_reward", "mean_f1"}
@@ -37,7 +37,7 @@ def test_other_seed_other_csv(tmp_path):
     run_experiment(CFG, tmp_path / "a", progress=False)
     run_experiment(ResolutionConfig(**{**CFG.to_dict(), "objects": (4, 5), "agents": ("sem", "base"), "seed": 12}),
                    tmp_path / "b", progress=False)
-    assert (tmp_path / "a" / "results.csv").read_bytes() != (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() != (tmp_path / "b" / "results.csv").read_bytes()  # exact: two different experiments on one machine differ in their bytes
 
 
 def test_resume_after_interruption_gives_same_csv(tmp_path, monkeypatch):
@@ -60,7 +60,7 @@ def test_resume_after_interruption_gives_same_csv(tmp_path, monkeypatch):
     monkeypatch.setattr(resolution, "run_once", lambda config, run, **kw: (calls.append(run), real(config, run, **kw))[1])
     run_experiment(CFG, tmp_path / "resumed", progress=False)
     assert calls == [2]  # finished runs are not redone
-    assert (tmp_path / "resumed" / "results.csv").read_bytes() == (tmp_path / "full" / "results.csv").read_bytes()
+    assert (tmp_path / "resumed" / "results.csv").read_bytes() == (tmp_path / "full" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
 
 
 def test_resume_refuses_other_settings(tmp_path):
@@ -74,7 +74,7 @@ def test_resume_refuses_other_settings(tmp_path):
 def test_parallel_workers_match_serial(tmp_path):
     run_experiment(CFG, tmp_path / "serial", progress=False)
     run_experiment(CFG, tmp_path / "parallel", workers=2, progress=False)
-    assert (tmp_path / "serial" / "results.csv").read_bytes() == (tmp_path / "parallel" / "results.csv").read_bytes()
+    assert (tmp_path / "serial" / "results.csv").read_bytes() == (tmp_path / "parallel" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
 
 
 def test_cli_experiment_and_errors(tmp_path, capsys):
@@ -94,5 +94,5 @@ def test_simulated_short_run_is_deterministic(tmp_path):
     run_experiment(cfg, tmp_path / "a", progress=False)
     run_experiment(cfg, tmp_path / "b", progress=False)
     a = (tmp_path / "a" / "results.csv").read_bytes()
-    assert a == (tmp_path / "b" / "results.csv").read_bytes()
+    assert a == (tmp_path / "b" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     assert len(pd.read_csv(tmp_path / "a" / "results.csv")) == 8

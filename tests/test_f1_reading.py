@@ -154,7 +154,7 @@ def test_cli_f1_option(tmp_path, capsys) -> None:
 
 def test_task_f1_by_hand() -> None:
     scores = {"a": 0.0, "b": 1.0, "c": 0.5}
-    assert [task_f1(r, 0.25, ["a", "b", "c"], scores.__getitem__) for r in F1_READINGS] == [0.0, 0.25, 0.5]
+    assert [task_f1(r, 0.25, ["a", "b", "c"], scores.__getitem__) for r in F1_READINGS] == [0.0, 0.25, 0.5]  # exact: 0 and 1/4 passed through, and the mean of 0, 1, 1/2
     assert [task_f1(r, 0.25, [], scores.__getitem__) for r in F1_READINGS] == [0.25] * 3  # no decision: final
     with pytest.raises(ItlError, match="f1 must be one of first, final, mean, not 'last'"):
         task_f1("last", 0.25, ["a"], scores.__getitem__)

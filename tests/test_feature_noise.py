@@ -61,13 +61,13 @@ def test_separability_on_known_geometry() -> None:
     """Two classes along orthogonal axes: perfectly separable without noise; accuracies checked by hand."""
     x = np.array([[1.0, 0.0]] * 8 + [[0.0, 1.0]] * 8) + 0.01
     labels = ["a"] * 8 + ["b"] * 8
-    assert nearest_prototype_accuracy(x, labels, k=5) == {"a": 1.0, "b": 1.0}
+    assert nearest_prototype_accuracy(x, labels, k=5) == {"a": 1.0, "b": 1.0}  # exact: accuracies are ratios of counts
     blocks = Blocks(x, {"colour": labels}, [(0, 0, i) for i in range(16)])
     table = separability(blocks, [0.0, 5.0], k=5, draws=3)
     assert list(table.columns) == ["feature_noise", "group", "concept", "accuracy", "blocks"]
-    clean = table[table["feature_noise"] == 0.0].set_index("concept")["accuracy"]
-    assert clean.to_dict() == {"a": 1.0, "b": 1.0, "mean": 1.0}
-    noisy = table[(table["feature_noise"] == 5.0) & (table["concept"] == "mean")]["accuracy"].iloc[0]
+    clean = table[table["feature_noise"] == 0.0].set_index("concept")["accuracy"]  # exact: rows of a configured noise level
+    assert clean.to_dict() == {"a": 1.0, "b": 1.0, "mean": 1.0}  # exact: accuracies are ratios of counts
+    noisy = table[(table["feature_noise"] == 5.0) & (table["concept"] == "mean")]["accuracy"].iloc[0]  # exact: rows of a configured noise level
     # the noisy mean is the mean over draws of the per-class accuracies on the noised embeddings
     xn = feature_noise(x, 5.0, blocks.keys)
     accs = [nearest_prototype_accuracy(xn, labels, 5, s) for s in range(3)]

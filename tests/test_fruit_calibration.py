@@ -36,7 +36,7 @@ def test_zero_leaves_the_worlds_exactly_as_rendered():
         assert stream.worlds[i].embeddings.tobytes() == plain.embeddings.tobytes()
         assert stream.worlds[i].detector == plain.detector
     assert "confusion" not in reading_text(FruitConfig(runs=1, confusion=0.0))
-    assert FruitConfig().confusion == 0.95 and reading_text(FruitConfig()).endswith("confusion=0.95")
+    assert FruitConfig().confusion == 0.95 and reading_text(FruitConfig()).endswith("confusion=0.95")  # exact: the configured default
 
 
 def test_seeded_same_seed_same_perception_other_seed_or_run_other():
@@ -89,7 +89,7 @@ def test_recorded_in_config_json_and_the_reading(tmp_path):
 
     config = FruitConfig(runs=1, agents=("corr",), confusion=0.5)
     run_experiment(config, tmp_path / "x", workers=1, progress=False)
-    assert json.loads((tmp_path / "x" / "config.json").read_text())["confusion"] == 0.5
+    assert json.loads((tmp_path / "x" / "config.json").read_text())["confusion"] == 0.5  # exact: the configured value read back
     assert "confusion=0.5" in reading_text(config)
     assert FruitConfig.from_dict(config.to_dict()) == config
 

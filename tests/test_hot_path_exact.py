@@ -43,7 +43,7 @@ def eager_chain(th: Theory, conjuncts) -> list[float]:
     out, dead = [], False
     for k in range(1, len(conjuncts) + 1):
         p = 0.0 if dead else th.probability(conj(*conjuncts[:k]))
-        dead = dead or p == 0.0
+        dead = dead or p == 0.0  # exact: mirrors the chain's own test for a zero prefix
         out.append(p)
     return out
 
@@ -65,7 +65,7 @@ def test_a_lazy_chain_reads_the_eager_chains_floats(data):
         chain = chain.conjoin(f)
         got.append(chain if not now else chain.probability)
         if now:
-            assert chain.excluded == (chain.probability == 0.0)
+            assert chain.excluded == (chain.probability == 0.0)  # exact: excluded means exactly 0 (a false circuit or an underflow)
     got = [g if isinstance(g, float) else g.probability for g in got]
     assert hexes(got) == hexes(eager_chain(th, conjuncts))
 
@@ -77,11 +77,11 @@ def test_an_underflowing_prefix_makes_every_extension_zero():
                                                                                   "c": 1e-200})
     steps = [A("a"), A("b"), A("c"), A("d")]
     eager = eager_chain(th, steps)
-    assert eager[0] == pytest.approx(1e-200, rel=1e-12) and eager[1:] == [0.0, 0.0, 0.0]
+    assert eager[0] == pytest.approx(1e-200, rel=1e-12) and eager[1:] == [0.0, 0.0, 0.0]  # exact: 1e-400 underflows to 0 in every IEEE double arithmetic
     chain = th.refinement()
     for f in steps:
         chain = chain.conjoin(f)
-    assert chain.probability == 0.0
+    assert chain.probability == 0.0  # exact: 1e-400 underflows to 0 in every IEEE double arithmetic
     assert not chain.node.is_false()  # zero by underflow, not by the circuit
     assert chain.excluded  # read: known now
 
@@ -209,7 +209,7 @@ def test_the_snapshot_fields_are_in_the_order_the_update_builds_them():
     b = Belief(["o1", "o2"], np.eye(2), vocabulary=["red"])
     h = b.hypothetical(A("red", "o1"), source="hypothetical")
     assert h._s.config is b._s.config and h._s.scene is b._s.scene and h._s.rules is b._s.rules
-    assert h.delta[-1][0] == A("red", "o1") and h._s.memory.scene_y[0, 0] == 1.0
+    assert h.delta[-1][0] == A("red", "o1") and h._s.memory.scene_y[0, 0] == pytest.approx(1.0, rel=1e-9, abs=1e-12)
 
 
 # ---- log weights: the comprehension without AD members ----------------------------------------------------
@@ -243,5 +243,5 @@ def test_log_weights_of_ad_members_keep_their_unit_negation() -> None:
     comp = th._comp
     pos, neg = comp.log_weights({"cube(a)": 1.0})
     v = comp.var_of_name
-    assert neg[v["red(a)"]] == 0.0 and neg[v["blue(a)"]] == 0.0 and neg[v["cube(a)"]] == -np.inf
-    assert pos[v["red(a)"]] == math.log(0.2)
+    assert neg[v["red(a)"]] == 0.0 and neg[v["blue(a)"]] == 0.0 and neg[v["cube(a)"]] == -np.inf  # exact: the literal log weights 0.0 (an AD member's ¬x weighs 1) and -inf (log 0)
+    assert pos[v["red(a)"]] == math.log(0.2)  # exact: the same math.log call on the same weight

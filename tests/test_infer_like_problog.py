@@ -122,7 +122,7 @@ def test_pruned_programs_listing_and_numbers():
     """The listing the command prints, and numbers checked by enumeration where the program has no
     negative cycle (the enumerator grounds as the engine does)."""
     th = Theory.from_problog(PRUNED["no_instance_left"])
-    assert th.queries == ["f(X2)"] and th.marginals()["f(X2)"] == 0.0
+    assert th.queries == ["f(X2)"] and th.marginals()["f(X2)"] == 0.0  # exact: no instance is left: the engine's 0
     text = PRUNED["through_a_rule"]
     oracle = Oracle(text).marginals()
     marg = Theory.from_problog(text).marginals()

@@ -100,7 +100,7 @@ def test_any_teacher_protocol_plugs_in():
     env = make_env(stream, ScriptedTeacher())
     env.reset()
     _, reward, terminated, _, _ = env.step(PointAnswer(pointing=("o1",)))
-    assert reward == 1.0 and terminated
+    assert reward == 1.0 and terminated  # exact: rewards are ±1
     with pytest.raises(TypeError, match="Teacher protocol"):
         make_env(stream, object())
 
@@ -121,20 +121,20 @@ def test_rearrangement_monitoring_corrections_undo_and_success():
     assert instruction == task.instruction
     before = world.relation_atoms()
     reply, reward, terminated, truncated, _ = env.step(Pick("o3"))  # not a red cube
-    assert reply == ThisIs(parse_refexpr("a dotted cube"), pointing=("o3",)) and reward == -1.0
+    assert reply == ThisIs(parse_refexpr("a dotted cube"), pointing=("o3",)) and reward == -1.0  # exact: rewards are ±1
     assert world.holding is None and world.relation_atoms() == before and not (terminated or truncated)
-    assert env.step(Pick("o1"))[:2] == (None, 0.0)  # silence
+    assert env.step(Pick("o1"))[:2] == (None, 0.0)  # exact: silence earns the reward 0
     reply, reward, *_ = env.step(Place("behind", "o3"))  # wrong landmark: the move is undone
-    assert reply.pointing == ("o3",) and reward == -1.0 and world.relation_atoms() == before
+    assert reply.pointing == ("o3",) and reward == -1.0 and world.relation_atoms() == before  # exact: rewards are ±1
     env.step(Pick("o1"))
     assert env.step(Place("behind", "o2"))[0] is None
     reply, reward, terminated, _, _ = env.step(Finished())  # o4 is still to be moved
-    assert reply == ThisIs(parse_refexpr("a red cube"), pointing=("o4",)) and reward == -1.0 and not terminated
+    assert reply == ThisIs(parse_refexpr("a red cube"), pointing=("o4",)) and reward == -1.0 and not terminated  # exact: rewards are ±1
     env.step(Pick("o4"))
     _, _, _, _, info = env.step(Place("behind", "o2"))
     assert {"behind(o1,o2)", "behind(o4,o2)"} <= set(info["percept"].relations)
     reply, reward, terminated, truncated, _ = env.step(Finished())
-    assert isinstance(reply, TaskCorrect) and reward == 1.0 and terminated and not truncated
+    assert isinstance(reply, TaskCorrect) and reward == 1.0 and terminated and not truncated  # exact: rewards are ±1
 
 
 def test_perform_carries_a_move_out_before_the_teacher_is_asked():

@@ -79,7 +79,8 @@ def test_plain_mpe_is_unchanged_without_a_tie_order() -> None:
     """Without prefer_false, Theory.mpe keeps the circuit's first-maximal-branch rule (agents use it)."""
     th = Theory.from_problog("0.3::a.\n0.8::b.\n").conjoin(Or((Atom("a", ()), Not(Atom("b", ())))))
     oracle = Oracle("0.3::a.\n0.8::b.\n", [Or((Atom("a", ()), Not(Atom("b", ()))))])
-    assign, p = th.mpe()
+    world = th.mpe()
+    assign, p = world.assignment, world.conditional
     want, pw = oracle.mpe()
     assert assign == want and p == pytest.approx(float(pw), abs=1e-12)
 

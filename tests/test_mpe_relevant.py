@@ -7,6 +7,8 @@ against ProbLog's own ``mpe`` task where that task answers and agrees with the e
 from __future__ import annotations
 
 import random
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -117,21 +119,30 @@ def _seeded_program(rng: random.Random) -> str:
     return "\n".join(lines) + "\n"
 
 
-def test_seeded_random_programs_print_what_problog_mpe_prints() -> None:
-    """On random programs where ``problog mpe`` answers, agrees with brute force and the answer is
-    unique, itl prints the same atoms with the same values and probability."""
-    rng = random.Random(7)
-    compared = 0
-    for _ in range(150):
+def decided_cases(seed: int, count: int, reference: Callable[[str], tuple[Any, float] | None]
+                  ) -> Iterator[tuple[str, dict, tuple[Any, float]]]:
+    """Of ``count`` seeded random programs, those where ``reference`` answers (its answer, its probability),
+    brute force's MPE is unique on the atoms shown and the reference's probability is the right one:
+    (program, the oracle's shown atoms, the reference's answer).  Elsewhere several answers are right, or
+    ProbLog's mpe is wrong, and there is nothing to compare."""
+    rng = random.Random(seed)
+    for _ in range(count):
         text = PRELUDE + _seeded_program(rng)
         got = check_against_oracle(text)
-        ref = problog_mpe(text)
+        ref = reference(text)
         if got is None or ref is None:
             continue
         shown, joint, worlds = got
         unique = all(w.get(k) == worlds[0].get(k) for w in worlds for k in shown)
-        if not unique or ref[1] != pytest.approx(joint, rel=RTOL):
-            continue  # several answers are right, or ProbLog's mpe is wrong here
+        if unique and ref[1] == pytest.approx(joint, rel=RTOL):
+            yield text, shown, ref
+
+
+def test_seeded_random_programs_print_what_problog_mpe_prints() -> None:
+    """On random programs where ``problog mpe`` answers, agrees with brute force and the answer is
+    unique, itl prints the same atoms with the same values and probability."""
+    compared = 0
+    for text, shown, ref in decided_cases(7, 150, problog_mpe):
         assert shown == dict(sorted(ref[0].items())), text
         compared += 1
     assert compared >= 40

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import os
+import copy
 from pathlib import Path
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
@@ -15,7 +14,17 @@ NOTEBOOKS = ROOT / "notebooks"
 
 # figures each notebook must show as image outputs (inline backend; works headless)
 FIGURES = {"01_exploring_inferences.ipynb": 2, "02_writing_rules.ipynb": 0, "03_reference_resolution.ipynb": 1,
-           "04_dialogue_strategies.ipynb": 2, "05_rearrangement.ipynb": 2}
+           "04_dialogue_strategies.ipynb": 2, "05_rearrangement.ipynb": 2,
+           "06_scoreboard.ipynb": 1}
+
+
+def outputs_module():  # noqa: ANN201 - notebooks/stored_outputs.py (notebooks/ is not a package)
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("stored_outputs", NOTEBOOKS / "stored_outputs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def output_text(output: nbformat.NotebookNode) -> str:
@@ -59,11 +68,17 @@ def test_noisy_outputs_finds_errors_stderr_and_warnings() -> None:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(FIGURES))
 def test_notebook_executes(name: str, tmp_path, monkeypatch) -> None:
-    # the kernel imports this checkout's itl, whatever an installed copy points at
-    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(p for p in (str(ROOT), os.environ.get("PYTHONPATH")) if p))
-    nb = nbformat.read(NOTEBOOKS / name, as_version=4)
-    NotebookClient(nb, timeout=600, kernel_name="python3", allow_errors=True,
-                   resources={"metadata": {"path": str(tmp_path)}}).execute()
+    # executed as `make_notebooks.py --execute` does (the kernel imports this checkout's itl, whatever an installed
+    # copy points at); the one execution also checks that the stored outputs are current (stored_outputs.py)
+    stored = nbformat.read(NOTEBOOKS / name, as_version=4)
+    nb = copy.deepcopy(stored)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = []
+    outputs_module().execute(nb, tmp_path, ROOT)
+    stale = outputs_module().stale_figures(stored, nb)
+    assert not stale, f"{name}: the stored outputs are not current (python notebooks/make_notebooks.py --execute):\n" \
+        + "\n".join(stale[:20])
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])]
     assert outputs
     noisy = noisy_outputs(nb)
@@ -83,5 +98,6 @@ def test_notebooks_are_generated_from_make_notebooks(tmp_path, monkeypatch) -> N
     spec.loader.exec_module(module)
     monkeypatch.setattr(module, "HERE", tmp_path)
     module.main()
-    for name in FIGURES:
-        assert (tmp_path / name).read_text() == (NOTEBOOKS / name).read_text(), f"{name}: rerun make_notebooks.py"
+    for name in FIGURES:  # the cells (code and text); their stored outputs are checked by test_notebook_executes
+        fresh, committed = nbformat.read(tmp_path / name, as_version=4), nbformat.read(NOTEBOOKS / name, as_version=4)
+        assert outputs_module().same_cells(fresh, committed), f"{name}: rerun make_notebooks.py"

@@ -58,14 +58,14 @@ def test_chapter_5_configs_carry_the_reading_and_the_trainers_own_parameters() -
         own = DialogueConfig(trainer=cfg.trainer)
         assert (cfg.alpha, cfg.gamma, cfg.epsilon) == (own.alpha, own.gamma, own.epsilon)
     code = c5.to_config(c5.plan()[0], base)
-    assert code.epsilon == 0.0 and code.trainer == "code"
+    assert code.epsilon == 0.0 and code.trainer == "code"  # exact: the configured value
     mine = c5.to_config(c5.plan()[0], dataclasses.replace(base, alpha=0.05))  # set by hand: kept
-    assert mine.alpha == 0.05
+    assert mine.alpha == 0.05  # exact: the configured value read back
 
 
 def test_chapter_6_plan_and_configs() -> None:
     assert c6.CODE.options["act_eig"] == "mean" and c6.CODE.options["move_quantifiers"] == "code"
-    assert (c6.CODE.options["basket"], c6.CODE.options["confusion"]) == ("fixed", 0.95)
+    assert (c6.CODE.options["basket"], c6.CODE.options["confusion"]) == ("fixed", 0.95)  # exact: configured options
     assert (c6.THESIS_TEXT.options["act_eig"], c6.THESIS_TEXT.options["entropy"]) == ("mean", "weights")
     runs = c6.plan()
     folders = [r.folder for r in runs]
@@ -90,6 +90,10 @@ def test_default_plans_are_the_trimmed_selection() -> None:
     assert [c5.to_config(r, DialogueConfig()).runs for r in c5_runs] == [5, 5, 5, 5, 2]
     assert c5.to_config(c5_runs[4], DialogueConfig(runs=1)).runs == 1  # never more than asked for
     assert c5.plan_text(c5_runs).splitlines()[4].endswith("--runs 2")
+    # the reading run on its own has the same folder with the same runs (a rerun into docs/results resumes it)
+    alone = c5.plan([c5.THESIS_TEXT])
+    assert [(r.folder, c5.to_config(r, DialogueConfig()).runs) for r in alone] == [
+        ("thesis-text/theta_train", 5), ("thesis-text/theta_thesis", 2)]
     c6_runs = c6.default_plan()
     assert [r.folder for r in c6_runs] == [
         "rearrangement/code", "rearrangement/code+f1=final", "fruit/code", "fruit/code+f1=final",
@@ -141,7 +145,7 @@ def test_chapter_6_tiny_plan_writes_both_tables_with_reading(tmp_path) -> None:
     assert list(dict.fromkeys(t64.reading)) == ["code", "code+f1=final"]
     assert set(t64.metric) == {"cR", "mF1", "attempts"} and "finding_matched" in t64.columns
     cfg = json.loads((tmp_path / "fruit/code/config.json").read_text())
-    assert (cfg["basket"], cfg["confusion"], cfg["act_eig"], cfg["f1"]) == ("fixed", 0.95, "mean", "first")
+    assert (cfg["basket"], cfg["confusion"], cfg["act_eig"], cfg["f1"]) == ("fixed", 0.95, "mean", "first")  # exact: configured options read back from config.json
     plan = json.loads((tmp_path / "plan.json").read_text())
     assert [p["status"] for p in plan] == ["ok"] * 4
 

@@ -37,31 +37,55 @@ def _band_edges(ax) -> list[np.ndarray]:
     return [c.get_paths()[0].vertices[:, 1] for c in ax.collections]
 
 
-def test_band_is_the_t_interval_clipped_to_the_bounds() -> None:
-    runs = np.array([[1.0, 0.2, 0.5], [0.4, 0.3, 0.5]])
-    mean, lower, upper = plots.band(runs, (0.0, 1.0))
-    half = stats.t.ppf(0.975, 1) * runs.std(axis=0, ddof=1) / np.sqrt(2)
+def test_band_is_the_bootstrap_interval_of_the_runs_within_their_values() -> None:
+    runs = np.array([[1.0, 0.2, 0.5], [0.4, 0.3, 0.5], [0.7, 0.1, 0.5]])
+    mean, lower, upper = plots.band(runs)
     assert np.allclose(mean, runs.mean(axis=0), atol=1e-15)
-    assert np.allclose(lower, np.maximum(runs.mean(axis=0) - half, 0.0), atol=1e-15)
-    assert np.allclose(upper, np.minimum(runs.mean(axis=0) + half, 1.0), atol=1e-15)
-    assert upper[0] == 1.0 and lower[0] == 0.0  # the first task's interval spans past both ends
-    assert lower[2] == upper[2] == 0.5  # equal runs: no width
-    _, lo, hi = plots.band(runs)  # unbounded: the raw interval
-    assert hi[0] == pytest.approx(0.7 + half[0], abs=1e-12) and lo[0] == pytest.approx(0.7 - half[0], abs=1e-12)
+    # the percentile bootstrap by hand: the same resamples of the runs, their means' 2.5 % and 97.5 % points
+    picks = np.random.default_rng(plots.SEED).integers(0, 3, size=(plots.RESAMPLES, 3))
+    means = runs[picks].mean(axis=1)
+    assert np.allclose(lower, np.clip(np.quantile(means, 0.025, axis=0), runs.min(0), runs.max(0)), atol=1e-15)
+    assert np.allclose(upper, np.clip(np.quantile(means, 0.975, axis=0), runs.min(0), runs.max(0)), atol=1e-15)
+    assert (lower >= runs.min(axis=0)).all() and (upper <= runs.max(axis=0)).all()
+    assert lower[2] == upper[2] == 0.5  # exact: equal runs, every resampled mean is 0.5
+    assert lower[0] < mean[0] < upper[0]
+    one = plots.band(runs[:1])
+    assert np.array_equal(one[1], runs[0]) and np.array_equal(one[2], runs[0])  # one run: no width
 
 
-def test_learning_curves_keep_mf1_bands_in_0_1_and_leave_cr_unclipped(tmp_path, monkeypatch) -> None:
+def test_learning_curves_keep_bands_in_the_metrics_range(tmp_path, monkeypatch) -> None:
+    """mF1 in [0, 1]; cR after t tasks of ±1 rewards in [−t, t], and within the runs' own values
+    (the Student-t interval of 2 runs reached far past both: ±12.7 at task 1)."""
     figures = _kept_figure(monkeypatch)
     results = _results()
     plots.learning_curves(results, tmp_path / "curves.png", title="t")
     cr_ax, f1_ax = figures[0].axes
     f1_edges = np.concatenate(_band_edges(f1_ax))
     assert f1_edges.min() >= 0.0 and f1_edges.max() <= 1.0
-    assert f1_edges.min() == 0.0 or f1_edges.max() == 1.0  # the data do reach past the range: clipping acted
-    cr = plots.curve_matrix(results, "base", "cum_reward")
-    mean, half = plots.mean_ci(cr)
-    base_edges = _band_edges(cr_ax)[0]  # agents sorted: base first
-    assert np.isclose(base_edges.max(), (mean + half).max()) and np.isclose(base_edges.min(), (mean - half).min())
+    t = np.arange(1, TASKS + 1)
+    for agent, band_ in zip(("base", "sem"), cr_ax.collections, strict=True):  # agents sorted: base first
+        cr = plots.curve_matrix(results, agent, "cum_reward")
+        lower, upper = band_.get_paths()[0].vertices[1:TASKS + 1, 1], band_.get_paths()[0].vertices[TASKS + 2:-1, 1][::-1]
+        assert (np.abs(lower) <= t).all() and (np.abs(upper) <= t).all()
+        assert (lower >= cr.min(axis=0) - 1e-12).all() and (upper <= cr.max(axis=0) + 1e-12).all()
+    stats_half = stats.t.ppf(0.975, 1) * plots.curve_matrix(results, "sem", "cum_reward").std(axis=0, ddof=1) / np.sqrt(2)
+    assert (stats_half[0] > 1.0) or (stats_half > 1.0).any()  # the old interval did leave the range here
+
+
+def test_one_colour_per_agent_and_distinct_line_styles(tmp_path, monkeypatch) -> None:
+    figures = _kept_figure(monkeypatch)
+    plots.learning_curves(_results(), tmp_path / "curves.png", title="rearrangement: 2 runs (questions=eig)")
+    fig = figures[0]
+    for ax in fig.axes:
+        lines, bands = ax.get_lines(), ax.collections
+        for line, band_ in zip(lines, bands, strict=True):
+            assert np.allclose(band_.get_facecolor()[0][:3], plots.matplotlib.colors.to_rgb(line.get_color()))
+        assert len({line.get_linestyle() for line in lines}) == len(lines) == 2
+        assert len({line.get_marker() for line in lines}) == 2
+        assert ax.get_legend() is None  # the legend is the figure's, below the panels, off the bands
+    legend = fig.legends[0]
+    assert "bootstrap" in legend.get_title().get_text()
+    assert fig._suptitle.get_text() == "rearrangement: 2 runs" and any("questions=eig" in t.get_text() for t in fig.texts)
 
 
 def test_difference_curves_keep_mf1_bands_in_minus_1_1(tmp_path, monkeypatch) -> None:
@@ -69,7 +93,7 @@ def test_difference_curves_keep_mf1_bands_in_minus_1_1(tmp_path, monkeypatch) ->
     plots.difference_curves({"a": _results(1), "b": _results(2)}, tmp_path / "d.png", title="t")
     edges = np.concatenate(_band_edges(figures[0].axes[1]))
     assert edges.min() >= -1.0 and edges.max() <= 1.0
-    assert plots.difference_range("mean_f1") == (-1.0, 1.0) and plots.difference_range("cum_reward") is None
+    assert plots.difference_range("mean_f1") == (-1.0, 1.0) and plots.difference_range("cum_reward") is None  # exact: a constant range
 
 
 def test_curve_titles_and_labels_fit_the_figure(tmp_path, monkeypatch) -> None:
@@ -81,11 +105,12 @@ def test_curve_titles_and_labels_fit_the_figure(tmp_path, monkeypatch) -> None:
     fig = figures[0]
     renderer = fig.canvas.get_renderer()
     box = fig.bbox
-    texts = [fig._suptitle, *(ax.yaxis.label for ax in fig.axes)]
+    texts = [*fig.texts, *(ax.yaxis.label for ax in fig.axes)]
     for text in texts:
         ext = text.get_window_extent(renderer)
         assert box.x0 <= ext.x0 and ext.x1 <= box.x1 and box.y0 <= ext.y0 and ext.y1 <= box.y1, text.get_text()
-    assert fig._suptitle.get_text().replace("\n", " ") == title  # wrapped, nothing dropped
+    shown = " ".join(t.get_text() for t in fig.texts).replace("\n", " ")  # the suptitle is the first
+    assert shown == title  # a short title, the configuration under it: wrapped, nothing dropped
     ticks = fig.axes[0].get_xticks()
     assert np.allclose(ticks, np.round(ticks))  # task numbers are whole
 
@@ -138,3 +163,60 @@ def test_decision_bar_labels_keep_every_word_of_the_action(decision) -> None:
     fig.tight_layout()
     assert all(t.get_window_extent(renderer).x0 >= fig.bbox.x0 for t in ax.get_yticklabels())  # inside the figure
     plots.plt.close(fig)
+
+
+def test_decision_bar_labels_are_readable(decision) -> None:
+    """The actions' labels are as large as the axis labels (they were 7 pt, tiny at a notebook's width)."""
+    from itl.dialogue.plots import decision_bars
+
+    ax = decision_bars(decision)
+    sizes = {t.get_fontsize() for t in ax.get_yticklabels()}
+    assert min(sizes) >= ax.xaxis.label.get_fontsize()
+    plots.plt.close(ax.figure)
+
+
+def test_dot_figure_draws_every_node_and_edge_of_the_circuit() -> None:
+    """Without Graphviz the notebook's circuit is a matplotlib picture of the same DOT text."""
+    from itl.analysis.reference import xi_sem
+    from itl.belief import Belief
+    from itl.experiments.thesis import worked_example as we
+    from itl.language.parser import parse_refexpr
+    from itl.reasoning.dot_figure import dot_figure, layers, parse_dot
+
+    small = Belief(["o1", "o2"], we.EMBEDDINGS[:2], tau=we.TAU)
+    small.update(xi_sem(parse_refexpr("the one red cube"), ["o2"], small.objects))
+    dot = small.to_dot()
+    nodes, edges = parse_dot(dot)
+    assert sum(shape == "circle" for _, shape in nodes.values()) == small.theory.node_count  # exact: a count of nodes
+    assert len(edges) == dot.count(" -> ") and ("cube(o2) | red(o2)", "record") in nodes.values()
+    depth = layers(nodes, edges)
+    assert all(depth[b] > depth[a] for a, b, _ in edges)  # every arrow points down
+    fig = dot_figure(dot)
+    assert len(fig.axes[0].texts) == len(nodes) + len(edges)
+    plots.plt.close(fig)
+
+
+def test_explanation_html_wraps_between_words() -> None:
+    from html import escape
+
+    from itl.experiments.thesis import worked_example as we
+
+    e = we.build_beliefs()["b23"].explain("blue(o1)")
+    html = e._repr_html_()
+    body = html.split(">", 1)[1].rsplit("<", 1)[0]
+    assert "word-break: normal" in html and max(map(len, body.splitlines())) <= 100
+    assert " ".join(body.split()) == " ".join(escape(str(e)).split())  # every word, none split
+
+
+def test_coinciding_curves_are_named_in_the_panel(tmp_path, monkeypatch) -> None:
+    figures = _kept_figure(monkeypatch)
+    results = _results()
+    twin = results[results["agent"] == "sem"].assign(agent="mix1")  # π_mix1's curves are π_sem's
+    plots.learning_curves(pd.concat([results, twin]), tmp_path / "curves.png", title="t")
+    for ax in figures[0].axes:
+        (note,) = [t.get_text() for t in ax.texts]
+        assert note == "coinciding means: π_mix1 = π_sem"
+    plots.plt.close(figures[0])
+    figures.clear()
+    plots.learning_curves(results, tmp_path / "curves.png", title="t")
+    assert all(not ax.texts for ax in figures[0].axes)  # the two agents' curves differ here

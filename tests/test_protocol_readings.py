@@ -78,12 +78,12 @@ def test_set_valued_a_correctness_f1_and_the_teachers_pointing(pointed, correct)
 
 
 def test_hand_made_f1_values():
-    assert reference_f1(A_RED, {"o1", "o3"}, RED, "set") == 1.0
+    assert reference_f1(A_RED, {"o1", "o3"}, RED, "set") == 1.0  # exact: F1 of small sets
     assert reference_f1(A_RED, {"o1"}, RED, "set") == pytest.approx(2 / 3, abs=1e-12)
     assert reference_f1(A_RED, {"o1", "o2"}, RED, "set") == pytest.approx(1 / 2, abs=1e-12)
     # member: one true satisfier is a perfect answer, two objects are not an answer to `a`
-    assert reference_f1(A_RED, {"o1"}, RED, "member") == 1.0
-    assert reference_f1(A_RED, {"o1", "o3"}, RED, "member") == 0.0
+    assert reference_f1(A_RED, {"o1"}, RED, "member") == 1.0  # exact: F1 of small sets
+    assert reference_f1(A_RED, {"o1", "o3"}, RED, "member") == 0.0  # exact: F1 of small sets
     # other quantifiers read the same either way
     every = parse_refexpr("every red object")
     for reading in ("set", "member"):
@@ -270,7 +270,7 @@ def test_readings_recorded_and_a_rerun_with_another_reading_is_refused(tmp_path)
         with pytest.raises(ItlError, match=field):
             run_experiment(other, out, progress=False)
     assert json.loads((out / "config.json").read_text()) == config
-    assert (out / "results.csv").read_bytes() == before
+    assert (out / "results.csv").read_bytes() == before  # exact: a refused run leaves the file untouched
 
 
 def test_folder_from_before_the_readings_counts_as_the_previous_reading(tmp_path):
@@ -304,7 +304,7 @@ def test_cli_flags_summary_line_and_refusal(tmp_path, capsys):
 def test_seeded_run_is_deterministic_and_every_reading_sees_the_same_stream(tmp_path):
     run_experiment(CFG, tmp_path / "a", progress=False)
     run_experiment(CFG, tmp_path / "b", progress=False)
-    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     member = ResolutionConfig(**{**CFG.to_dict(), "objects": CFG.objects, "agents": CFG.agents, "a_referent": "member"})
     for run in range(CFG.runs):
         s, m = make_stream(CFG, run), make_stream(member, run)

@@ -82,7 +82,7 @@ def faulty():
 def _same_outputs(a: Path, b: Path) -> None:
     names = ["results.csv", "stats.csv", "traces.txt"] + [f"runs/run_{r:03d}.csv" for r in range(CFG.runs)]
     for name in names:
-        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name  # exact: same machine, same arithmetic: the contract's byte-identity
 
 
 def _stop_after(monkeypatch, finished: int) -> None:
@@ -109,7 +109,7 @@ def test_reproduce_chapter_4_on_ray_writes_the_same_tables_as_local(tmp_path, se
     assert main([*args, "--out", str(tmp_path / "local")]) == 0
     assert main([*args, "--executor", "ray", "--workers", "2", "--out", str(tmp_path / "ray")]) == 0
     for name in ("table_4_3.csv", "readings.csv", "readings/thesis/results.csv"):
-        assert (tmp_path / "ray" / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name
+        assert (tmp_path / "ray" / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name  # exact: same machine, same arithmetic: the contract's byte-identity
 
 
 def test_progress_is_reported_per_finished_run(session):
@@ -136,7 +136,7 @@ def test_worker_failure_is_retried_then_reported_and_other_runs_land(tmp_path, s
     assert [attempts(r) for r in range(4)] == [2, 1, 2, 1]  # the flaky run 0 landed on its retry
     assert sorted(p.name for p in (out / "runs").glob("*.csv")) == ["run_000.csv", "run_001.csv", "run_003.csv"]
     for r in (0, 1, 3):
-        assert (out / "runs" / f"run_{r:03d}.csv").read_bytes() == (clean / "runs" / f"run_{r:03d}.csv").read_bytes()
+        assert (out / "runs" / f"run_{r:03d}.csv").read_bytes() == (clean / "runs" / f"run_{r:03d}.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     assert not (out / "results.csv").exists()
     (marker / "broken_2").unlink()  # the fault is fixed: a rerun (here with the local executor) resumes
     run_experiment(cfg, out, progress=False)

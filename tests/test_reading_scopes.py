@@ -154,7 +154,7 @@ def test_new_symbol_label_persists_and_old_files_load(tmp_path):
     again = Belief.load(tmp_path / "half.json")
     assert again.config.new_symbol_label == "half"
     again.extend_vocabulary(["cube"])
-    assert again.memory.labels("cube")[:2].tolist() == [0.5, 0.5]
+    assert again.memory.labels("cube")[:2].tolist() == [0.5, 0.5]  # exact: the literal 0.5 of new_symbol_label="half"
     prior = _two_scenes("prior").extend_vocabulary(["red"])
     prior.save(tmp_path / "prior.json")
     doc = json.loads((tmp_path / "prior.json").read_text())

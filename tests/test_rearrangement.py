@@ -294,10 +294,10 @@ def test_short_run_is_deterministic_and_resumable(tmp_path):
     first = run_experiment(CFG, tmp_path / "a", progress=False)
     run_experiment(CFG, tmp_path / "b", progress=False)
     for name in ("results.csv", "traces.txt", "stats.csv"):
-        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     (tmp_path / "b" / "runs" / "run_001.csv").unlink()
     again = run_experiment(CFG, tmp_path / "b", progress=False)
-    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     assert again.equals(first)
     turns = turns_from_trace((tmp_path / "a" / "traces.txt").read_text())
     per_task = first.groupby(["run", "agent", "task"])["reward"].sum()

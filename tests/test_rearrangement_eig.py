@@ -171,7 +171,7 @@ def test_short_eig_run_is_deterministic_and_differs_from_none_in_questions(tmp_p
     first = run_experiment(eig, tmp_path / "a", progress=False)
     run_experiment(eig, tmp_path / "b", progress=False)
     for name in ("results.csv", "traces.txt"):
-        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()  # exact: same machine, same arithmetic: the contract's byte-identity
     none = run_experiment(RearrangementConfig(**SHORT, questions="none"), tmp_path / "c", progress=False)
     assert (none["questions"] == 0).all()
     assert (first[first["agent"] == "corr"]["questions"] == 0).all()
@@ -181,5 +181,5 @@ def test_short_eig_run_is_deterministic_and_differs_from_none_in_questions(tmp_p
     # every question the sem agent asked shows in its trace, each after a decision line
     trace = (tmp_path / "a" / "traces.txt").read_text().splitlines()
     questions = [i for i, line in enumerate(trace) if line.startswith("Learner: Before that, show me")]
-    assert len(questions) == asked.sum()
+    assert len(questions) == asked.sum()  # exact: a count of questions
     assert all(trace[i - 1].startswith("  [Q: ") for i in questions)

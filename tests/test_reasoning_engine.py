@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -107,9 +108,12 @@ def test_random_programs_match_oracle_and_problog(data):
     q = formulas(atoms, derived, objs, data.draw)
     assert abs(th.probability(q) - float(oracle.probability(q))) <= TOL
     # MPE: the value is the oracle's maximum, and the assignment is a model with that weight
-    assign, p = th.mpe()
+    world = th.mpe()
+    assign, p = world.assignment, world.conditional
     assert abs(p - float(oracle.mpe_value())) <= TOL
-    named = {k: v for k, v in assign.items() if not k.startswith("choice(")}  # rule choices have no Atom
+    assert world.probability == pytest.approx(p * th.evidence_probability(), rel=1e-9, abs=1e-12)
+    assert not any(k.startswith("choice(") for k in assign)  # internal atoms are never in the world
+    named = assign
     fixed = conj(*[A(*_split(k)) if v else Not(A(*_split(k))) for k, v in named.items()])
     assert float(oracle.probability(fixed)) >= p - TOL
     # entropy
@@ -200,7 +204,7 @@ def test_worked_example_b23():
     b23 = b2.conjoin(conj(bc("o4"), *[Not(bc(o)) for o in objs if o != "o4"]))
     m = b23.marginals()
     assert abs(m["red(o1)"] - 0.4) < 1e-12 and abs(m["cube(o1)"] - 0.2) < 1e-12
-    assert abs(m["blue(o1)"] - 0.4) < 1e-12 and m["red(o4)"] == 0 and m["cube(o4)"] == 1
+    assert abs(m["blue(o1)"] - 0.4) < 1e-12 and m["red(o4)"] == 0 and abs(m["cube(o4)"] - 1) < 1e-12  # exact: Δ excludes red(o4): the engine's 0
 
 
 def test_inconsistent_conjoin_names_source_and_leaves_state():
@@ -230,11 +234,11 @@ def test_syntax_error_names_line_and_column():
 
 def test_closed_world_and_deterministic_atoms():
     th = Theory.from_problog("0.5::red(o1).\ncube(o1).\nrc(X) :- red(X), cube(X).\n")
-    assert th.probability(A("blue", "o1")) == 0.0  # unknown predicate: false
-    assert th.probability(A("cube", "o1")) == 1.0
+    assert th.probability(A("blue", "o1")) == 0.0  # exact: unknown predicate: false, the engine's 0
+    assert th.probability(A("cube", "o1")) == 1.0  # exact: a certain fact: the engine's 1.0 (φ ∧ Δ is Δ)
     assert abs(th.probability(A("rc", "o1")) - 0.5) < 1e-12
     th2 = th.conjoin(Not(A("rc", "o1")))
-    assert th2.marginals()["red(o1)"] == 0.0
+    assert th2.marginals()["red(o1)"] == 0.0  # exact: Δ excludes red(o1): the engine's 0
     assert abs(Theory.from_problog(th2.program_text).marginals()["red(o1)"]) < 1e-12
 
 
@@ -251,9 +255,10 @@ def test_cyclic_program():
 def test_zero_one_weights_and_mpe():
     th = Theory.from_problog("1.0::a. 0.0::b. 0.7::c.\nd :- a, c.\nquery(d).\n")
     m = th.marginals()
-    assert m["a"] == 1.0 and m["b"] == 0.0 and abs(m["d"] - 0.7) < 1e-12
-    assign, p = th.mpe()
-    assert assign == {"a": True, "b": False, "c": True} and abs(p - 0.7) < 1e-12
+    assert m["a"] == pytest.approx(1.0, rel=1e-9, abs=1e-12) and m["b"] == 0.0 and abs(m["d"] - 0.7) < 1e-12  # exact: b weighs 0, log 0 = -inf: the engine's 0
+    world = th.mpe()
+    assert world.assignment == {"a": True, "b": False, "c": True} and abs(world.conditional - 0.7) < 1e-12
+    assert world.derived == {"d": True} and abs(world.probability - 0.7) < 1e-12
     with pytest.raises(InconsistentEvidence):
         th.conjoin(A("b")).marginals()
 
@@ -273,6 +278,6 @@ def test_render_counting_is_compact_and_exact():
 def test_enumerate_formula():
     f = Count((A("a"), A("b"), A("c")), ">=", 2)
     p = probability(f, {"a": 0.5, "b": 0.5, "c": 0.5})
-    assert p == 0.5
+    assert p == Fraction(1, 2)
     th = Theory.from_problog("0.5::a. 0.5::b. 0.5::c.\n")
     assert abs(th.probability(f) - 0.5) < 1e-12

@@ -175,6 +175,6 @@ def test_head_agent_skips_a_misreading_that_contradicts_its_belief():
     assert all(isinstance(p[1], PointAnswer) for p in played)
     sem = Agent.make("sem")
     _play(sem, stream)
-    assert sem.rejected == 0 and sem.belief.con("red(o2)", "base") == 1.0
+    assert sem.rejected == 0 and sem.belief.con("red(o2)", "base") == 1.0  # exact: Δ entails red(o2): the engine's 1.0 (φ ∧ Δ is Δ)
     with pytest.raises(InconsistentEvidence):  # only the head-only agent tolerates a contradiction
         sem.store_task(parse_refexpr("the one red cube"))

@@ -114,8 +114,8 @@ def test_table_4_2_csv(capsys, beliefs) -> None:
     assert frame["map"].dtype == np.int64
     assert list(frame["belief"]) == ["b1"] * 8 + ["b2"] * 8 + ["b23"] * 12
     byatom = {(r.belief, r.atom): r for r in frame.itertuples()}
-    assert byatom[("b1", "red(o2)")].grounded == 1.0
-    assert byatom[("b23", "blue(o4)")].map == 1 and byatom[("b23", "red(o4)")].grounded == 0.0
+    assert byatom[("b1", "red(o2)")].grounded == 1.0  # exact: CON by Fraction enumeration: forced true
+    assert byatom[("b23", "blue(o4)")].map == 1 and byatom[("b23", "red(o4)")].grounded == 0.0  # exact: CON by Fraction enumeration: forced false
     assert byatom[("b1", "red(o1)")].support == "-*" and byatom[("b2", "red(o1)")].support == "-"
     zp, zn = beliefs["b23"].prototypes.of("cube")
     r = byatom[("b23", "cube(o1)")]

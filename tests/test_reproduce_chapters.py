@@ -30,7 +30,7 @@ def test_chapter_5_is_the_dialogue_experiment_under_each_reading_and_both_thetas
         got = a / "code" / f"theta_{theta}"
         assert json.loads((got / "config.json").read_text()) == json.loads((b / "config.json").read_text())
         for name in ("results.csv", "turns.csv", "theta.csv", "stats.csv", "table_5_2.txt"):
-            assert (got / name).read_bytes() == (b / name).read_bytes(), (theta, name)
+            assert (got / name).read_bytes() == (b / name).read_bytes(), (theta, name)  # exact: same machine, same arithmetic: the contract's byte-identity
     table = pd.read_csv(a / "table_5_1.csv", keep_default_na=False)
     assert sorted(table["theta"].unique()) == ["thesis", "train"] and set(table["reading"]) == {"code"}
     assert {"thesis_p", "p_value"} <= set(table.columns)
@@ -75,7 +75,7 @@ def test_relational_is_chapter_4_with_pps_and_the_head_agent(tmp_path) -> None:
     assert len(beyond) == 4 and set(beyond["finding"]) == {relational.EXTENSION_FINDING}
     assert set(beyond["status"]) == {"ok"} and beyond["thesis_p"].eq("").all()
     ran = json.loads((relational.extension_folder(tmp_path, (14, 16)) / "config.json").read_text())
-    assert ran["objects"] == [14, 16] and ran["relational"] == 0.5
+    assert ran["objects"] == [14, 16] and ran["relational"] == 0.5  # exact: the configured value read back
     stats = pd.read_csv(tmp_path / "stats.csv", keep_default_na=False)
     got = stats[(stats["comparison"] == "sem-head")] if "comparison" in stats.columns else stats
     assert len(got) > 0

@@ -51,11 +51,11 @@ def _decision(chosen: CandidateScore, *others: CandidateScore) -> Decision:
 def test_the_settings_default_is_the_trainers_and_the_code_values_are_secure_yaml() -> None:
     assert TRAINER.default == DEFAULT_TRAINER == "code" and set(TRAINER.choices) == set(TRAINERS)
     code = TRAINER_DEFAULTS["code"]
-    assert (code.alpha, code.gamma, code.epsilon, code.theta0) == (0.1, 0.99, 0.0, (0.2, 1.5))
+    assert (code.alpha, code.gamma, code.epsilon, code.theta0) == (0.1, 0.99, 0.0, (0.2, 1.5))  # exact: configured defaults
     assert DialogueConfig(trainer="code").sarsa_params() == SarsaParams(0.1, 0.99, 0.0)
     assert DialogueConfig().sarsa_params() == SarsaParams(0.1, 0.99, 0.0)  # the default trainer's
     assert DialogueConfig(trainer="plain").sarsa_params() == SarsaParams(0.1, 0.99, 0.1)
-    assert DialogueConfig(trainer="code", epsilon=0.2).sarsa_params().epsilon == 0.2
+    assert DialogueConfig(trainer="code", epsilon=0.2).sarsa_params().epsilon == 0.2  # exact: the configured value
     with pytest.raises(ItlError, match="trainer 'adam' is not one of"):
         DialogueConfig(trainer="adam")
     with pytest.raises(ItlError, match="algorithm2 needs α ≤ 1"):
@@ -76,7 +76,7 @@ def test_plain_and_algorithm2_one_step_by_hand() -> None:
     np.testing.assert_allclose(theta, [1 - 0.274 / 3.44, 1 + 0.0685 / 3.44], atol=1e-12)
     assert delta == pytest.approx(-1.37, abs=1e-12)
     # small features keep the printed step: ‖h‖² = 0.25 + 0.09, c < 1 → α
-    assert safe_step_size(np.array([0.5, -0.3]), None, 0.1, 0.99) == 0.1
+    assert safe_step_size(np.array([0.5, -0.3]), None, 0.1, 0.99) == 0.1  # exact: α / max(1, |c|) with |c| < 1 is α
 
 
 def test_the_first_question_overshoots_under_plain_but_not_under_algorithm2() -> None:
@@ -187,7 +187,7 @@ def test_a_non_default_trainer_is_named_in_the_reading_theta_csv_and_summary(tmp
     summary = pd.read_csv(tmp_path / "a" / "theta_summary.csv")
     assert list(summary["agent"]) == ["sem"] and list(summary["trainer"]) == ["algorithm2"]
     assert summary["theta_info_mean"].iloc[0] == pytest.approx(theta["theta_info"].iloc[0], abs=1e-12)
-    assert (summary["thesis_theta_info"].iloc[0], summary["thesis_theta_reward"].iloc[0]) == (0.2, 1.5)
+    assert (summary["thesis_theta_info"].iloc[0], summary["thesis_theta_reward"].iloc[0]) == (0.2, 1.5)  # exact: the thesis constants read back from the CSV
     assert "trainer=algorithm2" in (tmp_path / "a" / "traces.txt").read_text()
 
 
@@ -199,8 +199,8 @@ def test_theta_summary_by_hand() -> None:
     assert s.loc["sem", "theta_info_mean"] == pytest.approx(0.2, abs=1e-15)
     assert s.loc["sem", "theta_info_sd"] == pytest.approx(math.sqrt(0.02), abs=1e-15)  # (0.1² + 0.1²) / (2 − 1)
     assert s.loc["sem", "theta_reward_sd"] == pytest.approx(math.sqrt(0.5), abs=1e-15)
-    assert s.loc["mix1", "theta_reward_sd"] == 0.0
-    assert (s.loc["sem", "thesis_theta_info"], s.loc["sem", "thesis_theta_reward"]) == (0.2, 1.5)
+    assert s.loc["mix1", "theta_reward_sd"] == 0.0  # exact: the sd of equal values is 0
+    assert (s.loc["sem", "thesis_theta_info"], s.loc["sem", "thesis_theta_reward"]) == (0.2, 1.5)  # exact: the thesis constants
     assert math.isnan(s.loc["mix1", "thesis_theta_info"])  # the thesis gives the mixed agents no θ
 
 

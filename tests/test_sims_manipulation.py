@@ -55,7 +55,7 @@ def test_pick_place_steps_and_errors():
     with pytest.raises(SceneError):
         env.place()
     obs, reward, term, trunc, _ = env.step({"op": "pick", "object": "o3"})
-    assert "o3" not in [r["id"] for r in obs["objects"]] and reward == 0.0 and not term and not trunc
+    assert "o3" not in [r["id"] for r in obs["objects"]] and reward == 0.0 and not term and not trunc  # exact: a reward of 0
     with pytest.raises(SceneError):
         env.pick("o1")
     obs, *_ = env.step({"op": "place", "relation": "behind", "landmark": "o1"})

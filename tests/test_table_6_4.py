@@ -31,7 +31,8 @@ def test_by_hand_sem_apart_mf1_overlapping_corr_three_attempts() -> None:
     t = table_6_4(results, "eig")
     assert list(t["agent"].unique()) == ["corr", "base", "sem"] and len(t) == 9
     c = cell(t, "corr", "attempts")  # corrections + 1 = 3 in every task
-    assert (c["mean"], c["ci95"], c["thesis_mean"], c["finding_matched"]) == (3.0, 0.0, 3.0, True)
+    # within 2.5-3.5 the value is the calibration target of --confusion, so the table says calibrated, not a match
+    assert (c["mean"], c["ci95"], c["thesis_mean"], c["finding_matched"]) == (3.0, 0.0, 3.0, "calibrated")  # exact: counts
     assert c["finding"] == FINDINGS_6_4["attempts"] and cell(t, "sem", "attempts")["finding_matched"] == ""
     # cR: sem's two runs both 1.0 (CI 0), base's [-3, -2]: mean -2.5, half 12.706 * 0.5 = 6.35 -> reaches 3.85
     half = 12.706204736174694 * 0.5
@@ -39,7 +40,7 @@ def test_by_hand_sem_apart_mf1_overlapping_corr_three_attempts() -> None:
     assert not cell(t, "sem", "cR")["finding_matched"] and not cell(t, "base", "cR")["finding_matched"]
     assert cell(t, "sem", "mF1")["mean"] == pytest.approx(55.0, abs=1e-12)
     assert all(cell(t, a, "mF1")["finding_matched"] is True for a in ("corr", "base", "sem"))
-    assert cell(t, "sem", "cR")["thesis_mean"] == 0.47 and bool(cell(t, "sem", "cR")["thesis_marked"])
+    assert cell(t, "sem", "cR")["thesis_mean"] == 0.47 and bool(cell(t, "sem", "cR")["thesis_marked"])  # exact: a thesis constant
 
 
 def test_sem_apart_when_the_intervals_part() -> None:
@@ -48,7 +49,7 @@ def test_sem_apart_when_the_intervals_part() -> None:
     t = table_6_4(results, "eig")
     assert cell(t, "sem", "cR")["finding_matched"] is True and cell(t, "corr", "cR")["finding_matched"] is True
     assert cell(t, "sem", "mF1")["finding_matched"] is False  # 90 % and 50 %, no spread: apart
-    assert cell(t, "corr", "attempts")["mean"] == 3.0
+    assert cell(t, "corr", "attempts")["mean"] == 3.0  # exact: the mean of equal counts
 
 
 def test_without_sem_no_cr_finding() -> None:

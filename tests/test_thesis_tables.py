@@ -39,6 +39,12 @@ def curves(gap: float, seed: int, final_gap: float | None = None, base_level: fl
     return frame(out)
 
 
+def scipy_run_p(results: pd.DataFrame, metric: str) -> float:
+    """The run-level test by hand: each run's curve mean, paired over runs."""
+    m = {a: results[results.agent == a].groupby("run")[metric].mean().sort_index().to_numpy() for a in ("sem", "base")}
+    return float(stats.ttest_rel(m["sem"], m["base"]).pvalue)
+
+
 def scipy_curve_p(results: pd.DataFrame, metric: str) -> tuple[float, float]:
     m = {a: results[results.agent == a].sort_values(["run", "task"])[metric].to_numpy().reshape(RUNS, TASKS)
          for a in ("sem", "base")}
@@ -55,8 +61,9 @@ def test_table_4_3_against_scipy_and_the_findings() -> None:
     for metric, row in zip(("cum_reward", "mean_f1"), table.itertuples(), strict=False):
         p, p_final = scipy_curve_p(res, metric)
         assert row.p_value == pytest.approx(p, rel=1e-12) and row.p_value_final == pytest.approx(p_final, rel=1e-12)
+        assert row.p_value_runs == pytest.approx(scipy_run_p(res, metric), rel=1e-12)
         assert row.significant is True and row.finding_matched is True and row.status == "ok"
-    assert table.thesis_p.tolist()[:2] == [7.6e-13, 4.3e-13]
+    assert table.thesis_p.tolist()[:2] == [7.6e-13, 4.3e-13]  # exact: thesis constants
     sem_final = res[(res.agent == "sem") & (res.task == TASKS - 1)].cum_reward.mean()
     base_final = res[(res.agent == "base") & (res.task == TASKS - 1)].cum_reward.mean()
     assert sem_final > 0 > base_final
@@ -64,7 +71,10 @@ def test_table_4_3_against_scipy_and_the_findings() -> None:
     assert table.finding_matched.tolist()[2:] == [False, True]  # π_sem's cR rises: the thesis's fall is not matched
     assert table.ours.tolist()[2:] == [f"π_sem ends at cR {sem_final:.3g}", f"π_base ends at cR {base_final:.3g}"]
     p, p_final = scipy_curve_p(res, "cum_reward")
-    assert table.ours[0].endswith(f"(p {p:.2g}); final gap {sem_final - base_final:+.3g} (p {p_final:.2g})")
+    p_runs = scipy_run_p(res, "cum_reward")
+    assert table.ours[0].endswith(f"(curve p {p:.2g}, run-level p {p_runs:.2g}); final gap {sem_final - base_final:+.3g} "
+                                  f"(p {p_final:.2g})")
+    assert table.id.tolist() == ["T4.3-01", "T4.3-02", "F4.3-01", "F4.3-01"]
 
 
 def test_table_4_3_without_results_says_not_run() -> None:
@@ -81,8 +91,9 @@ def test_table_4_4_grid_claims_and_trends() -> None:
         by_setting[s] = curves(gap=0.5 * (k + 1), seed=60 + k)
     table = thesis.table_4_4(by_setting, "thesis")
     single = table[~table.setting.str.contains("<")]
+    # every setting × metric once, and the final-value claim at 0.9 (thesis §4.4.2, Fig. 4.6b) beside its cell
     assert sorted(zip(single.setting, single.metric, strict=True)) == sorted(
-        (s, m) for s in thesis.TABLE_4_4_SETTINGS for m in ("cR", "mF1"))
+        [(s, m) for s in thesis.TABLE_4_4_SETTINGS for m in ("cR", "mF1")] + [("quantifier_prob=0.9", "mF1")])
     for row in single.itertuples():
         metric = {"cR": "cum_reward", "mF1": "mean_f1"}[row.metric]
         p, p_final = scipy_curve_p(by_setting[row.setting], metric)
@@ -90,11 +101,15 @@ def test_table_4_4_grid_claims_and_trends() -> None:
         assert row.significant is bool(p < 0.05)
     cell = table.set_index(["setting", "metric"])
     p46 = scipy_curve_p(by_setting["objects=4-6"], "mean_f1")[0]
-    assert cell.loc[("objects=4-6", "mF1"), "finding_matched"] is bool(p46 >= 0.05)
-    assert cell.loc[("quantifier_prob=0.9", "mF1"), "finding_matched"] is True
-    assert cell.loc[("objects=6-8", "cR"), "finding_matched"] == ""  # no thesis value for that cell
-    assert cell.loc[(" < ".join(thesis.TPS), "mF1"), "finding_matched"] is True
-    weaker = cell.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"]
+    assert cell.finding_matched.dtype == bool  # every cell now has a thesis value, so every cell has a verdict
+    assert bool(cell.loc[("objects=4-6", "mF1"), "finding_matched"]) is bool(p46 >= 0.05)
+    assert cell.loc[("quantifier_prob=0.9", "mF1"), "finding_matched"].tolist() == [True, True]  # above; ends below
+    # every cell has the thesis's value now (the initial-setup cells and the cR column too)
+    assert single[single.finding != "π_sem's final mF1 below π_base's"].thesis_p.notna().all()
+    assert cell.loc[("objects=6-8", "cR"), "thesis_p"] == pytest.approx(7.6e-13)
+    assert bool(cell.loc[("objects=6-8", "cR"), "finding_matched"]) is True
+    assert bool(cell.loc[(" < ".join(thesis.TPS), "mF1"), "finding_matched"]) is True
+    weaker = bool(cell.loc[("objects=6-8 < objects=8-10", "mF1"), "finding_matched"])
     p68, p810 = (scipy_curve_p(by_setting[s], "mean_f1")[0] for s in ("objects=6-8", "objects=8-10"))
     assert weaker is bool(p810 > p68)
     # a shrinking gap does not match "grows"; a missing setting gives no verdict
@@ -115,7 +130,7 @@ def test_rows_run_keeps_only_the_settings_that_ran() -> None:
 
     default = curves(gap=1.0, seed=3)
     full = table_6_2({"priors=default": default}, "questions=eig", [("sem", "base")])
-    assert len(full) == 3 * 2 and (full.status != "ok").sum() == 4  # two prior settings not run
+    assert len(full) == 3 * 2 and (full.status != "ok").sum() == 4  # exact: a count of rows; two prior settings not run
     compact = thesis.rows_run(full)
     assert list(compact.index) == [0, 1] and set(compact.setting) == {"priors=default"}
     assert (compact.status == "ok").all() and compact.equals(full[full.setting == "priors=default"].reset_index(drop=True))
@@ -147,7 +162,7 @@ def test_readings_table_against_scipy() -> None:
 def test_thesis_data_is_consistent(findings) -> None:
     """A claim of (non-)significance agrees with the thesis's own p-value; sweep settings are in the grid."""
     for f in findings:
-        if f.thesis_p is not None and ("significant" in f.claims or "greater" in f.claims):
+        if f.thesis_p is not None and {"significant", "greater", "less"} & set(f.claims):
             assert f.thesis_p < 0.05, f
         if "not_significant" in f.claims:  # the thesis's "later not conclusive" gives no p-value
             assert (f.thesis_p is not None and f.thesis_p >= 0.05) or (f.thesis_p is None and f.tasks), f
@@ -178,9 +193,16 @@ def test_table_6_2_has_all_18_cells_with_the_thesis_values() -> None:
     for row in table.itertuples():
         p_cr, p_mf = THESIS_6_2[row.setting.removeprefix("priors=")][row.comparison]
         assert row.thesis_p == (p_cr if row.metric == "cR" else p_mf)
-        assert row.finding == ("significant" if row.thesis_p < 0.05 else "not significant")
+        a, b = row.comparison.split("-")
+        assert row.finding == (f"π_{a} > π_{b}, p < 0.05" if row.thesis_p < 0.05 else "not significant")
         # sem > base > corr by a wide margin everywhere: the matches are exactly the thesis's significant cells
         assert row.finding_matched is (row.thesis_p < 0.05)
+    # the same gaps the other way (corr > base > sem): significant, but the wrong way, so never a match
+    flipped = res.assign(agent=res.agent.map({"corr": "sem", "sem": "corr", "base": "base"}))
+    wrong = table_6_2({f"priors={s}": flipped for s in THESIS_6_2}, "thesis", pairs)
+    sig = wrong[wrong.thesis_p < 0.05]
+    assert (sig.significant == True).all() and (sig.mean_difference < 0).all()  # noqa: E712
+    assert not sig.finding_matched.any()
 
 
 LONG = 60

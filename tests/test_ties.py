@@ -47,7 +47,7 @@ def test_tie_is_relative_with_an_absolute_floor() -> None:
     assert tie(0.0, 0.9e-12) and not tie(0.0, 1.1e-12)
     assert tie(5e-13, -4e-13) and not tie(1e-20, 2e-20, atol=0.0)  # relative only: a factor 2 apart
     assert tie(float("-inf"), float("-inf")) and not tie(float("-inf"), -1e300)
-    assert RTOL == 1e-9 and ATOL == 1e-12
+    assert RTOL == 1e-9 and ATOL == 1e-12  # exact: the module's constants
 
 
 def test_the_winner_is_the_first_candidate_tying_with_the_best() -> None:
@@ -90,7 +90,7 @@ def test_the_hook_changes_only_the_comparison_and_is_undone() -> None:
         seen = compared(values)
         assert seen != values and all(abs(s - v) <= 1e-13 * v for s, v in zip(seen, values, strict=True))
         assert os.environ["ITL_TIE_PERTURB"] == "3:1e-13"
-    assert values == [0.1, 0.2] and compared(values) == values and "ITL_TIE_PERTURB" not in os.environ
+    assert values == [0.1, 0.2] and compared(values) == values and "ITL_TIE_PERTURB" not in os.environ  # exact: the list given, unchanged
 
 
 def test_counts_see_the_tied_decisions() -> None:

@@ -73,7 +73,7 @@ def test_both_orders_match_the_enumerator(case):
         assert set(got) == set(want)
         for k, v in got.items():
             assert abs(v - float(want[k])) <= TOL, (order, k, v, want[k])
-        assert abs(th.mpe()[1] - float(oracle.mpe_value())) <= TOL, order
+        assert abs(th.mpe().conditional - float(oracle.mpe_value())) <= TOL, order
         assert abs(th.probability(query) - float(oracle.probability(query))) <= TOL, order
 
 

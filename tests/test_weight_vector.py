@@ -23,8 +23,8 @@ def hexes(values) -> list[str]:
 
 def test_a_vector_reads_as_its_dict() -> None:
     w = WeightVector(NAMES, [0.5, 0.25, 1, 0.0, 0.125])
-    assert dict(w) == {"c": 0.5, "r": 0.25, "a": 1.0, "g": 0.0, "b": 0.125} and list(w) == list(NAMES)
-    assert len(w) == 5 and w["a"] == 1.0 and "g" in w and "z" not in w and w.get("z") is None
+    assert dict(w) == {"c": 0.5, "r": 0.25, "a": 1.0, "g": 0.0, "b": 0.125} and list(w) == list(NAMES)  # exact: the weights the test set, read back
+    assert len(w) == 5 and w["a"] == 1.0 and "g" in w and "z" not in w and w.get("z") is None  # exact: the weight 1 given, stored as a float
     with pytest.raises(KeyError):
         w["z"]
     assert dict(pickle.loads(pickle.dumps(w))) == dict(w)

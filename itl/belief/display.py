@@ -98,7 +98,8 @@ def _shade(p: float) -> str:
 
 
 def belief_html(b: Any) -> str:
-    """Objects × symbols grid of CON_{w_g}, with w_b and w_g per cell; then derived atoms and Δ."""
+    """Objects × symbols grid of CON_{w_g}, with w_b and w_g per cell; then the rules' probabilistic facts,
+    the derived atoms (rule heads) and Δ."""
     cg = b.marginals("grounded")
     wb, wg = b.base_weights, b.grounded_weights
     mp = b.map_assignment("grounded")
@@ -117,10 +118,12 @@ def belief_html(b: Any) -> str:
     grid = (f"<table><thead><tr><th></th>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
             if b.vocabulary else "<p>(no symbols known yet)</p>")
     atoms = set(b.atoms())
-    derived = [(k, v) for k, v in cg.items() if k not in atoms]
-    extra = ""
-    if derived:
-        extra = "<p>derived atoms: " + ", ".join(f"<code>{html.escape(k)}</code> {v:.3f}" for k, v in derived) + "</p>"
+    rule_facts = set(b.theory.atoms) - atoms  # the rules' own probabilistic facts (0.6::on(o1,o2).)
+    facts = [(k, v) for k, v in cg.items() if k in rule_facts]
+    derived = [(k, v) for k, v in cg.items() if k not in atoms and k not in rule_facts]
+    extra = "".join(f"<p>{title}: " + ", ".join(f"<code>{html.escape(k)}</code> {v:.3f}" for k, v in part) + "</p>"
+                    for title, part in (("probabilistic facts of the rules", facts),
+                                        ("derived atoms (rule heads)", derived)) if part)
     msgs = "".join(f"<li>{html.escape(src or str(f))}</li>" for f, src in b.delta)
     rules = ", ".join(html.escape(str(r.name)) for r in b.rules())
     return (f"<div><p><b>Belief</b>: {len(b.objects)} objects, vocabulary {html.escape(', '.join(b.vocabulary))}"

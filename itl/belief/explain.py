@@ -1,7 +1,8 @@
 """``b.explain(atom)``: where the belief's numbers for one atom come from.
 
 - its base weight w_b (the prior) and grounded weight w_g (the prototype network's output);
-- its marginals CON_{w_b}(A | b) and CON_{w_g}(A | b), and its value in MAP_w(b);
+- its marginals CON_{w_b}(A | b) and CON_{w_g}(A | b), and its value in MAP_w(b) (for an atom of the rules,
+  its value in the MPE world ``b.mpe()``, where the rules' probabilistic facts take their values too);
 - every message of Δ that mentions it, and what that message alone does to it under the base
   weights: *forces* it true/false (alone it leaves one value), or *constrains* it (alone it moves
   the marginal to the value shown); messages that do not mention it act only through other atoms;
@@ -14,6 +15,7 @@
 from __future__ import annotations
 
 import html
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,6 +25,7 @@ from itl.reasoning.query import UnknownName, hint, parse_goal, to_formula
 from itl.ties import tie
 
 FORCE_TOL = 1e-12
+HTML_WIDTH = 100  # characters per line of the HTML view
 
 
 @dataclass(frozen=True)
@@ -69,7 +72,11 @@ class Explanation:
         return "\n".join(self.lines())
 
     def _repr_html_(self) -> str:
-        return "<pre>" + html.escape(str(self)) + "</pre>"
+        # lines wrapped between words (a notebook's output CSS breaks a long <pre> line inside a word)
+        wrapped = "\n".join(textwrap.fill(line, HTML_WIDTH, subsequent_indent="    ", break_long_words=False,
+                                           break_on_hyphens=False) for line in self.lines())
+        return ("<pre style='white-space: pre-wrap; word-break: normal; overflow-wrap: normal'>"
+                + html.escape(wrapped) + "</pre>")
 
 
 def _literal(key: str, value: bool) -> Formula:
@@ -140,8 +147,10 @@ def explain(b: Any, atom: str, kind: str = "grounded", *, base_theory: Callable[
     mp = b.map_assignment(kind)
     if key in mp:
         map_value = mp[key]
-    else:  # a derived atom: its value in the MAP world
-        map_value = b.theory.conjoin(_world(mp)).probability(a, weights=weights) > 0.5 if mp else cg[key] > 0.5
+    else:  # a rule's own probabilistic fact or a derived atom: its value in the MPE world (b.mpe()), which
+        # sets the rules' facts too (averaging over them instead could contradict that world)
+        world = b.mpe(kind)
+        map_value = world.facts[key] if key in world.facts else world.derived.get(key, cg[key] > 0.5)
     # messages that mention the atom, each alone on the base program
     messages = []
     mentioned = [(i, f, src) for i, (f, src) in enumerate(s.delta, start=1) if key in {x.key for x in f.atoms()}]

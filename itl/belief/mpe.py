@@ -20,9 +20,9 @@ assignments of a belief differ by whole weight ratios.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
+from itl.reasoning.mpe_world import MpeWorld
 from itl.ties import RTOL as TIE_RTOL
 
 TIE_RULE = ("ties between equally probable assignments go to false, atom by atom in object-major order "
@@ -41,24 +41,17 @@ def canonical_mpe(theory: Any, weights: Mapping[str, float], order: Sequence[str
     return {k: bool(assign[k]) for k in keys}
 
 
-@dataclass(frozen=True, slots=True)
-class MpeWorld:
-    """The most probable world of a belief, as ProbLog users know it from ``problog mpe``.
-
-    ``assignment``: the grounded atoms (what :meth:`Belief.map_assignment` returns, same tie rule);
-    ``derived``: each derived atom of the user rules, true or false in that world;
-    ``probability``: P(world | Δ) of the whole world (every probabilistic atom of the theory,
-    including members of a user's annotated disjunction, which are maximised over, not reported).
-    """
-
-    assignment: dict[str, bool]
-    derived: dict[str, bool]
-    probability: float
-
-
 def mpe_world(theory: Any, weights: Mapping[str, float], order: Sequence[str]) -> MpeWorld:
-    """The canonical MPE (:func:`canonical_mpe`) with its derived atoms and probability."""
+    """The canonical MPE (:func:`canonical_mpe`) as a belief shows it: ``assignment`` the grounded atoms
+    (``order``), ``facts`` the rules' own probabilistic facts and AD members, ``derived`` the rule heads; its
+    joint ``probability`` P(world, Δ) and ``conditional`` P(world | Δ)."""
     known = set(theory.atoms)
     keys = [k for k in order if k in known]
-    full, probability = theory.mpe(weights=weights, prefer_false=keys, tol=TIE_RTOL)
-    return MpeWorld({k: bool(full[k]) for k in keys}, theory.query_truth(full), probability)
+    world = theory.mpe(weights=weights, prefer_false=keys, tol=TIE_RTOL)
+    grounded = set(keys)
+    facts = {a: v for a, v in world.assignment.items() if a not in grounded}
+    derived = {a: v for a, v in world.derived.items() if a not in grounded and a not in facts}
+    return MpeWorld({k: world.assignment[k] for k in keys}, derived, world.probability, world.conditional, facts)
+
+
+__all__ = ["TIE_RULE", "MpeWorld", "canonical_mpe", "mpe_world"]

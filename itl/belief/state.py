@@ -445,24 +445,30 @@ class Belief:
         return explain(self, atom, kind, base_theory=lambda: _make_theory(s.scene, s.vocabulary, s.rules,
                                                                           s.base_weights, s.derived))
 
-    def map_assignment(self, kind: WeightKind = "grounded", given: Formula | None = None) -> dict[str, bool]:
+    def map_assignment(self, kind: WeightKind = "grounded", given: Formula | str | None = None) -> dict[str, bool]:
         """MAP_w(b): the most probable complete assignment of the grounded atoms given Δ (MPE); with
-        ``given``, of Δ ∧ given — a hypothetical condition (e.g. the instruction's Φ(t)) that is not stored.
+        ``given``, of Δ ∧ given — a hypothetical condition (e.g. the instruction's Φ(t); a ground Formula
+        or ProbLog text) that is not stored.
 
         Ties: see :data:`itl.belief.mpe.TIE_RULE` (false first, object-major)."""
+        if given is not None and not isinstance(given, Formula | str):
+            self._given(given, "map_assignment")  # the error naming the operation (before it is a cache key)
         key = ("mpe", kind, given)
         cache = self._s.cache
         if key not in cache:
-            theory = self._s.theory if given is None else self._given(given)
+            theory = self._s.theory if given is None else self._given(given, "map_assignment")
             cache[key] = canonical_mpe(theory, self.weights(kind), self.atoms())
         return dict(cache[key])
 
-    def mpe(self, kind: WeightKind = "grounded", given: Formula | None = None) -> MpeWorld:
+    def mpe(self, kind: WeightKind = "grounded", given: Formula | str | None = None) -> MpeWorld:
         """The most probable explanation (ProbLog's MPE; here also called MAP_w(b)) as a
         :class:`~itl.belief.mpe.MpeWorld`: the assignment of the grounded atoms (equal to
-        :meth:`map_assignment`, same tie rule), the truth of every derived atom of the user rules in
-        that world, and its probability P(world | Δ) (with ``given``: of Δ ∧ given)."""
-        theory = self._s.theory if given is None else self._given(given)
+        :meth:`map_assignment`, same tie rule), the rules' own probabilistic facts (``facts``), the truth
+        of every derived atom of the user rules in that world (``derived``), its joint probability
+        P(world, Δ) (``probability``, what ``problog mpe`` prints for :meth:`to_problog`'s program) and
+        the conditional P(world | Δ) (``conditional``).  ``given``: a hypothetical condition (a ground
+        Formula or ProbLog text such as ``"red(o1)"``), not stored: the MPE of Δ ∧ given."""
+        theory = self._s.theory if given is None else self._given(given, "mpe")
         return mpe_world(theory, self.weights(kind), self.atoms())
 
     def map_model(self, kind: WeightKind = "grounded", given: Formula | None = None) -> Any:
@@ -475,8 +481,17 @@ class Belief:
         true += self._derived_in_map(kind, given)
         return Model.from_atoms(self.objects, true)
 
-    def _given(self, formula: Formula) -> Any:
-        """The theory Δ ∧ formula (ground, over known symbols), for hypothetical queries."""
+    def _given(self, formula: Formula | str, operation: str = "map_assignment") -> Any:
+        """The theory Δ ∧ formula (ground, over known symbols; a Formula or ProbLog text), for hypothetical
+        queries; errors name ``operation``'s ``given=``."""
+        what = f"{operation}(given=...)"
+        if isinstance(formula, str):
+            from itl.belief.query import belief_formula
+
+            formula = belief_formula(self, formula, what)
+        elif isinstance(formula, RefExpr | Quantified) or not isinstance(formula, Formula):
+            raise ItlError(f"{what} takes a ground formula or ground ProbLog text (\"red(o1), \\+ cube(o2)\"), "
+                           f"got {type(formula).__name__}")
         f, new = _prepare(self._s, formula)
         if new:
             raise ItlError(f"hypothetical condition uses unknown symbols {', '.join(new)}; extend the vocabulary first")

@@ -80,6 +80,28 @@ def infer_files(seeds: list[int], directory: str | Path) -> list[tuple[str, Path
     return out
 
 
+#: fact counts of the large fact files of ``itl bench infer`` (``--facts``): loading must be linear in them
+FACT_COUNTS = (10_000, 40_000)
+
+
+def facts_program_text(n: int) -> str:
+    """A ProbLog file of ``n`` probabilistic facts ``0.k::f(cI).``, a rule, evidence on one fact and queries
+    on three: the time is loading (parsing, grounding), which must grow linearly with ``n``."""
+    lines = [f"0.{i * 7 % 9 + 1}::f(c{i})." for i in range(n)]
+    lines += ["g(X) :- f(X).", "evidence(f(c2)).", "query(f(c0)).", "query(g(c1)).", f"query(f(c{n - 1}))."]
+    return "\n".join(lines) + "\n"
+
+
+def fact_files(counts: list[int], directory: str | Path) -> list[tuple[str, Path]]:
+    """Write a :func:`facts_program_text` file per count into ``directory``."""
+    out = []
+    for n in counts:
+        p = Path(directory) / f"facts_{n}.pl"
+        p.write_text(facts_program_text(n), encoding="utf-8")
+        out.append((f"{n} facts", p))
+    return out
+
+
 def infer_row(label: str, path: Path, cap: float, mem_gib: float | None = MEM_CAP_GIB) -> InferRow:
     """``problog FILE`` then ``itl infer FILE``, each a capped subprocess; outputs compared."""
     pl = run_capped([*problog_cmd(), str(path)], cap, mem_gib)
@@ -102,12 +124,14 @@ def infer_row(label: str, path: Path, cap: float, mem_gib: float | None = MEM_CA
 
 
 def bench_infer(
-    seeds: list[int], cap: float = 60.0, mem_gib: float | None = MEM_CAP_GIB, progress=None
+    seeds: list[int], cap: float = 60.0, mem_gib: float | None = MEM_CAP_GIB, progress=None,
+    facts: list[int] | tuple[int, ...] = FACT_COUNTS,
 ) -> list[InferRow]:
-    """Rows for every seed's 8×6×3 file and belief_8x13x4.pl (one untimed warm-up of each command first)."""
+    """Rows for every seed's 8×6×3 file, belief_8x13x4.pl and a file of each count of ``facts`` (one untimed
+    warm-up of each command first)."""
     rows = []
     with tempfile.TemporaryDirectory(prefix="itl-bench-infer-") as d:
-        files = infer_files(seeds, d)
+        files = infer_files(seeds, d) + fact_files(list(facts), d)
         warm = Path(d) / "warm.pl"
         warm.write_text("0.5::a.\nquery(a).\n", encoding="utf-8")
         run_capped([*problog_cmd(), str(warm)], cap, mem_gib)

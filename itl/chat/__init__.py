@@ -4,6 +4,9 @@
 - :mod:`~itl.chat.reading` — the person's line → a message (pointing by ids, the English parser);
 - :mod:`~itl.chat.session` — :class:`Session`: reads the person's lines (tasks, replies, commands);
 - :mod:`~itl.chat.commands` — the ``:commands`` (``:belief``, ``:why``, ``:scene``, ``:save``, …);
+- :mod:`~itl.chat.program_view` — ``:program`` (short) and ``:program all``;
+- :mod:`~itl.chat.undo` — ``:undo``: the person's last line taken back, with all it caused;
+- :mod:`~itl.chat.role` — what the commands and views need of a session (a Protocol: no import circle);
 - :mod:`~itl.chat.memory` — the memory file: loaded into the first scene, saved on ``:save`` / ``:quit`` / close;
 - :mod:`~itl.chat.stage` — the scenes on the table and their pictures, shown inline in a notebook;
 - :mod:`~itl.chat.summary` — how a session shows itself (``repr``, the notebook's HTML view);

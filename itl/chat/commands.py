@@ -8,16 +8,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from itl.belief.state import Belief
 from itl.chat.memory import fallback_path, write_memory
+from itl.chat.program_view import short_program, whole_program
 from itl.chat.reading import ChatInputError
 from itl.chat.reply import Reply, refused
+from itl.chat.role import ChatSession
 from itl.interaction.env import Percept
-
-if TYPE_CHECKING:
-    from itl.chat.session import Session
 
 HELP = """\
 Teach the learner in English; point by writing object ids after the sentence.
@@ -29,28 +27,29 @@ Teach the learner in English; point by writing object ids after the sentence.
              after 'I have finished the task.': You have executed the task correctly. · No. This is R. o4
   commands   :belief              marginals CON_w_g(p(o)) of every atom (* = true in the MAP model)
              :why o3 red          where the numbers of red(o3) come from (Belief.explain)
-             :program             the belief as a ProbLog program
+             :program [all]       the belief as a ProbLog program (short; all: every line)
+             :undo                take back your last message and what followed from it
              :scene [SEED]        a new scene (the memory persists, Δ resets)
              :picture             draw the current scene again
              :save [FILE]         write the memory (atomic); also on :quit, Ctrl-D, Ctrl-C with --memory
              :quit                leave (also Ctrl-D, Ctrl-C)"""
 
-NO_ARGUMENT = ("help", "belief", "program", "picture", "quit", "exit", "q")
+NO_ARGUMENT = ("help", "belief", "picture", "undo", "quit", "exit", "q")
 
 
-def run_command(session: Session, line: str) -> Reply:
+def run_command(session: ChatSession, line: str) -> Reply:
     """Carry out the ``:command`` of ``line`` (its name in any case, then its argument)."""
     name, _, rest = line[1:].partition(" ")
     name, rest = name.lower(), rest.strip()
-    commands: dict[str, Callable[[Session, str], Reply]] = {
+    commands: dict[str, Callable[[ChatSession, str], Reply]] = {
         "help": lambda s, r: Reply(HELP.splitlines()), "belief": lambda s, r: Reply(belief_table(s.belief)),
-        "why": why, "program": lambda s, r: Reply(s.belief.program().rstrip("\n").splitlines()),
+        "why": why, "program": program, "undo": lambda s, r: s.undo(),
         "scene": new_scene, "picture": lambda s, r: s.stage.scene_picture(),
         "save": save, "quit": leave, "exit": leave, "q": leave,
     }
     if name not in commands:
-        raise ChatInputError(f"unknown command ':{name}'; commands: :belief, :why o3 red, :program, :scene, "
-                             ":picture, :save, :quit, :help")
+        raise ChatInputError(f"unknown command ':{name}'; commands: :belief, :why o3 red, :program [all], :undo, "
+                             ":scene, :picture, :save, :quit, :help")
     if rest and name in NO_ARGUMENT:
         raise ChatInputError(f":{name} takes no argument")
     return commands[name](session, rest)
@@ -74,7 +73,15 @@ def belief_table(b: Belief) -> list[str]:
     return lines
 
 
-def why(session: Session, rest: str) -> Reply:
+def program(session: ChatSession, rest: str) -> Reply:
+    """``:program`` (the short view) or ``:program all`` (every line): the belief as a ProbLog program."""
+    if rest.lower() not in ("", "all"):
+        raise ChatInputError(f":program takes no argument or 'all', not {rest!r}")
+    view = whole_program if rest else short_program
+    return Reply(view(session.belief))
+
+
+def why(session: ChatSession, rest: str) -> Reply:
     """``:why o3 red`` (or ``:why red(o3)``): where the numbers of one atom come from."""
     words = rest.replace("(", " ").replace(")", " ").replace(",", " ").split()
     if len(words) < 2:
@@ -89,7 +96,7 @@ def why(session: Session, rest: str) -> Reply:
     return Reply(str(session.belief.explain(f"{symbol}({obj})")).splitlines())
 
 
-def new_scene(session: Session, rest: str) -> Reply:
+def new_scene(session: ChatSession, rest: str) -> Reply:
     """``:scene [SEED]``: a new simulated scene; the task in progress is dropped, Δ resets, the memory stays."""
     stage = session.stage
     if rest and not rest.isdigit():
@@ -113,13 +120,13 @@ def new_scene(session: Session, rest: str) -> Reply:
                                          f"{', '.join(world.objects)}; Δ is empty, the memory is kept"])
 
 
-def save(session: Session, rest: str) -> Reply:
+def save(session: ChatSession, rest: str) -> Reply:
     """``:save [FILE]``: write the memory; a file that works after the memory file failed becomes it."""
     memory = session.memory
     path = Path(rest) if rest else memory.path
     if path is None:
         raise ChatInputError("no memory file: start with --memory FILE or say ':save FILE'")
-    problem = write_memory(session.belief, path)
+    problem = write_memory(session.belief, path, session.stage.table())
     if problem is not None:
         if path == memory.path:
             memory.failed = True
@@ -134,12 +141,12 @@ def save(session: Session, rest: str) -> Reply:
     return Reply(lines)
 
 
-def leave(session: Session, rest: str) -> Reply:
+def leave(session: ChatSession, rest: str) -> Reply:
     """``:quit`` (``:exit``, ``:q``): save the memory and leave; if it cannot be saved, stay."""
     memory = session.memory
     if memory.path is None:
         return Reply(quit=True)
-    problem = write_memory(session.belief, memory.path)
+    problem = write_memory(session.belief, memory.path, session.stage.table())
     if problem is not None:  # leaving now would lose the lesson
         memory.failed = True
         return refused(f"{problem}; the session stays open so that the lesson is not lost: ':save FILE' "

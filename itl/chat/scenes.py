@@ -15,7 +15,10 @@ gives none; a move then places boxes next to each other without a collision chec
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -36,6 +39,7 @@ class SimScenes:
         self.domain, self.n_objects = domain, n_objects
         self._featurizer = get_featurizer(featurizer)
         self._env = None
+        self.drawn = None  # the scene description of the last scene drawn, before any move
 
     @property
     def env(self):  # noqa: ANN201 - itl_sims.env.TabletopEnv, imported lazily (MuJoCo)
@@ -53,8 +57,44 @@ class SimScenes:
         obs, _ = env.reset(seed=seed, options=options)
         records = [r for r in obs["objects"] if r["kind"] in MOVABLE]
         model, boxes = model_from_records(records)
+        self.drawn = env.scene
         x = np.asarray(self._featurizer(object_patches(obs["image"], records)), dtype=np.float64)
         return World(scene_id, model, x, image=obs["image"], bboxes=boxes, env=env, spec=env.scene)
+
+    def table(self, world: World | None) -> dict[str, Any] | None:
+        """Where the objects of the simulated scene ``world`` stand (domain, seed, id -> [x, y, z, yaw]) when
+        the learner moved some since it was drawn (None otherwise): the memory file keeps it, and the next
+        chat with the same seed puts them back (:meth:`arranged`)."""
+        env = world.simulator if world is not None else None
+        spec = env.scene if env is not None else None
+        if spec is None or self.drawn is None or spec == self.drawn:
+            return None
+        return {"domain": spec.domain, "seed": spec.seed,
+                "poses": {o.id: [o.pose.x, o.pose.y, o.pose.z, o.pose.yaw] for o in spec.objects}}
+
+    def arranged(self, world: World, table: Mapping[str, Any] | None) -> World | None:
+        """``world`` (the scene just drawn) with its objects where ``table`` (:meth:`table`) puts them, or as
+        drawn with ``table`` None, in the simulator too; None, and the simulator untouched, when the table is
+        of another scene."""
+        from itl_sims.scene import Pose
+
+        env = self.env
+        spec = env.scene
+        if table is None:
+            if self.drawn is None:
+                return None
+            env.load(self.drawn)
+        else:
+            poses = table.get("poses", {})
+            if (spec is None or table.get("domain") != spec.domain or table.get("seed") != spec.seed
+                    or set(poses) != {o.id for o in spec.objects}):
+                return None
+            env.load(replace(spec, objects=tuple(o.with_pose(Pose(*(float(v) for v in poses[o.id])))
+                                                 for o in spec.objects)))
+        records = [r for r in env.records() if r["kind"] in MOVABLE]
+        model, boxes = model_from_records(records)
+        return World(world.scene_id, model, world.embeddings, image=env.render("top"), bboxes=boxes, env=env,
+                     spec=env.scene)
 
     def render(self, view: str) -> np.ndarray:
         return self.env.render(view)

@@ -45,6 +45,7 @@ from itl.chat.stage import Stage, check_options, present_opening
 from itl.chat.summary import summary, summary_html, summary_text
 from itl.chat.teacher import HumanTask, HumanTeacher
 from itl.chat.typos import Typo, find_typo, known_words, message_symbols, yes_or_no
+from itl.chat.undo import take_back
 from itl.errors import InconsistentEvidence
 from itl.inputs import MAX_EXPRESSION_CHARS
 from itl.interaction.actions import Pick, Place
@@ -87,19 +88,31 @@ class Session:
         check_options(domain, view, seed, objects)
         self.memory = Memory(memory)  # a file that cannot be written is refused before anything starts
         spec = agent_spec(agent)
-        self.agent = Agent.make(agent, a_referent=a_referent,
-                                questions=policy if policy is not None else chat_policy(questions, spec, theta, a_referent))
+        self._new_agent = lambda: Agent.make(agent, a_referent=a_referent, questions=policy if policy is not None
+                                             else chat_policy(questions, spec, theta, a_referent))
         self.stage = Stage(domain, objects, seed, view, out, display)
-        self.lexicon = Lexicon.default(self.stage.domain)
-        self.conversation = Conversation(self.agent, self.stage, self.lexicon)
         self.typo: Typo | None = None  # a line held back by "did you mean …?", until yes or no
         self._new_words: set[str] = set()  # words the person confirmed are new (not asked again)
         self.closed = False
-        world, lines = self.stage.first_scene(scene)
-        self.lexicon = self.conversation.lexicon = Lexicon.default(self.stage.domain)  # the scene file's domain
-        self.opening = self.stage.scene_picture(lines + self.memory.start_belief(self.agent, world))
+        self._scene = scene
+        self._said: list[str] = []  # the person's lines that changed the lesson, in order (what :undo replays)
+        self._memory_at_start = self.memory.text()  # the file as it was (a :save may overwrite it; :undo replays)
+        self.opening = self.stage.scene_picture(self._begin(self.memory.path))
         if self.stage.display:
             present_opening(self.opening, self._show)
+
+    def _begin(self, memory: Path | None) -> list[str]:
+        """A new learner, conversation and first scene, the learner's memory loaded from ``memory``."""
+        self.agent = self._new_agent()
+        self.lexicon = Lexicon.default(self.stage.domain)
+        self.conversation = Conversation(self.agent, self.stage, self.lexicon)
+        world, lines = self.stage.first_scene(self._scene)
+        self.lexicon = self.conversation.lexicon = Lexicon.default(self.stage.domain)  # the scene file's domain
+        arrange = self.stage.sim.arranged if not self.stage.logical else None
+        loaded, table = self.memory.start_belief(self.agent, world, arrange, memory)
+        if table is not world:  # the scene as the learner left it (a move task): its objects put back
+            self.stage.enter(table)
+        return lines + loaded
 
     # ---- the state ------------------------------------------------------------------------------
     @property
@@ -216,10 +229,16 @@ class Session:
         except InconsistentEvidence as exc:
             return refused(f"that contradicts what you said before in this scene ({first_line(exc)}); "
                            "nothing was updated")
+        if reply.accepted and self.typo is None and (not line.startswith(":") or line.lower().startswith(":scene")):
+            self._said.append(line)
         if reply.picture is not None and self.stage.display and self._show(reply.picture):
             shown = f"picture: {reply.picture}"  # the image is inline: its path is not repeated under it
             reply.lines = [ln for ln in reply.lines if ln.strip() != shown]
         return reply
+
+    def undo(self) -> Reply:
+        """``:undo``: take back the person's last line and all it caused (:func:`~itl.chat.undo.take_back`)."""
+        return take_back(self)
 
     def _show(self, path: Path) -> bool:
         """Show the picture inline (in a notebook); whether it was shown."""
@@ -275,7 +294,7 @@ class Session:
         (``memory.json`` there), so the lesson is not lost; :attr:`save_failed` says so."""
         if self.closed:
             return []
-        lines = self.memory.close(self.agent.belief, self.stage.out)
+        lines = self.memory.close(self.agent.belief, self.stage.out, self.stage.table())
         self.stage.close()
         self.closed = True
         return lines

@@ -11,6 +11,7 @@ import sys
 import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 from itl.chat.pictures import scene_picture, write_png
 from itl.chat.reply import Reply
@@ -69,6 +70,7 @@ class Stage:
         self.worlds: dict[int, World] = {}
         self.world: World | None = None
         self.last_picture: Path | None = None
+        self.shown: Path | None = None  # the last picture shown inline (the session's HTML view does not repeat it)
         self.logical = False  # started from a logical-form scene: no simulated scenes follow
         self.scene_seed = self.next_seed = seed  # set by first_scene
 
@@ -127,7 +129,12 @@ class Stage:
         except ImportError:
             return False
         display(Image(filename=str(path)))
+        self.shown = path
         return True
+
+    def table(self) -> dict[str, Any] | None:
+        """Where the objects stand in a simulated scene the learner rearranged, for the memory file (None: as drawn)."""
+        return None if self.logical or self.world is None else self.sim.table(self.world)
 
     def close(self) -> None:
         """Release the simulator."""

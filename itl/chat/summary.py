@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import base64
 import html
-from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    from itl.chat.session import Session
+from itl.chat.role import ChatSession
 
 
-def summary(session: Session) -> list[tuple[str, str]]:
+def summary(session: ChatSession) -> list[tuple[str, str]]:
     """(what, value) rows: the scene, the vocabulary, Δ, the tasks, the memory, what is awaited."""
     b = session.agent.belief
     stage, world = session.stage, session.world
@@ -35,18 +33,19 @@ def summary(session: Session) -> list[tuple[str, str]]:
             ("waiting for", "nothing (closed)" if session.closed else waiting)]
 
 
-def summary_text(session: Session) -> str:
+def summary_text(session: ChatSession) -> str:
     """One line: ``<Session scene: … · words: … · …>``."""
     return "<Session " + " · ".join(f"{k}: {v}" for k, v in summary(session)) + ">"
 
 
-def summary_html(session: Session) -> str:
-    """The rows as a table, and the last picture inline."""
+def summary_html(session: ChatSession) -> str:
+    """The rows as a table, and the last picture inline unless the notebook shows it already (a session
+    in a notebook shows its scene when it starts and each reply's picture: ``s`` then shows the rows only)."""
     rows = "".join(f"<tr><th style='text-align:left'>{html.escape(k)}</th><td style='text-align:left'>"
                    f"{html.escape(v)}</td></tr>" for k, v in summary(session))
     picture = ""
     last = session.last_picture
-    if last is not None and last.exists():
+    if last is not None and last.exists() and last != session.stage.shown:
         data = base64.b64encode(last.read_bytes()).decode("ascii")
         picture = f"<img src='data:image/png;base64,{data}' style='max-width:480px'/>"
     return f"<div><b>itl.chat.Session</b><table>{rows}</table>{picture}</div>"

@@ -27,7 +27,7 @@ from itl.chat.reply import Reply
 from itl.chat.session import Session
 
 PROMPT = "you> "
-COMMANDS = (":belief", ":why", ":program", ":scene", ":picture", ":save", ":quit", ":help")
+COMMANDS = (":belief", ":why", ":program", ":undo", ":scene", ":picture", ":save", ":quit", ":help")
 
 
 def _print(lines: list[str], out: TextIO) -> None:

@@ -45,7 +45,14 @@ def main(argv: list[str] | None = None) -> int:
     from itl.errors import ItlError, SimError
 
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    # a positional after an option (`itl infer mpe -o out.txt FILE`): argparse cannot join it to the words
+    # before the option, so a subcommand that takes words (``words_dest``) collects it here
+    dest = getattr(args, "words_dest", None)
+    if extra and dest and not any(e.startswith("-") for e in extra):
+        setattr(args, dest, [*getattr(args, dest), *extra])
+    elif extra:
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

@@ -47,6 +47,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seeds", default=None,
                    help="infer: seeds of the 8x6x3 files, e.g. 0-7 or 0,3,5 (default 0-7; with aspmc in --peers: "
                         "none, the files of the seeds given are added to the peers' workload)")
+    p.add_argument("--facts", default="10000,40000", metavar="COUNTS",
+                   help="infer: comma-separated sizes of the large fact files (N probabilistic facts, three queries: "
+                        "loading time, which is linear in N), e.g. 10000,40000,400000; 0: none")
     p.add_argument("--peers", default="problog", metavar="ENGINES",
                    help="infer: comma-separated engines beside `itl infer`: problog (the default, `problog FILE`) "
                         "and aspmc (an answer-set counter, the `peers` extra); with aspmc every file of the peers' "
@@ -213,6 +216,23 @@ def _peers(text: str) -> list[str]:
     return names
 
 
+def _fact_counts(text: str) -> list[int]:
+    """``--facts 10000,40000`` as counts (``0``: none); ItlError naming a bad one."""
+    from itl.errors import ItlError
+
+    counts = []
+    for part in text.split(","):
+        try:
+            n = int(part.replace("_", ""))
+        except ValueError:
+            raise ItlError(f"--facts takes comma-separated fact counts, not {part!r}") from None
+        if n < 0:
+            raise ItlError(f"--facts: a count is at least 0, not {n}")
+        if n:
+            counts.append(n)
+    return counts
+
+
 def _infer_peers(args: argparse.Namespace, peers: list[str], mem: float | None) -> int:
     """``bench infer --peers ...`` with aspmc: every file of the peers' workload answered by each engine."""
     from itl.benchmarking import infer, peer_bench, tables
@@ -304,6 +324,7 @@ def run(args: argparse.Namespace) -> int:
             _seeds(args.seeds or "0-7"),
             args.cap,
             mem,
+            facts=_fact_counts(args.facts),
             progress=(lambda r: print(infer.format_infer_table([r], args.cap, header=False), flush=True))
             if text
             else None,

@@ -3,7 +3,7 @@
 Renders a scene (the top-down view with the object ids drawn on it, written to a PNG whose path is
 printed), then reads your lines: tasks ("Show me the two dotted cubes."), answers to the learner's
 questions ("Yes." / "No." / "Here it is. o3 o5"), feedback ("Correct." / "No. Here it is. o2" /
-"No. This is a red cube. o4") and commands (:belief, :why o3 red, :program, :scene, :save, :quit,
+"No. This is a red cube. o4") and commands (:belief, :why o3 red, :program [all], :undo, :scene, :save, :quit,
 :help).  The learner asks before acting when its dialogue policy says so (--question-policy eig, θ from
 --theta or the thesis's) and plays move tasks ("Move the one red cube to the left of the one blue
 cylinder."): after each pick or place, an empty line is silence, or correct it ("No. This is a red cube. o4").  With --memory FILE the learner's lifelong memory is loaded from FILE when it exists and saved

@@ -16,7 +16,8 @@ from itl.cli.executor_options import add_executor_arguments, executor_from_args
 from itl.errors import ItlError
 from itl.experiments.report.clock import Clock, duration
 
-TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all", "timings")
+TABLES = ("table-4.1", "table-4.2", "chapter-4", "relational", "chapter-5", "chapter-6", "all", "timings", "check",
+          "scoreboard", "table-5.2")
 CHAPTERS = ("chapter-4", "relational", "chapter-5", "chapter-6")
 PLANNED = ("chapter-4", "chapter-5", "chapter-6")  # the chapters run as a plan of readings
 
@@ -34,8 +35,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    "protocol with PP instructions and π_head (§4.4, NAACL 2022), and at 14-16 objects; chapter-5: the dialogue "
                    "protocol (Table 5.1, Fig. 5.2); chapter-6: rearrangement under three priors and the fruit "
                    "experiment (Tables 6.2, 6.4); all: the three chapters (each needs --out); timings: the wall and CPU "
-                   "time of every result folder under --out, from their timing.json (Markdown; --format csv: CSV)")
+                   "time of every result folder under --out, from their timing.json (Markdown; --format csv: CSV); "
+                   "check RUN: judge a results folder under the reproducibility contract (docs/method.md) against "
+                   "--against or the matching folder of docs/results; scoreboard: every quantitative finding of "
+                   "chapters 4-6 scored from the result CSVs of --results (docs/results/README.md); table-5.2: the "
+                   "thesis's Table 5.2 task on its Fig. 5.3 scene, after each run's evaluation (needs --out)")
     p.add_argument("--format", choices=("text", "csv"), default="text", help="text for people (default) or CSV")
+    p.add_argument("folder", nargs="?", metavar="RUN",
+                   help="check: the results folder to judge under the reproducibility contract (docs/method.md)")
+    p.add_argument("--results", metavar="DIR", default="docs/results",
+                   help="scoreboard: the results folder to score (default docs/results); --out FILE: where to write "
+                   "it (default DIR/scoreboard.csv; see docs/results/README.md)")
+    p.add_argument("--against", metavar="REFERENCE",
+                   help="check: the folder to compare with (default: the matching folder of docs/results)")
     g = p.add_argument_group("chapters")
     g.add_argument("--out", metavar="DIR", help="output folder (a rerun resumes finished runs)")
     g.add_argument("--scenes", choices=("sim", "synthetic"), default="sim")
@@ -73,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
     if args.table == "all":
         out, total, parts = Path(args.out), _clock(args), []
         for chapter, fn in (("chapter4", _chapter_4), ("relational", _relational), ("chapter5", _chapter_5),
+                            ("chapter5/table_5_2_fig_5_3", _table_5_2),
                             ("chapter6", _chapter_6)):
             args.out = str(out / chapter)
             print(f"== {chapter} → {args.out}", flush=True)
@@ -80,17 +93,13 @@ def run(args: argparse.Namespace) -> int:
             fn(args)
             parts.append(f"{chapter} {duration(clock.wall)} wall, {duration(clock.cpu)} CPU")
         print(f"all chapters: {total.text()}; {'; '.join(parts)}")
+        args.out, args.results = None, str(out)
+        _scoreboard(args)
         return 0
-    if args.table == "timings":
-        return _timings(args)
-    if args.table == "chapter-4":
-        return _chapter_4(args)
-    if args.table == "relational":
-        return _relational(args)
-    if args.table == "chapter-5":
-        return _chapter_5(args)
-    if args.table == "chapter-6":
-        return _chapter_6(args)
+    commands = {"timings": _timings, "scoreboard": _scoreboard, "table-5.2": _table_5_2, "check": _check,
+                "chapter-4": _chapter_4, "relational": _relational, "chapter-5": _chapter_5, "chapter-6": _chapter_6}
+    if args.table in commands:
+        return commands[args.table](args)
     from itl.experiments.thesis import worked_example as we
 
     beliefs = we.build_beliefs()
@@ -109,6 +118,40 @@ def _timings(args: argparse.Namespace) -> int:
         raise ItlError("timings needs --out DIR (a folder the chapter commands wrote)")
     table = timings(args.out)
     sys.stdout.write(table.to_csv(index=False) if args.format == "csv" else timings_markdown(table))
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from itl.cli.reproduce_check import check
+
+    return check(args)
+
+
+def _table_5_2(args: argparse.Namespace) -> int:
+    """Table 5.2 on the thesis's Fig. 5.3 scene (docs/results/README.md, Chapter 5)."""
+    from itl.experiments.thesis import table_5_2
+
+    if not args.out:
+        raise ItlError("table-5.2 needs --out DIR")
+    clock = _clock(args)
+    rows = table_5_2.reproduce(args.out, table_5_2.config(runs=args.runs, seed=args.seed, scenes=args.scenes,
+                                                         tasks=args.tasks))
+    print(rows.groupby("agent", sort=False)[["reward", "questions", "correct"]].mean().to_string())
+    print(f"{clock.text()}; wrote {args.out}/table_5_2.txt, table_5_2_results.csv, table_5_2_turns.csv, scene.json")
+    return 0
+
+
+def _scoreboard(args: argparse.Namespace) -> int:
+    from itl.experiments.thesis.scoreboard import summary, write
+
+    try:
+        path, board = write(args.results, args.out)
+    except ItlError as exc:  # bad input, as argparse's usage errors: one line, exit 2
+        print(f"itl reproduce: error: {exc}", file=sys.stderr)
+        return 2
+    table = summary(board)
+    print(table.to_string(index=False))
+    print(f"matched {int(table['matched'].sum())}/{int(table['scored'].sum())}; wrote {path}")
     return 0
 
 

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from itl.figure_data import save_figure  # noqa: E402
 from itl.figure_text import wrap_words  # noqa: E402
 
 
@@ -30,10 +31,12 @@ def theta_trajectory_plot(trajectory: pd.DataFrame, path: str | Path, trainer: s
         ax.grid(alpha=0.3)
     axes[1].legend(fontsize=7)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
+    path = save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
+
+
+LABEL_POINTS = 10.0  # the actions' labels: as large as the axis labels, readable at the notebook's width
 
 
 def decision_bars(decision: Any, ax: Any = None, width: int = 44, max_lines: int = 2) -> Any:
@@ -47,12 +50,12 @@ def decision_bars(decision: Any, ax: Any = None, width: int = 44, max_lines: int
     labels = [("▶ " if c is decision.chosen else "") + wrap_words(c.text, width, max_lines) for c in cands]
     lines = max((t.count("\n") + 1 for t in labels), default=1)
     if ax is None:
-        _, ax = plt.subplots(figsize=(10, (0.12 * lines + 0.2) * len(cands) + 1.5))
+        _, ax = plt.subplots(figsize=(11, (0.2 * lines + 0.3) * len(cands) + 1.5))
     y = np.arange(len(cands))
     bar = 0.27
     for k, (attr, label) in enumerate((("info_gain", "I[b,a]"), ("expected_reward", "E[R(a)]"), ("q", "Q(b,a)"))):
         ax.barh(y + (k - 1) * bar, [getattr(c, attr) for c in cands], height=bar, label=label)
-    ax.set_yticks(y, labels, fontsize=7)
+    ax.set_yticks(y, labels, fontsize=LABEL_POINTS)
     ax.invert_yaxis()
     ax.axvline(0, color="black", lw=0.8)
     ax.legend()

@@ -72,7 +72,7 @@ def _sums(x: np.ndarray, y: np.ndarray, tau: float) -> _PastSums:
     pos, neg = support_masks(y, tau)
     wp = np.where(pos, y, 0.0)
     wn = np.where(neg, 1.0 - y, 0.0)
-    return _PastSums(wp.T @ x, pos.sum(axis=0), wn.T @ x, neg.sum(axis=0))
+    return _PastSums(np.matmul(wp.T, x), pos.sum(axis=0), np.matmul(wn.T, x), neg.sum(axis=0))
 
 
 def _past_sums(memory: SupportMemory, tau: float) -> _PastSums:
@@ -123,8 +123,8 @@ def prototypes_of_labels(memory: SupportMemory, labels: np.ndarray, tau: float, 
     pos_sum = np.empty((len(y), *past.pos_sum.shape))
     neg_sum = np.empty_like(pos_sum)
     for h in range(len(y)):  # (each h a C-ordered (n, |V|) slice, as a single scene's array)
-        pos_sum[h] = past.pos_sum + wp[h].T @ x
-        neg_sum[h] = past.neg_sum + wn[h].T @ x
+        pos_sum[h] = past.pos_sum + np.matmul(wp[h].T, x)
+        neg_sum[h] = past.neg_sum + np.matmul(wn[h].T, x)
     pos_cnt = past.pos_cnt + np.add.reduce(pos, axis=1)
     neg_cnt = past.neg_cnt + np.add.reduce(neg, axis=1)
     # an empty set's row is replaced by its fallback below: dividing it by 1 instead of 0 spares the warning

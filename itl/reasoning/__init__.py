@@ -4,16 +4,17 @@ Modules: ``ground_program`` (ProbLog front end: parse and ground once), ``progra
 leading plain facts read as ProbLog's parser reads them, without its tokenizer), ``vtree`` (object-major
 variable order), ``counting`` (DP encoding of Count), ``compile`` (ground program / formula -> SDD),
 ``circuit`` (WMC: all marginals in one pass), ``maxproduct`` (MPE by max-product, with a tie rule),
-``entropy`` (binary entropy), ``theory`` (the immutable :class:`Theory` API), ``render`` (formula ->
-ProbLog text), ``oracle`` (brute-force enumerator of programs, the test oracle).
+``entropy`` (binary entropy), ``theory`` (the immutable :class:`Theory` API), ``mpe_world`` (the MPE as a
+value), ``render`` (formula -> ProbLog text), ``oracle`` (brute-force enumerator of programs, the test oracle).
 """
 
 from typing import Any
 
+from itl.reasoning.mpe_world import MpeWorld
 from itl.reasoning.render import formula_to_problog, render_program
 from itl.reasoning.theory import Theory
 
-__all__ = ["Theory", "binary_entropy", "formula_to_problog", "render_program"]
+__all__ = ["MpeWorld", "Theory", "binary_entropy", "formula_to_problog", "render_program"]
 
 
 def __getattr__(name: str) -> Any:

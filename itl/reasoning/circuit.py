@@ -62,5 +62,6 @@ class Wmc:
         return self.log_z
 
     def marginal(self, var: int) -> float:
-        """P(var | root) after :meth:`load`."""
+        """P(var | root) after :meth:`load`; ``var`` may be a negative literal (P(¬x | root), read as its own
+        derivative, not as 1 − P(x), whose rounding leaves 2.2e-16 where the answer is 0)."""
         return math.exp(self.manager.literal_pr(var))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from fractions import Fraction
 
 from problog.cycles import break_cycles
 from problog.formula import LogicDAG
@@ -29,6 +30,23 @@ from itl.reasoning.vtree import OrderKey, build_vtree, object_major_key
 from itl.reasoning.weights import WeightVector
 
 GC_DEAD_NODES = 200_000  # collect garbage when this many dead nodes accumulated
+
+
+#: an AD's float residue 1 - Σp below this is checked against the weights' decimals (see :func:`none_chosen`)
+NEAR_ONE = 1e-12
+
+
+def none_chosen(total: float, weights: list[float]) -> float:
+    """The weight of an AD's "none chosen" branch, 1 − Σp, exactly as the program means it.
+
+    Written weights are decimals: ``0.57; 0.31; 0.12`` sums to 1, but their floats sum to 0.9999999999999999
+    and the float residue, 1.1e-16, would be a phantom branch (a model where ProbLog has none).  So where the
+    float residue is tiny, the weights are read as the decimals they print as (0.57 -> 57/100) and summed
+    exactly; elsewhere the float residue is already as exact as the weights."""
+    rest = 1.0 - total
+    if rest >= NEAR_ONE:
+        return rest
+    return max(0.0, float(1 - sum(map(Fraction, map(repr, weights)), Fraction(0))))
 
 
 class Compiler:
@@ -103,7 +121,7 @@ class Compiler:
                 names = ", ".join(self.atomics[m - 1].name for m in members)
                 raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names})")
             if extra is not None:
-                p[extra] = max(0.0, 1.0 - total)
+                p[extra] = none_chosen(total, [p[m] for m in members])
         log, inf = math.log, -math.inf  # log 0 = -inf; bound once: this runs for every hypothetical update
         pos = [log(q) if q > 0.0 else inf for q in p]
         pos[0] = 0.0

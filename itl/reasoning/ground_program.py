@@ -46,6 +46,10 @@ class Atomic:
 
 
 def _location(text: str, loc: object) -> tuple[int | None, int | None]:
+    """(line, column) of a ProbLog location (a character offset into ``text``, or ProbLog's own pair).
+
+    Only an error message needs it, so it is computed then, never per atom: one scan of the text up to the
+    offset (a scan per atom made loading a file of N facts quadratic)."""
     if isinstance(loc, tuple) and len(loc) == 3:
         return loc[1], loc[2]
     if isinstance(loc, tuple) and len(loc) == 2 and isinstance(loc[1], int):
@@ -57,6 +61,12 @@ def _location(text: str, loc: object) -> tuple[int | None, int | None]:
     line = text.count("\n", 0, pos) + 1
     col = pos - (text.rfind("\n", 0, pos) + 1) + 1
     return line, col
+
+
+def _where(text: str, loc: object) -> str:
+    """`` (line L, column C)`` of a ProbLog location for an error message, or nothing when it is unknown."""
+    line, col = _location(text, loc)
+    return f" (line {line}, column {col})" if line is not None else ""
 
 
 def problog_error(exc: ProbLogError, text: str) -> ItlError:
@@ -88,9 +98,8 @@ def parse_term(key: str) -> Term:
 
 
 def _probability(prob: object, atom: object, text: str = "") -> float:
-    """A ground atom's probability as a float in [0, 1], refused (as ProbLog does) outside it."""
-    line, col = _location(text, getattr(prob, "location", None))
-    where = f" (line {line}, column {col})" if line is not None else ""
+    """A ground atom's probability as a float in [0, 1], refused (as ProbLog does) outside it (the error
+    names the line and column, found only then)."""
     if prob is True or prob is None:
         return 1.0
     if isinstance(prob, Term):
@@ -98,10 +107,12 @@ def _probability(prob: object, atom: object, text: str = "") -> float:
             value = float(prob)
         except (ValueError, TypeError, ProbLogError) as exc:
             why = getattr(exc, "base_message", None) or str(exc)
+            where = _where(text, getattr(prob, "location", None))
             raise ProgramError(f"non-numeric probability {prob} of {atom}{where}: {why}") from None
     else:
         value = float(prob)
     if not -1e-9 <= value <= 1.0 + 1e-9:  # ProbLog's tolerance (SemiringProbability.value)
+        where = _where(text, getattr(prob, "location", None))
         raise ProgramError(f"probability {prob} of {atom} is not in [0, 1]{where}")
     return min(1.0, max(0.0, value))
 
@@ -116,7 +127,7 @@ class GroundProgram:
     """One ProbLog program, its engine/database and the growing ground LogicFormula."""
 
     def __init__(self, texts: str | Sequence[str], *, source: str | os.PathLike[str] | None = None,
-                 relevant_only: bool = False):
+                 relevant_only: bool = False, propagate_evidence: bool | None = None):
         """``source``: the file the text was read from, so that ``consult``/``use_module`` resolve
         relative names against its folder and never load it (or a file already loaded) again, as
         the ``problog`` command does; without it the text is a string program (names resolve
@@ -125,7 +136,12 @@ class GroundProgram:
         ``relevant_only``: keep only the relevant ground program, the probabilistic atoms that the
         queries and evidence depend on (and AD groups cut down to those members), as ``problog mpe``
         does; otherwise every ground fact predicate is enumerated too (a belief's atoms).
+
+        ``propagate_evidence``: fix what the evidence determines before grounding the queries (see
+        :meth:`_ground`); default: as the ``problog`` command (yes), or as ``problog mpe`` (no) with
+        ``relevant_only``.
         """
+        self.propagate_evidence = not relevant_only if propagate_evidence is None else propagate_evidence
         self.text = texts if isinstance(texts, str) else "\n".join(t.rstrip("\n") for t in texts)
         self.engine = Engine(label_all=True)
         self.relevant_only = relevant_only
@@ -166,7 +182,7 @@ class GroundProgram:
         cycle or an undefined atom behind a false fact is never reached) and drops query instances
         the evidence rules out.  The evidence itself stays in the formula, so P(evidence) is kept."""
         self.lf = LogicFormula(label_all=True, database=self.db)
-        propagate = not self.relevant_only and self._has_evidence()
+        propagate = self.propagate_evidence and self._has_evidence()
         self._plain_tables = None
         self._scanned = 0  # formula nodes _complete_ads has seen
         self.engine.ground_all(self.db, target=self.lf, propagate_evidence=propagate)
@@ -293,8 +309,7 @@ class GroundProgram:
             if len(live) >= 2 and sum(weights) > 1.0 + 1e-9:
                 names = ", ".join(str(self._head(n)) for n in nodes)
                 first = self.lf.get_node(nodes[0]).probability
-                line, col = _location(self.text, getattr(first, "location", None))
-                where = f" (line {line}, column {col})" if line is not None else ""
+                where = _where(self.text, getattr(first, "location", None))
                 raise ProgramError(f"annotated disjunction weights sum to {total:.10g} > 1 (members {names}){where}")
             if len(live) >= 2:
                 out.append((live, extra))

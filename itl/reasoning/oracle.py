@@ -72,7 +72,8 @@ class Oracle:
         for members in groups.values():
             extra = [m for m in members if m not in prob]
             for m in extra:
-                prob[m] = 1 - sum(prob[x] for x in members if x in prob and x not in extra)
+                # as written: the members' decimals (0.57; 0.31; 0.12 leaves no "none chosen"), as the engine reads them
+                prob[m] = 1 - sum(_decimal(prob[x]) for x in members if x in prob and x not in extra)
         self._worlds: list[tuple[dict[int, bool], Fraction]] = []
         choices = [[(i, True), (i, False)] for i in single]
         choices += [[(m, None) for m in members] for members in groups.values()]

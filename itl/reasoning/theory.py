@@ -22,6 +22,7 @@ from itl.logic.formula import Formula
 from itl.reasoning.circuit import LogWeights, Wmc
 from itl.reasoning.compile import Compiler
 from itl.reasoning.ground_program import GroundProgram
+from itl.reasoning.mpe_world import MpeWorld
 from itl.reasoning.render import atom_text, render_program
 from itl.reasoning.vtree import OrderKey
 from itl.reasoning.weights import WeightVector
@@ -30,6 +31,13 @@ if TYPE_CHECKING:
     from itl.reasoning.maxproduct import FlatSdd
 
 FORMULA_PREFIX = "itl_delta_"
+_INTERNAL = re.compile(r"choice\(|.*#\d+$")  # a probabilistic rule's choice; a second clause's atom of a name
+
+
+def is_internal(name: str) -> bool:
+    """Whether an atom name is ProbLog's internal (``choice(G,I,head)`` of a probabilistic rule) or a second
+    clause's atom of one name (``a#2``, whose name's probability is the or of its clauses): never shown."""
+    return _INTERNAL.match(name) is not None
 _FORMULA_CACHE_LIMIT = 4096
 
 
@@ -96,7 +104,7 @@ class _Core:
 
     def marginal_plan(self, comp: Compiler) -> list[_PlanRow]:
         """(variable, atom name, LogicFormula key, whether the key is the fact itself) per probabilistic
-        atom of ``comp``, computed once per compiler: :meth:`Theory.marginals` runs for every hypothetical
+        atom of ``comp`` that is not internal (see :func:`is_internal`), computed once per compiler: :meth:`Theory.marginals` runs for every hypothetical
         belief of a decision."""
         if self._plan is None or self._plan[0] is not comp:
             program = self.program
@@ -109,7 +117,8 @@ class _Core:
             used = {name: key for _, name, key, _ in rows}
             # a query's own grounding decides (evidence propagation may have made it, e.g., false)
             own = [(name, key) for name, key in program.queries if name not in used or used[name] != key]
-            self._plan = (comp, rows, own, {row[1]: row for row in rows}, dict(own))
+            shown = [row for row in rows if not is_internal(row[1])]  # what marginals() lists
+            self._plan = (comp, shown, own, {row[1]: row for row in rows}, dict(own))
         return self._plan[1]
 
     def plan_by_name(self, comp: Compiler) -> tuple[dict[str, _PlanRow], dict[str, int | None]]:
@@ -178,7 +187,8 @@ class Theory:
     # -- construction ----------------------------------------------------------------------
     @classmethod
     def from_problog(cls, text_or_texts: str | Sequence[str], *, order_key: OrderKey | None = None,
-                     source: str | os.PathLike[str] | None = None, relevant_only: bool = False) -> Theory:
+                     source: str | os.PathLike[str] | None = None, relevant_only: bool = False,
+                     propagate_evidence: bool | None = None) -> Theory:
         """Ground the program with ProbLog once and compile it (evidence/1,2 and ADs included).
 
         ``order_key`` maps an atom string to a sort key for the SDD variable order (default:
@@ -186,8 +196,12 @@ class Theory:
         syntax and InconsistentEvidence when the program's evidence has no model.  ``source``: the
         file the text came from (``consult`` resolves against its folder, see :class:`GroundProgram`).
         ``relevant_only``: only the atoms the queries and evidence depend on (``problog mpe``'s program).
+        ``propagate_evidence``: as the ``problog`` flags of that name (default: propagated, except with
+        ``relevant_only``, as ``problog mpe``).
         """
-        core = _Core(GroundProgram(text_or_texts, source=source, relevant_only=relevant_only), order_key)
+        program = GroundProgram(text_or_texts, source=source, relevant_only=relevant_only,
+                                propagate_evidence=propagate_evidence)
+        core = _Core(program, order_key)
         comp = core.compiler
         if comp.base.is_false():
             culprit = getattr(comp, "unsat_evidence", None) or "evidence"
@@ -253,8 +267,10 @@ class Theory:
     # -- properties -------------------------------------------------------------------------------
     @property
     def atoms(self) -> list[str]:
-        """Probabilistic atoms (SDD variables), excluding the hidden "no choice" atom of ADs."""
-        return [a.name for a in self._comp.atomics if a.probability is not None]
+        """Probabilistic atoms (SDD variables): the program's probabilistic facts and AD members, never
+        ProbLog's internal atoms (an AD's "none chosen", the ``choice(...)`` of a probabilistic rule, a
+        second clause's ``a#2``; see :func:`is_internal`)."""
+        return [a.name for a in self._comp.atomics if a.probability is not None and not is_internal(a.name)]
 
     @property
     def fact_atoms(self) -> list[str]:
@@ -267,7 +283,9 @@ class Theory:
     def weights(self) -> dict[str, float]:
         comp = self._comp
         return {
-            a.name: float(self._overrides.get(a.name, a.probability)) for a in comp.atomics if a.probability is not None
+            a.name: float(self._overrides.get(a.name, a.probability))
+            for a in comp.atomics
+            if a.probability is not None and not is_internal(a.name)
         }
 
     @property
@@ -409,8 +427,7 @@ class Theory:
         comp = self._comp
         node = comp.lf_node(key)
         if node.is_literal():
-            p = wmc.marginal(node.literal) if node.literal > 0 else 1.0 - wmc.marginal(-node.literal)
-            return _clip(p)
+            return _clip(wmc.marginal(node.literal))  # a negative literal's own: no residue of 1 - p
         if node.is_false():
             return 0.0
         if node.is_true():
@@ -508,19 +525,29 @@ class Theory:
         return math.exp(self._root_wmc(self._log_weights(weights)).log_z)
 
     def mpe(self, weights: Mapping[str, float] | None = None, *, prefer_false: Sequence[str] = (),
-            tol: float = 0.0) -> tuple[dict[str, bool], float]:
-        """Most probable complete assignment of the probabilistic atoms given Δ and evidence.
+            tol: float = 0.0) -> MpeWorld:
+        """The most probable explanation: the most probable complete assignment of the probabilistic atoms
+        given Δ and evidence, as an :class:`~itl.reasoning.mpe_world.MpeWorld`.
 
-        The probability returned is conditional: P(assignment | Δ, evidence) =
-        P(assignment, evidence) / P(evidence).  AD members are reported as booleans (the hidden
-        "none" atom is not).  Ties: see :meth:`mpe_assignment`.
+        ``probability`` is the joint P(world, evidence) (with Δ: P(world, Δ, evidence)), what ``problog mpe``
+        prints; ``conditional`` is P(world | evidence) = probability / P(evidence).  ``assignment`` holds the
+        probabilistic facts and AD members (never ProbLog's internal atoms, see :attr:`atoms`), ``derived``
+        each query that is no probabilistic atom, true or false in that world.  Ties: see
+        :meth:`mpe_assignment`.
         """
+        return self._mpe_world(weights, prefer_false, tol)[0]
+
+    def _mpe_world(self, weights: Mapping[str, float] | None = None, prefer_false: Sequence[str] = (),
+                   tol: float = 0.0) -> tuple[MpeWorld, dict[str, bool]]:
+        """:meth:`mpe` and the complete assignment behind it (internal atoms too, for :meth:`_query_truth`)."""
         lw = self._log_weights(weights)
         z = self._root_wmc(lw).log_z
-        if not self._comp.atomics:  # no probabilistic atom: the empty assignment, certainly (as ProbLog)
-            return {}, 1.0
-        out, best = self._mpe(lw, prefer_false, tol)
-        return out, _clip(math.exp(best - z))
+        if not self._comp.atomics:  # no probabilistic atom: the empty world, certainly (as ProbLog)
+            return MpeWorld({}, self._query_truth({}), 1.0, 1.0), {}
+        full, best = self._mpe(lw, prefer_false, tol)
+        assignment = {a: v for a, v in full.items() if not is_internal(a)}
+        derived = self._query_truth(full, skip=assignment)
+        return MpeWorld(assignment, derived, _clip(math.exp(best)), _clip(math.exp(best - z))), full
 
     def mpe_assignment(self, weights: Mapping[str, float] | None = None, *, prefer_false: Sequence[str] = (),
                        tol: float = 0.0) -> dict[str, bool]:
@@ -538,7 +565,7 @@ class Theory:
         out, best = self._mpe(lw, prefer_false, tol)
         if best == -math.inf:
             raise InconsistentEvidence("Δ has probability zero under these weights", culprit="weights")
-        return out
+        return {a: v for a, v in out.items() if not is_internal(a)}
 
     def _mpe(self, lw: LogWeights, prefer_false: Sequence[str],
              tol: float) -> tuple[dict[str, bool], float]:
@@ -562,11 +589,13 @@ class Theory:
         }
         return out, best
 
-    def query_truth(self, assignment: Mapping[str, bool], *, certain: bool = True) -> dict[str, bool]:
-        """Each query's truth in the world where the probabilistic atoms take ``assignment`` (a
-        complete one, as :meth:`mpe` returns; an AD's hidden "none" atom is true when no member is).
-        This is how the derived atoms of an MPE world are read.  ``certain=False`` leaves out the
-        queries whose grounding is true or false outright (``problog mpe`` does not print them)."""
+    def _query_truth(self, assignment: Mapping[str, bool], *, certain: bool = True,
+                     skip: Mapping[str, bool] | frozenset[str] = frozenset()) -> dict[str, bool]:
+        """Each query's truth in the world where the probabilistic atoms take ``assignment`` (a complete
+        one, internal atoms included, as :meth:`_mpe` returns; an AD's hidden "none" atom is true when no
+        member is).  This is how the derived atoms of an MPE world are read.  ``certain=False`` leaves out
+        the queries whose grounding is true or false outright (``problog mpe`` does not print them);
+        ``skip``: queries not wanted (not evaluated)."""
         comp = self._comp
         value = [False] * (len(comp.atomics) + 1)
         for v, at in enumerate(comp.atomics, start=1):
@@ -575,19 +604,25 @@ class Theory:
         for members, extra in comp.ad_groups:
             if extra is not None:
                 value[extra] = not any(value[m] for m in members)
-        pos = [0.0 if x else -math.inf for x in value]
-        neg = [-math.inf if x else 0.0 for x in value]
+        lw: LogWeights | None = None  # the world as 0/1 weights, built for the first compound query
         out = {}
         for name, key in self._core.program.queries:
-            if not certain and key in (0, None):
+            if (not certain and key in (0, None)) or name in skip:
                 continue
             node = comp.lf_node(key)
-            out[name] = node.is_true() or (not node.is_false() and Wmc(node, LogWeights(pos, neg)).log_z > -math.inf)
+            if node.is_true() or node.is_false():
+                out[name] = node.is_true()
+            elif node.is_literal():
+                out[name] = value[abs(node.literal)] == (node.literal > 0)
+            else:
+                if lw is None:
+                    lw = LogWeights([0.0 if x else -math.inf for x in value], [-math.inf if x else 0.0 for x in value])
+                out[name] = Wmc(node, lw).log_z > -math.inf
         return out
 
     def entropy(self, weights: Mapping[str, float] | None = None) -> float:
-        """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms (each AD member counted as a
-        binary atom; the hidden "none" atom excluded); derived queries are not included."""
+        """Σ_A H(P(A | Δ)) in nats over the probabilistic atoms of :attr:`atoms` (each AD member counted
+        as a binary atom; ProbLog's internal atoms excluded); derived queries are not included."""
         m = self.marginals(weights)
         from itl.reasoning.entropy import binary_entropy
 

@@ -79,7 +79,7 @@ from itl.interaction.env import make_env
 from itl.interaction.ground_truth import GroundTruth
 from itl.interaction.question_policy import make_question_policy
 from itl.interaction.rollout import Episode, Sarsa, Turn, exchange_text
-from itl.interaction.scenes import world_factory
+from itl.interaction.scenes import Labels, world_factory
 from itl.interaction.scoring import reference_f1, task_f1
 from itl.interaction.tasks import ReferenceTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
@@ -340,14 +340,15 @@ def play_probe(config: DialogueConfig, run: int, name: str, agent: Agent, stream
 
 
 def run_once(config: DialogueConfig, run: int, trained: dict | None = None,
-             on_task: Callable[[], None] | None = None) -> tuple[pd.DataFrame, str, dict[str, pd.DataFrame]]:
+             on_task: Callable[[], None] | None = None, probe_labels: Labels | None = None
+             ) -> tuple[pd.DataFrame, str, dict[str, pd.DataFrame]]:
     from itl.experiments.protocols.resolution import make_stream
 
     factory = world_factory(config.scenes, config.featurizer, config.featurizer_dir,
                             feature_noise=config.feature_noise)
     stream = make_stream(config, run, factory)
     probe_scene = probe_stream(factory, config.seed, run, index=config.tasks, scene_id=PROBE_SCENE,
-                               a_referent=config.a_referent)
+                               a_referent=config.a_referent, labels=probe_labels)
     rows, turns, trace, thetas, probe_rows, probe_turns = [], [], [], [], [], []
     for name in config.agents:
         theta = theta_for(config, name, trained)
@@ -425,11 +426,12 @@ def conversations_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, tas
     return "\n".join(lines)
 
 
-def probe_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, tasks: int) -> str:
+def probe_text(turns: pd.DataFrame, results: pd.DataFrame, run: int, tasks: int,
+               scene: str = "a scene of its run with exactly two starry green cubes") -> str:
     """Every agent's conversation on the thesis's Table 5.2 task in run ``run``, then each agent's outcome
-    over all runs (:mod:`itl.experiments.protocols.thesis_example`)."""
+    over all runs (:mod:`itl.experiments.protocols.thesis_example`); ``scene`` says which scene it is."""
     lines = [f"Each agent plays the thesis's Table 5.2 task once after its {tasks} evaluation tasks (not scored "
-             "with them), on a scene of its run with exactly two starry green cubes.", ""]
+             f"with them), on {scene}.", ""]
     lines.append(conversations_text(turns, results, run, int(results["task"].iloc[0])))
     lines.append("Over the runs (mean): reward, F1 of the reference prediction, questions, correct")
     for agent, g in results.groupby("agent", sort=False):

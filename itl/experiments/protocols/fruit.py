@@ -166,7 +166,9 @@ ATTEMPTS = "attempts"  # per task: the corrections received + 1
 ABOUT_THREE = (2.5, 3.5)  # the thesis's "on average ... 3 attempts" for π_corr, read as within half an attempt
 FINDINGS_6_4 = {"cR": "π_sem's cR highest, its CI apart from the others'",
                 "mF1": "mF1 not different: the agents' CIs overlap",
-                ATTEMPTS: "π_corr needs about 3 attempts per task (2.5-3.5; the calibration target)"}
+                ATTEMPTS: "calibrated, not a finding: --confusion is set so that π_corr needs about 3 attempts "
+                          "per task (2.5-3.5)"}
+CALIBRATED = "calibrated"  # finding_matched of a value the protocol was tuned to reach
 
 
 def _apart(lo_hi: dict[str, tuple[float, float]], agent: str) -> bool | str:
@@ -215,7 +217,7 @@ def table_6_4(results: pd.DataFrame, questions: str) -> pd.DataFrame:
             elif name == "mF1":
                 matched = _overlap(lo_hi, agent)
             else:
-                matched = bool(ABOUT_THREE[0] <= mean <= ABOUT_THREE[1]) if agent == "corr" else ""
+                matched = (CALIBRATED if ABOUT_THREE[0] <= mean <= ABOUT_THREE[1] else False) if agent == "corr" else ""
             t = thesis.get((agent, metric))
             thesis_mean = t.mean if t else (3.0 if (agent, name) == ("corr", ATTEMPTS) else float("nan"))
             rows.append({"agent": agent, "metric": name, "mean": mean, "ci95": half, "runs": n,

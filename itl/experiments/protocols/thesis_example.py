@@ -40,10 +40,31 @@ def probe_labels(seed: int, run: int, n_objects: int = PROBE_OBJECTS) -> Labels:
     return [labels[int(i)] for i in order]
 
 
+FIG_5_3_SCENE = "fig_5_3_scene.json"  # in itl_kb: the Fig. 5.3 scene as the text states it, the rest guessed
+
+
+def fig_5_3_scene() -> dict:
+    """The scene file of the thesis's Fig. 5.3 (its ``stated`` and ``guessed`` lists say what is which)."""
+    import json
+    from importlib.resources import files
+
+    return json.loads(files("itl_kb").joinpath(FIG_5_3_SCENE).read_text(encoding="utf-8"))
+
+
+def fig_5_3_labels() -> Labels:
+    """The Fig. 5.3 scene's objects as (colour, shape, texture) labels, checked against the vocabulary."""
+    labels = [tuple(o) for o in fig_5_3_scene()["objects"]]
+    for label in labels:
+        if len(label) != 3 or any(v not in g for v, g in zip(label, (COLOURS, SHAPES, TEXTURES), strict=True)):
+            raise ItlError(f"{FIG_5_3_SCENE}: {list(label)} is not a (colour, shape, texture) of the blocks domain")
+    return labels  # type: ignore[return-value]
+
+
 def probe_stream(factory: WorldFactory, seed: int, run: int, index: int, scene_id: int,
-                 a_referent: str = "set") -> Stream:
-    """The probe's one scene and task (task ``index``, scene ``scene_id``: after the evaluation's)."""
-    labels = probe_labels(seed, run)
+                 a_referent: str = "set", labels: Labels | None = None) -> Stream:
+    """The probe's one scene and task (task ``index``, scene ``scene_id``: after the evaluation's); ``labels``
+    the scene's objects (default: :func:`probe_labels`; :func:`fig_5_3_labels` the thesis's Fig. 5.3 scene)."""
+    labels = probe_labels(seed, run) if labels is None else labels
     world_seed = int(np.random.default_rng([seed, run, PROBE_SALT, 1]).integers(2**31 - 1))
     world: World = factory(scene_id, world_seed, len(labels), labels=labels)
     ref = parse_refexpr(THESIS_5_2_INSTRUCTION.removeprefix("Show me ").removesuffix("."))

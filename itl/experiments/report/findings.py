@@ -2,13 +2,17 @@
 ours beside them (``table_4_3.csv``, ``table_4_4.csv``, ``readings.csv``).
 
 A :class:`Finding` states what the thesis reports about one setting × metric — its p-value where the
-thesis gives one, and a claim: the direction and significance (``greater``: π_a above π_b with p < 0.05 on
-the curve test; ``significant``; ``not_significant``), a final-value claim (``final_below``: π_a's last
+thesis gives one (read from :mod:`itl.experiments.report.thesis_values` by the finding's id), and a claim: the
+direction and significance (``greater`` / ``less``: π_a above / below π_b with p < 0.05 on the curve test, so
+that a significant gap the wrong way is not a match; ``significant`` where the thesis states no direction;
+``not_significant``), a final-value claim (``final_below``: π_a's last
 value below π_b's), a per-agent claim (``falls``: the agent's mean cR ends below its start, 0;
 ``ends_positive``), or a trend across the settings of a sweep (``grows``: the mean curve difference
 increases along the settings; ``weaker``: the last setting's p-value is larger than the first's).
-Significance is the thesis's: the paired t-test on the learning curves (pairs = run × task index);
-the test on final values (pairs = runs) is reported beside it.  A finding about part of the stream
+Significance is the thesis's: the paired t-test on the learning curves (pairs = run × task index, the
+"curve test").  Beside it, the run-level test (pairs = runs, each run's mean over its curve: ``p_value_runs``,
+since a run's task points are strongly autocorrelated the curve test is liberal) and the test on final values
+(pairs = runs).  A finding about part of the stream
 (``tasks``: the first 20 tasks, say) has both tests on those tasks alone.
 """
 
@@ -21,13 +25,20 @@ from typing import Any
 
 import pandas as pd
 
-from itl.experiments.report.statistics import curve_matrix, final_paired_test, paired_test
+from itl.experiments.report.statistics import curve_matrix, final_paired_test, paired_test, run_paired_test
+from itl.experiments.report.thesis_values import (
+    TABLE_4_4_IDS,
+    TABLE_5_1_IDS,
+    TABLE_6_2_IDS,
+    TABLE_6_4_NUMBERS,
+    thesis_p,
+)
 
 ALPHA = 0.05
 METRICS = ("cum_reward", "mean_f1")
 METRIC_NAMES = {"cum_reward": "cR", "mean_f1": "mF1"}
 MAIN = "main"  # the default protocol: 2 tasks per scene, 6-8 objects, quantifier probability 0.7
-CLAIMS = ("greater", "significant", "not_significant", "final_below", "falls", "ends_positive", "grows", "weaker")
+CLAIMS = ("greater", "less", "significant", "not_significant", "final_below", "falls", "ends_positive", "grows", "weaker")
 
 
 @dataclass(frozen=True)
@@ -45,6 +56,7 @@ class Finding:
     thesis_p: float | None
     statement: str
     tasks: tuple[int, int] | None = None
+    id: str = ""  # the thesis finding's id (thesis_values), "" for ours only
 
     def __post_init__(self) -> None:
         bad = [c for c in self.claims if c not in CLAIMS]
@@ -68,6 +80,8 @@ class Finding:
         for claim in self.claims:
             if claim == "greater":
                 ok &= first["p_value"] < ALPHA and first["mean_difference"] > 0
+            elif claim == "less":
+                ok &= first["p_value"] < ALPHA and first["mean_difference"] < 0
             elif claim == "significant":
                 ok &= first["p_value"] < ALPHA
             elif claim == "not_significant":
@@ -91,10 +105,13 @@ def task_range_text(tasks: tuple[int, int]) -> str:
     return f"tasks {tasks[0]}-{tasks[1] - 1}"
 
 
-def _f(table: str, setting: str | tuple[str, ...], metric: str, comparison: str, claims: str, p: float | None,
-       statement: str, tasks: tuple[int, int] | None = None) -> Finding:
+def _f(table: str, setting: str | tuple[str, ...], metric: str, comparison: str, claims: str, p: float | str | None,
+       statement: str, tasks: tuple[int, int] | None = None, id: str = "") -> Finding:
+    """A finding; ``p`` a finding id reads the thesis's p-value (and sets ``id``)."""
     settings = (setting,) if isinstance(setting, str) else tuple(setting)
-    return Finding(table, settings, metric, comparison, tuple(claims.split()), p, statement, tasks)
+    if isinstance(p, str):
+        id, p = p, thesis_p(p)
+    return Finding(table, settings, metric, comparison, tuple(claims.split()), p, statement, tasks, id)
 
 
 CR, MF1 = "cum_reward", "mean_f1"
@@ -103,76 +120,81 @@ OBJ = ("objects=4-6", "objects=6-8", "objects=8-10")
 QP = ("quantifier_prob=0.5", "quantifier_prob=0.7", "quantifier_prob=0.9")
 
 TABLE_4_3: tuple[Finding, ...] = (
-    _f("4.3", MAIN, CR, "sem-base", "greater", 7.6e-13, "π_sem > π_base on cR, p < 0.05"),
-    _f("4.3", MAIN, MF1, "sem-base", "greater", 4.3e-13, "π_sem > π_base on mF1, p < 0.05"),
-    _f("4.3", MAIN, CR, "sem", "falls", None, "π_sem's cR falls over the 60 tasks (ends below 0)"),
-    _f("4.3", MAIN, CR, "base", "falls", None, "π_base's cR falls over the 60 tasks (ends below 0)"),
+    _f("4.3", MAIN, CR, "sem-base", "greater", "T4.3-01", "π_sem > π_base on cR, p < 0.05"),
+    _f("4.3", MAIN, MF1, "sem-base", "greater", "T4.3-02", "π_sem > π_base on mF1, p < 0.05"),
+    _f("4.3", MAIN, CR, "sem", "falls", None, "π_sem's cR falls over the 60 tasks (ends below 0)", id="F4.3-01"),
+    _f("4.3", MAIN, CR, "base", "falls", None, "π_base's cR falls over the 60 tasks (ends below 0)", id="F4.3-01"),
 )
 
-TABLE_4_4: tuple[Finding, ...] = (
-    _f("4.4", TPS[0], MF1, "sem-base", "significant", 2e-24, "significant on mF1"),
-    _f("4.4", TPS[1], MF1, "sem-base", "significant", 4e-13, "significant on mF1"),
-    _f("4.4", TPS[2], MF1, "sem-base", "significant", 3e-43, "significant on mF1"),
-    _f("4.4", TPS, MF1, "sem-base", "grows", None, "the mF1 gap grows with tasks per scene"),
-    _f("4.4", OBJ[0], CR, "sem-base", "not_significant", 0.07, "not significant on cR"),
-    _f("4.4", OBJ[0], MF1, "sem-base", "not_significant", 0.4, "not significant on mF1"),
-    _f("4.4", OBJ[2], MF1, "sem-base", "significant", 1e-2, "significant on mF1"),
+_T44_SETTINGS = {"1 task per scene": TPS[0], "2 tasks per scene": TPS[1], "3 tasks per scene": TPS[2],
+                 "4-6 objects": OBJ[0], "6-8 objects": OBJ[1], "8-10 objects": OBJ[2],
+                 "quantifier prob. 0.5": QP[0], "quantifier prob. 0.7": QP[1], "quantifier prob. 0.9": QP[2]}
+
+
+def _t44(words: str, metric: str, id: str) -> Finding:
+    """A Table 4.4 cell: π_sem above π_base (p < 0.05), or not significant where the thesis's p is ≥ 0.05."""
+    name = METRIC_NAMES[metric]
+    if thesis_p(id) < ALPHA:
+        return _f("4.4", _T44_SETTINGS[words], metric, "sem-base", "greater", id, f"π_sem > π_base on {name}, p < 0.05")
+    return _f("4.4", _T44_SETTINGS[words], metric, "sem-base", "not_significant", id, f"not significant on {name}")
+
+
+TABLE_4_4: tuple[Finding, ...] = tuple(
+    _t44(words, CR if m == "cR" else MF1, id) for (words, m), id in TABLE_4_4_IDS.items()) + (
+    _f("4.4", TPS, MF1, "sem-base", "grows", None, "the mF1 gap grows with tasks per scene", id="F4.4-02"),
     _f("4.4", (OBJ[1], OBJ[2]), MF1, "sem-base", "weaker", None, "8-10 objects weaker than 6-8 on mF1"),
-    _f("4.4", QP[0], MF1, "sem-base", "significant", 4e-19, "significant on mF1"),
-    _f("4.4", QP[2], MF1, "sem-base", "significant final_below", 8e-9,
-       "significant on mF1, and π_sem's final mF1 below π_base's"),
+    _f("4.4", QP[2], MF1, "sem-base", "final_below", None, "π_sem's final mF1 below π_base's", id="F4.6-03"),
 )
 # the settings and metrics of Table 4.4 that the thesis gives no value for still get a row
 TABLE_4_4_SETTINGS: tuple[str, ...] = TPS + OBJ + QP
 
 
-def _pairs(table: str, rows: Sequence[tuple[str, float | None, float | None]], setting: str = MAIN
-           ) -> tuple[Finding, ...]:
-    """Pairwise comparisons (comparison, p on cR, p on mF1; None = not given): significant iff p < 0.05."""
-    out = []
-    for comparison, p_cr, p_mf in rows:
-        for metric, p in ((CR, p_cr), (MF1, p_mf)):
-            if p is None:
-                continue
-            sig = p < ALPHA
-            out.append(_f(table, setting, metric, comparison, "significant" if sig else "not_significant", p,
-                          "significant" if sig else "not significant"))
-    return tuple(out)
+def _pair(table: str, setting: str, comparison: str, metric: str, id: str, direction: str | None) -> Finding:
+    """A pairwise cell with the thesis's p ``id``: not significant where p ≥ 0.05; otherwise significant in
+    ``direction`` (``"a"``: π_a above π_b, ``"b"``: below, None: the thesis states none)."""
+    if thesis_p(id) >= ALPHA:
+        return _f(table, setting, metric, comparison, "not_significant", id, "not significant")
+    a, b = comparison.split("-")
+    if direction is None:
+        return _f(table, setting, metric, comparison, "significant", id, "significant (no direction stated)")
+    hi, lo = (a, b) if direction == "a" else (b, a)
+    return _f(table, setting, metric, comparison, "greater" if direction == "a" else "less", id,
+              f"π_{hi} > π_{lo}, p < 0.05")
 
 
-TABLE_5_1: tuple[Finding, ...] = _pairs("5.1", [
-    ("sem-base", 3.7e-18, 4.2e-20), ("sem-mix1", 9.3e-21, 4.3e-28), ("sem-mix2", 1.1e-2, 2.3e-23),
-    ("base-mix1", 0.12, 1.7e-5), ("base-mix2", 2.6e-21, 8.8e-9), ("mix1-mix2", 1.1e-24, 0.87),
-]) + (
-    _f("5.1", MAIN, CR, "sem", "ends_positive", None, "Fig. 5.2: π_sem ends with cR > 0"),
-    _f("5.1", MAIN, CR, "mix2", "ends_positive", None, "Fig. 5.2: π_mix2 ends with cR > 0"),
+# the direction of each Table 5.1 cell: π_sem above every other agent (§5.4.2, Fig. 5.2); π_mix2 above π_base and
+# π_mix1 on cR (Fig. 5.2a: it ends above 0, they do not) and on mF1 above π_base (FSA grounding, Fig. 5.2b); the
+# text states none for base-mix1 mF1
+_T51_DIRECTION = {("sem-base", "cR"): "a", ("sem-base", "mF1"): "a", ("sem-mix1", "cR"): "a",
+                  ("sem-mix1", "mF1"): "a", ("sem-mix2", "cR"): "a", ("sem-mix2", "mF1"): "a",
+                  ("base-mix2", "cR"): "b", ("base-mix2", "mF1"): "b", ("mix1-mix2", "cR"): "b"}
+TABLE_5_1: tuple[Finding, ...] = tuple(
+    _pair("5.1", MAIN, c, CR if m == "cR" else MF1, id, _T51_DIRECTION.get((c, m)))
+    for (c, m), id in TABLE_5_1_IDS.items()) + (
+    _f("5.1", MAIN, CR, "sem", "ends_positive", None, "Fig. 5.2: π_sem ends with cR > 0", id="F5.2-02"),
+    _f("5.1", MAIN, CR, "mix2", "ends_positive", None, "Fig. 5.2: π_mix2 ends with cR > 0", id="F5.2-02"),
 )
 
 # §4.4, citing the NAACL 2022 paper: the full referential expression beats its head alone; the thesis gives
 # the claim (p < 0.05), not a p-value, and no table: ours is written as "4.4-relational"
 RELATIONAL: tuple[Finding, ...] = (
-    _f("4.4-relational", MAIN, CR, "sem-head", "greater", None, "π_sem > π_head on cR, p < 0.05"),
-    _f("4.4-relational", MAIN, MF1, "sem-head", "greater", None, "π_sem > π_head on mF1, p < 0.05"),
+    _f("4.4-relational", MAIN, CR, "sem-head", "greater", None, "π_sem > π_head on cR, p < 0.05", id="S4.4-02"),
+    _f("4.4-relational", MAIN, MF1, "sem-head", "greater", None, "π_sem > π_head on mF1, p < 0.05", id="S4.4-02"),
 )
 
-# all 18 cells: prior setting × comparison × (cR, mF1)
-TABLE_6_2: tuple[Finding, ...] = (
-    _pairs("6.2", [("sem-base", 1e-22, 1e-30), ("sem-corr", 4e-26, 3e-42), ("base-corr", 1e-21, 4e-8)],
-           "priors=default")
-    + _pairs("6.2", [("sem-base", 0.7, 5e-37), ("sem-corr", 4e-28, 3e-32), ("base-corr", 1e-26, 0.9)],
-             "priors=optimistic")
-    + _pairs("6.2", [("sem-base", 0.7, 3e-17), ("sem-corr", 3e-28, 2e-6), ("base-corr", 7e-25, 9e-14)],
-             "priors=pessimistic")
-)
+# all 18 cells: prior setting × comparison × (cR, mF1); where significant, the first agent above the second
+# (§6.4.2: π_sem above both, both conversational agents above π_corr)
+TABLE_6_2: tuple[Finding, ...] = tuple(
+    _pair("6.2", f"priors={s}", c, CR if m == "cR" else MF1, id, "a") for (s, c, m), id in TABLE_6_2_IDS.items())
 # §6's text on the biased priors: π_sem leads π_base over the first 20 tasks, later the cR gap is not
 # conclusive (no p-values given); separate from TABLE_6_2, whose rows are one per setting × comparison × metric
 FIRST_TASKS, LATER_TASKS = (0, 20), (20, 60)
 TABLE_6_2_BY_TASKS: tuple[Finding, ...] = tuple(
     f for setting in ("priors=optimistic", "priors=pessimistic") for f in (
         _f("6.2", setting, CR, "sem-base", "greater", None, "π_sem > π_base on cR over the first 20 tasks, "
-           "p < 0.05", FIRST_TASKS),
+           "p < 0.05", FIRST_TASKS, id="F6.34-03"),
         _f("6.2", setting, CR, "sem-base", "not_significant", None, "later, the cR gap is not conclusive",
-           LATER_TASKS)))
+           LATER_TASKS, id="F6.34-03")))
 TABLE_6_2_NOTES = ("Optimistic priors pull π_base's mF1 down to π_corr's (the base-corr mF1 row under "
                    "optimistic priors: not significant).",)
 
@@ -188,20 +210,21 @@ class ReportedValue:
     marked: bool = False
 
 
-TABLE_6_4: tuple[ReportedValue, ...] = (
-    ReportedValue("corr", CR, -3.70, 0.53), ReportedValue("corr", MF1, 50.54, 3.72),
-    ReportedValue("base", CR, -3.45, 0.72), ReportedValue("base", MF1, 45.11, 3.08),
-    ReportedValue("sem", CR, 0.47, 0.44, marked=True), ReportedValue("sem", MF1, 51.63, 3.99),
-)
+TABLE_6_4: tuple[ReportedValue, ...] = tuple(
+    ReportedValue(agent, CR if m == "cR" else MF1, mean, ci, marked)
+    for (agent, m), (mean, ci, marked) in TABLE_6_4_NUMBERS.items())
 
 
 # ---- our side: statistics of results frames ----------------------------------------------------------
 
 def comparison_stats(results: pd.DataFrame, a: str, b: str, metric: str) -> dict[str, float]:
-    """Curve test (pairs = run × task) and final-value test (pairs = runs) of π_a − π_b on ``metric``."""
+    """Curve test (pairs = run × task), run-level test (pairs = runs, each run's curve mean) and final-value
+    test (pairs = runs) of π_a − π_b on ``metric``."""
     p, diff = paired_test(results, a, b, metric)
+    p_runs = run_paired_test(results, a, b, metric)
     p_final, gap = final_paired_test(results, a, b, metric)
-    return {"p_value": p, "mean_difference": diff, "p_value_final": p_final, "final_difference": gap}
+    return {"p_value": p, "mean_difference": diff, "p_value_runs": p_runs, "p_value_final": p_final,
+            "final_difference": gap}
 
 
 def agent_stats(results: pd.DataFrame, agent: str, metric: str) -> dict[str, float]:
@@ -216,8 +239,8 @@ def _stats(results: pd.DataFrame, comparison: str, metric: str) -> dict[str, flo
     return agent_stats(results, comparison, metric)
 
 
-TABLE_COLUMNS = ["table", "reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value",
-                 "mean_difference", "p_value_final", "final_difference", "final_mean", "significant",
+TABLE_COLUMNS = ["table", "id", "reading", "setting", "metric", "comparison", "finding", "thesis_p", "p_value",
+                 "mean_difference", "p_value_runs", "p_value_final", "final_difference", "final_mean", "significant",
                  "finding_matched", "ours", "status"]
 
 
@@ -232,8 +255,8 @@ def _ours(comparison: str, metric: str, settings: Sequence[str], stats: Mapping[
     one = stats[settings[0]]
     if "-" not in comparison:
         return f"π_{comparison} ends at {METRIC_NAMES[metric]} {one['final_mean']:.3g}"
-    return (f"curve gap {one['mean_difference']:+.3g} (p {one['p_value']:.2g}); "
-            f"final gap {one['final_difference']:+.3g} (p {one['p_value_final']:.2g})")
+    return (f"curve gap {one['mean_difference']:+.3g} (curve p {one['p_value']:.2g}, run-level p "
+            f"{one['p_value_runs']:.2g}); final gap {one['final_difference']:+.3g} (p {one['p_value_final']:.2g})")
 
 
 def tasks_in_range(results: pd.DataFrame, tasks: tuple[int, int]) -> pd.DataFrame | None:
@@ -261,12 +284,12 @@ def _row(finding: Finding | None, table: str, reading: str, setting: str, metric
     nan = float("nan")
     p = one.get("p_value", nan)
     matched = finding.check(stats) if finding else None
-    return {"table": table, "reading": reading, "setting": finding.setting if finding else setting,
+    return {"table": table, "id": finding.id if finding else "", "reading": reading, "setting": finding.setting if finding else setting,
             "metric": METRIC_NAMES[metric], "comparison": comparison,
             "finding": finding.statement if finding else "(no thesis value)",
             "thesis_p": finding.thesis_p if finding and finding.thesis_p is not None else nan,
             "p_value": p, "mean_difference": one.get("mean_difference", nan),
-            "p_value_final": one.get("p_value_final", nan), "final_difference": one.get("final_difference", nan),
+            "p_value_runs": one.get("p_value_runs", nan), "p_value_final": one.get("p_value_final", nan), "final_difference": one.get("final_difference", nan),
             "final_mean": one.get("final_mean", nan),
             "significant": "" if math.isnan(p) else bool(p < ALPHA),
             "finding_matched": "" if matched is None else matched,
@@ -338,7 +361,7 @@ def table_6_2_by_tasks(by_setting: Mapping[str, pd.DataFrame], reading: str) -> 
 
 READINGS_COLUMNS = ["reading", "a_referent", "task_theory", "support_fallback", "feature_noise", "metric",
                     "final_difference",
-                    "p_value_final", "mean_difference", "p_value", "significant", "status"]
+                    "p_value_final", "mean_difference", "p_value", "p_value_runs", "significant", "status"]
 
 
 def readings_table(by_reading: Mapping[str, pd.DataFrame | None], options: Mapping[str, Mapping[str, str]]
@@ -354,6 +377,7 @@ def readings_table(by_reading: Mapping[str, pd.DataFrame | None], options: Mappi
             rows.append({"reading": name, **{k: opts.get(k, "") for k in READINGS_COLUMNS[1:5]},
                          "metric": METRIC_NAMES[metric], "final_difference": s.get("final_difference", nan),
                          "p_value_final": s.get("p_value_final", nan), "mean_difference": s.get("mean_difference", nan),
-                         "p_value": p, "significant": "" if math.isnan(p) else bool(p < ALPHA),
+                         "p_value": p, "p_value_runs": s.get("p_value_runs", nan),
+                         "significant": "" if math.isnan(p) else bool(p < ALPHA),
                          "status": "ok" if results is not None else "not run"})
     return pd.DataFrame(rows, columns=READINGS_COLUMNS)

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+from itl.figure_data import save_figure  # noqa: E402
 from itl.interaction.world import World  # noqa: E402
 
 
@@ -34,6 +35,6 @@ def mark_referents(world: World, panels: Mapping[str, tuple[set[str], set[str]]]
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path

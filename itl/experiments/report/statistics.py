@@ -42,6 +42,19 @@ def paired_test(results: pd.DataFrame, agent_a: str, agent_b: str, metric: str) 
     return float(res.pvalue), float(diff.mean())
 
 
+def run_paired_test(results: pd.DataFrame, agent_a: str, agent_b: str, metric: str) -> float:
+    """Paired t-test over runs of each run's mean over its curve: the run-level test (one pair per run,
+    where the curve test's run × task pairs are strongly autocorrelated).  NaN with fewer than 2 runs."""
+    a = curve_matrix(results, agent_a, metric).mean(axis=1)
+    b = curve_matrix(results, agent_b, metric).mean(axis=1)
+    diff = a - b
+    if diff.size < 2:
+        return float("nan")
+    if np.allclose(diff, diff[0]):
+        return 1.0 if diff[0] == 0 else 0.0  # exact: a zero difference of equal curves
+    return float(stats.ttest_rel(a, b).pvalue)
+
+
 def final_paired_test(results: pd.DataFrame, agent_a: str, agent_b: str, metric: str) -> tuple[float, float]:
     """Paired t-test of the curves' last values over runs (NaN p-value with fewer than 2 runs)."""
     a = curve_matrix(results, agent_a, metric)[:, -1]

@@ -52,12 +52,14 @@ READINGS: tuple[Reading, ...] = (CODE, THESIS_TEXT) + flips(CODE, OTHER_VALUES)
 # what `itl reproduce chapter-5` runs unless --readings says otherwise: reading -> its θ sources.  θ=train
 # (SARSA on 300 tasks per agent and run, then the evaluation) costs about 20 min of 2 cores under the code
 # reading, θ=thesis about 5, so the whole plan (--readings all, about 6 h) is trimmed to the code reading under both,
-# the thesis-text reading under the thesis's θ (2 runs, below) and the free rescoring
+# the thesis-text reading under the thesis's θ and the free rescoring; `--readings thesis-text` runs that
+# reading with trained θ too (SARSA's 300 tasks per agent take about 1.5 h of 2 cores), its results committed
 DEFAULT_PLAN: dict[str, tuple[str, ...]] = {"code": THETA_READINGS, "code+f1=final": THETA_READINGS,
                                             "thesis-text": ("thesis",)}
-# the thesis-text reading costs about 6 times the code's per task (its Eq. 5.4 act value keeps every agent
-# asking until the subset questions run out, about 21 questions per task), so the trimmed plan runs it twice
-DEFAULT_RUNS: dict[str, int] = {"thesis-text": 2}
+# folder -> at most this many runs, in every plan: the thesis-text reading under the thesis's θ takes about
+# 20 min of CPU per run (every agent asks about 22 questions per task), so it keeps 2 runs; its trained θ
+# has the protocol's 5 (its agents ask none)
+DEFAULT_RUNS: dict[str, int] = {"thesis-text/theta_thesis": 2}
 
 
 @dataclass(frozen=True)
@@ -84,7 +86,7 @@ def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_R
     """Every folder of the chapter once, reading by reading, θ=train before θ=thesis; a rescored folder
     after the run it rescores (which is planned even if its reading is not among ``readings``).
     ``thetas_of``: reading name -> the only θ sources it runs under (e.g. :data:`DEFAULT_PLAN`);
-    ``runs_of``: reading name -> at most this many runs (:data:`DEFAULT_RUNS`)."""
+    ``runs_of``: folder -> at most this many runs (default :data:`DEFAULT_RUNS`)."""
     runs: list[PlannedRun] = []
     for reading in readings:
         flip = _flipped(reading)
@@ -100,7 +102,8 @@ def plan(readings: Sequence[Reading] = READINGS, thetas: Sequence[str] = THETA_R
                     runs.append(PlannedRun(source, CODE, theta))
             folder = f"{reading.name}/theta_{theta}"
             if all(r.folder != folder for r in runs):
-                runs.append(PlannedRun(folder, reading, theta, source, (runs_of or {}).get(reading.name)))
+                runs.append(PlannedRun(folder, reading, theta, source, (DEFAULT_RUNS if runs_of is None
+                                                                         else runs_of).get(folder)))
     return runs
 
 
@@ -166,10 +169,19 @@ def _table(run: PlannedRun, base: DialogueConfig, out: Path) -> pd.DataFrame:
     return table.assign(reading=run.reading.name)
 
 
+def with_present(runs: Sequence[PlannedRun], out: str | Path) -> list[PlannedRun]:
+    """``runs`` and, after them, every other folder of the whole plan that holds results (a reading run on its
+    own, ``--readings thesis-text`` say), so that the table covers every folder the command's plan left."""
+    have = {r.folder for r in runs}
+    return [*runs, *(r for r in plan() if r.folder not in have and (Path(out) / r.folder / "results.csv").is_file())]
+
+
 def assemble(runs: Sequence[PlannedRun], base: DialogueConfig, out: str | Path) -> pd.DataFrame:
-    """Write ``table_5_1.csv`` and ``plan.json`` from the finished folders; returns the table."""
+    """Write ``table_5_1.csv`` and ``plan.json`` from the finished folders (those of ``runs``, then any other
+    folder of the plan with results); returns the table."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    runs = with_present(runs, out)
     table = pd.concat([_table(r, base, out) for r in runs], ignore_index=True)
     atomic_write_csv(out / "table_5_1.csv", table)
     atomic_write_json(out / "plan.json", [
@@ -202,4 +214,4 @@ def reproduce(out: str | Path, cfg: DialogueConfig, executor: Executor | None = 
 def default_plan() -> list[PlannedRun]:
     """The plan ``itl reproduce chapter-5`` runs by default (:data:`DEFAULT_PLAN`)."""
     by_name = {r.name: r for r in READINGS}
-    return plan([by_name[n] for n in DEFAULT_PLAN], thetas_of=DEFAULT_PLAN, runs_of=DEFAULT_RUNS)
+    return plan([by_name[n] for n in DEFAULT_PLAN], thetas_of=DEFAULT_PLAN)

@@ -5,8 +5,10 @@ runner's results.csv, stats.csv, curves.png, traces.txt, plus turns.csv) and wri
 results.csv / turns.csv / stats.csv over all settings (a ``priors`` column), ``table_6_2.csv`` (Table 6.2's
 rows with the thesis's p-values beside ours), ``curves_<setting>.png`` and ``differences_<a>-<b>.png``
 (Figs 6.2–6.4: curves per setting, and the paired differences of each comparison across the settings),
-``traces.txt`` and ``table_6_3.txt`` (a Table 6.3-style conversation: one task as each agent played it).
-``run_fruit`` writes the runner's artefacts, turns.csv and ``table_6_4.csv``.
+``traces.txt`` and ``table_6_3.txt`` (a blocks conversation in the style of Table 6.3: one task as each agent
+played it).  ``run_fruit`` writes the runner's artefacts, turns.csv, ``table_6_4.csv`` and ``table_6_3.txt``
+(the thesis's Table 6.3: the fruit dialogues of two consecutive environments per agent).  ``rescore_tables``
+rebuilds every folder's tables from its results.csv / turns.csv, without running anything.
 """
 
 from __future__ import annotations
@@ -55,6 +57,28 @@ def table_6_3(traces: str, agents: Sequence[str]) -> str:
     out = [f"Table 6.3-style conversation: run 0, task {chosen}", ""]
     for a in agents:
         out += [f"π_{a}", *blocks.get((a, chosen), ["(not run)"]), ""]
+    return "\n".join(out)
+
+
+FRUIT_TRACE_AGENTS = ("corr", "base", "sem")  # Table 6.3's order
+
+
+def table_6_3_fruit(turns: pd.DataFrame, run: int = 0, tasks: Sequence[int] = (0, 1)) -> str:
+    """Table 6.3 as the thesis has it: each agent's dialogue in two consecutive environments of the fruit
+    experiment (run ``run``: one ordering), a reward in brackets after the turn that earned it."""
+    order = [a for a in FRUIT_TRACE_AGENTS if a in set(turns["agent"])]
+    out = [f"Table 6.3 (ours): the fruit experiment, run {run} (one ordering of the environments), "
+           f"its tasks {', '.join(str(t) for t in tasks)}", ""]
+    for agent in order:
+        for task in tasks:
+            sub = turns[(turns["run"] == run) & (turns["agent"] == agent) & (turns["task"] == task)]
+            rewards = [float(r) for r in sub["reward"] if float(r) != 0.0]  # exact: turns without a reward are 0
+            out.append(f"π_{agent}, environment {task + 1} (rewards {' '.join(f'[{r:g}]' for r in rewards)}, "
+                       f"net {sum(rewards):+g})")
+            for speaker, text, reward in zip(sub["speaker"], sub["utterance"], sub["reward"], strict=True):
+                mark = f"  [{float(reward):g}]" if float(reward) != 0.0 else ""  # exact: as above
+                out.append(f"  {'T' if speaker == 'teacher' else 'L'}: {text}{mark}")
+            out.append("")
     return "\n".join(out)
 
 
@@ -118,7 +142,7 @@ def run_fruit(config: object, out: str | Path, workers: int = 1, progress: bool 
 
     out = Path(out)
     results = run_experiment(config, out, workers=workers, progress=progress, executor=executor)
-    write_turns(out)
+    atomic_write_text(out / "table_6_3.txt", table_6_3_fruit(write_turns(out)))
     table = table_6_4(results, config.questions)
     atomic_write_csv(out / "table_6_4.csv", table)
     return table
@@ -271,10 +295,50 @@ def execute(runs: Sequence[PlannedRun], rearrangement: RearrangementConfig, frui
     return tables
 
 
+def rescore_tables(runs: Sequence[PlannedRun], rearrangement: RearrangementConfig, fruit: Any, out: str | Path
+                   ) -> list[str]:
+    """Rebuild each finished folder's tables (Tables 6.2, 6.2 by tasks, 6.3, 6.4) from its committed per-run
+    CSVs, rescored folders from their source; nothing is run.  Returns the folders rebuilt."""
+    from itl.experiments.protocols.fruit import table_6_4
+
+    out, done = Path(out), []
+    for run in runs:
+        cfg = to_config(run, rearrangement if run.part == "rearrangement" else fruit)
+        folder = out / run.folder
+        if run.rescored_from is not None:
+            if (out / run.rescored_from).is_dir():
+                _rescore(run, cfg, out)
+                done.append(run.folder)
+            continue
+        if run.part == "rearrangement":
+            paths = {f"priors={s}": folder / f"priors_{s}" / "results.csv" for s in PRIOR_SETTINGS}
+            if not all(p.is_file() for p in paths.values()):
+                continue
+            by_setting = {k: pd.read_csv(p, keep_default_na=False) for k, p in paths.items()}
+            table = table_6_2(by_setting, settings_reading(cfg), agent_pairs(cfg))
+            table.insert(3, "questions", cfg.questions)
+            atomic_write_csv(folder / "table_6_2.csv", table)
+            if ("sem", "base") in agent_pairs(cfg):
+                atomic_write_csv(folder / "table_6_2_by_tasks.csv", table_6_2_by_tasks(by_setting, settings_reading(cfg)))
+        else:
+            if not (folder / "results.csv").is_file():
+                continue
+            atomic_write_csv(folder / "table_6_4.csv", table_6_4(pd.read_csv(folder / "results.csv",
+                                                                             keep_default_na=False), cfg.questions))
+            if (folder / "turns.csv").is_file():
+                atomic_write_text(folder / "table_6_3.txt",
+                                  table_6_3_fruit(pd.read_csv(folder / "turns.csv", keep_default_na=False)))
+        done.append(run.folder)
+    return done
+
+
 def assemble(runs: Sequence[PlannedRun], out: str | Path) -> dict[str, pd.DataFrame]:
     """``rearrangement/table_6_2.csv`` and ``fruit/table_6_4.csv`` over the readings (a ``reading`` column),
-    and ``plan.json``, from the finished folders (a reading not run is left out and marked in plan.json)."""
+    and ``plan.json``, from the finished folders (a reading not run is left out and marked in plan.json; a
+    folder of the whole plan outside ``runs`` that holds its table, a reading run on its own, is added)."""
     out = Path(out)
+    have = {r.folder for r in runs}
+    runs = [*runs, *(r for r in plan() if r.folder not in have and any((out / r.folder).glob("table_6_*.csv")))]
     tables = {}
     for part, name in (("rearrangement", "table_6_2"), ("rearrangement", "table_6_2_by_tasks"), ("fruit", "table_6_4")):
         blocks = [_named(pd.read_csv(out / r.folder / f"{name}.csv", keep_default_na=False), r.reading.name)

@@ -45,14 +45,32 @@ def reproduce(out: str | Path, cfg: ResolutionConfig, executor: Executor | None 
     """Run (or resume) the experiment into ``out``, then at each of ``extension``'s object ranges; writes
     and returns ``table_relational.csv``."""
     results = run_experiment(cfg, out, workers=workers, progress=progress, executor=executor)
+    more = {objects: run_experiment(dataclasses.replace(cfg, objects=tuple(objects)), extension_folder(out, objects),
+                                    workers=workers, progress=progress, executor=executor) for objects in extension}
+    return _table(out, cfg, results, more)
+
+
+def _table(out: str | Path, cfg: ResolutionConfig, results: pd.DataFrame,
+           more: dict[tuple[int, int], pd.DataFrame | None]) -> pd.DataFrame:
     reading = reading_text(cfg)
     blocks = [thesis.relational_table(results, reading)]
-    for objects in extension:
-        more = run_experiment(dataclasses.replace(cfg, objects=tuple(objects)), extension_folder(out, objects),
-                              workers=workers, progress=progress, executor=executor)
+    for objects, res in more.items():
         label = f"objects={objects[0]}-{objects[1]}"
-        blocks += [thesis.beyond_thesis_rows({label: more}, reading, "4.4-relational", comparison)
+        blocks += [thesis.beyond_thesis_rows({label: res}, reading, "4.4-relational", comparison)
                    for comparison in ("sem-head", "sem-base")]
     table = pd.concat(blocks, ignore_index=True)
     atomic_write_csv(Path(out) / "table_relational.csv", table)
     return table
+
+
+def assemble(out: str | Path, cfg: ResolutionConfig, extension: Sequence[tuple[int, int]] = EXTENSION
+             ) -> pd.DataFrame:
+    """Rewrite ``table_relational.csv`` from the folder's results.csv files, running nothing."""
+    def load(folder: Path) -> pd.DataFrame | None:
+        path = folder / "results.csv"
+        return pd.read_csv(path, keep_default_na=False) if path.is_file() else None
+
+    results = load(Path(out))
+    if results is None:
+        raise FileNotFoundError(f"no results.csv in {out}")
+    return _table(out, cfg, results, {objects: load(extension_folder(out, objects)) for objects in extension})
