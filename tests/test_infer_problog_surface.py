@@ -179,20 +179,16 @@ def _problog_mpe_text(text: str) -> str | None:
     import contextlib
     import io
 
-    from problog.formula import LogicDAG
-    from problog.program import PrologString
-    from problog.tasks.mpe import mpe_maxsat, print_result
+    from problog.tasks.mpe import print_result
 
-    try:
-        dag = LogicDAG.createFrom(PrologString(text), avoid_name_clash=True, label_all=True, labels=[("output", 1)])
-        prob, facts = mpe_maxsat(dag)
-    except Exception:  # noqa: BLE001 - ProbLog 2.3.0's mpe raises assorted errors on valid programs
-        return None
-    if facts is None:
+    from tests.test_mpe_relevant import problog_mpe_answer
+
+    answer = problog_mpe_answer(text)
+    if answer is None:
         return None
     out = io.StringIO()
     with contextlib.redirect_stdout(out):  # (it prints the probability line to stdout whatever its output)
-        print_result((True, (prob, facts)), out)
+        print_result((True, answer), out)
     return out.getvalue()
 
 

@@ -26,15 +26,22 @@ PRELUDE = ":- unknown(fail).\n"
 RTOL = 1e-9
 
 
-def problog_mpe(text: str) -> tuple[dict[str, bool], float] | None:
-    """What ``problog mpe`` prints (atom -> truth, probability); None when it fails."""
+def problog_mpe_answer(text: str) -> tuple[float, list] | None:
+    """``problog mpe``'s own answer (probability, literals), as its pipeline computes it; None when it fails."""
     try:
         dag = LogicDAG.createFrom(PrologString(text), avoid_name_clash=True, label_all=True, labels=[("output", 1)])
         prob, facts = mpe_maxsat(dag)
     except Exception:  # noqa: BLE001 - ProbLog 2.3.0's mpe raises assorted errors on valid programs
         return None
-    if facts is None:
+    return None if facts is None else (prob, facts)
+
+
+def problog_mpe(text: str) -> tuple[dict[str, bool], float] | None:
+    """What ``problog mpe`` prints (atom -> truth, probability); None when it fails."""
+    answer = problog_mpe_answer(text)
+    if answer is None:
         return None
+    prob, facts = answer
     return {str(-f) if f.is_negated() else str(f): not f.is_negated() for f in facts}, prob
 
 
