@@ -33,12 +33,13 @@ if TYPE_CHECKING:
 FORMULA_PREFIX = "itl_delta_"
 _INTERNAL = re.compile(r"choice\(|.*#\d+$")  # a probabilistic rule's choice; a second clause's atom of a name
 
+_FORMULA_CACHE_LIMIT = 4096
+
 
 def is_internal(name: str) -> bool:
     """Whether an atom name is ProbLog's internal (``choice(G,I,head)`` of a probabilistic rule) or a second
     clause's atom of one name (``a#2``, whose name's probability is the or of its clauses): never shown."""
     return _INTERNAL.match(name) is not None
-_FORMULA_CACHE_LIMIT = 4096
 
 
 _PlanRow = tuple[int, str, int | None, bool]  # (variable, atom name, LogicFormula key, the key is the fact)
