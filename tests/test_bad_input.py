@@ -482,10 +482,15 @@ def test_save_writes_through_symlinks_and_refuses_devices(tmp_path) -> None:
     (["experiment", "rearrangement", "--theta", "train"],
      "use thesis (default) or the theta.json of `itl train dialogue`"),
     (["experiment", "fruit", "--eig-samples", "-1"], "eig-samples must be a non-negative integer (0: exact), got -1"),
+    (["train", "encoder", "--steps", "0"], "--steps: expected a positive whole number, got 0"),
+    (["train", "encoder", "--blocks-scenes", "0", "--fruit-scenes", "0"],
+     "--blocks-scenes/--fruit-scenes: expected non-negative counts, not both 0"),
+    (["experiment", "resolution", "--featurizer", "learned", "--featurizer-dir", "/nonexistent/enc"],
+     "/nonexistent/enc: no such encoder weights file"),
 ])
 def test_zero_or_malformed_counts_are_refused_before_any_work(tmp_path, capsys, argv, message):
     out = tmp_path / "out"
-    extra = ["--out", str(out)] if argv[0] == "experiment" else []
+    extra = ["--out", str(out)] if argv[0] in ("experiment", "train") else []
     code, _, err = run(capsys, *argv, *extra)
     assert code == 1 and err.strip().endswith(message) and len(err.strip().splitlines()) == 1
     assert not out.exists()

@@ -55,7 +55,8 @@ def test_wheel_holds_only_the_packages_and_its_metadata(wheel):
     dist_info = {t for t in tops if t.endswith(".dist-info")}
     assert tops - dist_info == set(PACKAGES)
     assert not [n for n in wheel.namelist() if n.split("/")[0] in OUTPUT_FOLDERS]
-    for data in ("itl_kb/counting.pl", "itl_kb/lexicon_blocks.pl", "itl/__init__.py", "itl_sims/scene.py"):
+    for data in ("itl_kb/counting.pl", "itl_kb/lexicon_blocks.pl", "itl/__init__.py", "itl_sims/scene.py",
+                 "itl/grounding/encoder/weights.pt", "itl/grounding/encoder/MODEL_CARD.md"):
         assert data in wheel.namelist()
 
 

@@ -73,6 +73,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scene-seeds", default="100-139", help="separability: scenes to render (8 blocks each)")
     p.add_argument("--draws", type=int, default=20, help="separability: draws of the 5 examples per class")
     p.add_argument("--out", metavar="CSV", help="separability: also write the tidy table to this CSV file")
+    p.add_argument("--featurizer", default="handcrafted", metavar="NAMES",
+                   help="separability, scene: comma-separated featurizers side by side (separability: on the same "
+                        "objects), out of handcrafted and learned (the encoder shipped with the package), e.g. "
+                        "handcrafted,learned")
+    p.add_argument("--fruit-seeds", default="100-179",
+                   help="separability: fruit scenes whose apples are classified by variety ('none': blocks only)")
+    p.add_argument("--picture", metavar="PNG",
+                   help="separability: also draw each featurizer's embedding (2-D PCA, coloured by concept) here")
     p.set_defaults(func=run)
 
 
@@ -115,15 +123,16 @@ def _orders(text: str) -> list[str]:
 def _scene(args: argparse.Namespace) -> int:
     from itl.benchmarking.scene import bench_pick_place, bench_scenes
 
-    res = {"scenes": bench_scenes(seed=args.seed), "pick_place": bench_pick_place()}
+    featurizers = _names(args.featurizer, "--featurizer", ("handcrafted", "learned"))
+    res = {"scenes": [bench_scenes(seed=args.seed, featurizer=f) for f in featurizers], "pick_place": bench_pick_place()}
     if args.format == "json":
         print(json.dumps(res, indent=2))
         return 0
-    s = res["scenes"]
-    print(f"blocks scene ({s['objects']} objects): sample + build + top-down render + crop + featurize "
-          f"({s['featurizer']}, d = {s['dim']}) over {s['scenes']} scenes: median {s['median_s']:.3f} s, "
-          f"90th percentile {s['p90_s']:.3f} s, max {s['max_s']:.3f} s (first scene, with GL set-up: "
-          f"{s['first_scene_s']:.2f} s)")
+    for s in res["scenes"]:
+        print(f"blocks scene ({s['objects']} objects): sample + build + top-down render + crop + featurize "
+              f"({s['featurizer']}, d = {s['dim']}) over {s['scenes']} scenes: median {s['median_s']:.3f} s, "
+              f"90th percentile {s['p90_s']:.3f} s, max {s['max_s']:.3f} s (first scene, with GL set-up: "
+              f"{s['first_scene_s']:.2f} s)")
     for m in res["pick_place"]["moves"]:
         print(f"executed pick-and-place {m['move']}: {m['seconds']:.2f} s, final error {m['error_mm']:.1f} mm")
     return 0
@@ -141,7 +150,18 @@ def _separability(args: argparse.Namespace) -> int:
                        f"{args.scene_seeds!r}") from None
     if not sigmas or any(not s >= 0 for s in sigmas) or args.draws < 1 or not seeds:
         raise ItlError("--feature-noise needs non-negative values, --draws a positive count, --scene-seeds seeds")
-    table = sep.separability(sep.render_blocks(seeds), sigmas, draws=args.draws)
+    featurizers = _names(args.featurizer, "--featurizer", ("handcrafted", "learned"))
+    fruit_seeds = [] if args.fruit_seeds.strip().lower() == "none" else _seeds(args.fruit_seeds)
+    from itl.grounding.featurizers import get_featurizer
+
+    for name in featurizers:
+        get_featurizer(name)  # a missing or bad weights file fails before any rendering
+    rendered = sep.render_patches(seeds, fruit_seeds)
+    table = sep.side_by_side(featurizers, rendered, sigmas, draws=args.draws)
+    if args.picture:
+        from itl.experiments.thesis.embedding_picture import embedding_picture
+
+        embedding_picture(featurizers, rendered, args.picture)
     if args.out:
         from itl.experiments.report.io import atomic_write_csv
 
@@ -150,7 +170,8 @@ def _separability(args: argparse.Namespace) -> int:
         print(table.to_json(orient="records", indent=1))
     else:
         print(sep.format_table(table))
-        print(f"({len(seeds)} scenes x {sep.N_OBJECTS} blocks, seeds {args.scene_seeds}, {args.draws} draws)")
+        fruit = f"; {len(fruit_seeds)} fruit scenes, seeds {args.fruit_seeds}" if fruit_seeds else ""
+        print(f"({len(seeds)} scenes x {sep.N_OBJECTS} blocks, seeds {args.scene_seeds}{fruit}; {args.draws} draws)")
     return 0
 
 

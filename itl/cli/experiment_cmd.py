@@ -99,8 +99,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "needs about 3 attempts per task, as on the thesis's robot; 0: perception as rendered)")
     p.add_argument("--max-attempts", type=int, default=None,
                    help="rearrangement/fruit: corrections per task")
-    p.add_argument("--featurizer", default=None, help="default (offline, 68-d) or dinov2 (needs --featurizer-dir)")
-    p.add_argument("--featurizer-dir", metavar="DIR", help="local checkpoint folder of the featurizer (dinov2); never downloaded")
+    p.add_argument("--featurizer", default=None,
+                   help="default / handcrafted (offline, 68-d), learned (the label-free encoder shipped with the "
+                        "package, 384-d; another run's weights with --featurizer-dir) or dinov2 (needs --featurizer-dir)")
+    p.add_argument("--featurizer-dir", metavar="DIR",
+                   help="local folder of the featurizer's weights: a DINOv2 checkpoint, or a folder (or file) "
+                        "written by `itl train encoder`; never downloaded")
     add_setting(p, "--scenes", choices=s.SCENE_SOURCES,
                 help="MuJoCo scenes (default) or the synthetic stand-in used by fast tests")
     p.add_argument("--tau", type=float, default=None,

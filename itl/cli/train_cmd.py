@@ -1,4 +1,5 @@
-"""``itl train dialogue``: learn θ of the dialogue policy by SARSA (thesis Algorithm 2) on V_train."""
+"""``itl train dialogue``: learn θ of the dialogue policy by SARSA (thesis Algorithm 2) on V_train;
+``itl train encoder``: the label-free vision encoder (:mod:`itl.cli.train_encoder`)."""
 
 from __future__ import annotations
 
@@ -12,8 +13,11 @@ from itl.experiments.protocols.base import SCENE_SOURCES, TRAIN_TASKS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("train", help="learn the dialogue policy's θ (SARSA) and write theta.json")
-    p.add_argument("what", choices=["dialogue"])
+    from itl.cli import train_encoder
+
+    train = sub.add_parser("train", help="learn the dialogue policy's θ (SARSA) or the vision encoder (self-supervised)")
+    what = train.add_subparsers(dest="what", metavar="{dialogue,encoder}", required=True)
+    p = what.add_parser("dialogue", help="learn the dialogue policy's θ (SARSA) and write theta.json")
     p.add_argument("--agent", default="sem", help="sem, base, mix1 or mix2 (or several, comma-separated)")
     p.add_argument("--tasks", type=int, default=None,
                    help=f"training tasks over V_train (default {TRAIN_TASKS.default})")
@@ -25,6 +29,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_dialogue_arguments(p)
     add_executor_arguments(p)
     p.set_defaults(func=run)
+    train_encoder.register(what)
 
 
 def run(args: argparse.Namespace) -> int:

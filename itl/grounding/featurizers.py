@@ -6,6 +6,9 @@ Two implementations behind one interface (``dim`` and ``__call__(patches) -> (n,
   non-negative: soft-binned colour statistics, rotation-invariant shape descriptors of the object mask, and
   texture (pattern) statistics.  Each of the three groups is normalised separately, so each contributes
   equally to the cosine similarity the prototype network uses.
+* ``"learned"`` — :class:`itl.grounding.encoder.featurizer.LearnedFeaturizer`, the label-free encoder shipped
+  with the package (384-d, trained by ``itl train encoder``; its model card is
+  ``itl/grounding/encoder/MODEL_CARD.md``); ``weights=FILE`` loads another run's weights.
 * ``"dinov2"`` — :class:`DinoV2Featurizer`, the CLS embedding of a DINOv2 model loaded from a local directory
   (``transformers``, no download; the thesis used ViT-S/14, d = 384).
 
@@ -23,11 +26,7 @@ from typing import Protocol, runtime_checkable
 import cv2
 import numpy as np
 
-from itl.errors import ItlError
-
-
-class FeaturizerError(ItlError, ValueError):
-    """A featurizer that cannot be built (unknown name, missing weights or package) or a bad patch."""
+from itl.grounding.patch_image import FeaturizerError, as_rgb_uint8
 
 
 @runtime_checkable
@@ -35,16 +34,6 @@ class Featurizer(Protocol):
     dim: int
 
     def __call__(self, patches: Sequence[np.ndarray]) -> np.ndarray: ...
-
-
-def _as_rgb_uint8(p: np.ndarray) -> np.ndarray:
-    p = np.asarray(p)
-    if p.ndim != 3 or p.shape[2] not in (3, 4) or p.shape[0] < 3 or p.shape[1] < 3:
-        raise FeaturizerError(f"a patch must be an H x W x 3 image of at least 3x3 pixels, got shape {p.shape}")
-    p = p[..., :3]
-    if p.dtype != np.uint8:
-        p = np.clip(p * 255.0 if p.max() <= 1.0 else p, 0, 255).astype(np.uint8)
-    return np.ascontiguousarray(p)
 
 
 def soft_bins(value: float, lo: float, hi: float, k: int, width: float = 0.6) -> np.ndarray:
@@ -73,7 +62,7 @@ class HandcraftedFeaturizer:
     def __call__(self, patches: Sequence[np.ndarray]) -> np.ndarray:
         if len(patches) == 0:
             return np.zeros((0, self.dim), np.float32)
-        return np.stack([self.embed(_as_rgb_uint8(p)) for p in patches]).astype(np.float32)
+        return np.stack([self.embed(as_rgb_uint8(p)) for p in patches]).astype(np.float32)
 
     @staticmethod
     def mask(rgb: np.ndarray) -> np.ndarray:
@@ -182,7 +171,7 @@ class DinoV2Featurizer:
         self.dim = int(self.model.config.hidden_size)
 
     def _prep(self, p: np.ndarray) -> np.ndarray:
-        img = cv2.resize(_as_rgb_uint8(p), (self.size, self.size), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0
+        img = cv2.resize(as_rgb_uint8(p), (self.size, self.size), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0
         return ((img - self.MEAN) / self.STD).transpose(2, 0, 1)
 
     def __call__(self, patches: Sequence[np.ndarray]) -> np.ndarray:
@@ -241,16 +230,29 @@ class NoisyFeaturizer:
         return feature_noise(x, self.sigma, [(self.seed, *k) for k in keys]).astype(np.float32)
 
 
-FEATURIZERS = ("default", "handcrafted", "dinov2")
+FEATURIZERS = ("default", "handcrafted", "learned", "dinov2")
 
 
 def get_featurizer(name: str = "default", **kw) -> Featurizer:
-    """Build a featurizer by name: "default"/"handcrafted" (offline, 68-d) or "dinov2" (``model_dir=...``)."""
+    """Build a featurizer by name: "default"/"handcrafted" (offline, 68-d), "learned" (the shipped encoder,
+    384-d; ``weights=FILE`` or ``model_dir=DIR`` holding ``weights.pt`` for another) or "dinov2"
+    (``model_dir=...``)."""
     key = name.lower()
     if key in ("default", "handcrafted"):
         if kw:
             raise FeaturizerError(f"the handcrafted featurizer takes no options, got {', '.join(kw)}")
         return HandcraftedFeaturizer()
+    if key == "learned":
+        extra = set(kw) - {"weights", "model_dir"}
+        if extra or len(kw) > 1:
+            raise FeaturizerError(f"the learned featurizer takes weights=FILE (or model_dir=DIR), got {', '.join(kw)}")
+        from itl.grounding.encoder.featurizer import LearnedFeaturizer
+        from itl.grounding.encoder.weights import WeightsError
+
+        try:
+            return LearnedFeaturizer(kw.get("weights", kw.get("model_dir")))
+        except WeightsError as exc:
+            raise FeaturizerError(str(exc)) from None
     if key == "dinov2":
         if "model_dir" not in kw:
             raise FeaturizerError("the dinov2 featurizer needs model_dir=<local checkpoint directory>")
