@@ -39,7 +39,7 @@ def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
     assert [r.reading.name for r in mains] == [
         "thesis", "previous", "previous+a-referent=set", "previous+task-theory=stored",
         "previous+support-fallback=random", "thesis+a-referent=member", "thesis+task-theory=hypothetical",
-        "thesis+support-fallback=first", "thesis+feature-noise=0.1"]
+        "thesis+support-fallback=first", "thesis+feature-noise=0.1", "thesis+featurizer=learned"]
     assert c4.THESIS.options == {"a_referent": "set", "task_theory": "stored", "support_fallback": "random"}
     assert c4.PREVIOUS.options == {"a_referent": "member", "task_theory": "hypothetical", "support_fallback": "first"}
     for r, start, to in [(r, c4.PREVIOUS_OPTIONS, c4.THESIS_OPTIONS) for r in mains[2:5]] + [
@@ -47,7 +47,8 @@ def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
         diff = {k for k in c4.OPTIONS if r.reading.options[k] != start[k]}
         assert len(diff) == 1 and all(r.reading.options[k] == to[k] for k in diff)
     assert dict(mains[8].reading.options) == {**c4.THESIS_OPTIONS, "feature_noise": c4.NOISE}
-    assert len({r.reading.name for r in mains}) == len(mains) == 9
+    assert dict(mains[9].reading.options) == {**c4.THESIS_OPTIONS, "featurizer": "learned"}
+    assert len({r.reading.name for r in mains}) == len(mains) == 10
     beyond = [r for r in runs if r.extension]
     assert [(r.folder, r.reading.name, dict(r.overrides), r.setting, r.sweep) for r in beyond] == [
         ("sweeps/thesis/objects/objects_14-16", "thesis", {"objects": (14, 16)}, "objects=14-16", "objects"),
@@ -61,7 +62,7 @@ def test_plan_lists_every_run_once_and_shares_the_default_setting() -> None:
         shared = [r for r in sweeps if r.folder == f"readings/{name}"]
         assert [r.setting for r in shared] == ["tasks_per_scene=2", "objects=6-8", "quantifier_prob=0.7"]
         assert all(r.reading.name == name for r in shared)
-    assert len({r.folder for r in runs}) == 9 + 3 * 6 + 2
+    assert len({r.folder for r in runs}) == 10 + 3 * 6 + 2
     short = c4.plan(sweeps=("tasks-per-scene",), holds="scenes", base=ResolutionConfig(tasks=8, tasks_per_scene=2))
     assert [dict(r.overrides)["tasks"] for r in short if r.sweep] == [4, 8, 12] * 3  # 4 scenes held
 

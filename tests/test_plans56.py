@@ -33,8 +33,9 @@ def test_chapter_5_plan_lists_every_folder_once_with_the_named_readings() -> Non
     assert names[:4] == ["code", "code", "thesis-text", "thesis-text"]
     assert {r.reading.name for r in runs} == {r.name for r in c5.READINGS}
     for r in runs:
-        if r.reading.name.startswith("code+"):
-            diff = {k for k in CODE5 if r.reading.options[k] != CODE5[k]}
+        if r.reading.name.startswith("code+"):  # the featurizer is a protocol setting the code reading leaves
+            base = {**CODE5, "featurizer": "default"}
+            diff = {k for k in r.reading.options if r.reading.options[k] != base[k]}
             assert len(diff) == 1
             k = diff.pop()
             assert r.reading.name == f"code+{k.replace('_', '-')}={r.reading.options[k]}"
@@ -43,7 +44,9 @@ def test_chapter_5_plan_lists_every_folder_once_with_the_named_readings() -> Non
     rescored = {r.folder: r.rescored_from for r in runs if r.rescored_from}
     assert rescored == {"code+f1=final/theta_train": "code/theta_train",
                         "code+f1=final/theta_thesis": "code/theta_thesis"}
-    assert len(runs) == 20
+    learned = [r.folder for r in runs if r.reading.name == "code+featurizer=learned"]
+    assert learned == ["code+featurizer=learned/theta_thesis"]  # under the thesis's θ only
+    assert len(runs) == 21
     alone = c5.plan([c5.READINGS[2]])  # code+f1=final alone still plans its source first
     assert [r.folder for r in alone] == ["code/theta_train", "code+f1=final/theta_train", "code/theta_thesis",
                                          "code+f1=final/theta_thesis"]
@@ -69,8 +72,9 @@ def test_chapter_6_plan_and_configs() -> None:
     assert (c6.THESIS_TEXT.options["act_eig"], c6.THESIS_TEXT.options["entropy"]) == ("mean", "weights")
     runs = c6.plan()
     folders = [r.folder for r in runs]
-    assert len(folders) == len(set(folders)) == 20
+    assert len(folders) == len(set(folders)) == 21
     parts = {r.folder: r.part for r in runs}
+    assert parts["rearrangement/code+featurizer=learned"] == "rearrangement" and "fruit/code+featurizer=learned" not in parts
     assert parts["fruit/code+act-eig=pairs"] == "fruit" and "rearrangement/code+act-eig=pairs" not in parts
     assert "rearrangement/code+basket=grounded" not in parts and "fruit/code+move-quantifiers=protocol" not in parts
     for r in runs:

@@ -183,3 +183,17 @@ def test_results_readme_leads_with_the_committed_scoreboard() -> None:
     assert sb.summary_markdown(committed).rstrip("\n") in text and sb.unmatched_markdown(committed).rstrip("\n") in text
     assert text.index("## Scoreboard") < text.index("## Chapter 4") and len(text.splitlines()) <= 300
     assert "itl reproduce check" in text and (RESULTS / "timings.md").is_file()
+
+
+def test_cause_names_perception_only_when_another_perception_alone_matches() -> None:
+    miss = verdicts.Verdict(ours="x", matched="no", curve="p 0.2")
+    yes = verdicts.Verdict("y", "yes")
+    learned = "code+featurizer=learned/theta_thesis"
+    assert sb.cause(miss, [(learned, yes)], "chapter5", "code/theta_train") == (
+        "perception (learned encoder)", f"matches under {learned}")
+    # the thesis's θ alone (seen as the main reading sees) also matches: the θ, not the encoder, is the cause
+    cls, evidence = sb.cause(miss, [("code/theta_thesis", yes), (learned, yes)], "chapter5", "code/theta_train")
+    assert cls == "protocol departure (θ=thesis)" and learned in evidence
+    noise = "thesis+feature-noise=0.1"
+    assert sb.cause(miss, [(noise, yes), ("thesis+featurizer=learned", yes)], "chapter4", "thesis")[0] == \
+        "perception (feature noise; learned encoder)"

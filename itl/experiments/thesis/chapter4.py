@@ -8,7 +8,8 @@ The plan: the default protocol under the thesis reading (docs/method.md, Reading
 with each thesis choice switched on alone; under the thesis reading with each
 previous choice switched back alone; and under the thesis reading with harder perception
 (``--feature-noise 0.1``: not a reading of the thesis, but the remaining candidate for the thesis's
-falling cR curves).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
+falling cR curves); and under the thesis reading seen through the learned encoder (``--featurizer learned``,
+a generic label-free encoder, weaker than the hand-crafted default on shape and texture).  Then the three sweeps of Table 4.4 under the thesis, the previous and the noisy
 thesis reading.  A sweep setting equal to the default protocol reuses that reading's default folder.
 
 Beyond the thesis, the objects sweep goes on under the thesis reading to 14-16 and 28-32 objects
@@ -70,9 +71,12 @@ def _one_changed(start: Reading, to: Mapping[str, Any]) -> tuple[Reading, ...]:
 
 
 NOISE = 0.1  # σ at which the default featurizer's colour accuracy falls to ≈ 0.86 (docs/results/README.md, itl bench separability)
+(NOISY,) = _one_changed(THESIS, {"feature_noise": NOISE})
+# perception through the label-free encoder shipped with the package, below the quality floor on shape and
+# texture (itl/grounding/encoder/MODEL_CARD.md): not the thesis's reading, a generic encoder's mistakes
+(LEARNED,) = _one_changed(THESIS, {"featurizer": "learned"})
 READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS) + _one_changed(PREVIOUS, THESIS_OPTIONS) \
-    + _one_changed(THESIS, PREVIOUS_OPTIONS) + _one_changed(THESIS, {"feature_noise": NOISE})
-NOISY = READINGS[-1]
+    + _one_changed(THESIS, PREVIOUS_OPTIONS) + (NOISY, LEARNED)
 SWEEP_READINGS: tuple[Reading, ...] = (THESIS, PREVIOUS, NOISY)
 
 

@@ -37,8 +37,11 @@ THESIS_TEXT = Reading("thesis-text", {"f1": "first", "trainer": "algorithm2", "e
                                       "act_value": "model"})
 OTHER_VALUES: dict[str, tuple[str, ...]] = {  # each option's values other than the code's
     "f1": ("final", "mean"), "trainer": ("plain", "algorithm2"), "entropy_scope": ("all",),
-    "new_symbol_label": ("prior",), "questions": ("subsets",), "entropy": ("weights",), "act_value": ("model",)}
-THETA_ONLY = {"trainer": ("train",)}  # θ sources an option matters under (default: both)
+    "new_symbol_label": ("prior",), "questions": ("subsets",), "entropy": ("weights",), "act_value": ("model",),
+    "featurizer": ("learned",)}
+# θ sources an option runs under (default: both); perception through the learned encoder is run under the
+# thesis's θ only (the trained θ's SARSA would add 20 min of 2 cores)
+THETA_ONLY = {"trainer": ("train",), "featurizer": ("thesis",)}
 RESCORED = {("f1", "final")}  # flips computed from the code reading's runs, not run
 
 

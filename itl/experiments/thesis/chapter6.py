@@ -173,11 +173,12 @@ THESIS_TEXT = Reading("thesis-text", {"f1": "first", "act_eig": "mean", "entropy
 OTHER_VALUES: dict[str, tuple[Any, ...]] = {  # each option's values other than the code's
     "f1": ("final", "mean"), "act_eig": ("pairs",), "entropy_scope": ("all",), "new_symbol_label": ("prior",),
     "entropy": ("weights",), "act_value": ("model",), "move_quantifiers": ("protocol",), "basket": ("grounded",),
-    "confusion": (0.0,)}
+    "confusion": (0.0,), "featurizer": ("learned",)}
 # where a flip runs: the fruit runs are cheap (minutes), the rearrangement's are not; exact EIG over the
 # (direct, landmark) pairs is the one expensive flip, so it runs in the fruit experiment only
 FLIP_PARTS: dict[str, tuple[str, ...]] = {"act_eig": ("fruit",), "move_quantifiers": ("rearrangement",),
-                                          "basket": ("fruit",), "confusion": ("fruit",)}
+                                          "basket": ("fruit",), "confusion": ("fruit",),
+                                          "featurizer": ("rearrangement",)}
 RESCORED = {("f1", "final")}  # computed from the code reading's runs (itl.experiments.thesis.rescoring)
 
 

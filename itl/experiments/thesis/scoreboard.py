@@ -7,7 +7,8 @@ the curve test and the run-level test, ``matched`` (:mod:`itl.experiments.thesis
 and ours under every other reading run (``other_readings``), and for a finding not matched a cause class with a pointer to its evidence:
 
 - ``protocol departure (<option>)``: another reading (one option set another way) matches;
-- ``perception``: the verdict turns on what the agents see (simulated detector scores, feature noise);
+- ``perception``: the verdict turns on what the agents see (simulated detector scores, feature noise, the
+  learned encoder);
 - ``statistics (test)``: the run-level test matches where the curve test does not;
 - ``statistics (sample size)``: our gap points the thesis's way without reaching p < 0.05, or the finding is
   one dialogue or trace;
@@ -106,9 +107,14 @@ def cause(v: Verdict, others: list[tuple[str, Verdict]], experiment: str, readin
         return cls, where
     if matching:
         noise = [r for r in matching if "feature-noise" in r]
-        if noise:
-            return "perception (feature noise)", f"matches under {', '.join(noise)}"
-        return (f"protocol departure ({'; '.join(_option(r, reading) for r in matching)})",
+        learned = [r for r in matching if "featurizer=learned" in r]
+        departures = [r for r in matching if r not in noise and r not in learned]
+        # noise that alone changes the verdict is named first; the learned encoder only when no reading that
+        # sees as the main one does also matches (chapter 5 runs it under the thesis's θ alone)
+        if noise or (learned and not departures):
+            kinds = "; ".join(k for k, rs in (("feature noise", noise), ("learned encoder", learned)) if rs)
+            return f"perception ({kinds})", f"matches under {', '.join(noise + learned)}"
+        return (f"protocol departure ({'; '.join(_option(r, reading) for r in departures)})",
                 f"matches under {', '.join(matching)}")
     where = _EVIDENCE[experiment].format(r=reading)
     if v.matched_run_level == YES:
