@@ -485,6 +485,10 @@ def test_save_writes_through_symlinks_and_refuses_devices(tmp_path) -> None:
     (["train", "encoder", "--steps", "0"], "--steps: expected a positive whole number, got 0"),
     (["train", "encoder", "--blocks-scenes", "0", "--fruit-scenes", "0"],
      "--blocks-scenes/--fruit-scenes: expected non-negative counts, not both 0"),
+    (["train", "encoder", "--steps", "1000000000000"], "--steps 1000000000000 is above the limit of 1,000,000"),
+    (["train", "encoder", "--blocks-scenes", "10000000000"], "--blocks-scenes 10000000000 is above the limit of 1,000,000"),
+    (["bench", "separability", "--fruit-seeds", "abc"], "--fruit-seeds: expected seeds such as 100-179, or none; got 'abc'"),
+    (["bench", "separability", "--picture", "/nonexistent/d/x.png"], "--picture: no folder /nonexistent/d to write x.png into"),
     (["experiment", "resolution", "--featurizer", "learned", "--featurizer-dir", "/nonexistent/enc"],
      "/nonexistent/enc: no such encoder weights file"),
 ])

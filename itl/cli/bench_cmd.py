@@ -148,10 +148,18 @@ def _separability(args: argparse.Namespace) -> int:
     except ValueError:
         raise ItlError(f"--feature-noise/--scene-seeds: expected numbers, got {args.feature_noise!r} / "
                        f"{args.scene_seeds!r}") from None
+    try:
+        fruit_seeds = [] if args.fruit_seeds.strip().lower() == "none" else _seeds(args.fruit_seeds)
+    except ValueError:
+        raise ItlError(f"--fruit-seeds: expected seeds such as 100-179, or none; got {args.fruit_seeds!r}") from None
+    from pathlib import Path
+
+    for option, target in (("--out", args.out), ("--picture", args.picture)):
+        if target and not Path(target).parent.is_dir():  # refused before minutes of rendering
+            raise ItlError(f"{option}: no folder {Path(target).parent} to write {Path(target).name} into")
     if not sigmas or any(not s >= 0 for s in sigmas) or args.draws < 1 or not seeds:
         raise ItlError("--feature-noise needs non-negative values, --draws a positive count, --scene-seeds seeds")
     featurizers = _names(args.featurizer, "--featurizer", ("handcrafted", "learned"))
-    fruit_seeds = [] if args.fruit_seeds.strip().lower() == "none" else _seeds(args.fruit_seeds)
     from itl.grounding.featurizers import get_featurizer
 
     for name in featurizers:

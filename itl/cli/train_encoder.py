@@ -32,6 +32,8 @@ def register(what: argparse._SubParsersAction) -> None:
 BLOCKS_SCENES = 1200
 FRUIT_SCENES = 400
 EVAL_EVERY = 100
+LIMITS = {"steps": 1_000_000, "batch": 4096, "threads": 256}  # far above any useful run, refused before work
+MAX_SCENES = 1_000_000  # the images of this many scenes fill tens of GB
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,9 +41,15 @@ def run(args: argparse.Namespace) -> int:
 
     from itl.experiments.run.shutdown import signals_interrupt
 
-    for name in ("steps", "batch", "threads"):
-        if getattr(args, name) < 1:
-            raise ItlError(f"--{name}: expected a positive whole number, got {getattr(args, name)}")
+    for name, most in LIMITS.items():
+        value = getattr(args, name)
+        if value < 1:
+            raise ItlError(f"--{name}: expected a positive whole number, got {value}")
+        if value > most:
+            raise ItlError(f"--{name} {value} is above the limit of {most:,}")
+    for name in ("blocks_scenes", "fruit_scenes"):
+        if getattr(args, name) > MAX_SCENES:
+            raise ItlError(f"--{name.replace('_', '-')} {getattr(args, name)} is above the limit of {MAX_SCENES:,}")
     if args.blocks_scenes < 0 or args.fruit_scenes < 0 or args.blocks_scenes + args.fruit_scenes == 0:
         raise ItlError("--blocks-scenes/--fruit-scenes: expected non-negative counts, not both 0")
     if args.eval_every < 0:
