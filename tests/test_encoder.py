@@ -105,8 +105,7 @@ def tiny_weights(tmp_path_factory):
     encoder, history = train(images, settings, progress=False)
     path = tmp_path_factory.mktemp("encoder") / "weights.pt"
     encoder = encoder.double()
-    save_weights(path, encoder, Whitening(encoder.dim).fit(encoder(torch.from_numpy(
-        np.stack([canvas_mod.identity_view(c) for c in images]).transpose(0, 3, 1, 2).astype(np.float64)))), {})
+    save_weights(path, encoder, Whitening(encoder.dim).fit(encoder(torch.from_numpy(canvas_mod.network_input(images)))), {})
     return path, images, history
 
 

@@ -20,14 +20,13 @@ def whitening_sample(images: np.ndarray) -> np.ndarray:
 
 def fit_whitening(encoder: Encoder, images: np.ndarray, dtype: torch.dtype | None = None) -> Whitening:
     """The whitening of ``encoder``'s embeddings of the (un-augmented) training images."""
-    from itl.grounding.encoder.canvas import identity_view
+    from itl.grounding.encoder.canvas import network_input
 
     dtype = dtype or next(encoder.parameters()).dtype
     parts = []
     with torch.no_grad():
         for i in range(0, len(images), 512):
-            x = np.stack([identity_view(c) for c in images[i : i + 512]]).transpose(0, 3, 1, 2)
-            parts.append(encoder(torch.from_numpy(np.ascontiguousarray(x)).to(dtype)))
+            parts.append(encoder(torch.from_numpy(network_input(images[i : i + 512])).to(dtype)))
     return Whitening(encoder.dim).fit(torch.cat(parts))
 
 
@@ -48,9 +47,9 @@ def separability_check(images: np.ndarray) -> Callable[[Encoder, int], dict[str,
         whitening = fit_whitening(encoder, sample)
         for patches, x in zip(rendered, inputs, strict=True):
             emb = whitening(encoder(x)).numpy()
-            for group, labels in patches.labels.items():
-                accs = [sep.nearest_prototype_accuracy(emb, labels, sep.EXAMPLES, d) for d in range(10)]
-                out[f"sep_{group}"] = float(np.mean([np.mean(list(a.values())) for a in accs]))
+            table = sep.separability(sep.Blocks(emb, patches.labels, patches.keys), draws=10)
+            means = table[table["concept"] == "mean"]
+            out.update({f"sep_{g}": float(a) for g, a in zip(means["group"], means["accuracy"], strict=True)})
         return out
 
     return evaluate

@@ -7,6 +7,7 @@ never stretched into a square).  The canvas is stored at ``CANVAS`` px and the n
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import cv2
 import numpy as np
@@ -37,3 +38,9 @@ def canvas(patch: np.ndarray, side: int = CANVAS) -> np.ndarray:
 def identity_view(c: np.ndarray, size: int = SIZE) -> np.ndarray:
     """The un-augmented view of a canvas: the whole canvas at the network's input size, float32 in [0, 1]."""
     return cv2.resize(c, (size, size), interpolation=cv2.INTER_AREA).astype(np.float32) / 255.0
+
+
+def network_input(canvases: Sequence[np.ndarray]) -> np.ndarray:
+    """Canvases -> their un-augmented views as the network's input batch (n, 3, SIZE, SIZE), float64."""
+    views = np.stack([identity_view(c) for c in canvases]).transpose(0, 3, 1, 2)
+    return np.ascontiguousarray(views, dtype=np.float64)

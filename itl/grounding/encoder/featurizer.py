@@ -6,13 +6,14 @@ float64 it stays near 1e-15.  Output rows are the two streams' pooled activation
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from itl.grounding.encoder.canvas import canvas, identity_view
+from itl.grounding.encoder.canvas import canvas, network_input
 from itl.grounding.encoder.network import DIM
 from itl.grounding.encoder.weights import SHIPPED, load_weights
 from itl.grounding.patch_image import as_rgb_uint8
@@ -20,8 +21,13 @@ from itl.grounding.patch_image import as_rgb_uint8
 
 def encoder_input(patches: Sequence[np.ndarray]) -> np.ndarray:
     """Patches (uint8 RGB) -> the network's un-augmented input batch (n, 3, SIZE, SIZE) float64."""
-    return np.ascontiguousarray(np.stack([identity_view(canvas(p)) for p in patches]).transpose(0, 3, 1, 2),
-                                dtype=np.float64)
+    return network_input([canvas(p) for p in patches])
+
+
+@functools.lru_cache(maxsize=4)
+def _loaded(path: str, mtime_ns: int, size: int) -> tuple:
+    """One load per weights file (and version of it): a fruit world or a bench builds its featurizer anew."""
+    return load_weights(path)
 
 
 class LearnedFeaturizer:
@@ -29,7 +35,13 @@ class LearnedFeaturizer:
 
     def __init__(self, weights: str | Path | None = None, batch_size: int = 64):
         self.path = Path(weights) if weights is not None else SHIPPED
-        self.encoder, self.whitening, self.meta = load_weights(self.path)
+        if self.path.is_dir():
+            self.path = self.path / SHIPPED.name
+        stat = self.path.stat() if self.path.is_file() else None
+        if stat is None:  # nothing there: load_weights says so, in one line
+            self.encoder, self.whitening, self.meta = load_weights(self.path)
+        else:  # shared, read-only modules in eval mode
+            self.encoder, self.whitening, self.meta = _loaded(str(self.path.resolve()), stat.st_mtime_ns, stat.st_size)
         self.dim = DIM
         self.batch_size = batch_size
 
