@@ -68,6 +68,33 @@ def test_theory_mpe_tie_rule_equals_enumeration(seed: int) -> None:
     assert oracle.weight_of(got) == oracle.mpe_value()
 
 
+@pytest.mark.parametrize("seed", range(12))
+def test_many_levels_and_nested_ties_equal_enumeration(seed: int) -> None:
+    """Twelve atoms under counting constraints, in a fitted order: many vtree heights, several nodes per
+    height, ties nested below ties; the pass (grouped by height) must pick what enumeration picks."""
+    from itl.reasoning.vtree import FittedOrder
+
+    rng = random.Random(1000 + seed)
+    objs = [f"o{i}" for i in range(1, 5)]
+    preds = ["red", "cube", "blue"]
+    atoms = [atom(p, o) for o in objs for p in preds]
+    weights = {a.key: rng.choice([0.5, 0.5, 0.25, 0.75]) for a in atoms}
+    text = "".join(f"{w}::{k}.\n" for k, w in weights.items())
+    formulas = [Count(tuple(And((atom(p, o), atom(q, o))) for o in objs), rng.choice(["==", ">=", "<="]),
+                      rng.randint(1, 3))
+                for p, q in rng.sample([("red", "cube"), ("blue", "red"), ("cube", "blue")], rng.randint(1, 2))]
+    th = Theory.from_problog(text, order_key=FittedOrder(formulas))
+    for f in formulas:
+        th = th.conjoin(f)
+    order = [a.key for a in atoms]
+    rng.shuffle(order)
+    oracle = Oracle(text, formulas)
+    got = th.mpe_assignment(prefer_false=order, tol=TIE_RTOL)
+    assert {k: got[k] for k in order} == oracle.mpe_tie_rule(order)
+    world = th.mpe()  # no tie order: some most probable world, its probability exact
+    assert oracle.weight_of(world.assignment) == oracle.mpe_value()
+
+
 def test_ties_at_half_go_to_false_in_order() -> None:
     th = Theory.from_problog("0.5::a.\n0.5::b.\n0.5::c.\n").conjoin(Count((Atom("a", ()), Atom("b", ()),
                                                                               Atom("c", ())), "==", 1))

@@ -100,7 +100,7 @@ def test_first_use_changes_the_variable_order():
 
 
 def test_unknown_order_is_one_clear_error():
-    with pytest.raises(UnknownVtreeOrder, match="vtree order: expected one of alphabetical, first-use, components, got 'size'"):
+    with pytest.raises(UnknownVtreeOrder, match="vtree order: expected one of alphabetical, first-use, components, fitted, got 'size'"):
         order_key("size")
 
 

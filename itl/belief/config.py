@@ -12,6 +12,9 @@ from itl.grounding.fallback import SupportFallback
 
 DEFAULT_TAU = 0.65  # the experiments'; the worked example uses 0.7
 NEW_SYMBOL_LABELS = ("prior", "half")  # the label of earlier memory entries for a new symbol: its base weight | 0.5
+#: the circuit's variable order: fitted to Δ's groups of related predicates, refitted when an Update joins two
+#: (the default), or object-major with each object's predicates alphabetical (docs/method.md, SDD compilation)
+CIRCUIT_ORDERS = ("components", "alphabetical")
 
 
 @dataclass(frozen=True)
@@ -21,7 +24,8 @@ class BeliefConfig:
     ``fallback_seed``, the thesis's reading (docs/method.md, Readings); see :mod:`itl.grounding.fallback`) and
     ``new_symbol_label``: when a symbol enters the vocabulary every memory entry is labelled with its base
     weight (``prior``, thesis §4.3) or 0.5 (``half``, the authors' code); the current scene's entries are then
-    relabelled from Δ as in every Update, so the reading changes only the earlier objects' labels."""
+    relabelled from Δ as in every Update, so the reading changes only the earlier objects' labels.
+    ``circuit_order`` (:data:`CIRCUIT_ORDERS`) changes the circuit's size, never a number beyond float rounding."""
 
     tau: float = DEFAULT_TAU
     default_prior: float = 0.5
@@ -29,6 +33,7 @@ class BeliefConfig:
     support_fallback: str = "first"
     fallback_seed: int = 0
     new_symbol_label: str = "prior"
+    circuit_order: str = "components"
 
     def __post_init__(self) -> None:
         if not (isinstance(self.tau, int | float) and math.isfinite(self.tau) and self.tau >= 0):
@@ -40,6 +45,8 @@ class BeliefConfig:
         if self.new_symbol_label not in NEW_SYMBOL_LABELS:
             raise ItlError(f"new-symbol-label must be one of {', '.join(NEW_SYMBOL_LABELS)}, "
                            f"not {self.new_symbol_label!r}")
+        if self.circuit_order not in CIRCUIT_ORDERS:
+            raise ItlError(f"circuit order must be one of {', '.join(CIRCUIT_ORDERS)}, not {self.circuit_order!r}")
         SupportFallback(self.support_fallback, self.fallback_seed)  # validates the rule and its seed
 
     @property

@@ -117,7 +117,8 @@ def belief_document(belief: Any, *, scene: bool = True) -> dict[str, Any]:
         "version": VERSION,
         "config": {"tau": cfg.tau, "default_prior": cfg.default_prior, "priors": dict(cfg.priors),
                    "support_fallback": cfg.support_fallback, "fallback_seed": cfg.fallback_seed,
-                   **({} if cfg.new_symbol_label == "prior" else {"new_symbol_label": cfg.new_symbol_label})},
+                   **({} if cfg.new_symbol_label == "prior" else {"new_symbol_label": cfg.new_symbol_label}),
+                   **({} if cfg.circuit_order == "components" else {"circuit_order": cfg.circuit_order})},
         "vocabulary": list(belief.vocabulary),
         "memory": belief.memory.to_dict(),
     }
@@ -238,7 +239,8 @@ def read_belief(path: str | os.PathLike[str]) -> SavedBelief:
         cfg = BeliefConfig(tau=c["tau"], default_prior=c["default_prior"], priors=dict(c.get("priors", {})),
                            support_fallback=c.get("support_fallback", "first"),  # older files: always first
                            fallback_seed=c.get("fallback_seed", 0),
-                           new_symbol_label=c.get("new_symbol_label", "prior"))  # older files: the base weight
+                           new_symbol_label=c.get("new_symbol_label", "prior"),  # older files: the base weight
+                           circuit_order=c.get("circuit_order", "components"))
         memory = SupportMemory.from_dict(doc["memory"])
         if list(memory.symbols) != list(doc["vocabulary"]):
             raise ValueError("'vocabulary' does not match the memory's symbols")

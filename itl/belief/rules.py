@@ -78,19 +78,22 @@ def derivable_atoms(theory: Any, derived: frozenset[tuple[str, int]], exclude: s
     return out
 
 
-def compile_belief_program(text: str, rules: Sequence[RuleSource], derived: frozenset[tuple[str, int]]) -> Any:
-    """Ground and compile the base program (parts 1-3) with a ``query/1`` per derivable derived atom."""
+def compile_belief_program(text: str, rules: Sequence[RuleSource], derived: frozenset[tuple[str, int]],
+                           order: Any = None) -> Any:
+    """Ground and compile the base program (parts 1-3) with a ``query/1`` per derivable derived atom, its
+    circuit's variables in ``order`` (a sort key of :mod:`itl.reasoning.vtree`; ``None``: object-major)."""
     from itl.reasoning import Theory
     from itl.reasoning.ground_program import ProgramError
 
     try:
-        theory = Theory.from_problog(text)
+        theory = Theory.from_problog(text, order_key=order)
         if not derived:
             return theory
         queries = derivable_atoms(theory, derived, evidence_atoms(rules), rules)
         if not queries:
             return theory
-        return Theory.from_problog(text + "% derived atoms (user rules)\n" + "".join(f"query({q}).\n" for q in queries))
+        return Theory.from_problog(text + "% derived atoms (user rules)\n" + "".join(f"query({q}).\n" for q in queries),
+                                   order_key=order)
     except ProgramError as exc:
         raise _in_block(exc, text, rules) from None
     except InconsistentEvidence as exc:

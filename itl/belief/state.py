@@ -33,6 +33,7 @@ from itl.belief.program import RuleSource, base_program, rule_heads
 from itl.errors import ArityError, InconsistentEvidence, ItlError, SceneDescriptionError
 from itl.grounding.network import PrototypeGrounder, cosine_rows, ground_scenes
 from itl.grounding.prototypes import Prototypes, prototypes_of_labels
+from itl.grounding.single_thread import single_threaded
 from itl.grounding.support import SupportMemory, check_embeddings
 from itl.logic.atoms import atom_key
 from itl.logic.formula import OBJECT, Atom, Bottom, Formula, Quantified, RefExpr, Top, Var
@@ -78,11 +79,39 @@ class _Snapshot:
 
 
 def _make_theory(scene: _Scene, vocabulary: Sequence[str], rules: Sequence[RuleSource],
-                 weights: Mapping[str, float], derived: frozenset[tuple[str, int]]) -> Any:
+                 weights: Mapping[str, float], derived: frozenset[tuple[str, int]], order: Any = None) -> Any:
     from itl.belief.rules import compile_belief_program
 
     return compile_belief_program(base_program(scene.objects, vocabulary, weights, scene.relations, rules),
-                                  rules, derived)
+                                  rules, derived, order)
+
+
+def _fitted_order(s: _Snapshot, formulas: Sequence[Formula]) -> Any:
+    """The circuit order of a theory of Δ = ``formulas`` (see :class:`BeliefConfig`, ``circuit_order``): the
+    components order of Δ (:class:`~itl.reasoning.vtree.FittedOrder`); ``None`` (object-major, alphabetical)
+    under ``circuit_order="alphabetical"`` and for a belief with rules, whose clauses relate predicates that
+    the formulas of Δ do not show."""
+    if s.config.circuit_order == "alphabetical" or s.rules:
+        return None
+    from itl.reasoning.vtree import FittedOrder
+
+    return FittedOrder(formulas)
+
+
+def _refitted(theory: Any, delta: Sequence[Formula]) -> Any:
+    """``theory`` (whose Δ is ``delta`` but its last formula) on a circuit order that suits all of ``delta``:
+    itself when its order fits, else reordered (once per theory and Δ: a decision's hypothetical answers
+    that join the same groups share it)."""
+    order = theory.order_key
+    if getattr(order, "fits", None) is None or order.fits(delta):
+        return theory
+    from itl.reasoning.vtree import FittedOrder, constrained_groups
+
+    key = frozenset(frozenset(g) for g in constrained_groups(delta))
+    got = theory.refits.get(key)
+    if got is None:
+        got = theory.refits[key] = theory.reordered(FittedOrder(delta))
+    return got
 
 
 class Belief:
@@ -846,14 +875,15 @@ def _with_theory(s: _Snapshot, *, recompile: bool, conjoin: Formula | None, base
     if base is None:
         base = {atom_key(p, o): s.config.prior(p, o) for o in s.scene.objects for p in s.vocabulary}
     if recompile or s.theory is None:
-        theory = _make_theory(s.scene, s.vocabulary, s.rules, base, s.derived)
-        for f, src in s.delta:
-            g, _ = _prepare(s, f)
-            if not isinstance(g, Top):
-                theory = _conjoin(theory, g, src)
+        prepared = [(g, src) for f, src in s.delta for g in [_prepare(s, f)[0]] if not isinstance(g, Top)]
+        theory = _make_theory(s.scene, s.vocabulary, s.rules, base, s.derived,
+                              _fitted_order(s, [g for g, _ in prepared]))
+        for g, src in prepared:
+            theory = _conjoin(theory, g, src)
     else:
         theory = s.theory
         if conjoin is not None and not isinstance(conjoin, Top):
+            theory = _refitted(theory, [f for f, _ in s.delta])  # s.delta ends with ``conjoin``
             theory = _conjoin(theory, conjoin, s.delta[-1][1] if s.delta else None)
     # (the constructor, not dataclasses.replace: this runs for every hypothetical update of a decision)
     return _Snapshot(s.config, s.scene, s.vocabulary, s.rules, s.derived, s.delta, theory, s.memory, s.prototypes,
@@ -869,6 +899,7 @@ def _labels(s: _Snapshot) -> np.ndarray:
     return y.reshape(len(objects), len(vocab))
 
 
+@single_threaded()
 def _ground(items: Sequence[tuple[_Snapshot, np.ndarray]]) -> list[_Snapshot]:
     """Steps 2–4 from the labels of each snapshot, for snapshots that differ in Δ (and so in their theory and
     labels) only: the labels replace the scene's entries, then the prototypes and grounded weights of all of
@@ -905,6 +936,7 @@ def _atom_key_set(objects: tuple[str, ...], vocabulary: tuple[str, ...]) -> froz
     return frozenset(_atom_keys(objects, vocabulary))
 
 
+@single_threaded()
 def _scene_rows(memory: SupportMemory) -> tuple[Any, Any]:
     """The scene embeddings' side of the network's cosines (rescaled rows, their norms as numpy), once per
     scene (the memory's cache is kept while only the scene's labels change)."""

@@ -77,7 +77,7 @@ class Row:
     speedup_lower_bound: bool = False
     itl_s: float | None = None  # compile + first update, the figure the speedup divides by
     workload: str = "exactly"  # see WORKLOADS
-    vtree_order: str = "alphabetical"  # predicate order within an object (itl.reasoning.vtree.VTREE_ORDERS)
+    vtree_order: str = "fitted"  # predicate order within an object (itl.reasoning.vtree.VTREE_ORDERS)
 
 
 WORKLOADS = ("exactly", "nested", "relational")
@@ -96,15 +96,17 @@ def bench_one(
     problog: bool = True,
     mem_gib: float | None = MEM_CAP_GIB,
     workload: str = "exactly",
-    vtree_order: str = "alphabetical",
+    vtree_order: str = "fitted",
 ) -> Row:
     """One table row: itl timings on ``workloads.make(...)`` (``workload="nested"``:
     ``workloads.make_nested``; ``"relational"``: ``workloads.make_relational``, whose 13 symbols are the
     blocks vocabulary); ProbLog both ways on base + first utterance.
 
-    An order that reads Δ (``first-use``, ``components``) is fitted to the base Δ and the utterance
-    measured, as a belief would be compiled for the Δ it holds after the update: each alternative
-    utterance is then timed on its own compilation of the base (compile time: the first's)."""
+    ``fitted`` is a belief's path: the order is fitted to the base Δ, and an utterance that joins two of its
+    groups refits it within the timed update (:meth:`Theory.reordered`, once per utterance).  The other orders
+    that read Δ (``first-use``, ``components``) are fitted to the base Δ and the utterance measured, as a
+    belief would be compiled for the Δ it holds after the update: each alternative utterance is then timed on
+    its own compilation of the base (compile time: the first's)."""
     from itl.benchmarking import workloads
     from itl.reasoning import Theory
     from itl.reasoning.vtree import order_key
@@ -118,11 +120,12 @@ def bench_one(
         w = workloads.make_nested(n_objects, n_constraints, n_predicates, seed=seed)
     else:
         w = workloads.make(n_objects, n_constraints, n_predicates, seed=seed)
-    fitted = order_key(vtree_order) is not None  # the order depends on the formulas it is given
+    refit = vtree_order == "fitted"
+    fitted = not refit and order_key(vtree_order) is not None  # the order depends on the formulas it is given
 
     def compiled(u) -> tuple[Theory, float]:
         t0 = time.perf_counter()
-        th = Theory.from_problog(w.program, order_key=order_key(vtree_order, [*w.base, u]))
+        th = Theory.from_problog(w.program, order_key=order_key(vtree_order, w.base if refit else [*w.base, u]))
         for f in w.base:
             th = th.conjoin(f)
         return th, time.perf_counter() - t0
@@ -133,7 +136,10 @@ def bench_one(
         if fitted and i:
             th, _ = compiled(u)
         t = time.perf_counter()
-        hyp = th.conjoin(u)
+        on = th
+        if refit and not th.order_key.fits([*w.base, u]):
+            on = th.reordered(order_key("fitted", [*w.base, u]))
+        hyp = on.conjoin(u)
         marg = hyp.marginals()
         updates.append(time.perf_counter() - t)
         hyps.append(hyp)

@@ -70,14 +70,15 @@ def cases(workload: str, n_objects: int, seed: int = 0) -> tuple[Any, list[Any]]
 def engine_update(belief: Any, formula: Any) -> dict[str, float]:
     """The engine's part of ``belief.hypothetical(formula)``: Δ ∧ φ compiled, and the scene atoms' marginals
     under the base weights (from which the Update takes the scene's labels)."""
-    from itl.belief.state import _atom_keys, _prepare
+    from itl.belief.state import _atom_keys, _prepare, _refitted
 
     s = belief._s
     g, new = _prepare(s, formula)
     if new:  # a new symbol recompiles the theory: no conjunction with this Δ to time apart
         raise ValueError(f"the utterance {formula} adds the symbols {', '.join(new)}")
     keys = _atom_keys(s.scene.objects, s.vocabulary)
-    return s.theory.conjoin(g, source="bench").marginals(weights=s.base_weights, atoms=keys)
+    theory = _refitted(s.theory, [*(f for f, _ in s.delta), g])  # the circuit order the Update would use
+    return theory.conjoin(g, source="bench").marginals(weights=s.base_weights, atoms=keys)
 
 
 def first_engine_times(workload: str, n_objects: int, seed: int, updates: list[Any]) -> list[float]:

@@ -56,13 +56,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "workload (chapter-4 beliefs at 4, 8, 12, 16 objects x 13 symbols and classic ProbLog "
                         "programs) is answered by each engine, timed as a whole process and in process; an engine "
                         "not installed shows `absent`")
-    p.add_argument("--vtree-order", default="alphabetical", metavar="ORDERS",
+    p.add_argument("--vtree-order", default="fitted", metavar="ORDERS",
                    help="engine: comma-separated predicate orders within an object for the circuit's variables, "
-                        "each row run once per order: alphabetical (the default), first-use (order of first "
-                        "use in the workload's counting constraints, then its other formulas) or components "
-                        "(predicates no formula relates get separate stretches of the order, so independent "
-                        "constraints add their circuit sizes instead of multiplying them); an order that reads "
-                        "Δ is fitted to the base Δ and each utterance measured")
+                        "each row run once per order: fitted (the default, a belief's: the components of the base "
+                        "Δ, refitted inside the timed update when an utterance joins two), alphabetical "
+                        "(object-major, each object's predicates alphabetical), first-use (order of first use in "
+                        "the workload's counting constraints, then its other formulas) or components (predicates "
+                        "no formula relates get separate stretches of the order, so independent constraints add "
+                        "their circuit sizes instead of multiplying them); first-use and components are fitted "
+                        "to the base Δ and each utterance, and each utterance measured")
     p.add_argument("--no-problog", action="store_true", help="engine: skip the ProbLog baseline")
     p.add_argument("--updates", type=int, default=10_000, help="memory: number of hypothetical updates")
     p.add_argument("--repeats", type=int, default=5,

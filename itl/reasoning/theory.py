@@ -13,7 +13,7 @@ import math
 import os
 import re
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from pysdd.sdd import SddNode
 
@@ -170,7 +170,7 @@ class Theory:
     """See module docstring.  Build with :meth:`from_problog`."""
 
     __slots__ = ("_core", "_comp", "_delta", "_formulas", "_overrides", "_lw", "_lw_last", "_wmc", "_wmc_lw",
-                 "_qwmc", "_flat", "__weakref__")
+                 "_qwmc", "_flat", "_refits", "__weakref__")
 
     def __init__(self, core: _Core, comp: Compiler, delta: SddNode, formulas: tuple, overrides: Mapping[str, float]):
         self._core, self._comp, self._delta = core, comp, delta
@@ -184,6 +184,7 @@ class Theory:
         self._wmc_lw: LogWeights | None = None  # the log weights _wmc holds
         self._qwmc: dict[str, Wmc] = {}
         self._flat: FlatSdd | None = None  # the circuit as arrays, for MPE
+        self._refits: dict[Any, Theory] | None = None
 
     # -- construction ----------------------------------------------------------------------
     @classmethod
@@ -209,6 +210,31 @@ class Theory:
             raise InconsistentEvidence(f"the program's evidence is inconsistent: no model is left after {culprit}",
                                        culprit=culprit)
         return cls(core, comp, comp.base, (), {})
+
+    def reordered(self, order_key: OrderKey | None) -> Theory:
+        """This theory (program, Δ, weights) on a circuit whose variables follow ``order_key``: the program
+        is not grounded again; Δ's formulas are conjoined anew in their order.  The numbers are the same up
+        to float rounding (a sum's order follows the circuit's)."""
+        core = _Core(self._core.program, order_key)
+        comp = core.current()
+        delta = comp.base
+        for _, f, _ in self._formulas:
+            delta = comp.mgr.conjoin(delta, core.compile(f)[1])
+        comp.maybe_collect()
+        return Theory(core, comp, delta, self._formulas, self._overrides)
+
+    @property
+    def refits(self) -> dict[Any, Theory]:
+        """A caller's cache of :meth:`reordered` copies of this theory (a belief keys them by the order's
+        groups), kept as long as the theory."""
+        if self._refits is None:
+            self._refits = {}
+        return self._refits
+
+    @property
+    def order_key(self) -> OrderKey | None:
+        """The sort key of the circuit's variable order (``None``: object-major, alphabetical)."""
+        return self._core.order_key
 
     def _migrate(self) -> tuple[Compiler, SddNode]:
         """This theory's Δ on the core's current compiler (recompiled if grounding grew)."""

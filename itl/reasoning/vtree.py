@@ -20,6 +20,7 @@ Every order gives the same numbers up to float rounding.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING
@@ -36,7 +37,9 @@ _DIGITS = re.compile(r"(\d+)")
 
 OrderKey = Callable[[str], object]
 
-VTREE_ORDERS = ("alphabetical", "first-use", "components")  # the predicate order within an object; the first is the default
+#: the predicate order within an object; alphabetical is the engine's default, fitted what a belief uses
+#: (:class:`FittedOrder`: the components of Δ, refitted when a formula joins two)
+VTREE_ORDERS = ("alphabetical", "first-use", "components", "fitted")
 
 
 def natural(text: str) -> tuple:
@@ -44,11 +47,13 @@ def natural(text: str) -> tuple:
     return tuple(int(p) if p.isdigit() else p for p in _DIGITS.split(text))
 
 
+@functools.lru_cache(maxsize=65536)
 def split_atom(name: str) -> tuple[str, tuple[str, ...]]:
     """``left(o1,o2)`` -> ("left", ("o1", "o2")), ignoring a ``#...`` suffix of ProbLog's names."""
     return parse_atom_key(name.split("#", 1)[0])
 
 
+@functools.lru_cache(maxsize=65536)
 def object_major_key(name: str) -> tuple:
     """Sort key: constant arguments first (natural order), then the predicate."""
     pred, args = split_atom(name)
@@ -59,22 +64,32 @@ def first_use_ranks(formulas: Iterable[Formula]) -> dict[str, int]:
     """Each predicate's rank of first use: the atoms under counting constraints read first (formulas in
     order, each left to right: ``#[small(o1)∧red(o1), ...]`` ranks small, then red), then the other
     atoms the same way.  Counted conjuncts are what couples predicates of one object in the circuit."""
-    from itl.logic.formula import Count
-
     formulas = list(formulas)
     rank: dict[str, int] = {}
-    stack: list[Formula] = list(reversed(formulas))
+    for f in formulas:
+        for p in _predicates_in_order(f)[0]:
+            rank.setdefault(p, len(rank))
+    for f in formulas:
+        for p in _predicates_in_order(f)[1]:
+            rank.setdefault(p, len(rank))
+    return rank
+
+
+@functools.lru_cache(maxsize=4096)
+def _predicates_in_order(formula: Formula) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the counted predicates, all predicates) of ``formula`` in order of first appearance, left to right
+    (remembered: a belief reads its Δ again at every refit)."""
+    from itl.logic.formula import Count
+
+    counted: dict[str, None] = {}
+    stack: list[Formula] = [formula]
     while stack:  # pre-order, left to right
         f = stack.pop()
         if isinstance(f, Count):
-            for a in f.atoms():
-                rank.setdefault(a.pred, len(rank))
+            counted.update(dict.fromkeys(a.pred for a in f.atoms()))
         else:
             stack.extend(reversed(tuple(f.children())))
-    for f in formulas:
-        for a in f.atoms():
-            rank.setdefault(a.pred, len(rank))
-    return rank
+    return tuple(counted), tuple(dict.fromkeys(a.pred for a in formula.atoms()))
 
 
 def first_use_key(formulas: Iterable[Formula]) -> OrderKey:
@@ -148,6 +163,80 @@ def components_key(formulas: Iterable[Formula]) -> OrderKey:
     return key
 
 
+@functools.lru_cache(maxsize=4096)
+def relating_sets(formula: Formula) -> tuple[frozenset[str], ...]:
+    """The predicates of each top-level conjunct of ``formula`` that is no literal (what the circuit must
+    track together: a counting constraint's predicates, a disjunction's); remembered, as a decision asks
+    it of the same Δ again and again."""
+    from itl.logic.formula import Atom, Not
+
+    return tuple(frozenset(a.pred for a in part.atoms()) for part in _conjuncts(formula)
+                 if not (isinstance(part, Atom) or (isinstance(part, Not) and isinstance(part.arg, Atom))))
+
+
+def constrained_groups(formulas: Iterable[Formula]) -> list[set[str]]:
+    """The connected components of the predicates the formulas' non-literal conjuncts relate."""
+    parent: dict[str, str] = {}
+
+    def find(p: str) -> str:
+        parent.setdefault(p, p)
+        while parent[p] != p:
+            parent[p] = parent[parent[p]]
+            p = parent[p]
+        return p
+
+    for f in formulas:
+        for preds in relating_sets(f):
+            first, *rest = sorted(preds, key=natural) or [None]
+            if first is None:
+                continue
+            find(first)
+            for p in rest:
+                parent[find(p)] = find(first)
+    groups: dict[str, set[str]] = {}
+    for p in parent:
+        groups.setdefault(find(p), set()).add(p)
+    return list(groups.values())
+
+
+class FittedOrder:
+    """The circuit order a belief fits to its Δ: each group of predicates that Δ's non-literal conjuncts
+    relate (a counting constraint's predicates, chained) gets its own stretch, ranked by first use, and the
+    other predicates share a last stretch; object-major within each.  A stretch that tracks one group's
+    partial counts at a time keeps independent constraints' circuit sizes additive.
+
+    :meth:`fits` tells whether the order still suits a larger Δ: every group within one stretch, at most
+    one group per stretch.  A new formula breaks it only when it relates two groups, or starts a second
+    group among the other predicates; an Update then refits the order (a new circuit for Δ ∧ φ)."""
+
+    __slots__ = ("_first", "block", "groups")
+
+    def __init__(self, formulas: Iterable[Formula]):
+        formulas = list(formulas)
+        rank = first_use_ranks(formulas)
+        groups = sorted(constrained_groups(formulas), key=lambda g: min(rank[p] for p in g))
+        self.groups = tuple(frozenset(g) for g in groups)
+        self.block: dict[str, int] = {p: i for i, g in enumerate(groups) for p in g}
+        self._first = first_use_key(formulas)
+
+    def __call__(self, name: str) -> tuple:
+        return (self.block.get(split_atom(name)[0], len(self.groups)), self._first(name))
+
+    def fits(self, formulas: Iterable[Formula]) -> bool:
+        """Whether each group of ``formulas`` lies in one stretch and no stretch holds two."""
+        rest = len(self.groups)
+        seen: set[int] = set()
+        for g in constrained_groups(formulas):
+            blocks = {self.block.get(p, rest) for p in g}
+            if len(blocks) > 1:
+                return False
+            b = blocks.pop()
+            if b in seen:
+                return False
+            seen.add(b)
+        return True
+
+
 def order_key(order: str, formulas: Iterable[Formula] = ()) -> OrderKey | None:
     """The sort key of a named order (``None``: the default, alphabetical object-major);
     ``formulas`` are what first use reads."""
@@ -157,6 +246,8 @@ def order_key(order: str, formulas: Iterable[Formula] = ()) -> OrderKey | None:
         return first_use_key(formulas)
     if order == "components":
         return components_key(formulas)
+    if order == "fitted":
+        return FittedOrder(formulas)
     raise UnknownVtreeOrder(f"vtree order: expected one of {', '.join(VTREE_ORDERS)}, got {order!r}")
 
 
