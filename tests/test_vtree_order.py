@@ -156,3 +156,20 @@ def test_independent_constraints_add_their_circuit_sizes_under_components():
     for order in VTREE_ORDERS:
         got = _theory(text4, delta4, order).marginals()
         assert max(abs(got[k] - float(want[k])) for k in want) <= TOL
+
+
+def test_the_fitted_row_counts_and_times_its_refits():
+    """The default engine path is a belief's: fitted to the base Δ, refitted inside the update for each
+    utterance that joins two groups; the refits are counted and timed, and the numbers agree with ProbLog."""
+    from itl.benchmarking import engine as bench
+    from itl.benchmarking import workloads
+    from itl.reasoning.vtree import order_key
+
+    row = bench.bench_one(6, n_constraints=3, cap=60, seed=1)
+    assert row.vtree_order == "fitted"
+    w = workloads.make(6, 3, 13, seed=1)
+    fit = order_key("fitted", w.base)
+    joining = sum(not fit.fits([*w.base, u]) for u in w.utterances)
+    assert row.refits == joining == 5
+    assert row.itl_refit_ms is not None and row.itl_refit_ms > 0
+    assert row.max_abs_diff is not None and row.max_abs_diff <= 1e-9

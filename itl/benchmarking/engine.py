@@ -78,6 +78,8 @@ class Row:
     itl_s: float | None = None  # compile + first update, the figure the speedup divides by
     workload: str = "exactly"  # see WORKLOADS
     vtree_order: str = "fitted"  # predicate order within an object (itl.reasoning.vtree.VTREE_ORDERS)
+    refits: int | None = None  # fitted: the utterances that joined groups (their update includes a refit)
+    itl_refit_ms: float | None = None  # fitted: the median refit among them (Theory.reordered)
 
 
 WORKLOADS = ("exactly", "nested", "relational")
@@ -131,14 +133,16 @@ def bench_one(
         return th, time.perf_counter() - t0
 
     th, compile_s = compiled(w.utterances[0])
-    updates, hyps, first_marg = [], [], None
+    updates, hyps, first_marg, refits = [], [], None, []
     for i, u in enumerate(w.utterances):
         if fitted and i:
             th, _ = compiled(u)
         t = time.perf_counter()
         on = th
         if refit and not th.order_key.fits([*w.base, u]):
+            t_refit = time.perf_counter()
             on = th.reordered(order_key("fitted", [*w.base, u]))
+            refits.append(time.perf_counter() - t_refit)
         hyp = on.conjoin(u)
         marg = hyp.marginals()
         updates.append(time.perf_counter() - t)
@@ -174,6 +178,8 @@ def bench_one(
         itl_s=itl_s,
         workload=workload,
         vtree_order=vtree_order,
+        refits=len(refits) if refit else None,
+        itl_refit_ms=_ms(refits) if refits else None,
     )
     if problog:
         _add_problog(row, workloads.query_text(first), first_marg, cap, mem_gib)

@@ -85,6 +85,7 @@ from itl.interaction.tasks import ReferenceTask, Stream
 from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.messages import PointAnswer, render
+from itl.number_text import fixed
 
 V_TRAIN = ("plain", "cube", "red", "green", "blue")  # the training vocabulary (thesis ch. 5)
 THETA_SOURCES = ("train", "thesis", "file")
@@ -312,8 +313,8 @@ def _play(config: DialogueConfig, run: int, name: str, agent: Agent, env: object
     trace = [f"Teacher: {task.text}"]
     for t in turns:
         c = t.decision.chosen
-        trace.append(f"Learner: {render(t.said)}   [Q {c.q:.3f} · I {c.info_gain:.3f} · E[R] "
-                     f"{c.expected_reward:.3f}{' · explored' if t.decision.explored else ''}]")
+        trace.append(f"Learner: {render(t.said)}   [Q {fixed(c.q)} · I {fixed(c.info_gain)} · E[R] "
+                     f"{fixed(c.expected_reward)}{' · explored' if t.decision.explored else ''}]")
         trace.append(f"Teacher: {render(t.reply) if t.reply is not None else '(silence)'}")
     last = turns[-1]
     asked = [t for t in turns if not isinstance(t.said, PointAnswer)]

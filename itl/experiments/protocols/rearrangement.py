@@ -86,6 +86,7 @@ from itl.interaction.teacher import SimulatedTeacher
 from itl.interaction.world import World
 from itl.language.lexicon import Lexicon
 from itl.language.messages import Message, render
+from itl.number_text import fixed
 
 THETA_SOURCES = ("thesis", "file")
 TRAIN_HINT = " (θ is learned by `itl train dialogue`; pass its theta.json)"
@@ -283,7 +284,7 @@ def decision_text(decision: Decision, lexicon: Lexicon | None = None) -> str:
     def item(c: CandidateScore) -> str:
         name = "act" if c.action is decision.candidates[0].action else generate(c.action.ref, lexicon)
         mark = "*" if c is decision.chosen else ""
-        return f"{mark}{name} {c.q:.3f} (I {c.info_gain:.3f}, E[R] {c.expected_reward:.3f})"
+        return f"{mark}{name} {fixed(c.q)} (I {fixed(c.info_gain)}, E[R] {fixed(c.expected_reward)})"
 
     return f"  [Q: {' | '.join(item(c) for c in decision.candidates)}]"
 
