@@ -84,7 +84,7 @@ def test_import_graph_is_acyclic() -> None:
 # the floors of itl, bottom up: a module may import its own floor and those below, never one above, at top level,
 # inside a function or under TYPE_CHECKING (only the command line imports lazily, and it is the top floor)
 FLOORS: tuple[tuple[str, ...], ...] = (
-    ("errors", "inputs", "files", "ties", "progress", "figure_text", "figure_data"),
+    ("errors", "inputs", "files", "ties", "progress", "figure_text", "figure_data", "number_text"),
     ("logic",), ("language", "reasoning"), ("analysis", "grounding"), ("belief",), ("dialogue",),
     ("interaction",), ("chat", "experiments.report"), ("experiments.protocols",),
     ("experiments.run",), ("experiments.thesis", "benchmarking"), ("cli", "__main__", "itl"),
