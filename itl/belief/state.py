@@ -102,10 +102,13 @@ def _refitted(theory: Any, delta: Sequence[Formula]) -> Any:
     """``theory`` (whose Δ is ``delta`` but its last formula) on a circuit order that suits all of ``delta``:
     itself when its order fits, else reordered (once per theory and Δ: a decision's hypothetical answers
     that join the same groups share it)."""
+    from itl.reasoning.vtree import FittedOrder, constrained_groups, relating_sets
+
     order = theory.order_key
-    if getattr(order, "fits", None) is None or order.fits(delta):
+    if getattr(order, "fits", None) is None or not relating_sets(delta[-1]):
+        return theory  # (literals relate nothing: Δ ∧ φ has Δ's groups, which the theory's order fits)
+    if order.fits(delta):
         return theory
-    from itl.reasoning.vtree import FittedOrder, constrained_groups
 
     key = frozenset(frozenset(g) for g in constrained_groups(delta))
     got = theory.refits.get(key)

@@ -187,12 +187,12 @@ def constrained_groups(formulas: Iterable[Formula]) -> list[set[str]]:
 
     for f in formulas:
         for preds in relating_sets(f):
-            first, *rest = sorted(preds, key=natural) or [None]
-            if first is None:
-                continue
-            find(first)
-            for p in rest:
-                parent[find(p)] = find(first)
+            first = None
+            for p in preds:  # (which member roots a group does not matter: groups are sets)
+                if first is None:
+                    first = find(p)
+                else:
+                    parent[find(p)] = find(first)
     groups: dict[str, set[str]] = {}
     for p in parent:
         groups.setdefault(find(p), set()).add(p)
