@@ -1,5 +1,5 @@
 """The belief's circuit order: fitted to Δ's groups of related predicates and refitted when an Update joins two
-(docs/method.md, SDD compilation).  Every number equals the brute-force enumeration and the object-major
+(docs/method.md, Inference).  Every number equals the brute-force enumeration and the object-major
 order's; only the circuit's size changes."""
 
 from __future__ import annotations

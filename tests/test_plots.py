@@ -188,7 +188,9 @@ def test_dot_figure_draws_every_node_and_edge_of_the_circuit() -> None:
     dot = small.to_dot()
     nodes, edges = parse_dot(dot)
     assert sum(shape == "circle" for _, shape in nodes.values()) == small.theory.node_count  # exact: a count of nodes
-    assert len(edges) == dot.count(" -> ") and ("cube(o2) | red(o2)", "record") in nodes.values()
+    assert len(edges) == dot.count(" -> ")
+    records = {label for label, shape in nodes.values() if shape == "record"}
+    assert records & {"cube(o2) | red(o2)", "red(o2) | cube(o2)"}  # o2's red cube: a prime and its sub
     depth = layers(nodes, edges)
     assert all(depth[b] > depth[a] for a, b, _ in edges)  # every arrow points down
     fig = dot_figure(dot)

@@ -13,7 +13,7 @@ from itl.grounding.fallback import SupportFallback
 DEFAULT_TAU = 0.65  # the experiments'; the worked example uses 0.7
 NEW_SYMBOL_LABELS = ("prior", "half")  # the label of earlier memory entries for a new symbol: its base weight | 0.5
 #: the circuit's variable order: fitted to Δ's groups of related predicates, refitted when an Update joins two
-#: (the default), or object-major with each object's predicates alphabetical (docs/method.md, SDD compilation)
+#: (the default), or object-major with each object's predicates alphabetical (docs/method.md, Inference)
 CIRCUIT_ORDERS = ("components", "alphabetical")
 
 
