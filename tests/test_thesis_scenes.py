@@ -91,3 +91,16 @@ def test_chapter_6_tables_rebuilt_from_the_committed_csvs(tmp_path) -> None:
     assert (dst / "table_6_3.txt").read_text() == (src / "table_6_3.txt").read_text()
     pd.testing.assert_frame_equal(pd.read_csv(dst / "table_6_4.csv"), pd.read_csv(src / "table_6_4.csv"),
                                   rtol=1e-9, atol=1e-12)
+
+
+def test_the_probe_over_two_workers_writes_what_one_writes(tmp_path) -> None:
+    """``itl reproduce table-5.2 --workers 2`` spreads the runs over spawned processes; every file is the same."""
+    from itl.experiments.thesis import table_5_2
+
+    cfg = table_5_2.config(runs=2, scenes="synthetic", tasks=2)
+    one = table_5_2.reproduce(tmp_path / "one", cfg)
+    two = table_5_2.reproduce(tmp_path / "two", cfg, workers=2)
+    pd.testing.assert_frame_equal(one, two)
+    assert sorted(one["run"].unique()) == [0, 1]
+    for name in ("table_5_2.txt", "table_5_2_results.csv", "table_5_2_turns.csv", "scene.json"):
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes(), name

@@ -135,7 +135,7 @@ def _table_5_2(args: argparse.Namespace) -> int:
         raise ItlError("table-5.2 needs --out DIR")
     clock = _clock(args)
     rows = table_5_2.reproduce(args.out, table_5_2.config(runs=args.runs, seed=args.seed, scenes=args.scenes,
-                                                         tasks=args.tasks))
+                                                         tasks=args.tasks), workers=getattr(args, "workers", 1) or 1)
     print(rows.groupby("agent", sort=False)[["reward", "questions", "correct"]].mean().to_string())
     print(f"{clock.text()}; wrote {args.out}/table_5_2.txt, table_5_2_results.csv, table_5_2_turns.csv, scene.json")
     return 0

@@ -31,8 +31,10 @@ def config(runs: int = 5, seed: int = 0, scenes: str = "sim", tasks: int = 60) -
     return chapter5.to_config(run, chapter5.config(runs=runs, tasks=tasks, seed=seed, scenes=scenes))
 
 
-def reproduce(out: str | Path, cfg: DialogueConfig | None = None) -> pd.DataFrame:
-    """Play the Fig. 5.3 probe after each run's evaluation (or keep a folder that has it); returns its rows."""
+def reproduce(out: str | Path, cfg: DialogueConfig | None = None, workers: int = 1) -> pd.DataFrame:
+    """Play the Fig. 5.3 probe after each run's evaluation (or keep a folder that has it); returns its rows.
+    ``workers`` > 1: the runs in that many spawned processes (each run is seeded on its own, so the rows are
+    the same; they are kept in run order)."""
     cfg = cfg or config()
     out = Path(out)
     done = out / "table_5_2_results.csv"
@@ -42,18 +44,35 @@ def reproduce(out: str | Path, cfg: DialogueConfig | None = None) -> pd.DataFram
             _write_text(out, kept, pd.read_csv(out / "table_5_2_turns.csv", keep_default_na=False), cfg)
             return kept
     labels = fig_5_3_labels()
-    results, turns = [], []
-    for run in range(cfg.runs):
-        _, _, tables = run_once(cfg, run, None, None, probe_labels=labels)
-        results.append(tables["table_5_2_results"])
-        turns.append(tables["table_5_2_turns"])
-    rows, turn_rows = pd.concat(results, ignore_index=True), pd.concat(turns, ignore_index=True)
+    jobs = [(cfg, run, labels) for run in range(cfg.runs)]
+    if workers > 1 and cfg.runs > 1:
+        import multiprocessing
+        import os
+        from concurrent.futures import ProcessPoolExecutor
+
+        from itl.experiments.run.shutdown import exit_with_parent, workers_stopped_on_error
+
+        ctx = multiprocessing.get_context("spawn")  # (no forked MuJoCo / GL / torch state)
+        with (ProcessPoolExecutor(max_workers=min(workers, cfg.runs), mp_context=ctx, initializer=exit_with_parent,
+                                  initargs=(os.getpid(),)) as pool, workers_stopped_on_error(pool)):
+            played = list(pool.map(_probe, jobs))
+    else:
+        played = [_probe(job) for job in jobs]
+    rows = pd.concat([r for r, _ in played], ignore_index=True)
+    turn_rows = pd.concat([t for _, t in played], ignore_index=True)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "scene.json", json.dumps(fig_5_3_scene(), indent=2) + "\n")
     atomic_write_csv(out / "table_5_2_turns.csv", turn_rows)
     _write_text(out, rows, turn_rows, cfg)
     atomic_write_csv(done, rows)  # last: a folder with it is whole
     return rows
+
+
+def _probe(job: tuple[DialogueConfig, int, object]) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """One run's evaluation, then the probe: (its Table 5.2 rows, its turns)."""
+    cfg, run, labels = job
+    _, _, tables = run_once(cfg, run, None, None, probe_labels=labels)
+    return tables["table_5_2_results"], tables["table_5_2_turns"]
 
 
 def _write_text(out: Path, rows: pd.DataFrame, turn_rows: pd.DataFrame, cfg: DialogueConfig) -> None:
