@@ -103,4 +103,5 @@ def test_the_probe_over_two_workers_writes_what_one_writes(tmp_path) -> None:
     pd.testing.assert_frame_equal(one, two)
     assert sorted(one["run"].unique()) == [0, 1]
     for name in ("table_5_2.txt", "table_5_2_results.csv", "table_5_2_turns.csv", "scene.json"):
-        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes(), name
+        a, b = (tmp_path / "one" / name).read_bytes(), (tmp_path / "two" / name).read_bytes()
+        assert a == b, name  # exact: same machine, same arithmetic: the contract's byte-identity
