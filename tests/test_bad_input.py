@@ -540,3 +540,10 @@ def test_chat_scene_size_is_checked_before_anything_starts(capsys, tmp_path, arg
     out = tmp_path / "pictures"
     one_line_error(capsys, ["chat", *argv, "--script", str(script), "--out", str(out)], fragment)
     assert not out.exists()
+
+
+def test_table_5_2_refuses_no_workers(capsys, tmp_path) -> None:
+    out = tmp_path / "t52"
+    one_line_error(capsys, ["reproduce", "table-5.2", "--out", str(out), "--workers", "0"],
+                   "--workers must be at least 1, got 0")
+    assert not out.exists()  # refused before any work

@@ -133,9 +133,12 @@ def _table_5_2(args: argparse.Namespace) -> int:
 
     if not args.out:
         raise ItlError("table-5.2 needs --out DIR")
+    workers = getattr(args, "workers", 1)
+    if workers < 1:
+        raise ItlError(f"--workers must be at least 1, got {workers}")
     clock = _clock(args)
     rows = table_5_2.reproduce(args.out, table_5_2.config(runs=args.runs, seed=args.seed, scenes=args.scenes,
-                                                         tasks=args.tasks), workers=getattr(args, "workers", 1) or 1)
+                                                         tasks=args.tasks), workers=workers)
     print(rows.groupby("agent", sort=False)[["reward", "questions", "correct"]].mean().to_string())
     print(f"{clock.text()}; wrote {args.out}/table_5_2.txt, table_5_2_results.csv, table_5_2_turns.csv, scene.json")
     return 0
