@@ -120,31 +120,11 @@ def _conjuncts(f: Formula) -> Iterable[Formula]:
 
 def predicate_groups(formulas: Iterable[Formula]) -> list[set[str]]:
     """Predicates related by ``formulas``: the connected components of "a conjunct that is not a
-    literal mentions both" (a counting constraint relates all the predicates it counts)."""
-    from itl.logic.formula import Atom, Not
-
-    parent: dict[str, str] = {}
-
-    def find(p: str) -> str:
-        parent.setdefault(p, p)
-        while parent[p] != p:
-            parent[p] = parent[parent[p]]
-            p = parent[p]
-        return p
-
-    for f in formulas:
-        for part in _conjuncts(f):
-            preds = sorted({a.pred for a in part.atoms()}, key=natural)
-            for p in preds:
-                find(p)
-            if isinstance(part, Atom) or (isinstance(part, Not) and isinstance(part.arg, Atom)):
-                continue
-            for p in preds[1:]:
-                parent[find(p)] = find(preds[0])
-    groups: dict[str, set[str]] = {}
-    for p in parent:
-        groups.setdefault(find(p), set()).add(p)
-    return list(groups.values())
+    literal mentions both" (a counting constraint relates all the predicates it counts); a predicate of
+    literals only is a group of its own."""
+    formulas = list(formulas)
+    return _connected((sets for f in formulas for sets in relating_sets(f)),
+                      (a.pred for f in formulas for a in f.atoms()))
 
 
 def components_key(formulas: Iterable[Formula]) -> OrderKey:
@@ -176,6 +156,12 @@ def relating_sets(formula: Formula) -> tuple[frozenset[str], ...]:
 
 def constrained_groups(formulas: Iterable[Formula]) -> list[set[str]]:
     """The connected components of the predicates the formulas' non-literal conjuncts relate."""
+    return _connected(sets for f in formulas for sets in relating_sets(f))
+
+
+def _connected(linked: Iterable[Iterable[str]], alone: Iterable[str] = ()) -> list[set[str]]:
+    """The connected components of "in one of the ``linked`` sets together" (union-find), plus each
+    predicate of ``alone`` that no set links, on its own."""
     parent: dict[str, str] = {}
 
     def find(p: str) -> str:
@@ -185,18 +171,20 @@ def constrained_groups(formulas: Iterable[Formula]) -> list[set[str]]:
             p = parent[p]
         return p
 
-    for f in formulas:
-        for preds in relating_sets(f):
-            first = None
-            for p in preds:  # (which member roots a group does not matter: groups are sets)
-                if first is None:
-                    first = find(p)
-                else:
-                    parent[find(p)] = find(first)
+    for preds in linked:
+        first = None
+        for p in preds:  # (which member roots a group does not matter: groups are sets)
+            if first is None:
+                first = find(p)
+            else:
+                parent[find(p)] = find(first)
+    for p in alone:
+        find(p)
     groups: dict[str, set[str]] = {}
     for p in parent:
         groups.setdefault(find(p), set()).add(p)
     return list(groups.values())
+
 
 
 class FittedOrder:
